@@ -13,7 +13,7 @@ z_{j−1} − 2x·z_j + z_{j+1} = 0 with x = 1 − m̄ω²/(2k). Writing x = cos
 D11 = k(1 − U_{N−1}(x)/U_N(x)), D12 = −k/U_N(x), becomes, with
 U_n(cosh μ) = sinh((n+1)μ)/sinh μ,
 
-    D11 = k·(1 − e^{−μ}·expm1(−2Nμ)/expm1(−2(N+1)μ)),
+    D11 = k·expm1(−μ)·(1 + e^{−(2N+1)μ})/expm1(−2(N+1)μ),
     D12 = −k·e^{−Nμ}·expm1(−2μ)/expm1(−2(N+1)μ),
 
 and μ from sinh(μ/2) = sqrt(−m̄ω²/(4k)). Every exponential has a
@@ -38,23 +38,28 @@ __all__ = ["MOUNT_MODELS", "spring_2x2", "chain_2x2", "rod_2x2", "mount_2x2",
 MOUNT_MODELS = ("spring", "chain", "rod")
 
 
-def spring_2x2(A: Any, h: Any, E: cc.C) -> tuple[cc.C, cc.C]:
-    """Massless mount: D11 = A·E/h, D12 = −A·E/h. Returns (D11, D12)."""
+def spring_2x2(A: Any, h: Any, E: cc.C) -> tuple[cc.C, cc.C, cc.C]:
+    """Massless mount: D11 = A·E/h, D12 = −A·E/h. Returns (D11, D12, D11 + D12 = 0)."""
     k = cc.scale(A / h, E)
-    return k, cc.neg(k)
+    return k, cc.neg(k), (0.0, 0.0)
 
 
-def chain_mu(k: cc.C, m_bar: Any, omega: Any) -> cc.C:
-    """Propagation constant μ per cell of a lumped chain: sinh(μ/2) = sqrt(−m̄ω²/(4k))."""
+def chain_mu(k: cc.C, m_bar: Any, omega: Any) -> tuple[cc.C, cc.C]:
+    """Propagation constant μ per cell of a lumped chain, and s = sinh(μ/2) = sqrt(−m̄ω²/(4k))."""
     s = cc.sqrt(cc.scale(-0.25 * m_bar * omega * omega, cc.inv(k)))
-    return cc.scale(2.0, cc.asinh(s))
+    return cc.scale(2.0, cc.asinh(s)), s
 
 
-def chain_2x2(A: Any, h: Any, rho: Any, E: cc.C, omega: Any, N: int) -> tuple[cc.C, cc.C]:
+def chain_2x2(A: Any, h: Any, rho: Any, E: cc.C, omega: Any,
+              N: int) -> tuple[cc.C, cc.C, cc.C]:
     """Chain of ``N`` lumped masses m̄ = ρAh/N and N+1 elements k = (N+1)AE/h.
 
     Exact condensation of the N interior masses (closed form, cost independent
-    of N). ``N = 0`` is one massless element, the spring. Returns (D11, D12).
+    of N). ``N = 0`` is one massless element, the spring.
+
+    Returns (D11, D12, D11 + D12). The sum, the force of the mount's own
+    inertia when both ends move together, is computed without cancellation:
+    D11 + D12 = 2k·sinh(μ/2)·sinh(Nμ/2)/cosh((N+1)μ/2) (→ −m_e ω²/2 as ω → 0).
     """
     if int(N) != N or N < 0:
         raise ValueError(f"chain_2x2: N must be an integer >= 0; got {N!r}.")
@@ -63,17 +68,28 @@ def chain_2x2(A: Any, h: Any, rho: Any, E: cc.C, omega: Any, N: int) -> tuple[cc
         return spring_2x2(A, h, E)
     k = cc.scale((N + 1) * A / h, E)
     m_bar = rho * A * h / N
-    mu = chain_mu(k, m_bar, omega)
+    mu, s_half = chain_mu(k, m_bar, omega)
     e_n1 = cc.expm1(cc.scale(-2.0 * (N + 1), mu))
-    ratio = cc.div(cc.mul(cc.exp(cc.neg(mu)), cc.expm1(cc.scale(-2.0 * N, mu))), e_n1)
-    D11 = cc.mul(k, (1.0 - ratio[0], -ratio[1]))
+    # 1 − e^{−μ}·expm1(−2Nμ)/expm1(−2(N+1)μ) = expm1(−μ)(1 + e^{−(2N+1)μ})/expm1(−2(N+1)μ),
+    # free of the cancellation that would cost log10(N) digits at low frequency.
+    tail = cc.exp(cc.scale(-(2.0 * N + 1.0), mu))
+    D11 = cc.mul(k, cc.div(cc.mul(cc.expm1(cc.neg(mu)), (1.0 + tail[0], tail[1])), e_n1))
     t = cc.div(cc.mul(cc.exp(cc.scale(-float(N), mu)), cc.expm1(cc.scale(-2.0, mu))), e_n1)
     D12 = cc.neg(cc.mul(k, t))
-    return D11, D12
+    # D11 + D12 = 2k·sinh(μ/2)·sinh(Nμ/2)/cosh((N+1)μ/2), with
+    # sinh(Nμ/2)/cosh((N+1)μ/2) = −e^{−μ/2}·expm1(−Nμ)/(1 + e^{−(N+1)μ})
+    e_nn = cc.exp(cc.scale(-float(N + 1), mu))
+    ratio_s = cc.div(cc.mul(cc.exp(cc.scale(-0.5, mu)), cc.expm1(cc.scale(-float(N), mu))),
+                     (1.0 + e_nn[0], e_nn[1]))
+    Dsum = cc.mul(k, cc.scale(-2.0, cc.mul(s_half, ratio_s)))
+    return D11, D12, Dsum
 
 
-def rod_2x2(A: Any, h: Any, rho: Any, E: cc.C, omega: Any) -> tuple[cc.C, cc.C]:
-    """Exact continuous rod: D11 = (AE/h)·u·coth u, D12 = −(AE/h)·u/sinh u."""
+def rod_2x2(A: Any, h: Any, rho: Any, E: cc.C, omega: Any) -> tuple[cc.C, cc.C, cc.C]:
+    """Exact continuous rod: D11 = (AE/h)·u·coth u, D12 = −(AE/h)·u/sinh u.
+
+    Returns (D11, D12, D11 + D12), the sum as (AE/h)·u·tanh(u/2) (no cancellation).
+    """
     u = cc.sqrt(cc.scale(-(omega * h) ** 2 * rho, cc.inv(E)))
     em2 = cc.expm1(cc.scale(-2.0, u))           # e^{-2u} − 1 = −(1 − e^{-2u})
     # coth u = (1 + e^{-2u}) / (1 − e^{-2u});  u / sinh u = 2u e^{-u} / (1 − e^{-2u})
@@ -82,12 +98,16 @@ def rod_2x2(A: Any, h: Any, rho: Any, E: cc.C, omega: Any) -> tuple[cc.C, cc.C]:
     D11 = cc.mul(k0, cc.mul(u, coth))
     u_sinh = cc.div(cc.scale(-2.0, cc.mul(u, cc.exp(cc.neg(u)))), em2)
     D12 = cc.neg(cc.mul(k0, u_sinh))
-    return D11, D12
+    # tanh(u/2) = −expm1(−u)/(1 + e^{−u})
+    e1 = cc.exp(cc.neg(u))
+    th = cc.div(cc.neg(cc.expm1(cc.neg(u))), (1.0 + e1[0], e1[1]))
+    Dsum = cc.mul(k0, cc.mul(u, th))
+    return D11, D12, Dsum
 
 
 def mount_2x2(model: str, A: Any, h: Any, rho: Any, E: cc.C, omega: Any,
-              N: int = 0) -> tuple[cc.C, cc.C]:
-    """Dispatch on the mount representation ``model`` in :data:`MOUNT_MODELS`."""
+              N: int = 0) -> tuple[cc.C, cc.C, cc.C]:
+    """Dispatch on the mount representation ``model``: returns (D11, D12, D11 + D12)."""
     if model == "spring":
         return spring_2x2(A, h, E)
     if model == "chain":
@@ -105,7 +125,7 @@ def chain_profile(A: Any, h: Any, rho: Any, E: cc.C, omega: Any, N: int,
     decaying exponentials only, from the end displacements q_P and q_S along e.
     """
     k = cc.scale((N + 1) * A / h, E)
-    mu = chain_mu(k, rho * A * h / N, omega)
+    mu, _ = chain_mu(k, rho * A * h / N, omega)
     den = cc.expm1(cc.scale(-2.0 * (N + 1), mu))
 
     def part(n: int) -> cc.C:

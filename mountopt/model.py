@@ -26,8 +26,8 @@ import casadi as ca
 import numpy as np
 
 from . import casadi_complex as cc
-from .linsolve import solve_symmetric
 from .elements import MOUNT_MODELS, chain_profile, mount_2x2
+from .linsolve import solve_symmetric
 from .material import complex_modulus
 from .params import ParameterError, Vehicle, flatten, parameter_names
 from .response import FrequencyResponse
@@ -40,6 +40,10 @@ EXCITATIONS = ("road", "powertrain_fx", "powertrain_fy", "powertrain_moment")
 """Excitation names; the input vector u has one weight for each."""
 
 _I = {name: i for i, name in enumerate(DOFS)}
+_TRANSLATION = ("y", "y_f", "y_r", "y_p")
+SHIFT_HZ = 1.0
+"""Corner of the quasi-static road translation taken out of the unknowns [Hz] (see assemble)."""
+"""DOFs that a rigid vertical translation of the whole vehicle moves by 1."""
 _N_DOF = len(DOFS)
 
 
@@ -75,7 +79,8 @@ def _mount_geometry(P: _Params, name: str) -> tuple[Any, Any, dict[int, Any], di
     return ex, ey, gP, gS
 
 
-def _mount_block(P: _Params, name: str, model: str, N: int, omega: Any) -> tuple[cc.C, cc.C]:
+def _mount_block(P: _Params, name: str, model: str, N: int,
+                 omega: Any) -> tuple[cc.C, cc.C, cc.C]:
     pre = f"mounts.{name}."
     mat = [P[pre + "material." + k] for k in ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta")]
     E = complex_modulus(*mat, omega)
@@ -86,6 +91,17 @@ def _mount_block(P: _Params, name: str, model: str, N: int, omega: Any) -> tuple
 def assemble(P: _Params, mounts: Mapping[str, tuple[str, int]], omega: Any, V: Any,
              u: Any) -> tuple[list[list[cc.C]], list[cc.C], dict[str, Any]]:
     """Assemble the condensed 8×8 dynamic stiffness K(ω) and the load vector.
+
+    The unknowns are the displacements *relative to a rigid vertical
+    translation by the road input*: X = x' + a·u_road·t, with t = 1 on y,
+    y_f, y_r, y_p and 0 elsewhere, and a = 1/(1 + (f/f_s)⁴), f_s = 1 Hz
+    (:data:`SHIFT_HZ`). The identity holds for any a; the choice takes the
+    quasi-static translation out where the vehicle follows the road (f → 0)
+    and leaves the unknowns alone where it does not. A translation strains no
+    element, so its load K·t is known in closed form (the inertia of the bodies
+    and of the mounts, and the tyre springs). At low frequency this keeps the
+    relative deflections of the mounts, and so the transmitted force, free of
+    cancellation.
 
     Parameters
     ----------
@@ -105,9 +121,9 @@ def assemble(P: _Params, mounts: Mapping[str, tuple[str, int]], omega: Any, V: A
     K : list of lists of (re, im)
         The 8×8 complex dynamic stiffness, entries as pairs.
     rhs : list of (re, im)
-        The load vector.
+        The load vector of x' (= b − u_road·K·t).
     blocks : dict
-        Per mount: (D11, D12, gP, gS, ex, ey) for the force recovery.
+        Per mount: (D11, D12, Dsum, gP, gS, ex, ey) for the force recovery.
     """
     zero = (0.0, 0.0)
     K = [[zero] * _N_DOF for _ in range(_N_DOF)]
@@ -116,6 +132,12 @@ def assemble(P: _Params, mounts: Mapping[str, tuple[str, int]], omega: Any, V: A
     masses = (P["m"], P["I"], P["m_f"], P["m_r"], P["m_r"], P["m_p"], P["m_p"], P["I_p"])
     for i, mi in enumerate(masses):
         K[i][i] = (K[i][i][0] - w2 * mi, K[i][i][1])
+    # Load of x': b − a·u_road·K·t. The bodies' inertia under the translation t:
+    r = (omega / (2 * math.pi * SHIFT_HZ)) ** 4
+    a, one_minus_a = 1.0 / (1.0 + r), r / (1.0 + r)
+    ua = u[0] * a
+    for dof in _TRANSLATION:
+        rhs[_I[dof]] = (ua * w2 * masses[_I[dof]], 0.0)
 
     def kc(k: str, c: str) -> cc.C:
         return (P[k], omega * P[c])
@@ -125,13 +147,14 @@ def assemble(P: _Params, mounts: Mapping[str, tuple[str, int]], omega: Any, V: A
     for (a, axle, k, c) in ((p - b, "y_f", "k_f", "c_f"), (-b, "y_r", "k_r", "c_r")):
         kk = kc(k, c)
         _add_element(K, {_I["y"]: 1.0, _I["theta"]: a}, {_I[axle]: 1.0}, kk, cc.neg(kk), kk)
-    # Tyres: axle to road; the road displacement is a load.
+    # Tyres: axle to road; road 1 at the front and e^{-iωp/V} at the rear, less a·t.
     kt_f, kt_r = kc("k_pf", "c_pf"), kc("k_pr", "c_pr")
     K[_I["y_f"]][_I["y_f"]] = cc.add(K[_I["y_f"]][_I["y_f"]], kt_f)
     K[_I["y_r"]][_I["y_r"]] = cc.add(K[_I["y_r"]][_I["y_r"]], kt_r)
-    delay = (ca.cos(omega * p / V), -ca.sin(omega * p / V))    # e^{-iωp/V}
-    rhs[_I["y_f"]] = cc.scale(u[0], kt_f)
-    rhs[_I["y_r"]] = cc.scale(u[0], cc.mul(kt_r, delay))
+    delay_m1 = cc.expm1((0.0, -omega * p / V))          # e^{-iωp/V} − 1, exact for small ω
+    rhs[_I["y_f"]] = cc.add(rhs[_I["y_f"]], cc.scale(u[0] * one_minus_a, kt_f))
+    rhs[_I["y_r"]] = cc.add(rhs[_I["y_r"]], cc.scale(
+        u[0], cc.mul(kt_r, (delay_m1[0] + one_minus_a, delay_m1[1]))))
     rhs[_I["x_p"]] = cc.add(rhs[_I["x_p"]], (u[1], 0.0))
     rhs[_I["y_p"]] = cc.add(rhs[_I["y_p"]], (u[2], 0.0))
     rhs[_I["gamma"]] = cc.add(rhs[_I["gamma"]], (u[3], 0.0))
@@ -142,13 +165,18 @@ def assemble(P: _Params, mounts: Mapping[str, tuple[str, int]], omega: Any, V: A
                _I["gamma"]: P["y_sa"] * cphi - P["x_sa"] * sphi}
     ksa = (P["k_sa"], 0.0)
     _add_element(K, g_axle, g_pivot, ksa, cc.neg(ksa), ksa)
-    # Mounts, each condensed to its 2×2 block.
+    # Mounts, each condensed to its 2×2 block; under t both ends move by e_y along e,
+    # which loads them with their own inertia, Dsum = D11 + D12.
     blocks = {}
     for name, (model, N) in mounts.items():
         ex, ey, gP, gS = _mount_geometry(P, name)
-        D11, D12 = _mount_block(P, name, model, N, omega)
+        D11, D12, Dsum = _mount_block(P, name, model, N, omega)
         _add_element(K, gP, gS, D11, D12, D11)
-        blocks[name] = (D11, D12, gP, gS, ex, ey)
+        load = cc.scale(-ua * ey, Dsum)
+        for g in (gP, gS):
+            for i, c in g.items():
+                rhs[i] = cc.add(rhs[i], cc.scale(c, load))
+        blocks[name] = (D11, D12, Dsum, gP, gS, ex, ey)
     return K, rhs, blocks
 
 
@@ -254,18 +282,23 @@ class PlanarModel:
         P = _Params(names, p)
         omega = 2 * math.pi * f
         K, rhs, blocks = assemble(P, self.mounts, omega, V, u)
+        ua = u[0] / (1.0 + (f / SHIFT_HZ) ** 4)           # a·u_road of assemble
         re, im = solve_symmetric(K, rhs, _ELIMINATION_ORDER)
-        xr, xi = ca.vertcat(*re), ca.vertcat(*im)
+        xr_rel, xi = ca.vertcat(*re), ca.vertcat(*im)
+        t = ca.DM([1.0 if d in _TRANSLATION else 0.0 for d in DOFS])
+        xr = xr_rel + ua * t
         FT = [(0.0, 0.0), (0.0, 0.0)]
         FS, qPs, qSs = [], [], []
         for name in self.mounts:
-            D11, D12, gP, gS, ex, ey = blocks[name]
-            qP, qS = _dot(gP, (xr, xi)), _dot(gS, (xr, xi))
-            F = cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS)))   # D21 = D12, D22 = D11
+            D11, D12, Dsum, gP, gS, ex, ey = blocks[name]
+            qP, qS = _dot(gP, (xr_rel, xi)), _dot(gS, (xr_rel, xi))
+            # F_S = −(D21 q_P + D22 q_S) with q = q' + u_road·e_y at both ends
+            F = cc.sub(cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS))),
+                       cc.scale(ua * ey, Dsum))
             FT = [cc.add(FT[0], cc.scale(ex, F)), cc.add(FT[1], cc.scale(ey, F))]
             FS.append(F)
-            qPs.append(qP)
-            qSs.append(qS)
+            qPs.append((qP[0] + ua * ey, qP[1]))
+            qSs.append((qS[0] + ua * ey, qS[1]))
 
         def col(pairs: list[cc.C], k: int) -> ca.SX:
             return ca.vertcat(*[z[k] for z in pairs]) if pairs else ca.SX(0, 1)
@@ -405,7 +438,7 @@ def _check_frequencies(f_hz: Any) -> np.ndarray:
         raise ParameterError("f_hz must hold at least one frequency [Hz]; got an empty array.")
     bad = ~np.isfinite(f) | (f <= 0)
     if bad.any():
-        raise ParameterError(f"f_hz must be finite and > 0 Hz; got {f[bad][0]!r} "
+        raise ParameterError(f"f_hz must be finite and > 0 Hz; got {float(f[bad][0])!r} "
                              f"(at index {int(np.argmax(bad))}).")
     return f
 
