@@ -1,0 +1,99 @@
+"""The ``mountopt`` command: ``mountopt reproduce | frf | converge | modes | optimize``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from .params import ParameterError
+
+__all__ = ["main"]
+
+
+def _vehicle(args: argparse.Namespace):
+    from .presets import paper_2025
+    path = getattr(args, "vehicle", None)
+    if path:
+        from .config import load_vehicle
+        return load_vehicle(path)
+    return paper_2025()
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from .reproduce import reproduce
+    reproduce(args.out, vehicle=_vehicle(args), n_elements=args.n_elements, jit=args.jit)
+    return 0
+
+
+def _cmd_frf(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .model import DOFS, PlanarModel
+    model = PlanarModel(_vehicle(args), args.mount_model, args.n_elements, jit=args.jit)
+    f = np.logspace(np.log10(args.f_min), np.log10(args.f_max), args.n_freq)
+    fr = model.frequency_response(f, speed=args.speed, excitation=args.excitation)
+    names = list(DOFS) if args.dof == ["all"] else args.dof
+    print(f"{'f [Hz]':>10}" + "".join(f"{'|' + n + '|':>13}" for n in names) + f"{'|F_T|':>13}")
+    step = max(1, len(f) // args.rows)
+    for i in range(0, len(f), step):
+        print(f"{f[i]:>10.4g}" + "".join(f"{abs(fr[n][i]):>13.4e}" for n in names)
+              + f"{fr.transmitted_force_norm[i]:>13.4e}")
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        fr.to_csv(out / f"frf_{args.excitation}.csv")
+        print(f"wrote {out / f'frf_{args.excitation}.csv'}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="mountopt",
+        description="Planar dynamics of an electric motorcycle with discretized engine "
+                    "mounts, and mount design optimisation (CasADi + IPOPT).")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def common(p: argparse.ArgumentParser, out_default: str | None = None) -> None:
+        p.add_argument("--vehicle", metavar="FILE.toml",
+                       help="vehicle description (default: the paper_2025 preset)")
+        p.add_argument("--out", default=out_default, metavar="DIR", help="output directory")
+        p.add_argument("--jit", action="store_true", help="compile the model with gcc")
+
+    p = sub.add_parser("reproduce", help="the paper's figures 3-7 as PNG + CSV, and a summary")
+    common(p, "reproduce_out")
+    p.add_argument("--n-elements", type=int, default=80, help="N of chain mounts (80)")
+    p.set_defaults(func=_cmd_reproduce)
+
+    p = sub.add_parser("frf", help="print a frequency response table")
+    common(p)
+    p.add_argument("--excitation", default="road",
+                   choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
+    p.add_argument("--speed", type=float, default=30.0, help="forward speed [m/s]")
+    p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
+    p.add_argument("--n-elements", type=int, default=80)
+    p.add_argument("--f-min", type=float, default=0.1, help="[Hz]")
+    p.add_argument("--f-max", type=float, default=5000.0, help="[Hz]")
+    p.add_argument("--n-freq", type=int, default=1000)
+    p.add_argument("--rows", type=int, default=25, help="rows printed")
+    p.add_argument("--dof", nargs="+", default=["y", "y_f", "y_r", "y_p"],
+                   help="DOFs to print, or 'all'")
+    p.set_defaults(func=_cmd_frf)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ParameterError, KeyError, FileNotFoundError, RuntimeError) as err:
+        print(f"mountopt {args.command}: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,178 @@
+"""The main job: the source paper's figures for the preset, as PNG and CSV, plus a summary.
+
+``mountopt reproduce --out DIR`` calls :func:`reproduce`. Figures 3–7 of the
+paper: displacement transmissibility of front hop, rear hop and sprung bounce
+at 10, 20 and 30 m/s; sprung bounce acceleration on the 30 mm sinusoidal bump
+course at 30 m/s; and |F_T| at 30 m/s for the spring, chain (N = 80) and rod
+mounts, with the band above 1 kHz shaded.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .analysis import band_difference_db, peaks
+from .model import PlanarModel
+from .params import Vehicle
+from .presets import paper_2025
+
+__all__ = ["reproduce", "ReproduceResult", "BUMP_AMPLITUDE", "SPEEDS"]
+
+BUMP_AMPLITUDE = 0.03
+"""Amplitude of the paper's sinusoidal bump course [m]."""
+SPEEDS = (10.0, 20.0, 30.0)
+"""The paper's three speeds [m/s]."""
+HF_BAND = (1000.0, 5000.0)
+"""The band above 1 kHz where the mount's internal resonances live [Hz]."""
+
+
+@dataclass
+class ReproduceResult:
+    """What :func:`reproduce` computed: curves, peak table rows and files written."""
+
+    curves: dict[str, dict[str, Any]] = field(default_factory=dict)
+    peak_rows: list[tuple[str, str, list[tuple[float, float]]]] = field(default_factory=list)
+    hf_rows: list[tuple[str, dict]] = field(default_factory=list)
+    files: list[Path] = field(default_factory=list)
+    elapsed: float = 0.0
+
+    def summary(self) -> str:
+        """The printed table: peaks of each curve, and chain/rod against spring above 1 kHz."""
+        lines = ["Peaks of each curve (frequency [Hz]: value)", "-" * 72]
+        for fig, label, pk in self.peak_rows:
+            txt = ", ".join(f"{f:8.2f} Hz: {v:.4g}" for f, v in pk) or "(none)"
+            lines.append(f"{fig:<6} {label:<34} {txt}")
+        lines += ["", f"Transmitted force above 1 kHz ({HF_BAND[0]:g}-{HF_BAND[1]:g} Hz), "
+                  "road input 30 mm at 30 m/s, against the spring mount", "-" * 72,
+                  f"{'mount':<12}{'peak |F_T| [N]':>16}{'peak ratio':>12}"
+                  f"{'max diff [dB]':>15}{'rms diff [dB]':>15}"]
+        for name, d in self.hf_rows:
+            lines.append(f"{name:<12}{d['peak']:>16.4g}{d.get('peak_ratio', 1.0):>12.3g}"
+                         f"{d.get('max_db', 0.0):>15.1f}{d.get('rms_db', 0.0):>15.1f}")
+        lines.append(f"\n{len(self.files)} files written in {self.elapsed:.1f} s")
+        return "\n".join(lines)
+
+
+def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
+    np.savetxt(path, np.column_stack(list(columns.values())), delimiter=",",
+               header=",".join(columns), comments="")
+    return path
+
+
+def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
+              n_elements: int = 80, n_freq: int = 1200, jit: bool = False,
+              verbose: bool = True) -> ReproduceResult:
+    """Compute and write the paper's Figures 3–7 for ``vehicle`` (default: the preset).
+
+    Parameters
+    ----------
+    out : path
+        Output directory (created).
+    vehicle : Vehicle, optional
+        Default :func:`mountopt.presets.paper_2025`.
+    n_elements : int
+        N of the chain mounts (the paper's 80).
+    n_freq : int
+        Points of each log-spaced frequency grid.
+    jit : bool
+        Compile the model with gcc.
+    verbose : bool
+        Print the summary table.
+
+    Returns
+    -------
+    ReproduceResult
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_transmitted_force
+
+    t0 = time.perf_counter()
+    vehicle = vehicle or paper_2025()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    res = ReproduceResult()
+    chain = PlanarModel(vehicle, "chain", n_elements, jit=jit)
+
+    # Figures 3-5: displacement transmissibility, road input, three speeds.
+    f_low = np.logspace(-1, 2, n_freq)
+    frs = {V: chain.frequency_response(f_low, speed=V, excitation="road") for V in SPEEDS}
+    for fig, dof, title in (("fig3", "y_f", "Front unsprung mass hop"),
+                            ("fig4", "y_r", "Rear unsprung mass hop"),
+                            ("fig5", "y", "Sprung mass bounce")):
+        fig_, ax = plt.subplots(figsize=(7, 4.5))
+        cols = {"frequency_hz": f_low}
+        for V in SPEEDS:
+            mag = np.abs(frs[V][dof])
+            ax.loglog(f_low, mag, label=f"V = {V:g} m/s")
+            cols[f"T_{dof}_V{V:g}"] = mag
+            res.peak_rows.append((fig, f"|{dof}/Y_fi| at {V:g} m/s", peaks(f_low, mag)))
+        ax.set(xlabel="frequency [Hz]", ylabel=f"|{dof} / Y_fi| [m/m]",
+               title=f"Displacement transmissibility: {title}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        res.files += [_save(fig_, out / f"{fig}_transmissibility_{dof}.png", plt),
+                      _write_csv(out / f"{fig}_transmissibility_{dof}.csv", cols)]
+
+    # Figure 6: sprung bounce acceleration on the 30 mm bump course at 30 m/s.
+    fr30 = frs[30.0]
+    acc = BUMP_AMPLITUDE * np.abs(fr30.acceleration("y"))
+    fig_, ax = plt.subplots(figsize=(7, 4.5))
+    ax.semilogx(f_low, acc, label="V = 30 m/s, 30 mm bump course")
+    ax.set(xlabel="frequency [Hz]", ylabel="sprung bounce acceleration [m/s²]",
+           title="Sprung mass bounce acceleration")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    res.peak_rows.append(("fig6", "bounce acceleration [m/s^2]", peaks(f_low, acc)))
+    res.files += [_save(fig_, out / "fig6_bounce_acceleration.png", plt),
+                  _write_csv(out / "fig6_bounce_acceleration.csv",
+                             {"frequency_hz": f_low, "acceleration_m_s2": acc})]
+
+    # Figure 7: transmitted force, spring vs chain vs rod, 0.1 Hz .. 5 kHz.
+    f_all = np.logspace(-1, np.log10(HF_BAND[1]), 5 * n_freq)
+    models = {"spring": PlanarModel(vehicle, "spring", jit=jit), f"chain N={n_elements}": chain,
+              "rod": PlanarModel(vehicle, "rod", jit=jit)}
+    fig_, ax = plt.subplots(figsize=(7, 4.5))
+    cols = {"frequency_hz": f_all}
+    mags = {}
+    for name, mdl in models.items():
+        fr = mdl.frequency_response(f_all, speed=30.0, excitation="road")
+        mags[name] = BUMP_AMPLITUDE * fr.transmitted_force_norm
+        plot_transmitted_force(fr, ax=ax, label=name, scale=BUMP_AMPLITUDE,
+                               ls={"spring": "--", "rod": ":"}.get(name, "-"))
+        cols[f"F_T_{name.split()[0]}_N"] = mags[name]
+        res.peak_rows.append(("fig7", f"|F_T| {name} [N]", peaks(f_all, mags[name],
+                                                                 max_peaks=4)))
+    ax.axvspan(*HF_BAND, color="0.9", zorder=0, label="above 1 kHz")
+    ax.set(title="Force transmitted to the sprung mass (V = 30 m/s, 30 mm bump)")
+    ax.legend()
+    res.files += [_save(fig_, out / "fig7_transmitted_force.png", plt),
+                  _write_csv(out / "fig7_transmitted_force.csv", cols)]
+    sel = (f_all >= HF_BAND[0]) & (f_all <= HF_BAND[1])
+    spring = mags["spring"]
+    for name, mag in mags.items():
+        d = {"peak": float(mag[sel].max())}
+        if name != "spring":
+            d.update(band_difference_db(f_all, mag, spring, HF_BAND))
+        res.hf_rows.append((name, d))
+    res.curves = {"f_low": f_low, "f_all": f_all, "transmitted_force": mags}
+    res.elapsed = time.perf_counter() - t0
+    (out / "summary.txt").write_text(res.summary() + "\n")
+    res.files.append(out / "summary.txt")
+    if verbose:
+        print(res.summary())
+    return res
+
+
+def _save(fig: Any, path: Path, plt: Any) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
