@@ -1,0 +1,119 @@
+"""Timing of a frequency response: value and value + reverse-mode gradient.
+
+Run: ``python benchmarks/bench_frf.py [--quick]``. Prints a table for 1000
+log-spaced frequencies from 0.1 Hz to 5 kHz and N = 0, 10, 80, 320, 1000,
+4000: a value evaluation (all 8 DOFs and F_T, road input) and a value +
+gradient of J = Σ|F_T|² with respect to 10 parameters, interpreted and with
+JIT (gcc -O1), the dense oracle of ``tests/`` at N = 80, and the peak memory
+of a value + gradient evaluation at N = 80 (in a fresh process).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from mountopt import paper_2025
+from mountopt.model import PlanarModel
+
+F = np.logspace(-1, np.log10(5000), 1000)
+PARAMS = ["k_f", "c_r", "m_p", "I_p", "mounts.front_vertical.D", "mounts.rear_vertical.h",
+          "mounts.front_horizontal.material.E0", "mounts.rear_horizontal.material.E_beta",
+          "mounts.front_vertical.on_powertrain.x", "phi"]
+
+
+def functions(model: PlanarModel) -> tuple[ca.Function, ca.Function]:
+    """(value, value + gradient) Functions of the 10 design parameters."""
+    idx = [model.parameter_names.index(n) for n in PARAMS]
+    x = ca.MX.sym("x", len(idx))
+    p = ca.MX(ca.DM(model.p0))
+    for k, i in enumerate(idx):
+        p[i] = x[k]
+    out = model.frf(F.size)(p, ca.DM(F).T, 30.0, ca.DM([1, 0, 0, 0]))
+    J = ca.sumsqr(out[2]) + ca.sumsqr(out[3])
+    value = ca.Function("value", [x], [J, out[0], out[1]])
+    grad = ca.Function("grad", [x], [J, ca.gradient(J, x)])
+    return value, grad, model.p0[idx]
+
+
+def best_of(fun, arg, repeat: int) -> float:
+    fun(arg)
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fun(arg)
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def memory_probe() -> None:
+    import resource
+    model = PlanarModel(paper_2025(), "chain", 80)
+    _, grad, x0 = functions(model)
+    grad(x0)
+    print(json.dumps({"maxrss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+
+
+def dense_oracle_time(n_freq: int) -> float:
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    import oracle
+    veh = paper_2025()
+    f = F[:: max(1, F.size // n_freq)]
+    t = time.perf_counter()
+    oracle.response(veh, f, 30.0, "road", "chain", 80)
+    return (time.perf_counter() - t) * F.size / f.size
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="no JIT, fewer repeats")
+    ap.add_argument("--memory-probe", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.memory_probe:
+        memory_probe()
+        return
+    repeat = 3 if args.quick else 7
+    rows = []
+    for N in (0, 10, 80, 320, 1000, 4000):
+        row = {"N": N}
+        for jit in ((False,) if args.quick else (False, True)):
+            t = time.perf_counter()
+            model = PlanarModel(paper_2025(), "chain", N, jit=jit)
+            value, grad, x0 = functions(model)
+            value(x0)
+            grad(x0)
+            build = time.perf_counter() - t
+            tag = "jit" if jit else "interp"
+            row[f"build_{tag}"] = build
+            row[f"value_{tag}"] = best_of(value, x0, repeat)
+            row[f"grad_{tag}"] = best_of(grad, x0, repeat)
+        rows.append(row)
+    cols = [k for k in rows[0] if k != "N"]
+    print(f"1000 log-spaced frequencies 0.1 Hz - 5 kHz, road input; times in ms "
+          f"(best of {repeat}); gradient w.r.t. {len(PARAMS)} parameters")
+    print(f"{'N':>6}" + "".join(f"{c:>16}" for c in cols))
+    for r in rows:
+        print(f"{r['N']:>6}" + "".join(f"{1e3 * r[c]:>16.1f}" for c in cols))
+    ref = {r["N"]: r for r in rows}
+    v80 = ref[80]["value_interp"]
+    dense = dense_oracle_time(100)
+    print(f"\ndense oracle (numpy, all 8 + 4N = 328 DOFs) at N = 80: {1e3 * dense:.0f} ms "
+          f"(extrapolated from 100 frequencies) -> {dense / v80:.0f}x the model's value time")
+    print(f"gradient / value at N = 80 (interpreted): {ref[80]['grad_interp'] / v80:.2f}")
+    print(f"time N = 4000 / N = 10 (value, interpreted): "
+          f"{ref[4000]['value_interp'] / ref[10]['value_interp']:.2f}")
+    out = subprocess.run([sys.executable, __file__, "--memory-probe"], capture_output=True,
+                         text=True, check=True)
+    mem = json.loads(out.stdout.strip().splitlines()[-1])["maxrss_mb"]
+    print(f"peak memory of a process doing a value + gradient at N = 80: {mem:.0f} MB")
+
+
+if __name__ == "__main__":
+    main()
