@@ -49,6 +49,43 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_converge(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .studies import convergence
+    res = convergence(_vehicle(args), criterion=args.criterion, band=(args.f_min, args.f_max),
+                      excitation=args.excitation, speed=args.speed, n_start=args.n_start,
+                      growth=args.growth, n_max=args.n_max, metric=args.metric,
+                      stop=not args.all)
+    print(res.table())
+    if args.out:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        ax = res.plot()
+        ax.figure.savefig(out / "convergence.png", dpi=120)
+        plt.close(ax.figure)
+        print(f"wrote {out / 'convergence.png'}")
+    return 0
+
+
+def _cmd_modes(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .modes import modes
+    res = modes(_vehicle(args), n_elements=args.n_elements, mount_model=args.mount_model,
+                f_max=args.f_max)
+    print(res.table())
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "modes.txt").write_text(res.table() + "\n")
+        print(f"wrote {out / 'modes.txt'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="mountopt",
@@ -81,6 +118,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dof", nargs="+", default=["y", "y_f", "y_r", "y_p"],
                    help="DOFs to print, or 'all'")
     p.set_defaults(func=_cmd_frf)
+
+    p = sub.add_parser("converge", help="the paper's convergence study in N, with the rod's "
+                                        "verdict on it")
+    common(p)
+    p.add_argument("--criterion", type=float, default=0.05, help="relative change (0.05)")
+    p.add_argument("--excitation", default="road",
+                   choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
+    p.add_argument("--speed", type=float, default=30.0, help="[m/s]")
+    p.add_argument("--f-min", type=float, default=0.1, help="band start [Hz]")
+    p.add_argument("--f-max", type=float, default=5000.0, help="band end [Hz]")
+    p.add_argument("--metric", default="pointwise", choices=["pointwise", "peak"])
+    p.add_argument("--n-start", type=int, default=5)
+    p.add_argument("--growth", type=float, default=2.0)
+    p.add_argument("--n-max", type=int, default=640)
+    p.add_argument("--all", action="store_true", help="run the whole N sequence")
+    p.set_defaults(func=_cmd_converge)
+
+    p = sub.add_parser("modes", help="natural modes with the mounts' internal DOFs")
+    common(p)
+    p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
+    p.add_argument("--n-elements", type=int, default=80)
+    p.add_argument("--f-max", type=float, default=2000.0, help="highest mode [Hz]")
+    p.set_defaults(func=_cmd_modes)
     return parser
 
 

@@ -4,7 +4,10 @@
 paper: displacement transmissibility of front hop, rear hop and sprung bounce
 at 10, 20 and 30 m/s; sprung bounce acceleration on the 30 mm sinusoidal bump
 course at 30 m/s; and |F_T| at 30 m/s for the spring, chain (N = 80) and rod
-mounts, with the band above 1 kHz shaded.
+mounts, with the band above 1 kHz shaded. Figures 8–10: PSD of rear hop,
+sprung bounce and pitch at 10 m/s on the good (ISO 8608 B) and average (C)
+roads. Tables: peaks, the ISO 2631-1 weighted seat acceleration at 10, 20,
+30 m/s on classes A–D with its comfort label, and the natural modes.
 """
 
 from __future__ import annotations
@@ -40,6 +43,9 @@ class ReproduceResult:
     hf_rows: list[tuple[str, dict]] = field(default_factory=list)
     files: list[Path] = field(default_factory=list)
     elapsed: float = 0.0
+    comfort_rows: list[tuple[float, str, float, str]] = field(default_factory=list)
+    modes: Any = None
+    modes_time: float = 0.0
 
     def summary(self) -> str:
         """The printed table: peaks of each curve, and chain/rod against spring above 1 kHz."""
@@ -54,6 +60,15 @@ class ReproduceResult:
         for name, d in self.hf_rows:
             lines.append(f"{name:<12}{d['peak']:>16.4g}{d.get('peak_ratio', 1.0):>12.3g}"
                          f"{d.get('max_db', 0.0):>15.1f}{d.get('rms_db', 0.0):>15.1f}")
+        if self.comfort_rows:
+            lines += ["", "ISO 2631-1 Wk-weighted RMS vertical seat acceleration (0.5-80 Hz), "
+                      "ISO 8608 class-mean roads", "-" * 72,
+                      f"{'V [m/s]':>8}{'class':>7}{'a_w [m/s^2]':>14}  comfort (ISO 2631-1 Annex C)"]
+            for V, cls, a_w, label in self.comfort_rows:
+                lines.append(f"{V:>8g}{cls:>7}{a_w:>14.3f}  {label}")
+        if self.modes is not None:
+            lines += ["", f"Natural modes up to 2 kHz (chain mounts; each mode solved at its own "
+                      f"frequency, {self.modes_time:.1f} s)", "-" * 72, self.modes.table()]
         lines.append(f"\n{len(self.files)} files written in {self.elapsed:.1f} s")
         return "\n".join(lines)
 
@@ -66,7 +81,8 @@ def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
 
 def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
               n_elements: int = 80, n_freq: int = 1200, jit: bool = False,
-              verbose: bool = True) -> ReproduceResult:
+              verbose: bool = True, x_seat: float = 0.0,
+              with_modes: bool = True) -> ReproduceResult:
     """Compute and write the paper's Figures 3–7 for ``vehicle`` (default: the preset).
 
     Parameters
@@ -83,6 +99,11 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
         Compile the model with gcc.
     verbose : bool
         Print the summary table.
+    x_seat : float
+        Rider's seat on the sprung mass, x from its centre of mass [m] (assumed 0:
+        the paper gives no seat position), for the ISO 2631-1 comfort table.
+    with_modes : bool
+        Also compute the natural modes up to 2 kHz (:func:`mountopt.modes.modes`).
 
     Returns
     -------
@@ -163,6 +184,15 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
             d.update(band_difference_db(f_all, mag, spring, HF_BAND))
         res.hf_rows.append((name, d))
     res.curves = {"f_low": f_low, "f_all": f_all, "transmitted_force": mags}
+
+    _ride_comfort(chain, out, res, plt, x_seat=x_seat)
+    if with_modes:
+        from .modes import modes
+        t_m = time.perf_counter()
+        res.modes = modes(chain, f_max=2000.0)
+        (out / "modes.txt").write_text(str(res.modes) + "\n")
+        res.files.append(out / "modes.txt")
+        res.modes_time = time.perf_counter() - t_m
     res.elapsed = time.perf_counter() - t0
     (out / "summary.txt").write_text(res.summary() + "\n")
     res.files.append(out / "summary.txt")
@@ -176,3 +206,42 @@ def _save(fig: Any, path: Path, plt: Any) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
+                  x_seat: float) -> None:
+    """Figures 8-10 (PSD at 10 m/s on the good and average roads) and the comfort table."""
+    from .comfort import comfort_label, response_psd, weighted_rms_acceleration
+    from .road import psd
+
+    f = np.logspace(np.log10(0.3), 2, 1500)
+    fr10 = model.frequency_response(f, speed=10.0, excitation="road")
+    for fig, dof, title, unit in (("fig8", "y_r", "Rear unsprung mass hop", "m²/Hz"),
+                                  ("fig9", "y", "Sprung mass bounce", "m²/Hz"),
+                                  ("fig10", "theta", "Sprung mass pitch", "rad²/Hz")):
+        fig_, ax = plt.subplots(figsize=(7, 4.5))
+        cols = {"frequency_hz": f}
+        for road, cls in (("good", "B"), ("average", "C")):
+            S = response_psd(fr10[dof], psd(f, 10.0, road))
+            ax.semilogx(f, S, label=f"{road} road (ISO 8608 class {cls})")
+            cols[f"S_{dof}_{road}"] = S
+            res.peak_rows.append((fig, f"PSD {dof} {road} road 10 m/s", peaks(f, S, 2)))
+        ax.set(xlabel="frequency [Hz]", ylabel=f"PSD of {dof} [{unit}]",
+               title=f"Power spectral density: {title} (V = 10 m/s)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        res.files += [_save(fig_, out / f"{fig}_psd_{dof}.png", plt),
+                      _write_csv(out / f"{fig}_psd_{dof}.csv", cols)]
+    rows = []
+    for V in SPEEDS:
+        fr = model.frequency_response(f, speed=V, excitation="road")
+        acc = fr.point_acceleration(x_seat)
+        for cls in "ABCD":
+            a_w = weighted_rms_acceleration(acc, f, psd(f, V, cls), "Wk", (0.5, 80.0))
+            rows.append((V, cls, float(a_w), comfort_label(float(a_w))))
+    res.comfort_rows = rows
+    with open(out / "comfort_table.csv", "w") as fh:
+        fh.write("speed_m_s,road_class,a_w_m_s2,comfort\n")
+        for V, cls, a_w, label in rows:
+            fh.write(f"{V:g},{cls},{a_w:.6g},{label}\n")
+    res.files.append(out / "comfort_table.csv")

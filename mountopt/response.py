@@ -65,6 +65,21 @@ class FrequencyResponse:
         """Complex acceleration −ω²·X of DOF ``name`` per unit input."""
         return -(self.omega**2) * self[name]
 
+    def point_displacement(self, x: float, y: float = 0.0, direction: str = "y") -> np.ndarray:
+        """Displacement of a point (x, y) of the sprung mass, from its centre of mass [m].
+
+        u_y = y + x·θ (``direction="y"``), u_x = −y·θ (``"x"``), MODEL.md section 1.
+        """
+        if direction == "y":
+            return self["y"] + x * self["theta"]
+        if direction == "x":
+            return -y * self["theta"]
+        raise ValueError(f"direction must be 'x' or 'y'; got {direction!r}")
+
+    def point_acceleration(self, x: float, y: float = 0.0, direction: str = "y") -> np.ndarray:
+        """Acceleration −ω²·u of a sprung-mass point, e.g. the rider's seat at x = x_seat."""
+        return -(self.omega**2) * self.point_displacement(x, y, direction)
+
     @property
     def transmitted_force_norm(self) -> np.ndarray:
         """|F_T| = sqrt(|F_Tx|² + |F_Ty|²) per unit input (paper eqs. 41–42)."""
