@@ -63,7 +63,7 @@ class ReproduceResult:
         if self.comfort_rows:
             lines += ["", "ISO 2631-1 Wk-weighted RMS vertical seat acceleration (0.5-80 Hz), "
                       "ISO 8608 class-mean roads", "-" * 72,
-                      f"{'V [m/s]':>8}{'class':>7}{'a_w [m/s^2]':>14}  comfort (ISO 2631-1 Annex C)"]
+                      f"{'V [m/s]':>8}{'class':>7}{'a_w [m/s^2]':>14}  comfort (ISO 2631-1)"]
             for V, cls, a_w, label in self.comfort_rows:
                 lines.append(f"{V:>8g}{cls:>7}{a_w:>14.3f}  {label}")
         if self.modes is not None:
