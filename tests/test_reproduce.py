@@ -1,0 +1,72 @@
+"""The main job: files written, and the paper's qualitative findings (MODEL.md section 8)."""
+
+import numpy as np
+import pytest
+
+from mountopt.cli import main
+from mountopt.reproduce import reproduce
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce")
+    return reproduce(out, verbose=False), out
+
+
+def test_files_written(result):
+    res, out = result
+    names = {p.name for p in res.files}
+    for stem in ("fig3_transmissibility_y_f", "fig4_transmissibility_y_r",
+                 "fig5_transmissibility_y", "fig6_bounce_acceleration",
+                 "fig7_transmitted_force", "fig8_psd_y_r", "fig9_psd_y", "fig10_psd_theta"):
+        for ext in (".png", ".csv"):
+            assert stem + ext in names
+            assert (out / (stem + ext)).stat().st_size > 1000
+    assert "summary.txt" in names and "modes.txt" in names
+    data = np.genfromtxt(out / "fig7_transmitted_force.csv", delimiter=",", names=True)
+    assert set(data.dtype.names) >= {"frequency_hz", "F_T_spring_N", "F_T_chain_N", "F_T_rod_N"}
+
+
+def test_paper_findings(result):
+    res, _ = result
+    f = res.curves["f_all"]
+    F = res.curves["transmitted_force"]
+    low = f < 50.0
+    hf = (f >= 1000.0) & (f <= 5000.0)
+    # the low-frequency peaks are captured by the spring too (within 1 %) ...
+    assert F["spring"][low].max() == pytest.approx(F["chain N=80"][low].max(), rel=1e-2)
+    # ... the peaks above 1 kHz only by the mount with inertia: chain and rod well above it
+    for name in ("chain N=80", "rod"):
+        assert F[name][hf].max() > 2.0 * F["spring"][hf].max()
+    # and the chain N = 80 is within a few per cent of the exact rod there (first order, 2 %)
+    assert F["chain N=80"][hf].max() == pytest.approx(F["rod"][hf].max(), rel=0.03)
+    # hop peaks of the unsprung transmissibility between 10 and 20 Hz (paper figs 3-4)
+    rows = {label: pk for fig, label, pk in res.peak_rows}
+    for label in ("|y_f/Y_fi| at 30 m/s", "|y_r/Y_fi| at 30 m/s"):
+        assert any(10.0 < fk < 20.0 for fk, _ in rows[label])
+
+
+def test_comfort_table_follows_road_classes(result):
+    res, _ = result
+    a = {(V, c): a_w for V, c, a_w, _ in res.comfort_rows}
+    # each ISO 8608 class has 4x the PSD of the one before: the RMS doubles exactly
+    for V in (10.0, 20.0, 30.0):
+        for lo, hi in ("AB", "BC", "CD"):
+            assert a[V, hi] / a[V, lo] == pytest.approx(2.0, rel=1e-12)
+    labels = [lab for *_, lab in res.comfort_rows]
+    assert all(isinstance(lab, str) and "uncomfortable" in lab for lab in labels)
+
+
+def test_modes_in_summary(result):
+    res, _ = result
+    labels = [m for m in res.modes.table().splitlines()]
+    assert any("sprung bounce" in line for line in labels)
+    assert any("mount internal 1" in line for line in labels)
+
+
+def test_cli(tmp_path, capsys):
+    assert main(["frf", "--rows", "3", "--n-freq", "30", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "frf_road.csv").exists()
+    assert "|F_T|" in capsys.readouterr().out
+    assert main(["frf", "--speed", "-3"]) == 2
+    assert "speed must be finite and > 0 m/s" in capsys.readouterr().err
