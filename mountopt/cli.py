@@ -86,6 +86,11 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_optimize(args: argparse.Namespace) -> int:
+    from .problem_runner import run_problem
+    return run_problem(args.problem, args.problem_args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="mountopt",
@@ -141,6 +146,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n-elements", type=int, default=80)
     p.add_argument("--f-max", type=float, default=2000.0, help="highest mode [Hz]")
     p.set_defaults(func=_cmd_modes)
+
+    p = sub.add_parser("optimize", help="run a mount design problem of problems/ with IPOPT "
+                                        "(hf_force, ride_comfort, tradeoff)")
+    p.add_argument("problem", help="problem name: hf_force, ride_comfort or tradeoff")
+    p.add_argument("problem_args", nargs=argparse.REMAINDER,
+                   help="options of the problem (see mountopt optimize NAME --help)")
+    p.set_defaults(func=_cmd_optimize)
     return parser
 
 

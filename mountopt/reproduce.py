@@ -223,7 +223,7 @@ def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
         cols = {"frequency_hz": f}
         for road, cls in (("good", "B"), ("average", "C")):
             S = response_psd(fr10[dof], psd(f, 10.0, road))
-            ax.semilogx(f, S, label=f"{road} road (ISO 8608 class {cls})")
+            ax.loglog(f, S, label=f"{road} road (ISO 8608 class {cls})")
             cols[f"S_{dof}_{road}"] = S
             res.peak_rows.append((fig, f"PSD {dof} {road} road 10 m/s", peaks(f, S, 2)))
         ax.set(xlabel="frequency [Hz]", ylabel=f"PSD of {dof} [{unit}]",
