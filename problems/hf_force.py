@@ -1,0 +1,97 @@
+"""Minimise the peak force transmitted to the frame above 1 kHz (issue 4).
+
+The motor's electromagnetic orders excite the powertrain above 1 kHz, where
+the mounts' internal (standing-wave) resonances carry force into the frame.
+
+- Objective: max over 1-5 kHz of |F_T| per unit vertical force on the
+  powertrain (``powertrain_fy``), in epigraph form on 500 frequencies,
+  verified afterwards on a grid twice as fine and by a local search.
+- Constraints: static sag of the powertrain <= 5 mm; ride comfort (ISO 2631-1
+  Wk, road class C, 20 m/s) at most 5 % worse than the preset; powertrain
+  rigid-body modes on the mounts within 5-14 Hz (above the sprung pitch mode
+  at 3.1 Hz, below the wheel hop at 16.8 Hz); mount mass <= 0.5 kg; the
+  vertical mounts at least 0.5 m apart.
+- Design (10 variables): D and h of the vertical mounts (front = rear) and of
+  the horizontal mounts (front = rear), E0 and E_beta of the elastomer (all
+  mounts), the x position of each vertical mount and the y position of each
+  horizontal mount (powertrain and frame points moved together).
+
+Run: ``mountopt optimize hf_force --out results/`` or ``python problems/hf_force.py``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from mountopt.constraints import (
+    ModeBounds,
+    MountMass,
+    ParameterCombination,
+    StaticSag,
+    at_least,
+    at_most,
+    not_worse_than,
+)
+from mountopt.design import DesignProblem, DesignVariable
+from mountopt.objectives import PeakForce, RideComfort
+from mountopt.optimize import default_jit, problem_arguments, report_and_plot, solve
+from mountopt.params import Vehicle
+from mountopt.presets import paper_2025
+from mountopt.units import MPa, mm
+
+
+def design_variables() -> list[DesignVariable]:
+    """The mount design of the paper's layout: geometry, moduli, positions."""
+    V = DesignVariable
+    return [
+        V("mounts.front_vertical.D", 20 * mm, 80 * mm, ties=("mounts.rear_vertical.D",),
+          name="D_vertical"),
+        V("mounts.front_vertical.h", 15 * mm, 80 * mm, ties=("mounts.rear_vertical.h",),
+          name="h_vertical"),
+        V("mounts.front_horizontal.D", 20 * mm, 80 * mm, ties=("mounts.rear_horizontal.D",),
+          name="D_horizontal"),
+        V("mounts.front_horizontal.h", 15 * mm, 80 * mm, ties=("mounts.rear_horizontal.h",),
+          name="h_horizontal"),
+        V("mounts.*.material.E0", 2 * MPa, 15 * MPa, name="E0"),
+        V("mounts.*.material.E_beta", 50 * MPa, 1000 * MPa, name="E_beta"),
+        V.position("front_vertical", "x", 250 * mm, 400 * mm),
+        V.position("rear_vertical", "x", -400 * mm, -250 * mm),
+        V.position("front_horizontal", "y", -30 * mm, 70 * mm),
+        V.position("rear_horizontal", "y", -105 * mm, -5 * mm),
+    ]
+
+
+def engineering_constraints() -> list:
+    """Sag, isolation band of the powertrain modes, mount mass, packaging."""
+    spacing = ParameterCombination({"mounts.front_vertical.on_powertrain.x": 1.0,
+                                    "mounts.rear_vertical.on_powertrain.x": -1.0},
+                                   name="vertical_mount_spacing", unit="m")
+    return [at_most(StaticSag(), 5 * mm), ModeBounds(f_min=5.0, f_max=14.0),
+            at_most(MountMass(), 0.5), at_least(spacing, 0.5)]
+
+
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
+                 n_frequencies: int = 500) -> DesignProblem:
+    """The HF-force problem on ``vehicle`` (default the paper preset)."""
+    return DesignProblem(
+        vehicle=vehicle or paper_2025(),
+        variables=design_variables(),
+        objective=PeakForce(band=(1000.0, 5000.0), n_frequencies=n_frequencies,
+                            excitation="powertrain_fy"),
+        constraints=[*engineering_constraints(),
+                     not_worse_than(RideComfort(road="average", speeds=20.0), 0.05)],
+        n_elements=n_elements, name="hf_force")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Solve, print the before/after table and the KKT check, write the plots."""
+    args = problem_arguments(__doc__.splitlines()[0]).parse_args(argv)
+    options = {} if args.max_iter is None else {"max_iter": args.max_iter}
+    problem = make_problem(n_elements=args.n_elements, n_frequencies=args.n_frequencies)
+    result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)
+    report_and_plot(result, args.out, "hf_force")
+    return 0 if result.success else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,51 @@
+"""Minimise the ISO 2631-1 weighted RMS seat acceleration on the average road at 20 m/s.
+
+- Objective: a_w of the sprung mass's vertical acceleration (the seat at the
+  sprung centre of mass), Wk-weighted over 0.5-80 Hz, road class C
+  ("average"), 20 m/s.
+- Constraints: those of :mod:`hf_force` (sag <= 5 mm, powertrain modes in
+  5-14 Hz, mount mass, spacing), and the peak force above 1 kHz at most 5 %
+  worse than the preset.
+- Design: the same 10 mount variables as :mod:`hf_force`.
+
+Run: ``mountopt optimize ride_comfort --out results/``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from mountopt.problems.hf_force import design_variables, engineering_constraints
+
+from mountopt.constraints import not_worse_than
+from mountopt.design import DesignProblem
+from mountopt.objectives import PeakForce, RideComfort
+from mountopt.optimize import default_jit, problem_arguments, report_and_plot, solve
+from mountopt.params import Vehicle
+from mountopt.presets import paper_2025
+
+
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
+                 n_frequencies: int = 500) -> DesignProblem:
+    """The ride-comfort problem on ``vehicle`` (default the paper preset)."""
+    return DesignProblem(
+        vehicle=vehicle or paper_2025(),
+        variables=design_variables(),
+        objective=RideComfort(road="average", speeds=20.0),
+        constraints=[*engineering_constraints(),
+                     not_worse_than(PeakForce(n_frequencies=n_frequencies), 0.05)],
+        n_elements=n_elements, name="ride_comfort")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Solve, print the before/after table and the KKT check, write the plots."""
+    args = problem_arguments(__doc__.splitlines()[0]).parse_args(argv)
+    options = {} if args.max_iter is None else {"max_iter": args.max_iter}
+    problem = make_problem(n_elements=args.n_elements, n_frequencies=args.n_frequencies)
+    result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)
+    report_and_plot(result, args.out, "ride_comfort")
+    return 0 if result.success else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,348 @@
+"""Tests of the design variables, the NLP and the IPOPT solve: gradients against finite
+differences, problems with analytic optima, failure modes, the compiled-NLP cache."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import shutil
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from mountopt import Material, Mount, Point, paper_2025
+from mountopt.constraints import (
+    GRAVITY,
+    ModeBounds,
+    MountMass,
+    ParameterExpression,
+    StaticSag,
+    at_most,
+    mode_frequencies,
+    not_worse_than,
+)
+from mountopt.design import DesignError, DesignProblem, DesignVariable
+from mountopt.model import PlanarModel
+from mountopt.objectives import BandPeak, PeakForce, RideComfort
+from mountopt.optimize import OptionError, kkt_check, solve
+
+DV = DesignVariable
+
+
+def decoupled(a=0.2, h=0.04, E0=5.5e6):
+    """Vertical mounts at (±a, 0), horizontal mounts at y = 0, P = S: the bounce, pitch
+    and fore-aft modes and the sag of the powertrain in closed form."""
+    v = paper_2025()
+    mat = Material(E0=E0, E_alpha=0.0, E_beta=0.0, tau=1e-9, alpha=0.1, beta=0.3, rho=1100.0)
+    pts = {"fv": (a, math.pi / 2), "rv": (-a, math.pi / 2), "fh": (a, 0.0), "rh": (-a, 0.0)}
+    mounts = tuple(Mount(name=n, angle=ang, on_powertrain=Point(x=x, y=0.0),
+                         on_frame=Point(x=x, y=0.0), D=0.04, h=h, material=mat)
+                   for n, (x, ang) in pts.items())
+    return dataclasses.replace(v, mounts=mounts)
+
+
+# ------------------------------------------------------------------ design variables
+
+
+def test_wildcards_ties_and_positions_drive_the_right_fields(preset):
+    prob = DesignProblem(preset, [DV("mounts.*.material.E0", 2e6, 2e7, name="E0"),
+                                  DV("mounts.front_vertical.D", 0.02, 0.08,
+                                     ties=("mounts.rear_vertical.D",)),
+                                  DV.position("front_horizontal", "y", -0.05, 0.07)],
+                         MountMass(), n_elements=2)
+    p = prob.parameters({"E0": 7e6, "mounts.front_vertical.D": 0.05,
+                         "front_horizontal.y": 0.03})
+    v = prob.vehicle_at({"E0": 7e6, "mounts.front_vertical.D": 0.05,
+                         "front_horizontal.y": 0.03})
+    assert [m.material.E0 for m in v.mounts] == [7e6] * 4
+    assert v.mount("rear_vertical").D == 0.05 and v.mount("front_horizontal").D == 0.04
+    fh = v.mount("front_horizontal")
+    # the powertrain point moves to 30 mm, the frame point by the same +10 mm (from 0)
+    assert fh.on_powertrain.y == pytest.approx(0.03) and fh.on_frame.y == pytest.approx(0.01)
+    assert v.mount("front_vertical").on_powertrain.y == pytest.approx(0.02)   # untouched
+    assert p.size == len(prob.names)
+
+
+def test_design_variable_errors_name_the_path(preset):
+    with pytest.raises(DesignError, match=r"mounts\.front_verticl\.D.*Did you mean"):
+        DesignProblem(preset, [DV("mounts.front_verticl.D", 0.02, 0.08)], MountMass())
+    with pytest.raises(DesignError, match=r"mounts\.front_vertical\.D.*outside the bounds"):
+        DesignProblem(preset, [DV("mounts.front_vertical.D", 0.05, 0.08)], MountMass())
+    with pytest.raises(DesignError, match=r"mounts\.front_vertical\.h.*outside the bounds"):
+        DV("mounts.front_vertical.h", 0.01, 0.02, initial=0.03)
+    with pytest.raises(DesignError, match=r"k_f.*lower > 0"):
+        DV("k_f", -1.0, 1e5)
+    with pytest.raises(DesignError, match=r"k_f.*lower < upper"):
+        DV("k_f", 2e4, 1e4)
+    with pytest.raises(DesignError, match=r"already driven"):
+        DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.08),
+                               DV("mounts.front_vertical.D", 0.02, 0.08)], MountMass())
+    # equal tie of fields with different baselines would silently change the baseline
+    with pytest.raises(DesignError, match=r"mounts\.\*\.on_powertrain\.y.*different"):
+        DesignProblem(preset, [DV("mounts.*.on_powertrain.y", -0.1, 0.1, scale="linear")],
+                      MountMass())
+    # a bound at which the vehicle is invalid (tau must be > 0) names the variable
+    with pytest.raises(DesignError, match=r"tau.*invalid"):
+        DesignProblem(preset, [DV("mounts.*.material.tau", -1e-9, 1e-8, scale="linear")],
+                      MountMass())
+
+
+def test_scalings_round_trip():
+    for scale in ("log", "linear", 0.01):
+        v = DV("mounts.front_vertical.D", 0.02, 0.08, scale=scale)
+        x = np.array([0.02, 0.04, 0.08])
+        assert v.from_scaled(v.to_scaled(x)) == pytest.approx(x, rel=1e-14)
+    lg = DV("k_f", 1e3, 1e5)
+    assert lg.to_scaled(1e4) == pytest.approx(0.0)     # log about the geometric mean
+
+
+# ------------------------------------------------------------------ gradients
+
+
+def test_nlp_gradients_agree_with_finite_differences_of_the_numeric_twin(preset):
+    """Graph derivatives (CasADi AD through model.frf) against central differences of
+    the NLP re-evaluated through PlanarModel.frequency_response, all constraint kinds."""
+    prob = DesignProblem(
+        preset,
+        [DV("mounts.front_vertical.D", 0.02, 0.08, ties=("mounts.rear_vertical.D",)),
+         DV("mounts.*.h", 0.015, 0.08), DV("mounts.*.material.E_beta", 5e7, 1e9),
+         DV.position("front_vertical", "x", 0.25, 0.40),
+         DV.position("rear_horizontal", "y", -0.105, -0.005)],
+        [(1.0, PeakForce(n_frequencies=12)), (0.5, RideComfort(n_frequencies=24))],
+        [at_most(StaticSag(), 5e-3), ModeBounds(5.0, 14.0), at_most(MountMass(), 0.5),
+         not_worse_than(PeakForce(band=(1e3, 2e3), n_frequencies=10,
+                                  excitation="powertrain_moment"), 0.1)],
+        n_elements=16)
+    nlp = prob.nlp()
+    rng = np.random.default_rng(3)
+    x = nlp.x0 + 0.05 * rng.standard_normal(nlp.x0.size)
+    P = nlp.param_vector()
+    xs = ca.MX.sym("x", x.size)
+    f, g = nlp.fun(xs, P)
+    grad = np.array(ca.Function("gf", [xs], [ca.gradient(f, xs)])(x)).ravel()
+    jac = np.array(ca.Function("jg", [xs], [ca.jacobian(g, xs)])(x))
+    h = 1e-6
+    fd_grad, fd_jac = np.zeros_like(grad), np.zeros_like(jac)
+    for k in range(x.size):
+        e = np.zeros(x.size)
+        e[k] = h
+        (Jp, gp), (Jm, gm) = prob.numeric_nlp(x + e), prob.numeric_nlp(x - e)
+        fd_grad[k] = (Jp - Jm) / (2 * h)
+        fd_jac[:, k] = (gp - gm) / (2 * h)
+    assert grad == pytest.approx(fd_grad, rel=1e-6, abs=1e-8)
+    scale = np.maximum(np.abs(jac).max(axis=1, keepdims=True), 1e-12)
+    assert np.max(np.abs(jac - fd_jac) / scale) < 1e-6
+    # and the values themselves
+    J0, g0 = prob.numeric_nlp(x)
+    fv, gv = nlp.fun(x, P)
+    assert float(fv) == pytest.approx(J0, rel=1e-12)
+    assert np.array(gv).ravel() == pytest.approx(g0, rel=1e-10, abs=1e-14)
+
+
+# ------------------------------------------------------------------ analytic optima
+
+
+def test_minimum_mount_mass_under_a_sag_limit_is_the_analytic_optimum():
+    """min ρ·2(πD²/4)h over the vertical mounts' D s.t. W/(2·(πD²/4)E0/h) <= s_max:
+    D* = sqrt(4·W h/(2π E0 s_max)), and d(mass*)/d(s_max) = −mass*/s_max."""
+    v = decoupled()
+    s_max = 4e-3
+    prob = DesignProblem(v, [DV("mounts.fv.D", 0.01, 0.1, ties=("mounts.rv.D",), name="Dv")],
+                         MountMass(mounts=("fv", "rv")), [at_most(StaticSag(), s_max)],
+                         n_elements=2)
+    r = solve(prob, quiet=True)
+    W, h, E0 = v.m_p * GRAVITY, 0.04, 5.5e6
+    D_star = math.sqrt(4 * W * h / (2 * math.pi * E0 * s_max))
+    m_star = 1100.0 * 2 * math.pi / 4 * D_star**2 * h
+    assert r.success and r.status == "Solve_Succeeded"
+    assert r.x["Dv"] == pytest.approx(D_star, rel=1e-7)
+    assert r.fun == pytest.approx(m_star, rel=1e-7)
+    (act,) = [a for a in r.active_constraints if a.name == "static_sag"]
+    assert act.sensitivity == pytest.approx(-m_star / s_max, rel=1e-5)
+    assert kkt_check(r).ok
+
+
+def test_mode_bounds_meeting_at_one_frequency_are_solved_exactly():
+    """min mount mass over D_vertical and D_horizontal s.t. every powertrain mode >=
+    f_min: the optimum puts the pitch mode (2 k_v a²/I_p) and the fore-aft mode
+    (2 k_h/m_p) on f_min together, a double eigenvalue at the bound."""
+    v = decoupled(a=0.2)
+    f_min = 9.0
+    prob = DesignProblem(v, [DV("mounts.fv.D", 0.01, 0.2, ties=("mounts.rv.D",), name="Dv"),
+                             DV("mounts.fh.D", 0.01, 0.2, ties=("mounts.rh.D",), name="Dh")],
+                         MountMass(), [ModeBounds(f_min=f_min, modulus="static")], n_elements=2)
+    r = solve(prob, quiet=True)
+    w2 = (2 * math.pi * f_min) ** 2
+    kv, kh = v.I_p * w2 / (2 * 0.2**2), v.m_p * w2 / 2     # pitch binds: a² < I_p/m_p
+    D = {k: math.sqrt(4 * kk * 0.04 / (math.pi * 5.5e6)) for k, kk in (("Dv", kv), ("Dh", kh))}
+    assert r.success
+    assert r.x["Dv"] == pytest.approx(D["Dv"], rel=1e-6)
+    assert r.x["Dh"] == pytest.approx(D["Dh"], rel=1e-6)
+    f = mode_frequencies(PlanarModel(r.vehicle, n_elements=2),
+                         PlanarModel(r.vehicle, n_elements=2).p0)
+    assert f[:2] == pytest.approx([f_min, f_min], rel=1e-6)
+    assert [a.name for a in r.active_constraints] == ["powertrain_modes.lowest"]
+    assert kkt_check(r).ok
+
+
+def test_a_weighted_combination_of_normalised_metrics_has_the_analytic_optimum(preset):
+    """J = w1·m/m0 + w2·s/s0 with mass m ∝ D² and sag s ∝ 1/D² (all four D tied):
+    J = w1 (D/D0)² + w2 (D0/D)², minimal at D* = D0 (w2/w1)^(1/4), J* = 2 sqrt(w1 w2)."""
+    w1, w2 = 1.0, 3.0
+    prob = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.08, name="D")],
+                         [(w1, MountMass()), (w2, StaticSag())], n_elements=2)
+    r = solve(prob, quiet=True)
+    assert r.success
+    assert r.x["D"] == pytest.approx(0.04 * (w2 / w1) ** 0.25, rel=1e-7)
+    assert r.fun == pytest.approx(2 * math.sqrt(w1 * w2), rel=1e-9)
+    assert r.objective_before == pytest.approx(w1 + w2, rel=1e-12)
+
+
+class Triangle(BandPeak):
+    """|s(f)| = |k_f/1e4 − f/1000| on a band: min over k_f of the max is at the
+    midrange k_f = 3e4 with peak 2 (band 1-5 kHz)."""
+
+    name, unit = "triangle", "-"
+
+    def __init__(self, n: int) -> None:
+        self.band, self.n_frequencies, self.spacing = (1000.0, 5000.0), n, "linear"
+
+    def samples(self, ctx, f):
+        return (ctx["k_f"] / 1e4 - ca.vec(f) / 1000.0) ** 2
+
+    def numeric_samples(self, model, p, f):
+        k = p[model.parameter_names.index("k_f")]
+        return (k / 1e4 - np.asarray(f) / 1000.0) ** 2
+
+
+class Bump(BandPeak):
+    """A narrow bump at 1037 Hz of height 1 + (k_f/1.5e4 − 1.2)²: a 9-point grid over
+    1-5 kHz misses it; min over k_f of its peak is 1 at k_f = 1.8e4."""
+
+    name, unit = "bump", "-"
+
+    def __init__(self) -> None:
+        self.band, self.n_frequencies, self.spacing = (1000.0, 5000.0), 9, "linear"
+
+    def _s(self, k, f, lib):
+        return (1 + (k / 1.5e4 - 1.2) ** 2) ** 2 * lib.exp(-(((f - 1037.0) / 30.0) ** 2))
+
+    def samples(self, ctx, f):
+        return self._s(ctx["k_f"], ca.vec(f), ca)
+
+    def numeric_samples(self, model, p, f):
+        return self._s(p[model.parameter_names.index("k_f")], np.asarray(f), np)
+
+
+def test_epigraph_minimax_reaches_the_analytic_optimum(preset):
+    prob = DesignProblem(preset, [DV("k_f", 1e4, 6e4)], Triangle(41), n_elements=2)
+    r = solve(prob, quiet=True)
+    assert r.success
+    assert r.x["k_f"] == pytest.approx(3e4, rel=1e-7)
+    assert r.fun == pytest.approx(2.0, rel=1e-7)
+    assert r.epigraph_active()["triangle"] == pytest.approx([1000.0, 5000.0])
+    assert kkt_check(r).ok
+
+
+def test_a_peak_between_grid_points_is_refined_and_verified(preset):
+    prob = DesignProblem(preset, [DV("k_f", 1e4, 6e4)], Bump(), n_elements=2)
+    r = solve(prob, quiet=True)
+    assert r.success and r.refinements >= 1
+    assert r.x["k_f"] == pytest.approx(1.8e4, rel=1e-4)
+    assert r.fun == pytest.approx(1.0, rel=1e-6)
+    pc = r.peak_checks["grid.objective0.bump"]
+    assert pc.excess < 1e-3 and pc.f_peak == pytest.approx(1037.0, abs=0.01)
+    # without refinement the same solve is refused, not silently returned
+    r0 = solve(prob, quiet=True, refine=False)
+    assert not r0.success and r0.vehicle is None and "not verified" in r0.message
+
+
+# ------------------------------------------------------------------ failures
+
+
+def test_an_infeasible_problem_fails_clearly(preset):
+    # 0.5 mm sag needs D ≈ 106 mm vertical mounts; at most 50 mm allowed
+    prob = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.05)], MountMass(),
+                         [at_most(StaticSag(), 0.5e-3)], n_elements=2)
+    r = solve(prob, quiet=True)
+    assert not r.success and r.status == "Infeasible_Problem_Detected"
+    assert r.vehicle is None and "cannot be satisfied" in r.message
+
+
+def test_a_nan_producing_start_fails_clearly(preset):
+    prob = DesignProblem(preset, [DV("k_f", 1e4, 5e4)],
+                         ParameterExpression(lambda P: ca.sqrt(P["k_f"] - 2e4), name="nan"),
+                         n_elements=2)
+    r = solve(prob, quiet=True)
+    assert not r.success and r.status == "Invalid_Number_Detected"
+    assert r.vehicle is None and "NaN" in r.message
+
+
+def test_the_iteration_limit_fails_clearly(preset):
+    prob = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.05)], MountMass(),
+                         [at_most(StaticSag(), 5e-3)], n_elements=2)
+    r = solve(prob, quiet=True, options={"max_iter": 2})
+    assert not r.success and r.status == "Maximum_Iterations_Exceeded"
+    assert r.nit == 2 and r.vehicle is None and "iteration limit" in r.message
+    assert set(r.last_iterate) == {"mounts.*.D"}
+
+
+def test_unknown_ipopt_options_are_rejected(preset):
+    prob = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.05)], MountMass(), n_elements=2)
+    with pytest.raises(OptionError, match=r"'max_iters'.*max_iter"):
+        solve(prob, quiet=True, options={"max_iters": 5})
+    with pytest.raises(DesignError, match="unknown variables"):
+        solve(prob, quiet=True, x0={"D": 0.03})
+
+
+# ------------------------------------------------------------------ the result
+
+
+def test_the_optimised_vehicle_feeds_back_into_the_model_and_plots(preset, tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    pf = PeakForce(band=(1000.0, 2000.0), n_frequencies=40)
+    prob = DesignProblem(preset, [DV("mounts.*.material.E_beta", 5e7, 1e9, name="E_beta")],
+                         pf, [at_most(StaticSag(), 5e-3)], n_elements=12)
+    r = solve(prob, quiet=True)
+    assert r.success and r.fun < r.objective_before
+    m = PlanarModel(r.vehicle, n_elements=12)
+    assert pf.numeric(m, m.p0) == pytest.approx(r.objective_after, rel=1e-12)
+    assert r.objective_after == pytest.approx(r.fun, rel=1e-6)     # t vs max |F_T|
+    assert r.objective_fine == pytest.approx(r.fun, rel=1e-3)     # the stated tolerance
+    axes = r.plot()
+    assert [ln.get_label() for ln in axes[0].get_lines()] == ["before", "after"]
+    plt.close("all")
+    assert "E_beta" in r.table() and "before" in r.table()
+
+
+# ------------------------------------------------------------------ compiled NLP
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
+def test_compiled_nlp_is_cached_on_disk_and_gives_the_same_optimum(tmp_path):
+    v = decoupled()
+
+    def problem():
+        return DesignProblem(v, [DV("mounts.fv.D", 0.01, 0.1, ties=("mounts.rv.D",))],
+                             MountMass(), [at_most(StaticSag(), 4e-3)], n_elements=2)
+
+    r_int = solve(problem(), quiet=True)
+    r1 = solve(problem(), quiet=True, jit=True, cache_dir=tmp_path)
+    r2 = solve(problem(), quiet=True, jit=True, cache_dir=tmp_path)
+    assert "built" in r1.message and "loaded from the cache" in r2.message
+    assert len(list(tmp_path.glob("*.so"))) == 1
+    assert r2.x["mounts.fv.D"] == pytest.approx(r_int.x["mounts.fv.D"], rel=1e-10)
+
+
+def test_a_success_claimed_under_loose_tolerances_is_refused_if_infeasible(preset):
+    """IPOPT told to accept anything stops at the infeasible start (sag 3.5 mm > 3 mm);
+    the re-evaluation of the constraints refuses the design."""
+    prob = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.06)], MountMass(),
+                         [at_most(StaticSag(), 3e-3)], n_elements=2)
+    loose = {"tol": 1e3, "constr_viol_tol": 10.0, "dual_inf_tol": 1e3, "compl_inf_tol": 1e3}
+    r = solve(prob, quiet=True, options=loose)
+    assert not r.success and r.vehicle is None
+    assert "violated" in r.status and "static_sag" in r.message

@@ -1,0 +1,96 @@
+"""Tests of the runnable problems: structure, reduced solves with the KKT check and
+the fine-grid verification, and (slow) the full problems as the CLI runs them."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from mountopt.design import DesignProblem
+from mountopt.objectives import PeakForce, RideComfort
+from mountopt.optimize import available_problems, kkt_check, run_problem, solve
+
+try:
+    from mountopt.problems import hf_force, ride_comfort, tradeoff
+except ImportError:  # mountopt.problems not installed: register the problems/ folder
+    from mountopt.optimize import load_problem
+    hf_force, ride_comfort, tradeoff = (load_problem(n) for n in
+                                        ("hf_force", "ride_comfort", "tradeoff"))
+
+JIT = shutil.which("gcc") is not None
+
+
+def check_optimum(result, objective_rtol):
+    """Success, KKT by our own finite differences, constraints met, and the objective
+    re-evaluated through PlanarModel.frequency_response on grids twice as fine."""
+    assert result.success, result.message
+    kkt = kkt_check(result)
+    assert kkt.ok, kkt
+    for c in result.constraints:      # feasible to 1e-6 relative to the bound
+        bound = max(abs(b) for b in (c.lower, c.upper) if b is not None)
+        assert c.violation <= 1e-6 * bound, c
+    assert result.objective_after == pytest.approx(result.fun, rel=1e-6)
+    assert result.objective_fine == pytest.approx(result.fun, rel=objective_rtol)
+    return kkt
+
+
+def test_the_problems_are_listed_and_share_the_design():
+    assert {"hf_force", "ride_comfort", "tradeoff"} <= set(available_problems())
+    for mod in (hf_force, ride_comfort, tradeoff):
+        prob = mod.make_problem()
+        assert isinstance(prob, DesignProblem) and len(prob.variables) == 10
+        assert prob.variable_names[:6] == ["D_vertical", "h_vertical", "D_horizontal",
+                                           "h_horizontal", "E0", "E_beta"]
+    assert isinstance(hf_force.make_problem().objective, PeakForce)
+    assert isinstance(ride_comfort.make_problem().objective, RideComfort)
+    assert hf_force.make_problem().objective.n_frequencies >= 500
+
+
+def test_reduced_hf_force_reaches_a_verified_kkt_point():
+    r = solve(hf_force.make_problem(n_frequencies=60), quiet=True)
+    check_optimum(r, objective_rtol=1e-3)
+    assert r.fun < 0.5 * r.objective_before                # a large reduction of the peak
+    comfort = next(c for c in r.constraints if c.name == "ride_comfort")
+    assert comfort.value <= 1.05 * r.metrics_before["ride_comfort"] * (1 + 1e-6)
+
+
+def test_reduced_ride_comfort_main_prints_the_table_and_writes_the_plot(tmp_path, capsys):
+    code = run_problem("ride_comfort", ["--quiet", "--no-jit", "--n-frequencies", "40",
+                                        "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "objective: ride_comfort" in out and "-> OK" in out
+    assert (tmp_path / "ride_comfort_before_after.png").stat().st_size > 10_000
+
+
+def test_reduced_tradeoff_front_is_monotone():
+    rs = tradeoff.sweep(levels=(1.0, 0.3), n_frequencies=40, quiet=True)
+    for r in rs:
+        check_optimum(r, objective_rtol=1e-3)
+    loose, tight = rs
+    assert tight.metrics_after["peak_force"] <= 0.3 * tight.metrics_before["peak_force"] \
+        * (1 + 1e-6)
+    # both improve the preset's comfort, and the tighter force limit (a smaller feasible
+    # set of the same problem) gives the worse comfort
+    assert loose.metrics_after["ride_comfort"] < loose.metrics_before["ride_comfort"]
+    assert tight.metrics_after["ride_comfort"] < tight.metrics_before["ride_comfort"]
+    assert loose.metrics_after["ride_comfort"] <= tight.metrics_after["ride_comfort"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, min_reduction", [("hf_force", 0.8), ("ride_comfort", 0.5)])
+def test_full_problem_optimum(name, min_reduction):
+    mod = {"hf_force": hf_force, "ride_comfort": ride_comfort}[name]
+    r = solve(mod.make_problem(), quiet=True, jit=JIT)
+    check_optimum(r, objective_rtol=1e-3)
+    assert r.fun <= (1 - min_reduction) * r.objective_before
+
+
+@pytest.mark.slow
+def test_full_tradeoff_cli(tmp_path, capsys):
+    code = run_problem("tradeoff", ["--quiet", "--out", str(tmp_path)]
+                       + ([] if JIT else ["--no-jit"]))
+    out = capsys.readouterr().out
+    assert code == 0 and out.count("Solve_Succeeded") >= len(tradeoff.LEVELS)
+    assert (tmp_path / "tradeoff_front.png").exists()
