@@ -162,7 +162,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (ParameterError, KeyError, FileNotFoundError, RuntimeError) as err:
+    except (ValueError, KeyError, OSError, RuntimeError) as err:   # ParameterError is a ValueError
         print(f"mountopt {args.command}: error: {err}", file=sys.stderr)
         return 2
 
