@@ -239,7 +239,25 @@ def mode_frequencies(model_or_names: Any, p: Any, modulus: str = "static",
 
 
 @dataclass(frozen=True)
-class StaticSag(Metric):
+class ParameterMetric(Metric):
+    """A metric that is a closed-form function ``_value(P)`` of the named parameters.
+
+    ``P[name]`` is an MX entry of the NLP's parameter vector in :meth:`symbolic`
+    and a float in :meth:`numeric`: one expression serves both.
+    """
+
+    def _value(self, P: Any) -> Any:
+        raise NotImplementedError
+
+    def symbolic(self, ctx: GraphContext) -> Any:
+        return self._value(ctx)
+
+    def numeric(self, model: Any, p: np.ndarray) -> float:
+        return float(self._value(NumericParameters(model.parameter_names, p)))
+
+
+@dataclass(frozen=True)
+class StaticSag(ParameterMetric):
     """Static sag of the powertrain on its mounts under its weight [m] (module docstring).
 
     Parameters
@@ -260,15 +278,9 @@ class StaticSag(Metric):
         d = static_deflection(P, P.mount_names, self.gravity)
         return -(d[1] + self.point[0] * d[2])
 
-    def symbolic(self, ctx: GraphContext) -> Any:
-        return self._value(ctx)
-
-    def numeric(self, model: Any, p: np.ndarray) -> float:
-        return float(self._value(NumericParameters(model.parameter_names, p)))
-
 
 @dataclass(frozen=True)
-class MountMass(Metric):
+class MountMass(ParameterMetric):
     """Total mass ρ·(πD²/4)·h of the mounts [kg] (all, or the named ones)."""
 
     mounts: tuple[str, ...] | None = None
@@ -282,15 +294,9 @@ class MountMass(Metric):
             total = total + P[pre + "material.rho"] * math.pi / 4 * P[pre + "D"] ** 2 * P[pre + "h"]
         return total
 
-    def symbolic(self, ctx: GraphContext) -> Any:
-        return self._value(ctx)
-
-    def numeric(self, model: Any, p: np.ndarray) -> float:
-        return float(self._value(NumericParameters(model.parameter_names, p)))
-
 
 @dataclass(frozen=True)
-class ParameterCombination(Metric):
+class ParameterCombination(ParameterMetric):
     """Σ c_j·p_j over named parameters: packaging bounds such as a mount spacing.
 
     Example: ``ParameterCombination({"mounts.front_vertical.on_powertrain.x": 1.0,
@@ -317,15 +323,9 @@ class ParameterCombination(Metric):
                 raise ParameterError(f"{self.name}: unknown parameter path {path!r}.") from None
         return total
 
-    def symbolic(self, ctx: GraphContext) -> Any:
-        return self._value(ctx)
-
-    def numeric(self, model: Any, p: np.ndarray) -> float:
-        return float(self._value(NumericParameters(model.parameter_names, p)))
-
 
 @dataclass(frozen=True)
-class ParameterExpression(Metric):
+class ParameterExpression(ParameterMetric):
     """A user metric ``function(P)`` of the parameters, P[name] an MX or a float.
 
     Write the function with operators and ``casadi`` functions (``ca.sqrt``
@@ -337,11 +337,8 @@ class ParameterExpression(Metric):
     name: str = "expression"
     unit: str = ""
 
-    def symbolic(self, ctx: GraphContext) -> Any:
-        return self.function(ctx)
-
-    def numeric(self, model: Any, p: np.ndarray) -> float:
-        return float(self.function(NumericParameters(model.parameter_names, p)))
+    def _value(self, P: Any) -> Any:
+        return self.function(P)
 
 
 # --------------------------------------------------------------------------- constraints
