@@ -137,10 +137,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
             res.peak_rows.append((fig, f"|{dof}/Y_fi| at {V:g} m/s", peaks(f_low, mag)))
         ax.set(xlabel="frequency [Hz]", ylabel=f"|{dof} / Y_fi| [m/m]",
                title=f"Displacement transmissibility: {title}")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
-        res.files += [_save(fig_, out / f"{fig}_transmissibility_{dof}.png", plt),
-                      _write_csv(out / f"{fig}_transmissibility_{dof}.csv", cols)]
+        res.files += _finish(fig_, ax, out / f"{fig}_transmissibility_{dof}", cols, plt)
 
     # Figure 6: sprung bounce acceleration on the 30 mm bump course at 30 m/s.
     fr30 = frs[30.0]
@@ -149,12 +146,9 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     ax.semilogx(f_low, acc, label="V = 30 m/s, 30 mm bump course")
     ax.set(xlabel="frequency [Hz]", ylabel="sprung bounce acceleration [m/s²]",
            title="Sprung mass bounce acceleration")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
     res.peak_rows.append(("fig6", "bounce acceleration [m/s^2]", peaks(f_low, acc)))
-    res.files += [_save(fig_, out / "fig6_bounce_acceleration.png", plt),
-                  _write_csv(out / "fig6_bounce_acceleration.csv",
-                             {"frequency_hz": f_low, "acceleration_m_s2": acc})]
+    res.files += _finish(fig_, ax, out / "fig6_bounce_acceleration",
+                         {"frequency_hz": f_low, "acceleration_m_s2": acc}, plt)
 
     # Figure 7: transmitted force, spring vs chain vs rod, 0.1 Hz .. 5 kHz.
     f_all = np.logspace(-1, np.log10(HF_BAND[1]), 5 * n_freq)
@@ -173,9 +167,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
                                                                  max_peaks=4)))
     ax.axvspan(*HF_BAND, color="0.9", zorder=0, label="above 1 kHz")
     ax.set(title="Force transmitted to the sprung mass (V = 30 m/s, 30 mm bump)")
-    ax.legend()
-    res.files += [_save(fig_, out / "fig7_transmitted_force.png", plt),
-                  _write_csv(out / "fig7_transmitted_force.csv", cols)]
+    res.files += _finish(fig_, ax, out / "fig7_transmitted_force", cols, plt)
     sel = (f_all >= HF_BAND[0]) & (f_all <= HF_BAND[1])
     spring = mags["spring"]
     for name, mag in mags.items():
@@ -199,6 +191,15 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     if verbose:
         print(res.summary())
     return res
+
+
+def _finish(fig: Any, ax: Any, stem: Path, columns: dict[str, np.ndarray],
+            plt: Any) -> list[Path]:
+    """Grid and legend on ``ax``, then write ``stem``.png and ``stem``.csv."""
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    return [_save(fig, stem.with_suffix(".png"), plt),
+            _write_csv(stem.with_suffix(".csv"), columns)]
 
 
 def _save(fig: Any, path: Path, plt: Any) -> Path:
@@ -228,10 +229,7 @@ def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
             res.peak_rows.append((fig, f"PSD {dof} {road} road 10 m/s", peaks(f, S, 2)))
         ax.set(xlabel="frequency [Hz]", ylabel=f"PSD of {dof} [{unit}]",
                title=f"Power spectral density: {title} (V = 10 m/s)")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
-        res.files += [_save(fig_, out / f"{fig}_psd_{dof}.png", plt),
-                      _write_csv(out / f"{fig}_psd_{dof}.csv", cols)]
+        res.files += _finish(fig_, ax, out / f"{fig}_psd_{dof}", cols, plt)
     rows = []
     for V in SPEEDS:
         fr = model.frequency_response(f, speed=V, excitation="road")
