@@ -65,21 +65,23 @@ def kkt_check(result: OptimizationResult, step: float = 1e-5, tol: float = 1e-5)
     """
     problem = result.problem
     nlp = problem.nlp()
+    inst = result.instance()           # the fixed= / limits= of the solve
     x = result.solution["x"]
     lam_x, lam_g = result.solution["lam_x"], result.solution["lam_g"]
-    J0, g0 = problem.numeric_nlp(x, result.grids)
+    J0, g0 = problem.numeric_nlp(x, result.grids, inst)
     n = x.size
     dJ = np.zeros(n)
     Jg = np.zeros((g0.size, n))
     for k in range(n):
         e = np.zeros(n)
         e[k] = step
-        Jp, gp = problem.numeric_nlp(x + e, result.grids)
-        Jm, gm = problem.numeric_nlp(x - e, result.grids)
+        Jp, gp = problem.numeric_nlp(x + e, result.grids, inst)
+        Jm, gm = problem.numeric_nlp(x - e, result.grids, inst)
         dJ[k] = (Jp - Jm) / (2 * step)
         Jg[:, k] = (gp - gm) / (2 * step)
     r = dJ + Jg.T @ lam_g + lam_x
-    viol = np.r_[np.maximum(nlp.lbg - g0, 0), np.maximum(g0 - nlp.ubg, 0),
+    lbg, ubg = inst.lbg, inst.ubg
+    viol = np.r_[np.maximum(lbg - g0, 0), np.maximum(g0 - ubg, 0),
                  np.maximum(nlp.lbx - x, 0), np.maximum(x - nlp.ubx, 0)]
     viol = viol[np.isfinite(viol)]
 
@@ -89,9 +91,9 @@ def kkt_check(result: OptimizationResult, step: float = 1e-5, tol: float = 1e-5)
         d_lo = np.where(np.isfinite(lb), val - lb, 0.0)
         return np.abs(np.where(lam > 0, lam * d_up, -lam * d_lo))
 
-    c = np.r_[comp(g0, lam_g, nlp.lbg, nlp.ubg), comp(x, lam_x, nlp.lbx, nlp.ubx)]
-    sign = np.r_[np.where(~np.isfinite(nlp.ubg), np.maximum(lam_g, 0), 0),
-                 np.where(~np.isfinite(nlp.lbg), np.maximum(-lam_g, 0), 0),
+    c = np.r_[comp(g0, lam_g, lbg, ubg), comp(x, lam_x, nlp.lbx, nlp.ubx)]
+    sign = np.r_[np.where(~np.isfinite(ubg), np.maximum(lam_g, 0), 0),
+                 np.where(~np.isfinite(lbg), np.maximum(-lam_g, 0), 0),
                  np.where(~np.isfinite(nlp.ubx), np.maximum(lam_x, 0), 0),
                  np.where(~np.isfinite(nlp.lbx), np.maximum(-lam_x, 0), 0)]
     return KKTReport(stationarity=float(np.max(np.abs(r))),

@@ -33,7 +33,7 @@ import numpy as np
 
 from .compiled import compiled_nlp
 from .constraints import Constraint, ModeBounds, ReportEntry, mode_frequencies
-from .design import DesignError, DesignProblem, DesignVariable
+from .design import _RUNTIME_PARAMETERS, DesignError, DesignProblem, DesignVariable, NLPInstance
 from .kkt import KKTReport, kkt_check
 from .objectives import BandPeak, PeakCheck
 from .params import ParameterError
@@ -56,6 +56,7 @@ from .solver_options import (
 
 __all__ = [
     "DEFAULT_IPOPT_OPTIONS",
+    "WARM_START_OPTIONS",
     "Active",
     "DesignError",
     "DesignProblem",
@@ -79,8 +80,39 @@ FEASIBILITY_RTOL = 1e-6
 """A returned design must meet every constraint, re-evaluated, to this relative tolerance."""
 
 
+WARM_START_OPTIONS: dict[str, Any] = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-6,
+    "warm_start_slack_bound_push": 1e-6,
+    "warm_start_mult_bound_push": 1e-6,
+}
+"""IPOPT options added by ``solve(..., warm_start=result)`` (the user's ``options``
+override them). ``warm_start_init_point`` makes IPOPT start from the given x *and*
+multipliers; the ``*_bound_push`` values (default 1e-3 / 1e-2 for a cold start)
+keep the previous optimum, which sits on its active bounds, within 1e-6 of them
+instead of pushing it back into the interior. Measured (PeakForce, 20
+frequencies, 3 constraints, 2 variables; cold 54-65 iterations): warm starts
+at m_p +2 % / +10 % & k_f −10 % / +30 % took 5 / 9 / 10 iterations; pushes of
+1e-9 took 4 / 12 / 26, of 1e-3 6 / 8 / 9; ``mu_init`` (1e-6 ... 0.1) made no
+difference with the adaptive barrier strategy of the defaults."""
+
+
 def _solver(problem: DesignProblem, opts: dict[str, Any], jit: bool, cache_dir: Any,
             quiet: bool) -> tuple[ca.Function, dict[str, Any]]:
+    """The nlpsol Function, cached on the problem by (options, jit, cache_dir)."""
+    key = (repr(sorted(opts.items())), bool(jit), str(cache_dir), bool(quiet))
+    cache = problem.__dict__.setdefault("_solvers", {})
+    if key in cache:
+        solver, info = cache[key]
+        return solver, (dict(info, cached=True) if info else info)
+    if len(cache) >= 8:
+        cache.pop(next(iter(cache)))
+    cache[key] = _new_solver(problem, opts, jit, cache_dir, quiet)
+    return cache[key]
+
+
+def _new_solver(problem: DesignProblem, opts: dict[str, Any], jit: bool, cache_dir: Any,
+                quiet: bool) -> tuple[ca.Function, dict[str, Any]]:
     nlp = problem.nlp()
     info: dict[str, Any] = {}
     fun = nlp.fun
@@ -118,21 +150,52 @@ def _move_grid(grid: np.ndarray, targets: np.ndarray, fixed: set[int]) -> np.nda
     return g
 
 
-def solve(problem: DesignProblem, *, x0: Mapping[str, float] | None = None,
+def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
+          limits: Mapping[str, float] | None = None,
+          warm_start: OptimizationResult | None = None,
+          x0: Mapping[str, float] | None = None,
           options: Mapping[str, Any] | None = None, quiet: bool = False, jit: bool = False,
           cache_dir: str | os.PathLike | None = None, refine: bool = True,
           max_refinements: int = 3, peak_rtol: float = 1e-3,
           verify_factor: int = 2) -> OptimizationResult:
     """Solve a design problem with IPOPT.
 
+    One built (and, with ``jit``, compiled) NLP serves every ``fixed`` /
+    ``limits`` variant: they change only NLP parameter values and row bounds.
+
     Parameters
     ----------
     problem : DesignProblem
+    fixed : dict, optional
+        Run-time values of non-design parameters ``{name: value}`` [SI], names
+        of :func:`mountopt.params.parameter_names` (``*`` wildcards allowed).
+        The optimum is that of ``DesignProblem(vehicle=<vehicle with these
+        fields>, ...)``: relative-constraint baselines, objective scales and
+        start values are recomputed at the overridden vehicle, which is the
+        result's ``vehicle_before``. Unknown or design-driven names raise
+        DesignError; an invalid vehicle raises ParameterError.
+    limits : dict, optional
+        Run-time limits of constraints ``{label: value}``: the number given to
+        the constraint (upper of ``at_most``, lower of ``at_least`` [metric
+        unit]: the constraint's ``upper`` / ``lower`` field; for a relative
+        constraint the *multiple* r of the baseline, bound = r·baseline, e.g.
+        1.05 for ``not_worse_than(m, 0.05)``);
+        ``"label.lower"`` / ``"label.upper"`` for either side. See
+        :meth:`DesignProblem.instance`.
+    warm_start : OptimizationResult, optional
+        Start from a previous result of a problem with the same NLP structure
+        (same variable and row names, else DesignError): its x (design,
+        epigraph t, auxiliary), multipliers and band-peak grids, with
+        :data:`WARM_START_OPTIONS`. The epigraph variables are reset to the
+        grid peak at the start design, so the start is feasible for them
+        under the new ``fixed`` / ``limits``.
     x0 : dict, optional
-        Start values by variable name (default each variable's ``initial``).
+        Start values by variable name (default each variable's ``initial``);
+        not together with ``warm_start``.
     options : dict, optional
-        IPOPT options merged over :data:`DEFAULT_IPOPT_OPTIONS` (names with or
-        without the ``"ipopt."`` prefix); unknown names raise OptionError.
+        IPOPT options merged over :data:`DEFAULT_IPOPT_OPTIONS` (and
+        :data:`WARM_START_OPTIONS`; names with or without the ``"ipopt."``
+        prefix); unknown names raise OptionError.
     quiet : bool
         Suppress IPOPT's iteration log and timing.
     jit : bool
@@ -157,11 +220,17 @@ def solve(problem: DesignProblem, *, x0: Mapping[str, float] | None = None,
     OptimizationResult
     """
     t_start = time.perf_counter()
-    opts = ipopt_options(options, quiet)
     nlp = problem.nlp()
+    inst = problem.instance(fixed, limits)
+    if warm_start is not None:
+        _check_warm_start(problem, nlp, warm_start, x0)
+    opts = ipopt_options(options, quiet)
+    if warm_start is not None:
+        user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
+        opts.update({k: v for k, v in WARM_START_OPTIONS.items() if k not in user})
     solver, cinfo = _solver(problem, opts, jit, cache_dir, quiet)
     build_time = time.perf_counter() - t_start
-    x_init = nlp.x0.copy()
+    x_init = inst.x0.copy()
     if x0:
         unknown = set(x0) - set(problem.variable_names)
         if unknown:
@@ -171,24 +240,28 @@ def solve(problem: DesignProblem, *, x0: Mapping[str, float] | None = None,
             if b.var.label in x0:
                 b.var._check_initial(float(x0[b.var.label]))
                 x_init[k] = float(b.var.to_scaled(float(x0[b.var.label])))
-        p_start = problem.parameters(problem.design_values(x_init))
-        for term in nlp.terms:
-            if "t_index" in term:
-                x_init[term["t_index"]] = 1.001 * term["metric"].numeric(
-                    problem.model, p_start) / term["scale"]
-        for con in problem.constraints:
-            if id(con) in nlp.aux_slices:
-                x_init[nlp.aux_slices[id(con)]] = con.aux_start(problem.model, p_start)
-    grids = {k: v.copy() for k, v in nlp.param_values.items()}
+        x_init = problem.start_point(inst, x_init)
+    grids = {k: v.copy() for k, v in nlp.param_values.items()
+             if k not in _RUNTIME_PARAMETERS}
+    lam_x0 = lam_g0 = None
+    if warm_start is not None:
+        grids.update({k: np.array(v, dtype=float) for k, v in warm_start.grids.items()
+                      if k in grids and np.size(v) == np.size(grids[k])})
+        x_init = np.clip(np.array(warm_start.solution["x"], dtype=float), nlp.lbx, nlp.ubx)
+        # the epigraph t on the grid peak of the start design: feasible under the new
+        # fixed / limits (the multipliers are kept)
+        x_init = problem.start_point(inst, x_init, margin=1.0, grids=grids, aux=False)
+        lam_x0 = np.array(warm_start.solution["lam_x"], dtype=float)
+        lam_g0 = np.array(warm_start.solution["lam_g"], dtype=float)
     moved: dict[str, set[int]] = {k: set() for k in grids}
     peaks = _band_peaks(problem)
     nit, refinements, solve_time = 0, 0, 0.0
-    lam_x0 = lam_g0 = None
     message = ""
+    pvals = inst.parameter_values()
     while True:
         t0 = time.perf_counter()
-        args = dict(x0=x_init, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg,
-                    p=nlp.param_vector(grids))
+        args = dict(x0=x_init, lbx=nlp.lbx, ubx=nlp.ubx, lbg=inst.lbg, ubg=inst.ubg,
+                    p=nlp.param_vector({**grids, **pvals}))
         if lam_x0 is not None:
             args.update(lam_x0=lam_x0, lam_g0=lam_g0)
         sol = solver(**args)
@@ -201,7 +274,7 @@ def solve(problem: DesignProblem, *, x0: Mapping[str, float] | None = None,
         if not ok:
             message = _failure_message(status, stats)
             break
-        checks = _check_peaks(problem, peaks, x_sol, grids, verify_factor)
+        checks = _check_peaks(problem, peaks, x_sol, grids, verify_factor, inst)
         missed = {k: c for k, c in checks.items() if c.excess > peak_rtol}
         if not missed:
             message = (f"IPOPT: {status}." + (f" Band peaks verified on grids {verify_factor}x "
@@ -223,18 +296,40 @@ def solve(problem: DesignProblem, *, x0: Mapping[str, float] | None = None,
             grids[k] = _move_grid(grids[k], c.peak_frequencies[:8], moved[k])
         refinements += 1
         x_init = x_sol.copy()
-        for term in nlp.terms:   # keep the epigraph feasible on the new grid
+        for ti, term in enumerate(nlp.terms):   # keep the epigraph feasible on the new grid
             if "t_index" in term and term["grid_key"] in missed:
                 x_init[term["t_index"]] = max(x_init[term["t_index"]],
                                               1.001 * missed[term["grid_key"]].refined_peak
-                                              / term["scale"])
+                                              / inst.term_scales[ti])
         lam_x0, lam_g0 = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
         if not quiet:
             print(f"mountopt: band peak missed by the grid ({', '.join(missed)}); moved grid "
                   f"points onto it, re-solving (refinement {refinements}).")
-    return _result(problem, nlp, sol, ok, status, message, nit, grids, refinements,
+    return _result(problem, nlp, inst, sol, ok, status, message, nit, grids, refinements,
                    build_time, solve_time, time.perf_counter() - t_start, verify_factor, jit,
-                   cinfo)
+                   cinfo, opts)
+
+
+def _check_warm_start(problem: DesignProblem, nlp: Any, prev: Any, x0: Any) -> None:
+    if not isinstance(prev, OptimizationResult):
+        raise DesignError(f"solve: warm_start must be an OptimizationResult; got "
+                          f"{type(prev).__name__}.")
+    if x0:
+        raise DesignError("solve: give x0 or warm_start, not both (a warm start starts from "
+                          "the previous result's x).")
+    xn = prev.x_names or prev.problem.nlp().x_names
+    gn = prev.g_names or prev.problem.nlp().g_names
+    if list(xn) != list(nlp.x_names) or list(gn) != list(nlp.g_names):
+        diff = [a for a in (set(xn) ^ set(nlp.x_names))][:5]
+        raise DesignError(f"solve: warm_start comes from a problem of another structure "
+                          f"({len(xn)} variables / {len(gn)} rows, this one "
+                          f"{len(nlp.x_names)} / {len(nlp.g_names)}"
+                          + (f"; variables differ: {sorted(diff)}" if diff else "")
+                          + "). Warm starts need the same variables, objective and "
+                          "constraints.")
+    x = prev.solution.get("x")
+    if x is None or not np.all(np.isfinite(x)):
+        raise DesignError("solve: warm_start has no finite solution vector to start from.")
 
 
 def _band_peaks(problem: DesignProblem) -> dict[str, BandPeak]:
@@ -250,8 +345,10 @@ def _band_peaks(problem: DesignProblem) -> dict[str, BandPeak]:
 
 
 def _check_peaks(problem: DesignProblem, peaks: dict[str, BandPeak], x: np.ndarray,
-                 grids: dict[str, np.ndarray], factor: int) -> dict[str, PeakCheck]:
-    p = problem.parameters(problem.design_values(x[:len(problem.bound)]))
+                 grids: dict[str, np.ndarray], factor: int,
+                 inst: NLPInstance | None = None) -> dict[str, PeakCheck]:
+    base = None if inst is None else inst.p0
+    p = problem.parameters(problem.design_values(x[:len(problem.bound)]), base)
     return {k: m.check(problem.model, p, grids[k], factor) for k, m in peaks.items()}
 
 
@@ -284,10 +381,12 @@ def _failure_message(status: str, stats: dict[str, Any]) -> str:
             "(result.vehicle is None); result.last_iterate holds IPOPT's last point.")
 
 
-def _active(problem: DesignProblem, nlp: Any, x: np.ndarray, g: np.ndarray, lam_x: np.ndarray,
-            lam_g: np.ndarray, tol: float = 1e-6) -> tuple[list[Active], list[Active]]:
+def _active(problem: DesignProblem, nlp: Any, inst: NLPInstance, x: np.ndarray, g: np.ndarray,
+            lam_x: np.ndarray, lam_g: np.ndarray, tol: float = 1e-6
+            ) -> tuple[list[Active], list[Active]]:
     bounds, cons = [], []
-    lam_scale = nlp.fun_scale
+    lam_scale = inst.fun_scale
+    lbg, ubg = inst.lbg, inst.ubg
     for k, b in enumerate(problem.bound):
         for side, zb, vb in (("lower", nlp.lbx[k], b.var.lower), ("upper", nlp.ubx[k],
                                                                    b.var.upper)):
@@ -299,22 +398,21 @@ def _active(problem: DesignProblem, nlp: Any, x: np.ndarray, g: np.ndarray, lam_
         if isinstance(owner, tuple):
             continue
         if isinstance(owner, ModeBounds):
-            cons += _active_modes(problem, owner, x, lam_g[sl], lam_scale)
+            cons += _active_modes(problem, owner, x, lam_g[sl], lam_scale, inst)
             continue
-        base = nlp.baselines[id(owner)]
         for i in range(sl.start, sl.stop):
-            for side, gb in (("lower", nlp.lbg[i]), ("upper", nlp.ubg[i])):
+            for side, gb in (("lower", lbg[i]), ("upper", ubg[i])):
                 if not math.isfinite(gb) or abs(g[i] - gb) > tol * max(1.0, abs(gb)):
                     continue
                 if abs(lam_g[i]) <= 1e-9:
                     continue
                 name = nlp.g_names[i]
                 if isinstance(owner, Constraint) and not isinstance(owner.metric, BandPeak):
-                    s = owner.scale(base)
+                    s = inst.row_scales[_ci(problem, owner)]
                     value, bound = g[i] * s, gb * s
                     sens = -lam_g[i] / s * lam_scale
                 elif isinstance(owner, Constraint):
-                    s = owner.scale(base)
+                    s = inst.row_scales[_ci(problem, owner)]
                     value, bound = math.sqrt(max(g[i], 0)) * s, math.sqrt(gb) * s
                     sens = -lam_g[i] * 2 * bound / s**2 * lam_scale
                 else:
@@ -324,12 +422,16 @@ def _active(problem: DesignProblem, nlp: Any, x: np.ndarray, g: np.ndarray, lam_
     return bounds, cons
 
 
+def _ci(problem: DesignProblem, con: Any) -> int:
+    return next(i for i, c in enumerate(problem.constraints) if c is con)
+
+
 def _active_modes(problem: DesignProblem, con: ModeBounds, x: np.ndarray, lam: np.ndarray,
-                  lam_scale: float, rtol: float = 1e-5) -> list[Active]:
+                  lam_scale: float, inst: NLPInstance, rtol: float = 1e-5) -> list[Active]:
     """Active mode bounds; sensitivity d fun/d f_bound = λᵀ ∂g/∂f_bound (central difference)."""
     import dataclasses
     nlp = problem.nlp()
-    p = problem.parameters(problem.design_values(x[:len(problem.bound)]))
+    p = problem.parameters(problem.design_values(x[:len(problem.bound)]), inst.p0)
     aux = x[nlp.aux_slices[id(con)]]
     f = mode_frequencies(problem.model, p, con.modulus)
     out = []
@@ -354,13 +456,12 @@ def _active_modes(problem: DesignProblem, con: ModeBounds, x: np.ndarray, lam: n
     return out
 
 
-def _reports(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray]
-             ) -> list[ReportEntry]:
+def _reports(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray],
+             inst: NLPInstance) -> list[ReportEntry]:
     out = []
-    nlp = problem.nlp()
     for ci, con in enumerate(problem.constraints):
         grid = grids.get(f"grid.constraint{ci}.{con.label}")
-        out += con.report(problem.model, p, nlp.baselines[id(con)], grid)
+        out += inst.constraints[ci].report(problem.model, p, inst.baselines[ci], grid)
     return out
 
 
@@ -384,31 +485,33 @@ def _metrics(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray]
     return out
 
 
-def _objective(problem: DesignProblem, values: dict[str, float]) -> float:
+def _objective(problem: DesignProblem, values: dict[str, float], inst: NLPInstance) -> float:
     nlp = problem.nlp()
     if len(nlp.terms) == 1:
         return values[nlp.terms[0]["metric"].name]
-    return float(sum(t["weight"] * values[t["metric"].name] / t["scale"] for t in nlp.terms))
+    return float(sum(t["weight"] * values[t["metric"].name] / s
+                     for t, s in zip(nlp.terms, inst.term_scales)))
 
 
-def _result(problem: DesignProblem, nlp: Any, sol: dict[str, Any], ok: bool, status: str,
-            message: str, nit: int, grids: dict[str, np.ndarray], refinements: int,
-            build_time: float, solve_time: float, wall: float, factor: int, jit: bool,
-            cinfo: dict[str, Any]) -> OptimizationResult:
+def _result(problem: DesignProblem, nlp: Any, inst: NLPInstance, sol: dict[str, Any], ok: bool,
+            status: str, message: str, nit: int, grids: dict[str, np.ndarray],
+            refinements: int, build_time: float, solve_time: float, wall: float, factor: int,
+            jit: bool, cinfo: dict[str, Any], opts: dict[str, Any]) -> OptimizationResult:
     x = np.array(sol["x"]).ravel()
     g = np.array(sol["g"]).ravel()
     lam_x, lam_g = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
+    lam_p = np.array(sol["lam_p"]).ravel()
     nz = len(problem.bound)
     finite = bool(np.all(np.isfinite(x)))
     last = problem.design_values(x[:nz]) if finite else {}
     vehicle = None
     if ok:
         try:
-            vehicle = problem.vehicle_at(last)
+            vehicle = problem.vehicle_at(last, inst.p0)
         except ParameterError as err:  # pragma: no cover - bounds are checked up front
             ok, message = False, f"FAILED: the optimum is not a valid vehicle: {err}"
-    p_after = problem.parameters(last) if finite else problem.p0
-    reports = _reports(problem, p_after, grids) if finite else []
+    p_after = problem.parameters(last, inst.p0) if finite else inst.p0
+    reports = _reports(problem, p_after, grids, inst) if finite else []
     if ok:                        # re-evaluated, every constraint must hold
         worst = max(reports, default=None,
                     key=lambda c: c.violation / max(abs(b) for b in (c.lower, c.upper)
@@ -423,29 +526,32 @@ def _result(problem: DesignProblem, nlp: Any, sol: dict[str, Any], ok: bool, sta
                            f"{worst.name!r} = {worst.value:.6g} {worst.unit} violates its bound "
                            f"by {worst.violation:.3g} (> {FEASIBILITY_RTOL:g} relative). No "
                            "optimised design is returned.")
-    before = _metrics(problem, problem.p0, nlp.param_values)
+    default_grids = {k: v for k, v in nlp.param_values.items() if k in grids}
+    before = _metrics(problem, inst.p0, default_grids)
     after = _metrics(problem, p_after, grids) if finite else {}
     fine = _metrics(problem, p_after, grids, fine=True, factor=factor) if finite else {}
-    peak_checks = _check_peaks(problem, _band_peaks(problem), x, grids, factor) if finite \
-        else {}
+    peak_checks = _check_peaks(problem, _band_peaks(problem), x, grids, factor, inst) \
+        if finite else {}
     for key, pc in peak_checks.items():       # the continuous maximum, not the fine grid's
         m = _band_peaks(problem)[key]
         fine[m.name] = max(fine.get(m.name, 0.0), pc.refined_peak)
-    ab, ac = _active(problem, nlp, x, g, lam_x, lam_g) if finite else ([], [])
-    fun = float(sol["f"]) * nlp.fun_scale
+    ab, ac = _active(problem, nlp, inst, x, g, lam_x, lam_g) if finite else ([], [])
+    fun = float(sol["f"]) * inst.fun_scale
     if cinfo:
         message += (f" Compiled NLP {'loaded from the cache' if cinfo.get('cached') else 'built'}"
                     f" ({cinfo['path']}).")
     return OptimizationResult(
         x=last if ok else {}, x_before={b.var.label: b.baseline for b in problem.bound},
-        fun=fun, objective_before=_objective(problem, before),
-        objective_after=_objective(problem, after) if after else math.nan,
-        objective_fine=_objective(problem, fine) if fine else math.nan,
+        fun=fun, objective_before=_objective(problem, before, inst),
+        objective_after=_objective(problem, after, inst) if after else math.nan,
+        objective_fine=_objective(problem, fine, inst) if fine else math.nan,
         success=ok, status=status, message=message, nit=nit, wall_time=wall,
         build_time=build_time, solve_time=solve_time,
         constraints=reports,
-        constraints_before=_reports(problem, problem.p0, nlp.param_values),
+        constraints_before=_reports(problem, inst.p0, default_grids, inst),
         active_bounds=ab, active_constraints=ac, vehicle=vehicle,
-        vehicle_before=problem.vehicle, last_iterate=last, peak_checks=peak_checks,
+        vehicle_before=inst.vehicle, last_iterate=last, peak_checks=peak_checks,
         refinements=refinements, metrics_before=before, metrics_after=after, problem=problem,
-        solution={"x": x, "g": g, "lam_x": lam_x, "lam_g": lam_g}, grids=grids, jit=jit)
+        solution={"x": x, "g": g, "lam_x": lam_x, "lam_g": lam_g, "lam_p": lam_p},
+        grids=grids, jit=jit, options=dict(opts), fixed=dict(inst.fixed),
+        limits=dict(inst.limits), x_names=list(nlp.x_names), g_names=list(nlp.g_names))

@@ -9,11 +9,11 @@ from typing import Any
 import numpy as np
 
 from .constraints import Constraint, ReportEntry
-from .design import DesignProblem
+from .design import DesignProblem, NLPInstance
 from .objectives import PeakCheck
-from .params import Vehicle
+from .params import Vehicle, flatten
 
-__all__ = ["Active", "OptimizationResult"]
+__all__ = ["Active", "OptimizationResult", "before_after_table"]
 
 
 @dataclass(frozen=True)
@@ -92,6 +92,21 @@ class OptimizationResult:
         How many times grid points were moved onto missed peaks.
     metrics_before, metrics_after : dict
         Every objective and constraint metric before and after [their units].
+    options : dict
+        The IPOPT options actually used (defaults, warm-start options and the
+        user's, merged; names without the ``"ipopt."`` prefix).
+    fixed : dict
+        Run-time overrides of non-design parameters, ``{parameter name: value}``
+        [SI] (``{}`` if none): ``solve(problem, fixed=...)``.
+    limits : dict
+        Effective limit of every :class:`~mountopt.constraints.Constraint`, by
+        label: the upper (``at_most``) or lower (``at_least``) bound [metric
+        unit]; for a relative constraint the multiple r of the baseline,
+        bound = r·baseline (``not_worse_than(m, 0.05)``: 1.05). A
+        two-sided constraint has ``"label.lower"`` and ``"label.upper"``.
+    x_names, g_names : list of str
+        Names of the NLP variables (design, epigraph t, auxiliary) and rows:
+        the structure a warm start must match.
     """
 
     x: dict[str, float]
@@ -122,52 +137,35 @@ class OptimizationResult:
     solution: dict[str, np.ndarray] = field(repr=False)
     grids: dict[str, np.ndarray] = field(repr=False)
     jit: bool = False
+    options: dict[str, Any] = field(default_factory=dict)
+    fixed: dict[str, float] = field(default_factory=dict)
+    limits: dict[str, float] = field(default_factory=dict)
+    x_names: list[str] = field(default_factory=list, repr=False)
+    g_names: list[str] = field(default_factory=list, repr=False)
+
+    # ---------------------------------------------------------------- run-time variant
+    def instance(self) -> NLPInstance:
+        """The NLP numbers of this solve (:meth:`DesignProblem.instance` of
+        :attr:`fixed` and :attr:`limits`), computed once and cached (not pickled)."""
+        inst = self.__dict__.get("_instance")
+        if inst is None:
+            inst = self.problem.instance(self.fixed, self.limits)
+            self.__dict__["_instance"] = inst
+        return inst
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state.pop("_instance", None)
+        return state
 
     # ---------------------------------------------------------------- display
     def table(self) -> str:
         """A before/after table of the objective, the design and the constraints."""
-        lines = [f"{self.problem.name}: {'SUCCESS' if self.success else 'FAILED'} "
-                 f"({self.status}, {self.nit} iterations, {self.wall_time:.2f} s)",
-                 f"  {self.message}", ""]
-        w = max([len(k) for k in (*self.x_before, *[c.name for c in self.constraints])]
-                + [len("objective: " + t["metric"].name) for t in self.problem.nlp().terms]
-                + [10])
-        row = f"  {{:<{w}}} {{:>13}} {{:>13}} {{:>9}}  {{}}"
-        lines.append(row.format("quantity", "before", "after", "change", "bounds / unit"))
-        lines.append("  " + "-" * (w + 52))
-
-        def change(a: float, b: float) -> str:
-            return f"{100 * (b / a - 1):+.1f} %" if a not in (0.0,) and math.isfinite(a) else ""
-
-        for t in self.problem.nlp().terms:
-            k = t["metric"].name
-            a, m = self.metrics_before[k], self.metrics_after.get(k, math.nan)
-            lines.append(row.format(f"objective: {k}", f"{a:.5g}", f"{m:.5g}", change(a, m),
-                                    t["metric"].unit))
-        for b in self.problem.bound:
-            k = b.var.label
-            a, v = self.x_before[k], self.x.get(k, self.last_iterate.get(k, math.nan))
-            lines.append(row.format(k, f"{a:.5g}", f"{v:.5g}", change(a, v),
-                                    f"[{b.var.lower:.4g}, {b.var.upper:.4g}]"))
-        before = {c.name: c for c in self.constraints_before}
-        for c in self.constraints:
-            a = before[c.name].value if c.name in before else math.nan
-            lo = "" if c.lower is None else f"{c.lower:.4g} <= "
-            hi = "" if c.upper is None else f" <= {c.upper:.4g}"
-            lines.append(row.format(c.name, f"{a:.5g}", f"{c.value:.5g}", change(a, c.value),
-                                    f"{lo}x{hi} {c.unit}"))
-        if self.active_bounds or self.active_constraints:
-            lines += ["", "  active (multiplier on the scaled NLP; d fun / d bound):"]
-            for a in [*self.active_bounds, *self.active_constraints]:
-                lines.append(f"    {a.name:<{w}} {a.side:<5} at {a.bound:.5g}: "
-                             f"multiplier {a.multiplier:+.3e}, sensitivity {a.sensitivity:+.4g}")
-        for k, freqs in self.epigraph_active().items():
-            lines.append(f"  {k}: epigraph active at {', '.join(f'{f:.1f}' for f in freqs)} Hz")
-        for k, pc in self.peak_checks.items():
-            lines.append(f"  {k}: grid peak {pc.grid_peak:.6g}, fine grid {pc.fine_peak:.6g}, "
-                         f"local search {pc.refined_peak:.6g} at {pc.f_peak:.1f} Hz "
-                         f"(excess {100 * pc.excess:+.3f} %)")
-        return "\n".join(lines)
+        return before_after_table(
+            self, self.problem.name,
+            [(t["metric"].name, t["metric"].unit) for t in self.problem.nlp().terms],
+            [(b.var.label, b.var.lower, b.var.upper) for b in self.problem.bound],
+            self.epigraph_active())
 
     def __str__(self) -> str:
         return self.table()
@@ -193,33 +191,76 @@ class OptimizationResult:
         """Overlay before/after curves of every frequency-domain metric (matplotlib).
 
         Returns the array of Axes. The curves are computed here (on grids twice
-        as fine as the optimisation grids) and then drawn.
+        as fine as the optimisation grids) and drawn by
+        :func:`mountopt.plotting.plot_before_after`.
         """
         metrics = [m for _, m in self.problem.terms] + [
             c.metric for c in self.problem.constraints if isinstance(c, Constraint)]
-        p_before = self.problem.p0
-        p_after = self.problem.parameters(self.x if self.x else self.last_iterate)
+        p_before = flatten(self.vehicle_before)[1]
+        p_after = self.problem.parameters(self.x if self.x else self.last_iterate, p_before)
         model = self.problem.model
         curves = []
         for m in metrics:
             c0 = m.curve(model, p_before)
             if c0 is not None:
-                curves.append((m, c0, m.curve(model, p_after)))
-        import matplotlib.pyplot as plt
-        if axes is None:
-            _, axes = plt.subplots(len(curves) or 1, 1, figsize=(7.5, 3.6 * max(1, len(curves))),
-                                   squeeze=False)
-            axes = axes[:, 0]
-        axes = np.atleast_1d(axes)
-        for ax, (m, (f0, y0, lab, xscale), (f1, y1, _, _)) in zip(axes, curves):
-            ax.plot(f0, y0, label="before", color="0.4")
-            ax.plot(f1, y1, label="after" if self.success else "after (FAILED)",
-                    color="C3" if self.success else "C1")
-            ax.set_yscale("log")
-            ax.set_xscale(xscale)
-            ax.set_xlabel("frequency [Hz]")
-            ax.set_ylabel(lab)
-            ax.set_title(m.name)
-            ax.grid(True, which="both", alpha=0.3)
-            ax.legend()
-        return axes
+                curves.append((m.name, c0, m.curve(model, p_after)))
+        from .plotting import plot_before_after
+        return plot_before_after(curves, axes=axes, success=self.success)
+
+
+def before_after_table(r: Any, name: str, terms: list[tuple[str, str]],
+                       variables: list[tuple[str, float, float]],
+                       epigraph: dict[str, list[float]]) -> str:
+    """The before/after table of an optimisation result (live or archived).
+
+    Parameters
+    ----------
+    r : OptimizationResult or mountopt.archive.SavedResult
+        Gives success, status, nit, wall_time, message, the designs, the
+        constraint reports, the active sets, the metrics and the peak checks.
+    name : str
+        The problem's name.
+    terms : list of (metric name, unit)
+        The objective's metrics.
+    variables : list of (name, lower, upper)
+    epigraph : dict
+        Active epigraph frequencies [Hz] by term.
+    """
+    lines = [f"{name}: {'SUCCESS' if r.success else 'FAILED'} "
+             f"({r.status}, {r.nit} iterations, {r.wall_time:.2f} s)",
+             f"  {r.message}", ""]
+    w = max([len(k) for k in (*r.x_before, *[c.name for c in r.constraints])]
+            + [len("objective: " + k) for k, _ in terms] + [10])
+    row = f"  {{:<{w}}} {{:>13}} {{:>13}} {{:>9}}  {{}}"
+    lines.append(row.format("quantity", "before", "after", "change", "bounds / unit"))
+    lines.append("  " + "-" * (w + 52))
+
+    def change(a: float, b: float) -> str:
+        return f"{100 * (b / a - 1):+.1f} %" if a not in (0.0,) and math.isfinite(a) else ""
+
+    for k, unit in terms:
+        a, m = r.metrics_before[k], r.metrics_after.get(k, math.nan)
+        lines.append(row.format(f"objective: {k}", f"{a:.5g}", f"{m:.5g}", change(a, m), unit))
+    for k, lo_, hi_ in variables:
+        a, v = r.x_before[k], r.x.get(k, r.last_iterate.get(k, math.nan))
+        lines.append(row.format(k, f"{a:.5g}", f"{v:.5g}", change(a, v),
+                                f"[{lo_:.4g}, {hi_:.4g}]"))
+    before = {c.name: c for c in r.constraints_before}
+    for c in r.constraints:
+        a = before[c.name].value if c.name in before else math.nan
+        lo = "" if c.lower is None else f"{c.lower:.4g} <= "
+        hi = "" if c.upper is None else f" <= {c.upper:.4g}"
+        lines.append(row.format(c.name, f"{a:.5g}", f"{c.value:.5g}", change(a, c.value),
+                                f"{lo}x{hi} {c.unit}"))
+    if r.active_bounds or r.active_constraints:
+        lines += ["", "  active (multiplier on the scaled NLP; d fun / d bound):"]
+        for a in [*r.active_bounds, *r.active_constraints]:
+            lines.append(f"    {a.name:<{w}} {a.side:<5} at {a.bound:.5g}: "
+                         f"multiplier {a.multiplier:+.3e}, sensitivity {a.sensitivity:+.4g}")
+    for k, freqs in epigraph.items():
+        lines.append(f"  {k}: epigraph active at {', '.join(f'{f:.1f}' for f in freqs)} Hz")
+    for k, pc in r.peak_checks.items():
+        lines.append(f"  {k}: grid peak {pc.grid_peak:.6g}, fine grid {pc.fine_peak:.6g}, "
+                     f"local search {pc.refined_peak:.6g} at {pc.f_peak:.1f} Hz "
+                     f"(excess {100 * pc.excess:+.3f} %)")
+    return "\n".join(lines)
