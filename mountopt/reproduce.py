@@ -109,8 +109,6 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     -------
     ReproduceResult
     """
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from .plotting import plot_transmitted_force

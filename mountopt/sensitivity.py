@@ -22,7 +22,8 @@ ranked together. It is undefined for a parameter whose value is 0 (e.g. a
 frame attachment at y = 0); there the plain derivative dJ/dp is reported and
 the elasticity is NaN.
 
-Matplotlib is imported only inside the plotting functions.
+The drawings live in :mod:`mountopt.plotting` (matplotlib imported lazily there);
+:func:`plot_frequency_sensitivity` is re-exported from it.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ from . import comfort
 from . import road as road_mod
 from .model import DOFS, PlanarModel
 from .params import ParameterError
+from .plotting import plot_frequency_sensitivity, plot_tornado
 
 __all__ = [
     "Metric",
@@ -371,21 +373,10 @@ class SensitivityResult:
     def plot(self, ax: Any = None, n: int = 12) -> Any:
         """Tornado chart of the ``n`` largest |elasticities| (parameters of value 0 omitted).
 
-        Returns the matplotlib Axes.
+        Returns the matplotlib Axes; see :func:`mountopt.plotting.plot_tornado`.
         """
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(6.0, 0.35 * n + 1.2))
-        ok = [i for i in range(len(self.names)) if not math.isnan(self.elasticity[i])][:n]
-        e = self.elasticity[ok][::-1]
-        labels = [self.names[i] for i in ok][::-1]
-        ax.barh(np.arange(len(ok)), e, color=["tab:red" if x > 0 else "tab:blue" for x in e])
-        ax.set_yticks(np.arange(len(ok)), labels)
-        ax.axvline(0.0, color="k", lw=0.8)
-        ax.set_xlabel("elasticity ∂ln J / ∂ln p [-]")
-        ax.set_title(f"{self.metric} = {self.value:.4g} {self.unit}")
-        return ax
+        return plot_tornado(self.names, self.elasticity, ax=ax, n=n,
+                            title=f"{self.metric} = {self.value:.4g} {self.unit}")
 
     def fd_derivatives(self, rel_step: float = 1e-6, n: int | None = None) -> np.ndarray:
         """Central finite-difference dJ/dp of the ``n`` top-ranked entries (``None``: all).
@@ -559,46 +550,3 @@ def frequency_sensitivity(model: PlanarModel, dof_or_force: str,
     Jm = np.asarray(jac(pv[sel]), dtype=float).reshape(f.size, len(sel))
     return Jm * pv[sel][None, :]
 
-
-def plot_frequency_sensitivity(f_hz: Any, sensitivity: Any, names: Sequence[str],
-                               ax: Any = None, n: int | None = 8, **kwargs: Any) -> Any:
-    """Lines of ∂ln|H|/∂ln p over frequency (log x), one per parameter.
-
-    Parameters
-    ----------
-    f_hz : array_like
-        Frequencies [Hz] (rows of ``sensitivity``).
-    sensitivity : array_like
-        (n_f, n_params) from :func:`frequency_sensitivity`.
-    names : sequence of str
-        Parameter names (columns).
-    ax : matplotlib Axes, optional
-        Axes to draw in (a new figure otherwise).
-    n : int or None
-        Draw the ``n`` parameters of largest max |elasticity| (``None``: all).
-    **kwargs
-        Passed to ``ax.semilogx``.
-
-    Returns
-    -------
-    matplotlib Axes
-    """
-    import matplotlib.pyplot as plt
-
-    f = np.asarray(f_hz, dtype=float).ravel()
-    S = np.asarray(sensitivity, dtype=float)
-    if S.shape != (f.size, len(names)):
-        raise ParameterError(f"sensitivity must have shape (n_f, n_params) = "
-                             f"({f.size}, {len(names)}); got {S.shape}.")
-    if ax is None:
-        _, ax = plt.subplots()
-    order = np.argsort(-np.nanmax(np.abs(S), axis=0))
-    if n is not None:
-        order = order[:n]
-    for j in order:
-        ax.semilogx(f, S[:, j], label=names[j], **kwargs)
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("∂ln|H| / ∂ln p [-]")
-    ax.legend(fontsize="small")
-    return ax

@@ -32,6 +32,7 @@ import numpy as np
 
 from .model import EXCITATIONS, PlanarModel
 from .params import ParameterError, Vehicle
+from .plotting import plot_convergence, plot_order
 
 __all__ = ["METRICS", "ConvergenceResult", "OrderResult", "convergence",
            "convergence_order", "n_sequence", "relative_deviation", "plot_convergence",
@@ -186,6 +187,14 @@ class ConvergenceResult:
     speed: float
     n_converged: int | None
     rod_time: float = float("nan")
+
+    def to_frame(self) -> Any:
+        """One row per N: change and error against the rod [relative], time [s]
+        (save with :func:`mountopt.archive.save_table`)."""
+        import pandas as pd
+        return pd.DataFrame({"N": self.n, "change": self.change, "error_vs_rod": self.error,
+                             "time_s": self.time,
+                             "converged": [int(k) == self.n_converged for k in self.n]})
 
     @property
     def converged(self) -> bool:
@@ -510,65 +519,3 @@ def convergence_order(model_or_vehicle: PlanarModel | Vehicle,
                                                                    float(f[-1])),
                        excitation=excitation, metric=metric)
 
-
-def plot_convergence(result: ConvergenceResult, ax: Any = None) -> Any:
-    """Plot change and error against the rod over N (log-log), with the criterion.
-
-    Parameters
-    ----------
-    result : ConvergenceResult
-        From :func:`convergence`.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw in; a new figure if None.
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-    """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots()
-    n = result.n
-    ok = np.isfinite(result.change)
-    ax.loglog(n[ok], 100 * result.change[ok], "o-", label="change from previous N")
-    if np.isfinite(result.error).any():
-        ax.loglog(n, 100 * result.error, "s-", label="error vs rod (exact)")
-    ax.axhline(100 * result.criterion, color="k", ls="--", lw=1, label="criterion")
-    if result.n_converged is not None:
-        ax.axvline(result.n_converged, color="C2", ls=":", lw=1,
-                   label=f"accepted N = {result.n_converged}")
-    ax.set_xlabel("number of chain masses N per mount")
-    ax.set_ylabel(f"|F_T| deviation, {result.metric} [%]")
-    ax.set_title(f"{result.excitation}, {result.band[0]:g}-{result.band[1]:g} Hz")
-    ax.legend()
-    return ax
-
-
-def plot_order(result: OrderResult, ax: Any = None) -> Any:
-    """Plot the chain's error against the rod over N (log-log), with slopes 1 and 2.
-
-    Parameters
-    ----------
-    result : OrderResult
-        From :func:`convergence_order`.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw in; a new figure if None.
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-    """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots()
-    n = result.n.astype(float)
-    e = 100 * result.error
-    ax.loglog(n, e, "o-", label=f"chain vs rod (p = {result.order:.2f})")
-    for p, ls in ((1, ":"), (2, "--")):
-        ax.loglog(n, e[0] * (n / n[0]) ** (-p), "k" + ls, lw=1, label=f"N^-{p}")
-    ax.set_xlabel("number of chain masses N per mount")
-    ax.set_ylabel(f"|F_T| error vs rod, {result.metric} [%]")
-    ax.legend()
-    return ax
