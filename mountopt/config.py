@@ -35,6 +35,13 @@ beside ``[vehicle]``); inside ``[vehicle]`` every key must be known.
 
 Every error is a :class:`ConfigError` that names the key path
 (``vehicle.mounts[1].material.E0``) and, when it can be found, the line.
+
+Besides its public API (``__all__``), the module lends its TOML-with-units
+machinery to :mod:`mountopt.problem_file` (package-internal, not in ``__all__``):
+:func:`parse_toml`, :class:`TableReader`, :func:`find_line`, :func:`to_si`,
+:class:`QuantityError`, :func:`quantity_str`, :func:`unit_registry` and the
+field-unit tables ``VEHICLE_UNITS``, ``MOUNT_UNITS``, ``POINT_UNITS``,
+``MATERIAL_UNITS`` (field -> (SI unit, unit written)).
 """
 
 from __future__ import annotations
@@ -57,7 +64,7 @@ __all__ = ["ConfigError", "load_vehicle", "loads_vehicle", "dump_vehicle", "save
            "preset_path"]
 
 # field -> (SI unit, unit written by dump_vehicle); "" means dimensionless (plain number).
-_VEHICLE_UNITS: dict[str, tuple[str, str]] = {
+VEHICLE_UNITS: dict[str, tuple[str, str]] = {
     "p": ("m", "m"), "b": ("m", "m"),
     "m": ("kg", "kg"), "I": ("kg*m^2", "kg*m^2"),
     "m_f": ("kg", "kg"), "m_r": ("kg", "kg"), "m_p": ("kg", "kg"),
@@ -70,11 +77,11 @@ _VEHICLE_UNITS: dict[str, tuple[str, str]] = {
     "phi": ("rad", "deg"),
     "k_sa": ("N/m", "N/m"),
 }
-_MOUNT_UNITS: dict[str, tuple[str, str]] = {
+MOUNT_UNITS: dict[str, tuple[str, str]] = {
     "angle": ("rad", "deg"), "D": ("m", "mm"), "h": ("m", "mm"),
 }
-_POINT_UNITS: dict[str, tuple[str, str]] = {"x": ("m", "mm"), "y": ("m", "mm")}
-_MATERIAL_UNITS: dict[str, tuple[str, str]] = {
+POINT_UNITS: dict[str, tuple[str, str]] = {"x": ("m", "mm"), "y": ("m", "mm")}
+MATERIAL_UNITS: dict[str, tuple[str, str]] = {
     "E0": ("Pa", "MPa"), "E_alpha": ("Pa", "MPa"), "E_beta": ("Pa", "MPa"),
     "tau": ("s", "s"), "alpha": ("", ""), "beta": ("", ""), "rho": ("kg/m^3", "kg/m^3"),
 }
@@ -106,7 +113,7 @@ class ConfigError(ParameterError):
 
 
 @functools.lru_cache(maxsize=1)
-def _ureg() -> Any:
+def unit_registry() -> Any:
     """The module's pint UnitRegistry, created on first use (~0.5 s)."""
     import pint
 
@@ -115,24 +122,33 @@ def _ureg() -> Any:
 
 # --------------------------------------------------------------------------- reading
 
-class _Reader:
+class TableReader:
     """Walks the parsed TOML document, keeping the source text to find lines."""
 
     def __init__(self, text: str, path: str | None) -> None:
         self.text, self.path = text, path
 
     def error(self, key: str, message: str) -> ConfigError:
-        return ConfigError(message, key=key, line=_find_line(self.text, key), path=self.path)
+        return ConfigError(message, key=key, line=find_line(self.text, key), path=self.path)
 
-    def table(self, value: Any, key: str, known: tuple[str, ...] | list[str]) -> dict:
+    def known_keys(self, value: Any, key: str, known: tuple[str, ...] | list[str]) -> dict:
+        """``value``, checked to be a table whose keys are all in ``known``.
+
+        ``key`` is the table's key path (``""`` for the top level of the document).
+        """
         if not isinstance(value, dict):
             raise self.error(key, f"must be a table; got {value!r}.")
         for k in value:
             if k not in known:
                 close = difflib.get_close_matches(k, known, n=1)
                 hint = f" Did you mean {close[0]!r}?" if close else ""
-                raise self.error(f"{key}.{k}", f"unknown key.{hint} Known keys: "
+                raise self.error(f"{key}.{k}" if key else k, f"unknown key.{hint} Known keys: "
                                  f"{', '.join(known)}.")
+        return value
+
+    def table(self, value: Any, key: str, known: tuple[str, ...] | list[str]) -> dict:
+        """``value``, checked to be a table with exactly the keys ``known``."""
+        self.known_keys(value, key, known)
         for k in known:
             if k not in value:
                 raise self.error(f"{key}.{k}", f"missing field ({_example(k)}).")
@@ -141,8 +157,8 @@ class _Reader:
     def quantity(self, table: dict, name: str, key: str, si: str) -> float:
         key = f"{key}.{name}"
         try:
-            return _to_si(table[name], si)
-        except _QuantityError as err:
+            return to_si(table[name], si)
+        except QuantityError as err:
             raise self.error(key, str(err)) from None
 
     def scalars(self, table: dict, units: dict[str, tuple[str, str]], key: str) -> dict:
@@ -160,55 +176,55 @@ class _Reader:
                 raise self.error(k, "unknown table; did you mean 'vehicle'?")
         if "vehicle" not in doc:
             raise self.error("vehicle", "missing [vehicle] table.")
-        veh = self.table(doc["vehicle"], "vehicle", [*_VEHICLE_UNITS, "mounts"])
+        veh = self.table(doc["vehicle"], "vehicle", [*VEHICLE_UNITS, "mounts"])
         raw = veh["mounts"]
         if not isinstance(raw, list):
             raise self.error("vehicle.mounts", "must be an array of tables "
                              "([[vehicle.mounts]]).")
         mounts = tuple(self.mount(m, f"vehicle.mounts[{i}]") for i, m in enumerate(raw))
         return self.validated("vehicle", Vehicle, mounts=mounts,
-                              **self.scalars(veh, _VEHICLE_UNITS, "vehicle"))
+                              **self.scalars(veh, VEHICLE_UNITS, "vehicle"))
 
     def mount(self, raw: Any, key: str) -> Mount:
         mt = self.table(raw, key, _MOUNT_KEYS)
         points = {}
         for side in ("on_powertrain", "on_frame"):
-            pt = self.table(mt[side], f"{key}.{side}", list(_POINT_UNITS))
+            pt = self.table(mt[side], f"{key}.{side}", list(POINT_UNITS))
             points[side] = self.validated(f"{key}.{side}", Point,
-                                          **self.scalars(pt, _POINT_UNITS, f"{key}.{side}"))
-        mat = self.table(mt["material"], f"{key}.material", list(_MATERIAL_UNITS))
+                                          **self.scalars(pt, POINT_UNITS, f"{key}.{side}"))
+        mat = self.table(mt["material"], f"{key}.material", list(MATERIAL_UNITS))
         material = self.validated(f"{key}.material", Material,
-                                  **self.scalars(mat, _MATERIAL_UNITS, f"{key}.material"))
+                                  **self.scalars(mat, MATERIAL_UNITS, f"{key}.material"))
         return self.validated(key, Mount, name=mt["name"], material=material, **points,
-                              **self.scalars(mt, _MOUNT_UNITS, key))
+                              **self.scalars(mt, MOUNT_UNITS, key))
 
 
-class _QuantityError(Exception):
-    pass
+class QuantityError(Exception):
+    """A value is not a quantity of the field's unit (the message says why, without key)."""
 
 
-def _to_si(value: Any, si: str) -> float:
+def to_si(value: Any, si: str) -> float:
     """Convert a TOML value (quantity string or plain SI number) to a float in ``si``."""
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise _QuantityError(f"must be a quantity string such as {_example_value(si)!r} or "
-                             f"a plain number in SI [{si or 'dimensionless'}]; got {value!r}.")
+        raise QuantityError(f"must be a quantity string such as {_example_value(si)!r} or "
+                            f"a plain number in SI [{si or 'dimensionless'}]; got {value!r}.")
     if not isinstance(value, str):
         return float(value)
-    ureg = _ureg()
+    ureg = unit_registry()
     if not value.strip():
-        raise _QuantityError(f"empty quantity string; expected e.g. {_example_value(si)!r}.")
+        raise QuantityError(f"empty quantity string; expected e.g. {_example_value(si)!r}.")
     try:
         q = ureg.parse_expression(value)
     except Exception as err:  # pint raises many kinds (UndefinedUnitError, tokenizer errors)
         detail = f" ({err})" if str(err) else ""
-        raise _QuantityError(f"cannot parse quantity {value!r}{detail}; expected e.g. "
-                             f"{_example_value(si)!r}.") from None
+        raise QuantityError(f"cannot parse quantity {value!r}{detail}; expected e.g. "
+                            f"{_example_value(si)!r}.") from None
     if not isinstance(q, ureg.Quantity):
         q = ureg.Quantity(q)
     try:
         mag = q.to(si or "dimensionless").magnitude
     except Exception:  # DimensionalityError, or an offset unit
-        raise _QuantityError(
+        raise QuantityError(
             f"{value!r} has dimension {q.dimensionality}, but this field is in "
             f"[{si or 'dimensionless'}] with dimension "
             f"{ureg.Quantity(1, si or 'dimensionless').dimensionality}; "
@@ -216,17 +232,17 @@ def _to_si(value: Any, si: str) -> float:
     try:
         return float(mag)
     except (TypeError, ValueError):
-        raise _QuantityError(f"{value!r} is not a real number.") from None
+        raise QuantityError(f"{value!r} is not a real number.") from None
 
 
 def _example_value(si: str) -> str:
     return {"m": "40 mm", "kg": "200 kg", "kg*m^2": "38 kg*m^2", "N/m": "15 kN/m",
             "N*s/m": "1.0 kN*s/m", "rad": "10 deg", "Pa": "5.5 MPa", "s": "1e-9 s",
-            "kg/m^3": "1100 kg/m^3", "": "0.1"}[si]
+            "kg/m^3": "1100 kg/m^3", "": "0.1"}.get(si, f"1 {si}")
 
 
 def _example(field: str) -> str:
-    for units in (_VEHICLE_UNITS, _MOUNT_UNITS, _POINT_UNITS, _MATERIAL_UNITS):
+    for units in (VEHICLE_UNITS, MOUNT_UNITS, POINT_UNITS, MATERIAL_UNITS):
         if field in units:
             si = units[field][0]
             return f"e.g. {field} = {_example_value(si)!r}, in [{si or 'dimensionless'}]"
@@ -254,7 +270,7 @@ _HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]*?)\s*\]")
 _PART = re.compile(r"([^.\[]+)(?:\[(\d+)\])?")
 
 
-def _find_line(text: str, key: str) -> int | None:
+def find_line(text: str, key: str) -> int | None:
     """1-based line of a key path such as ``vehicle.mounts[1].material.E0`` (a scan)."""
     lines = [ln.split("#", 1)[0] for ln in text.splitlines()]
     lo, hi, found, prefix = 0, len(lines), None, ""
@@ -297,13 +313,17 @@ def loads_vehicle(text: str, *, path: str | None = None) -> Vehicle:
         unknown key, an unparseable quantity, a wrong unit dimension, or a
         value the dataclasses reject.
     """
+    return TableReader(text, path).vehicle(parse_toml(text, path))
+
+
+def parse_toml(text: str, path: str | None = None) -> dict[str, Any]:
+    """The parsed TOML document; a syntax error is a :class:`ConfigError` with its line."""
     try:
-        doc = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         m = re.search(r"line (\d+)", str(err))
         raise ConfigError(f"invalid TOML: {err}", line=int(m.group(1)) if m else None,
                           path=path) from None
-    return _Reader(text, path).vehicle(doc)
 
 
 def load_vehicle(path: str | Path) -> Vehicle:
@@ -336,28 +356,28 @@ def _fmt(x: float) -> str:
     return f"{sign}{mant[0]}{'.' + mant[1:] if len(mant) > 1 else ''}e{zeros + len(mant) - 1}"
 
 
-def _quantity_str(value: float, si: str, unit: str) -> str:
+def quantity_str(value: float, si: str, unit: str) -> str:
     """TOML text of ``value`` [si], in ``unit`` when that reads back exactly."""
     value = float(value)
     if not si:
         return repr(value)
     if unit != si:
-        scale = float(_ureg().Quantity(1.0, unit).to(si).magnitude)
+        scale = float(unit_registry().Quantity(1.0, unit).to(si).magnitude)
         d = value / scale
         for cand in (d, math.nextafter(d, math.inf), math.nextafter(d, -math.inf)):
             s = f"{_fmt(cand)} {unit}"
-            if _to_si(s, si) == value:
+            if to_si(s, si) == value:
                 return f'"{s}"'
     s = f"{_fmt(value)} {si}"
-    return f'"{s}"' if _to_si(s, si) == value else repr(value)
+    return f'"{s}"' if to_si(s, si) == value else repr(value)
 
 
 def _lines(obj: Any, units: dict[str, tuple[str, str]]) -> list[str]:
-    return [f"{f} = {_quantity_str(getattr(obj, f), si, u)}" for f, (si, u) in units.items()]
+    return [f"{f} = {quantity_str(getattr(obj, f), si, u)}" for f, (si, u) in units.items()]
 
 
 def _point(pt: Point) -> str:
-    return "{ " + ", ".join(_lines(pt, _POINT_UNITS)) + " }"
+    return "{ " + ", ".join(_lines(pt, POINT_UNITS)) + " }"
 
 
 def dump_vehicle(vehicle: Vehicle) -> str:
@@ -368,16 +388,16 @@ def dump_vehicle(vehicle: Vehicle) -> str:
     unit is written in SI instead.
     """
     out = ["# mountopt vehicle file: quantities are strings with units (plain numbers are SI).",
-           "", "[vehicle]", *_lines(vehicle, _VEHICLE_UNITS)]
+           "", "[vehicle]", *_lines(vehicle, VEHICLE_UNITS)]
     for mt in vehicle.mounts:
         name = mt.name.replace("\\", "\\\\").replace('"', '\\"')
         out += ["", "[[vehicle.mounts]]", f'name = "{name}"',
-                f"angle = {_quantity_str(mt.angle, *_MOUNT_UNITS['angle'])}",
+                f"angle = {quantity_str(mt.angle, *MOUNT_UNITS['angle'])}",
                 f"on_powertrain = {_point(mt.on_powertrain)}",
                 f"on_frame = {_point(mt.on_frame)}",
-                f"D = {_quantity_str(mt.D, *_MOUNT_UNITS['D'])}",
-                f"h = {_quantity_str(mt.h, *_MOUNT_UNITS['h'])}",
-                "", "[vehicle.mounts.material]", *_lines(mt.material, _MATERIAL_UNITS)]
+                f"D = {quantity_str(mt.D, *MOUNT_UNITS['D'])}",
+                f"h = {quantity_str(mt.h, *MOUNT_UNITS['h'])}",
+                "", "[vehicle.mounts.material]", *_lines(mt.material, MATERIAL_UNITS)]
     return "\n".join(out) + "\n"
 
 

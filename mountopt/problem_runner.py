@@ -1,4 +1,9 @@
-"""Helpers of the runnable problems (``problems/``) and of ``mountopt optimize NAME``."""
+"""Helpers of the runnable problems (``problems/``) and of ``mountopt optimize NAME``.
+
+``NAME`` is a problem module of ``mountopt.problems`` (``hf_force``), or a
+problem file (:mod:`mountopt.problem_file`): a path, or the name of a file
+shipped in ``mountopt.problems`` (``hf_force.toml``).
+"""
 
 from __future__ import annotations
 
@@ -12,7 +17,8 @@ import numpy as np
 from .kkt import KKTReport, kkt_check
 from .result import OptimizationResult
 
-__all__ = ["load_problem", "available_problems", "run_problem", "problem_arguments",
+__all__ = ["load_problem", "available_problems", "run_problem", "run_problem_file",
+           "is_problem_file", "find_problem_file", "problem_arguments", "vehicle_argument",
            "default_jit", "report_and_plot"]
 
 
@@ -56,8 +62,79 @@ def available_problems() -> list[str]:
 
 
 def run_problem(name: str, argv: Sequence[str] | None = None) -> int:
-    """Run problem ``name`` (``mountopt optimize NAME [options]``); returns the exit code."""
+    """Run problem ``name`` (``mountopt optimize NAME [options]``); returns the exit code.
+
+    A name ending in ``.toml``, or an existing path, is a problem file
+    (:func:`run_problem_file`); otherwise the module ``mountopt.problems.<name>``.
+    """
+    if is_problem_file(name):
+        return run_problem_file(name, argv)
     return int(load_problem(name).main(argv) or 0)
+
+
+def is_problem_file(name: str) -> bool:
+    """Whether ``mountopt optimize NAME`` means a problem file (``*.toml`` or a path)."""
+    return str(name).endswith(".toml") or os.path.exists(name)
+
+
+def find_problem_file(name: str) -> str:
+    """The path of problem file ``name``: an existing path, or a file shipped in
+    ``mountopt.problems`` by its name (``"hf_force.toml"``); FileNotFoundError otherwise."""
+    from .problem_file import shipped_problem_files
+    if os.path.exists(name):
+        return name
+    shipped = shipped_problem_files()
+    if os.path.basename(name) == name and name[:-len(".toml")] in shipped:
+        return str(shipped[name[:-len(".toml")]])
+    raise FileNotFoundError(f"no problem file {name!r} (shipped problem files: "
+                            f"{sorted(f + '.toml' for f in shipped)}).")
+
+
+def run_problem_file(path: str, argv: Sequence[str] | None = None) -> int:
+    """``mountopt optimize FILE.toml [--out DIR] [--quiet] [--jit/--no-jit] [--max-iter N]
+    [--vehicle FILE]``.
+
+    Solves the problem file, prints the before/after table and the KKT check,
+    and with ``--out`` writes ``result.json`` (:func:`mountopt.archive.save_result`)
+    and the plots there. Returns 0 on success, 1 if the solve failed; a
+    malformed file raises :class:`~mountopt.config.ConfigError` (a ValueError).
+    """
+    import argparse
+
+    from .archive import save_result
+    from .problem_file import load_problem_file
+    ap = argparse.ArgumentParser(prog=f"mountopt optimize {path}",
+                                 description="Solve a mount design problem file.")
+    ap.add_argument("--out", default=None, help="directory for result.json and the plots")
+    ap.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
+    ap.add_argument("--jit", dest="jit", action="store_true", default=None,
+                    help="compile the NLP with gcc (default: the file's solver.jit)")
+    ap.add_argument("--no-jit", dest="jit", action="store_false", help="interpreted CasADi")
+    ap.add_argument("--max-iter", type=int, default=None, help="IPOPT max_iter")
+    ap.add_argument("--vehicle", default=None, metavar="FILE.toml",
+                    help="solve on this vehicle file instead of the problem file's vehicle")
+    args = ap.parse_args(argv)
+    spec = load_problem_file(find_problem_file(path))
+    if args.vehicle:
+        import dataclasses
+
+        from .config import load_vehicle
+        spec = dataclasses.replace(spec, problem=dataclasses.replace(
+            spec.problem, vehicle=load_vehicle(args.vehicle)))
+    overrides: dict[str, Any] = {}
+    if args.quiet:
+        overrides["quiet"] = True
+    overrides["jit"] = default_jit(spec.solve_options.get("jit") if args.jit is None
+                                   else args.jit)
+    if args.max_iter is not None:
+        overrides["options"] = {"max_iter": args.max_iter}
+    result = spec.solve(**overrides)
+    stem = "_".join(w for w in re.split(r"[^A-Za-z0-9]+", spec.problem.name) if w) or "design"
+    report_and_plot(result, args.out, stem)
+    if args.out:
+        out = save_result(result, os.path.join(args.out, "result.json"))
+        print(f"  result: {out}")
+    return 0 if result.success else 1
 
 
 def problem_arguments(description: str) -> Any:
@@ -74,7 +151,17 @@ def problem_arguments(description: str) -> Any:
                     help="chain elements N per mount (default 80)")
     ap.add_argument("--n-frequencies", type=int, default=500,
                     help="grid points of the 1-5 kHz band (default 500)")
+    ap.add_argument("--vehicle", default=None, metavar="FILE.toml",
+                    help="vehicle file (default: the paper_2025 preset)")
     return ap
+
+
+def vehicle_argument(args: Any) -> Any:
+    """The Vehicle of ``--vehicle FILE.toml``, or None (the problem's default)."""
+    if getattr(args, "vehicle", None):
+        from .config import load_vehicle
+        return load_vehicle(args.vehicle)
+    return None
 
 
 def default_jit(flag: bool | None) -> bool:
