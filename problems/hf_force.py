@@ -37,6 +37,7 @@ from mountopt.objectives import PeakForce, RideComfort
 from mountopt.optimize import default_jit, problem_arguments, report_and_plot, solve
 from mountopt.params import Vehicle
 from mountopt.presets import paper_2025
+from mountopt.problem_runner import vehicle_argument
 from mountopt.units import MPa, mm
 
 
@@ -87,7 +88,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Solve, print the before/after table and the KKT check, write the plots."""
     args = problem_arguments(__doc__.splitlines()[0]).parse_args(argv)
     options = {} if args.max_iter is None else {"max_iter": args.max_iter}
-    problem = make_problem(n_elements=args.n_elements, n_frequencies=args.n_frequencies)
+    problem = make_problem(vehicle_argument(args), n_elements=args.n_elements,
+                           n_frequencies=args.n_frequencies)
     result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)
     report_and_plot(result, args.out, "hf_force")
     return 0 if result.success else 1
