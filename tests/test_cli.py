@@ -1,0 +1,138 @@
+"""The command line: every command has --help with --vehicle and --out, prints plain
+tables whose numbers are the library's, and fails with one line and status 2."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import mountopt as mo
+from mountopt.cli import build_parser, main
+from mountopt.config import save_vehicle
+from mountopt.constraints import StaticSag
+from mountopt.model import PlanarModel
+from mountopt.sensitivity import elasticities, weighted_rms
+
+COMMANDS = ["reproduce", "frf", "converge", "modes", "optimize", "sensitivity", "sweep",
+            "pareto"]
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_command_has_help_with_vehicle_and_out(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--help"])
+    assert exc.value.code == 0
+    text = capsys.readouterr().out
+    assert "--vehicle" in text and "--out" in text
+
+
+def test_parser_lists_every_command():
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    assert sorted(sub.choices) == sorted(COMMANDS)
+
+
+def test_sweep_prints_and_writes_the_metric(tmp_path, capsys):
+    vehicle = mo.paper_2025()
+    path = tmp_path / "bike.toml"
+    save_vehicle(vehicle, path)
+    rc = main(["sweep", "--axis", "mounts.front_vertical.material.E0=3e6:9e6:3",
+               "--metric", "static_sag", "--mount-model", "spring", "--executor", "serial",
+               "--no-progress", "--vehicle", str(path), "--out", str(tmp_path / "out")])
+    assert rc == 0
+    out = capsys.readouterr().out
+    assert "static_sag" in out and "3 points, 0 failed" in out
+    import pandas as pd
+    df = pd.read_csv(tmp_path / "out" / "sweep.csv")
+    model = PlanarModel(vehicle, mount_model="spring")
+    for E, sag in zip(df["mounts.front_vertical.material.E0"], df["static_sag"]):
+        p = model.parameters({"mounts.front_vertical.material.E0": E})
+        assert sag == pytest.approx(StaticSag().numeric(model, p), rel=1e-12)
+    assert (tmp_path / "out" / "sweep_static_sag.png").stat().st_size > 0
+
+
+def test_sensitivity_table_is_the_library_one(capsys):
+    assert main(["sensitivity", "--metric", "ride_comfort", "--mount-model", "spring",
+                 "--rows", "4", "--fd-check"]) == 0
+    out = capsys.readouterr().out
+    model = PlanarModel(mo.paper_2025(), mount_model="spring")
+    res = elasticities(model, weighted_rms(model, 0.0, road="C", speed=20.0))
+    rows = [line.split() for line in out.splitlines() if line.strip()[:2] in ("1 ", "2 ")]
+    assert rows[0][1] == res.names[0]
+    assert float(rows[0][4]) == pytest.approx(res.elasticity[0], abs=1e-5)
+    assert "finite-difference check" in out and "OK" in out
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["sweep", "--axis", "k_q=1:2:3", "--executor", "serial"], "k_q"),
+    (["sweep", "--axis", "k_f=1:2", "--executor", "serial"], "NAME=START:STOP:N"),
+    (["sweep", "--axis", "k_f=-1,2e4", "--executor", "serial", "--mount-model", "spring",
+      "--metric", "static_sag"], "k_f"),
+    (["sweep", "--axis", "k_f=1e4,2e4", "--metric", "comfort"], "comfort"),
+    (["sensitivity", "--params", "k_q"], "k_q"),
+    (["sweep", "--axis", "k_f=1e4", "--vehicle", "/nonexistent/bike.toml"], "bike.toml"),
+])
+def test_bad_input_is_one_line_with_status_2(argv, words, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and words in err and err.startswith("mountopt ")
+
+
+def test_sweep_over_speed_changes_only_comfort(capsys):
+    assert main(["sweep", "--axis", "speed=10,30", "--metric", "ride_comfort", "static_sag",
+                 "--mount-model", "spring", "--executor", "serial", "--no-progress"]) == 0
+    lines = [ln.split() for ln in capsys.readouterr().out.splitlines()[1:3]]
+    a_w = np.array([float(r[1]) for r in lines])
+    sag = np.array([float(r[2]) for r in lines])
+    assert a_w[0] != a_w[1] and sag[0] == sag[1]
+
+
+def _small_problem_file(tmp_path):
+    """The small trade-off problem of test_pareto as a problem file."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_pareto import tradeoff
+
+    from mountopt.problem_file import save_problem_file
+    path = tmp_path / "small.toml"
+    save_problem_file(tradeoff(), path, {"jit": False})
+    return path, tradeoff
+
+
+def test_pareto_and_optimisation_sweep_from_a_problem_file(tmp_path, capsys):
+    import pandas as pd
+
+    from mountopt.pareto import pareto_front
+    path, tradeoff = _small_problem_file(tmp_path)
+    rc = main(["pareto", "--problem", str(path), "--levels", "1,0.6", "--executor", "serial",
+               "--no-progress", "--out", str(tmp_path / "front")])
+    assert rc == 0
+    out = capsys.readouterr().out
+    assert "Pareto front" in out and "Solve_Succeeded" in out
+    csv = pd.read_csv(tmp_path / "front" / "front.csv")
+    ref = pareto_front(tradeoff(), levels=[1.0, 0.6], executor="serial", progress=False)
+    assert np.allclose(csv["objective"], ref.frame["objective"], rtol=1e-9)
+    assert (tmp_path / "front" / "pareto_front.png").exists()
+    assert (tmp_path / "front" / "point_1.json").exists()
+
+    rc = main(["sweep", "--problem", str(path), "--axis", "m_p=110,140", "--executor",
+               "serial", "--no-progress"])
+    assert rc == 0
+    assert "2 points, 0 failed" in capsys.readouterr().out
+
+
+def test_modes_and_convergence_tables_are_saved(tmp_path, capsys):
+    import pandas as pd
+
+    from mountopt.modes import modes
+    assert main(["modes", "--mount-model", "spring", "--f-max", "500",
+                 "--out", str(tmp_path)]) == 0
+    df = pd.read_csv(tmp_path / "modes.csv")
+    ref = modes(mo.paper_2025(), mount_model="spring", f_max=500.0)
+    assert np.array_equal(df["f_n_hz"].to_numpy(), ref.frequencies)
+    assert list(df["label"]) == ref.labels
+    assert np.allclose(df.filter(like="energy.").fillna(0).sum(axis=1), 1.0)
+    assert main(["converge", "--excitation", "powertrain_fy", "--f-min", "1000",
+                 "--f-max", "5000", "--n-max", "20", "--all", "--out", str(tmp_path)]) == 0
+    conv = pd.read_csv(tmp_path / "convergence.csv")
+    assert list(conv["N"]) == [5, 10, 20] and conv["change"].iloc[1:].gt(0).all()
