@@ -133,6 +133,7 @@ def run_tasks(fn: Callable[..., Any], tasks: Sequence[tuple], executor: Any = No
     pool, owned = resolve_executor(executor)
     bar = tqdm(total=sum(units), desc=description, disable=not progress, file=sys.stderr,
                leave=False)
+    futures: dict[cf.Future, int] = {}
     try:
         if isinstance(pool, SerialExecutor):      # one at a time, each saved as it ends
             for i, t in enumerate(tasks):
@@ -149,7 +150,7 @@ def run_tasks(fn: Callable[..., Any], tasks: Sequence[tuple], executor: Any = No
                 on_result(i, results[i])
             bar.update(units[i])
     except BaseException:
-        for fut in futures if "futures" in locals() else ():
+        for fut in futures:
             fut.cancel()
         raise
     finally:

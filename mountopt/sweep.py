@@ -531,9 +531,8 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
             from . import __version__
             head["mountopt_version"] = __version__
             path.write_text(json.dumps(head) + "\n")
-    chains = [c for c in chunks(points, chain_length)]
     tasks, units = [], []
-    for c in chains:
+    for c in chunks(points, chain_length):
         todo = [pt for pt in c if pt["index"] not in done]
         if not todo:
             continue
