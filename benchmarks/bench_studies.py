@@ -53,7 +53,8 @@ def bench_sweep(n0: int, n1: int) -> None:
                          all(np.array_equal(on_dask.values(k), ref.values(k))
                              for k in ("peak", "a_w"))))
     print(f"metric sweep {n0} x {n1} points (peak |F_T| on 500 frequencies + a_w on 240, "
-          "N = 80), times include starting the workers")
+          "N = 80); the pool's time includes starting its workers, the Dask cluster is started "
+          "before timing")
     print(f"{'executor':<24}{'wall [s]':>10}{'identical to serial':>22}")
     for name, wall, same in rows:
         print(f"{name:<24}{wall:>10.2f}{str(same):>22}")
