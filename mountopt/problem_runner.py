@@ -19,7 +19,7 @@ from .result import OptimizationResult
 
 __all__ = ["load_problem", "available_problems", "run_problem", "run_problem_file",
            "is_problem_file", "find_problem_file", "problem_arguments", "vehicle_argument",
-           "default_jit", "report_and_plot"]
+           "default_jit", "report_and_plot", "solve_and_report"]
 
 
 def load_problem(name: str) -> Any:
@@ -197,3 +197,18 @@ def report_and_plot(result: OptimizationResult, out: str | None, stem: str,
         plt.close(fig)
         print(f"  plots: {path}")
     return kkt
+
+
+def solve_and_report(make_problem: Any, argv: Sequence[str] | None, description: str,
+                     stem: str) -> int:
+    """The ``main`` of a one-problem script: parse :func:`problem_arguments`, build
+    ``make_problem(vehicle, n_elements=, n_frequencies=)``, solve, print the table and
+    the KKT check, write the plots; 0 on success, 1 if the solve failed."""
+    from .optimize import solve
+    args = problem_arguments(description).parse_args(argv)
+    options = {} if args.max_iter is None else {"max_iter": args.max_iter}
+    problem = make_problem(vehicle_argument(args), n_elements=args.n_elements,
+                           n_frequencies=args.n_frequencies)
+    result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)
+    report_and_plot(result, args.out, stem)
+    return 0 if result.success else 1

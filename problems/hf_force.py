@@ -34,10 +34,9 @@ from mountopt.constraints import (
 )
 from mountopt.design import DesignProblem, DesignVariable
 from mountopt.objectives import PeakForce, RideComfort
-from mountopt.optimize import default_jit, problem_arguments, report_and_plot, solve
 from mountopt.params import Vehicle
 from mountopt.presets import paper_2025
-from mountopt.problem_runner import vehicle_argument
+from mountopt.problem_runner import solve_and_report
 from mountopt.units import MPa, mm
 
 
@@ -86,13 +85,7 @@ def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Solve, print the before/after table and the KKT check, write the plots."""
-    args = problem_arguments(__doc__.splitlines()[0]).parse_args(argv)
-    options = {} if args.max_iter is None else {"max_iter": args.max_iter}
-    problem = make_problem(vehicle_argument(args), n_elements=args.n_elements,
-                           n_frequencies=args.n_frequencies)
-    result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)
-    report_and_plot(result, args.out, "hf_force")
-    return 0 if result.success else 1
+    return solve_and_report(make_problem, argv, __doc__.splitlines()[0], "hf_force")
 
 
 if __name__ == "__main__":
