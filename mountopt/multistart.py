@@ -136,14 +136,17 @@ def multistart(problem: DesignProblem, n_starts: int = 8, *, seed: int = 0,
     executor : see :mod:`mountopt.executors`
     progress : bool
     **solve_kwargs
-        Passed to :func:`mountopt.optimize.solve`; ``quiet`` defaults to True.
+        Passed to :func:`mountopt.optimize.solve`; ``quiet`` defaults to True and
+        ``jit`` to True when gcc is on the PATH.
 
     Returns
     -------
     MultiStartResult
     """
     t0 = time.perf_counter()
+    from .problem_runner import default_jit
     solve_kwargs.setdefault("quiet", True)
+    solve_kwargs.setdefault("jit", default_jit(None))
     starts = start_points(problem, n_starts, seed)
     results = run_tasks(_solve_from, [(problem, s, solve_kwargs) for s in starts], executor,
                         progress=progress, description="multi-start")

@@ -321,7 +321,8 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
     tight_margin : float
         Relative margin of the tightest automatic level above the minimum.
     **solve_kwargs
-        Passed to :func:`mountopt.optimize.solve`; ``quiet`` defaults to True.
+        Passed to :func:`mountopt.optimize.solve`; ``quiet`` defaults to True and
+        ``jit`` to True when gcc is on the PATH (compiled once, cached on disk).
 
     Returns
     -------
@@ -336,7 +337,9 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
     if con.upper is None or con.lower is not None:
         raise ParetoError(f"pareto_front: the ε-constraint {con.label!r} must have an upper "
                           "bound only.")
+    from .problem_runner import default_jit
     solve_kwargs.setdefault("quiet", True)
+    solve_kwargs.setdefault("jit", default_jit(None))
     base_c = float(con.baseline(problem.model, problem.p0))
     base_o = float(obj.numeric(problem.model, problem.p0))
     factor = base_c if con.relative else 1.0

@@ -150,8 +150,10 @@ def loads_problem(text: str, path: str | Path | None = None) -> ProblemSpec:
 
 
 def load_problem_file(path: str | Path) -> ProblemSpec:
-    """Read a problem file (see :func:`loads_problem`)."""
-    path = Path(path)
+    """Read a problem file (see :func:`loads_problem`): a path, or the bare name of a
+    file shipped in ``mountopt.problems`` (``"hf_force.toml"``)."""
+    from .problem_runner import find_problem_file
+    path = Path(find_problem_file(str(path)))
     return loads_problem(path.read_text(encoding="utf-8"), path)
 
 

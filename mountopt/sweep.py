@@ -485,7 +485,9 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
         its chain (False: every point from the problem's initial design).
     **solve_kwargs
         Passed to :func:`mountopt.optimize.solve` (``options``, ``jit``,
-        ``limits`` ...); ``quiet`` defaults to True.
+        ``limits`` ...); ``quiet`` defaults to True and ``jit`` to True when gcc
+        is on the PATH (the compiled NLP is cached on disk and shared by the
+        workers).
 
     Returns
     -------
@@ -511,7 +513,9 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
     points = _points(grid)
     _check_vehicles(base, points, driven)
     if kind == "optimisation":
+        from .problem_runner import default_jit
         solve_kwargs.setdefault("quiet", True)
+        solve_kwargs.setdefault("jit", default_jit(None))
         if chain_length is None:
             chain_length = 4 if len(grid) == 1 else len(list(grid.values())[1])
     else:

@@ -40,7 +40,7 @@ def tradeoff(level: float = 1.0, vehicle=None) -> DesignProblem:
 @pytest.fixture(scope="module")
 def front():
     return pareto_front(tradeoff(), levels=LEVELS, executor="serial", chain_length=2,
-                        progress=False)
+                        progress=False, jit=False)
 
 
 def test_front_points_are_the_optima_of_independently_built_problems(front):
@@ -79,7 +79,7 @@ def test_front_saves_and_loads(front, tmp_path):
 
 def test_front_is_the_same_in_a_process_pool_and_on_dask(front):
     pooled = pareto_front(tradeoff(), levels=LEVELS, executor=2, chain_length=2,
-                          progress=False)
+                          progress=False, jit=False)
     assert np.array_equal(pooled.frame["objective"].to_numpy(),
                           front.frame["objective"].to_numpy())
     distributed = pytest.importorskip("distributed")
@@ -87,13 +87,13 @@ def test_front_is_the_same_in_a_process_pool_and_on_dask(front):
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         on_dask = pareto_front(tradeoff(), levels=LEVELS, executor=client, chain_length=2,
-                               progress=False)
+                               progress=False, jit=False)
     assert np.array_equal(on_dask.frame["objective"].to_numpy(),
                           front.frame["objective"].to_numpy())
 
 
 def test_anchors_bracket_the_front():
-    fr = pareto_front(tradeoff(), n_points=3, executor="serial", progress=False)
+    fr = pareto_front(tradeoff(), n_points=3, executor="serial", progress=False, jit=False)
     loose, tight = fr.anchors["loose"], fr.anchors["tight"]
     # the loosest level is the peak at the comfort optimum: that point is the comfort optimum
     assert fr.records[0]["objective"] == pytest.approx(loose.objective_after, rel=1e-4)
@@ -105,16 +105,16 @@ def test_anchors_bracket_the_front():
 
 def test_pareto_errors_name_the_problem():
     with pytest.raises(ParetoError, match="peak_force"):
-        pareto_front(tradeoff(), constraint="peak", levels=[1.0], executor="serial")
+        pareto_front(tradeoff(), constraint="peak", levels=[1.0], executor="serial", jit=False)
     with pytest.raises(ParetoError, match="levels"):
-        pareto_front(tradeoff(), levels=[0.5, -1.0], executor="serial")
+        pareto_front(tradeoff(), levels=[0.5, -1.0], executor="serial", jit=False)
 
 
 # ------------------------------------------------------------------ optimisation sweeps
 
 def test_optimisation_sweep_equals_solving_each_vehicle():
     m_p = [110.0, 125.0, 140.0]
-    res = sweep(tradeoff(0.6), {"m_p": m_p}, executor="serial", progress=False)
+    res = sweep(tradeoff(0.6), {"m_p": m_p}, executor="serial", progress=False, jit=False)
     assert res.kind == "optimisation" and res.success.all()
     for i, m in enumerate(m_p):
         ref = solve(tradeoff(0.6, dataclasses.replace(mo.paper_2025(), m_p=m)), quiet=True)
@@ -126,14 +126,15 @@ def test_optimisation_sweep_equals_solving_each_vehicle():
 
 def test_failed_optimisation_points_are_kept_with_ipopt_status():
     res = sweep(tradeoff(0.6), {"m_p": [110.0, 140.0]}, executor="serial", progress=False,
-                warm_start=False, options={"max_iter": 2})
+                warm_start=False, options={"max_iter": 2}, jit=False)
     assert not res.success.any()
     assert set(res.frame["status"]) == {"Maximum_Iterations_Exceeded"}
     assert len(res.frame) == 2 and np.isnan(res.values("objective")).all()
 
 
 def test_speed_sweep_of_an_optimisation_changes_the_comfort_optimum():
-    res = sweep(tradeoff(0.6), {"speed": [10.0, 30.0]}, executor="serial", progress=False)
+    res = sweep(tradeoff(0.6), {"speed": [10.0, 30.0]}, executor="serial", progress=False,
+                jit=False)
     base = tradeoff()
     at_30 = DesignProblem(base.vehicle, base.variables, RideComfort(n_frequencies=40,
                                                                     speeds=30.0),
@@ -146,8 +147,8 @@ def test_speed_sweep_of_an_optimisation_changes_the_comfort_optimum():
 
 
 def test_multistart_same_on_every_executor_and_keeps_the_best():
-    serial = multistart(tradeoff(0.4), 4, executor="serial", progress=False)
-    pooled = multistart(tradeoff(0.4), 4, executor=2, progress=False)
+    serial = multistart(tradeoff(0.4), 4, executor="serial", progress=False, jit=False)
+    pooled = multistart(tradeoff(0.4), 4, executor=2, progress=False, jit=False)
     a = [r.objective_after for r in serial.results]
     assert a == [r.objective_after for r in pooled.results]
     ok = [r.objective_after for r in serial.results if r.success]

@@ -65,7 +65,7 @@ def test_reduced_ride_comfort_main_prints_the_table_and_writes_the_plot(tmp_path
 
 
 def test_reduced_tradeoff_front_is_monotone():
-    rs = tradeoff.front(levels=(1.0, 0.3), n_frequencies=40).results
+    rs = tradeoff.front(levels=(1.0, 0.3), n_frequencies=40, jit=False).results
     for r in rs:
         check_optimum(r, objective_rtol=1e-3)
     loose, tight = rs
