@@ -292,18 +292,18 @@ class SweepResult:
 
     def table(self, columns: Sequence[str] | None = None) -> str:
         """A plain-text table of the points."""
-        cols = list(self.axes) + list(columns or self.columns) + ["status"]
+        cols = list(self.axes) + list(columns or self.columns)
         width = {c: max(12, len(c) + 1) for c in cols}
-        lines = ["".join(f"{c:>{width[c]}}" for c in cols)]
+        lines = ["".join(f"{c:>{width[c]}}" for c in cols) + "  status"]
         for r in self.records:
             row = []
             for c in cols:
                 v = r.get(c, "")
-                if c != "status" and not r.get("success") and c not in self.axes:
+                if not r.get("success") and c not in self.axes:
                     v = "-"
                 row.append(f"{v:>{width[c]}.5g}" if isinstance(v, float)
                            else f"{str(v)[:width[c] - 1]:>{width[c]}}")
-            lines.append("".join(row))
+            lines.append("".join(row) + f"  {r.get('status', '')}")
         n_fail = sum(not r.get("success") for r in self.records)
         lines.append(f"{len(self.records)} points, {n_fail} failed, {self.resumed} read from "
                      f"the store, {self.wall_time:.1f} s")
@@ -578,7 +578,7 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
         columns = ["objective"] + sorted({k for r in records for k in r
                                           if k not in grid and k not in
                                           ("index", "objective", "success", "status",
-                                           "message", "nit", "time")
+                                           "message", "nit", "time", "start")
                                           and not k.startswith("x.")})
     return SweepResult(axes=grid, records=records, kind=kind, columns=columns,
                        results=results if kind == "optimisation" else [], target=target,
@@ -613,7 +613,7 @@ def load_sweep(path: str | Path) -> SweepResult:
             rec.update({k: v for k, v in r.items() if k not in pt["values"]})
         records.append(rec)
     kind = head.get("target_kind", "metrics")
-    reserved = {"index", "success", "status", "message", "nit", "time", *grid}
+    reserved = {"index", "success", "status", "message", "nit", "time", "start", *grid}
     columns = sorted({k for r in records for k in r if k not in reserved
                       and not k.startswith("x.")})
     if "objective" in columns:
