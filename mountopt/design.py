@@ -1,9 +1,8 @@
-"""Design variables and design problems, and their NLP on the model's CasADi graph.
+"""Design problems and their NLP on the model's CasADi graph.
 
-A :class:`DesignVariable` addresses fields of the flat parameter vector by
-name (:func:`mountopt.params.parameter_names`), with wildcards and ties. A
-:class:`DesignProblem` binds variables, an objective and constraints to a
-vehicle and builds the NLP
+A :class:`DesignProblem` binds design variables
+(:class:`~mountopt.variables.DesignVariable`), an objective and constraints
+to a vehicle and builds the NLP
 
     min_x  J(x)   s.t.  lbg <= g(x) <= ubg,  lbx <= x <= ubx,
 
@@ -13,33 +12,21 @@ p = c + S·v(z) (the baseline vector with the design entries replaced by the
 unscaled variables v), the very Function that gives the numbers of
 :meth:`PlanarModel.frequency_response`.
 
-Scaling: ``"log"``: v = v_ref·exp(z), v_ref = sqrt(lower·upper), for moduli
-and geometry that span decades; ``"linear"``: v = lower + (upper − lower)·z,
-z in [0, 1]; a float s: v = s·z. Objective terms are divided by their
-baseline value, constraint rows by the baseline value of their metric.
+Scaling of the variables: :mod:`mountopt.variables`. Objective terms are
+divided by their baseline value, constraint rows by the baseline value of
+their metric.
 
-Run-time variants without a rebuild: the non-design entries of the parameter
-vector are the NLP parameter ``"fixed"`` (the whole flat vector; the
-entries a design variable drives are masked out), and the objective scales
-are the NLP parameter ``"objective_scale"``. :meth:`DesignProblem.instance`
-turns overrides ``fixed={name: value}`` and ``limits={label: value}`` into
-the numbers of one solve (:class:`NLPInstance`: the parameter values, lbg /
-ubg, the start point), recomputing at the overridden vehicle everything that
-a rebuilt problem would compute from its baseline (relative-constraint
-baselines, objective scales, start values of t and of the auxiliary
-variables) and the constraint row scales (NLP parameter
-``"constraint_scale"``). The NLP of a solve with overrides is then the very
-NLP of the rebuilt problem, number for number, and the graph holds no number
-of the vehicle but the tie offsets of the design variables: its hash (the
-compiled-NLP cache key) does not depend on ``fixed`` values.
+Run-time variants of the built NLP without a rebuild (``fixed=`` and
+``limits=`` overrides, :meth:`DesignProblem.instance`, :class:`NLPInstance`):
+:mod:`mountopt.nlp_instance`. :meth:`DesignProblem.numeric_nlp` is the numeric
+twin of the NLP (no MX graph).
+
+The names of :mod:`mountopt.variables` and :mod:`mountopt.nlp_instance` stay
+importable from here.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import difflib
-import math
-import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -47,178 +34,26 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from . import nlp_instance as _runtime
 from .constraints import Constraint, ModeBounds
 from .model import PlanarModel
+from .nlp_instance import _RUNTIME_PARAMETERS as _RUNTIME_PARAMETERS
+from .nlp_instance import NLPInstance as NLPInstance
+from .nlp_instance import _index as _index
+from .nlp_instance import _limit_keys as _limit_keys
+from .nlp_instance import _limit_map as _limit_map
+from .nlp_instance import _limit_value as _limit_value
+from .nlp_instance import _sides as _sides
 from .objectives import BandPeak, GraphContext, Metric
 from .params import ParameterError, Vehicle, flatten, unflatten
+from .variables import _TIES as _TIES
+from .variables import DesignError as DesignError
+from .variables import DesignVariable as DesignVariable
+from .variables import _Bound as _Bound
+from .variables import _match as _match
+from .variables import _resolve as _resolve
 
 __all__ = ["DesignError", "DesignVariable", "DesignProblem", "NLP", "NLPInstance"]
-
-_TIES = ("equal", "shift", "scale")
-_RUNTIME_PARAMETERS = ("fixed", "objective_scale", "constraint_scale")
-"""NLP parameters set per solve from an :class:`NLPInstance` (the others are grids)."""
-
-
-class DesignError(ParameterError):
-    """A design variable or problem is ill-posed (the message names the path)."""
-
-
-@dataclass(frozen=True)
-class DesignVariable:
-    """One optimisation variable driving one or more fields of the vehicle.
-
-    Parameters
-    ----------
-    path : str
-        Flat parameter name, e.g. ``"mounts.front_vertical.D"``; ``*`` matches
-        one name segment (``"mounts.*.material.E0"``: every mount's E0).
-    lower, upper : float
-        Bounds of the variable [SI unit of the field].
-    initial : float, optional
-        Start value; default the vehicle's value of the first matched field.
-    scale : {"log", "linear"} or float
-        How the optimiser sees it (module docstring). ``"log"`` needs lower > 0.
-    ties : sequence of str
-        More paths (wildcards allowed) driven by the same variable.
-    tie : {"equal", "shift", "scale"}
-        How the driven fields follow the variable v (the value of the first
-        field): ``"equal"``: each field = v; ``"shift"``: each field =
-        its baseline + (v − v_baseline) (positions moved together);
-        ``"scale"``: each field = its baseline·v/v_baseline.
-    name : str, optional
-        Name in results (default ``path``).
-    """
-
-    path: str
-    lower: float
-    upper: float
-    initial: float | None = None
-    scale: str | float = "log"
-    ties: tuple[str, ...] = ()
-    tie: str = "equal"
-    name: str | None = None
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "ties", tuple(self.ties))
-        lo, hi = float(self.lower), float(self.upper)
-        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-            raise DesignError(f"DesignVariable {self.path!r}: bounds must be finite with "
-                              f"lower < upper; got [{self.lower!r}, {self.upper!r}].")
-        if self.tie not in _TIES:
-            raise DesignError(f"DesignVariable {self.path!r}: tie must be one of {_TIES}; "
-                              f"got {self.tie!r}.")
-        if isinstance(self.scale, str):
-            if self.scale not in ("log", "linear"):
-                raise DesignError(f"DesignVariable {self.path!r}: scale must be 'log', "
-                                  f"'linear' or a positive number; got {self.scale!r}.")
-            if self.scale == "log" and lo <= 0:
-                raise DesignError(f"DesignVariable {self.path!r}: scale='log' needs lower > 0; "
-                                  f"got lower = {lo!r}. Use scale='linear'.")
-        elif not (isinstance(self.scale, (int, float)) and math.isfinite(self.scale)
-                  and self.scale > 0):
-            raise DesignError(f"DesignVariable {self.path!r}: scale must be 'log', 'linear' "
-                              f"or a positive number; got {self.scale!r}.")
-        if self.initial is not None:
-            self._check_initial(float(self.initial))
-
-    def _check_initial(self, x: float) -> None:
-        if not (math.isfinite(x) and self.lower <= x <= self.upper):
-            raise DesignError(f"DesignVariable {self.label!r}: initial value {x!r} lies outside "
-                              f"the bounds [{self.lower!r}, {self.upper!r}].")
-
-    @property
-    def label(self) -> str:
-        return self.name or self.path
-
-    @classmethod
-    def position(cls, mount: str, axis: str, lower: float, upper: float,
-                 initial: float | None = None, name: str | None = None) -> DesignVariable:
-        """Move a mount's powertrain and frame attachment points together along ``axis``.
-
-        The variable is the powertrain point's coordinate [m]; the frame point
-        moves by the same amount (``tie="shift"``, linear scale).
-        """
-        if axis not in ("x", "y"):
-            raise DesignError(f"DesignVariable.position: axis must be 'x' or 'y'; got {axis!r}.")
-        return cls(f"mounts.{mount}.on_powertrain.{axis}", lower, upper, initial,
-                   scale="linear", ties=(f"mounts.{mount}.on_frame.{axis}",), tie="shift",
-                   name=name or f"{mount}.{axis}")
-
-    # ---------------------------------------------------------------- scaling
-    def to_scaled(self, v: Any) -> Any:
-        """z from the physical value v."""
-        if self.scale == "log":
-            return np.log(np.asarray(v, dtype=float) / math.sqrt(self.lower * self.upper))
-        if self.scale == "linear":
-            return (np.asarray(v, dtype=float) - self.lower) / (self.upper - self.lower)
-        return np.asarray(v, dtype=float) / float(self.scale)
-
-    def from_scaled(self, z: Any) -> Any:
-        """Physical value v from z (numbers or CasADi)."""
-        if self.scale == "log":
-            lib = ca if isinstance(z, (ca.MX, ca.SX)) else np
-            return math.sqrt(self.lower * self.upper) * lib.exp(z)
-        if self.scale == "linear":
-            return self.lower + (self.upper - self.lower) * z
-        return float(self.scale) * z
-
-    def dv_dz(self, v: float) -> float:
-        """Derivative of the physical value with respect to the scaled one."""
-        if self.scale == "log":
-            return float(v)
-        if self.scale == "linear":
-            return self.upper - self.lower
-        return float(self.scale)
-
-
-def _match(pattern: str, names: Sequence[str]) -> list[str]:
-    rx = re.compile("^" + ".".join("[^.]+" if s == "*" else re.escape(s)
-                                   for s in pattern.split(".")) + "$")
-    return [n for n in names if rx.match(n)]
-
-
-@dataclass(frozen=True)
-class _Bound:
-    """A design variable resolved against the parameter vector."""
-
-    var: DesignVariable
-    index: tuple[int, ...]          # driven entries of p
-    offset: tuple[float, ...]       # p_j = offset_j + coef_j·v
-    coef: tuple[float, ...]
-    initial: float
-    baseline: float
-
-
-def _resolve(var: DesignVariable, names: list[str], p0: np.ndarray) -> _Bound:
-    paths = []
-    for pat in (var.path, *var.ties):
-        hit = _match(pat, names)
-        if not hit:
-            close = difflib.get_close_matches(pat, names, n=3, cutoff=0.6)
-            hint = f" Did you mean {close}?" if close else ""
-            raise DesignError(f"DesignVariable {var.label!r}: path {pat!r} matches no "
-                              f"parameter of the vehicle.{hint} Parameter names are those of "
-                              "mountopt.params.parameter_names(vehicle).")
-        paths += [h for h in hit if h not in paths]
-    idx = tuple(names.index(n) for n in paths)
-    base = p0[list(idx)]
-    ref = float(base[0])
-    if var.tie == "equal":
-        off, coef = np.zeros(len(idx)), np.ones(len(idx))
-        if var.initial is None and np.ptp(base) > 1e-12 * max(1.0, float(np.max(np.abs(base)))):
-            raise DesignError(f"DesignVariable {var.label!r}: the fields {paths} have different "
-                              f"baseline values {base.tolist()}; tie='equal' would change the "
-                              "baseline. Give initial=..., or tie='shift' / 'scale'.")
-    elif var.tie == "shift":
-        off, coef = base - ref, np.ones(len(idx))
-    else:
-        if ref == 0:
-            raise DesignError(f"DesignVariable {var.label!r}: tie='scale' needs a non-zero "
-                              f"baseline value of {paths[0]!r}.")
-        off, coef = np.zeros(len(idx)), base / ref
-    init = ref if var.initial is None else float(var.initial)
-    var._check_initial(init)
-    return _Bound(var, idx, tuple(off.tolist()), tuple(coef.tolist()), init, ref)
 
 
 @dataclass
@@ -485,10 +320,10 @@ class DesignProblem:
                   row_scales=row_scales)
         self._nlp = nlp
         try:
-            nlp.default = self._instance(nlp, {}, {}, self.p0, self.vehicle,
-                                         list(self.constraints),
-                                         [baselines[id(c)] for c in self.constraints],
-                                         np.array([t["scale"] for t in terms]))
+            nlp.default = _runtime.assemble_instance(
+                self, nlp, {}, {}, self.p0, self.vehicle, list(self.constraints),
+                [baselines[id(c)] for c in self.constraints],
+                np.array([t["scale"] for t in terms]))
         except BaseException:
             self._nlp = None
             raise
@@ -520,31 +355,7 @@ class DesignProblem:
         Names may contain ``*`` wildcards (one name segment). Raises DesignError
         for an unknown name or one driven by a design variable; values are
         validated by building the vehicle (ParameterError)."""
-        out: dict[str, float] = {}
-        p = self.p0.copy()
-        if not fixed:
-            return out, p
-        driven = {self.names[i]: b.var.label for b in self.bound for i in b.index}
-        for pat, val in fixed.items():
-            hit = _match(str(pat), self.names)
-            if not hit:
-                close = difflib.get_close_matches(str(pat), self.names, n=3, cutoff=0.6)
-                hint = f" Did you mean {close}?" if close else ""
-                raise DesignError(f"fixed: {pat!r} matches no parameter of the vehicle.{hint} "
-                                  "Names are those of mountopt.params.parameter_names(vehicle).")
-            for n in hit:
-                if n in driven:
-                    raise DesignError(f"fixed: {n!r} is driven by the design variable "
-                                      f"{driven[n]!r}; fixed= overrides only non-design "
-                                      "parameters (change the variable's bounds instead).")
-                try:
-                    fv = float(val)
-                except (TypeError, ValueError):
-                    raise DesignError(f"fixed: the value of {pat!r} must be a real number [SI]; "
-                                      f"got {val!r}.") from None
-                out[n] = fv
-                p[self.names.index(n)] = fv
-        return out, p
+        return _runtime.fixed_vector(self, fixed)
 
     def instance(self, fixed: Mapping[str, float] | None = None,
                  limits: Mapping[str, float] | None = None) -> NLPInstance:
@@ -574,117 +385,14 @@ class DesignProblem:
         ParameterError
             The overridden vehicle is invalid.
         """
-        nlp = self.nlp()
-        if not fixed and not limits and nlp.default is not None:
-            return nlp.default
-        fx, p0 = self.fixed_vector(fixed)
-        vehicle = unflatten(self.vehicle, p0) if fx else self.vehicle
-        if fx:
-            for b in self.bound:
-                for val in (b.var.lower, b.var.upper):
-                    try:
-                        self.vehicle_at({b.var.label: val}, p0)
-                    except ParameterError as err:
-                        raise DesignError(f"fixed: with {fx} the vehicle is invalid at the "
-                                          f"bound {val!r} of {b.var.label!r}: {err}") from None
-        cons = list(self.constraints)
-        lmap = _limit_map(self.constraints)
-        given: dict[tuple[int, str], float] = {}
-        for key, val in (limits or {}).items():
-            if key not in lmap:
-                mb = [c.label for c in self.constraints if isinstance(c, ModeBounds)]
-                extra = (f" ModeBounds {mb} take no run-time limits (their frequencies are "
-                         "part of the graph): rebuild the problem with "
-                         "dataclasses.replace(mode_bounds, f_min=...)." if mb else "")
-                raise DesignError(f"limits: unknown constraint label {key!r}; labels are "
-                                  f"{_limit_keys(self.constraints)} (or 'label.lower' / "
-                                  f"'label.upper').{extra}")
-            ci, side = lmap[key]
-            if ci < 0:
-                raise DesignError(f"limits: the label {key!r} names several constraints; give "
-                                  "them distinct names (name=...).")
-            try:
-                val = float(val)
-            except (TypeError, ValueError):
-                raise DesignError(f"limits: the value of {key!r} must be a real number; got "
-                                  f"{val!r}.") from None
-            con = cons[ci]
-            given[(ci, side)] = val
-            if val == _limit_value(con, side):
-                continue
-            if isinstance(con.metric, BandPeak) and val <= 0:
-                raise DesignError(f"limits: {key!r} bounds a band peak (>= 0); its upper bound "
-                                  f"must be > 0; got {val!r}"
-                                  + (" (a multiple of the baseline)." if con.relative else "."))
-            try:
-                cons[ci] = dataclasses.replace(con, **{side: val})
-            except ParameterError as err:
-                raise DesignError(f"limits: {key!r} = {val!r} is not a valid bound: "
-                                  f"{err}") from None
-        model = self.model
-        bases = [c.baseline(model, p0) if fx else nlp.baselines[id(c0)]
-                 for c, c0 in zip(cons, self.constraints)]
-        scales = np.array([t["scale"] for t in nlp.terms])
-        if fx:
-            for k, t in enumerate(nlp.terms):
-                base = float(t["metric"].numeric(model, p0))
-                scales[k] = abs(base) if base != 0 else 1.0
-        return self._instance(nlp, fx, given, p0, vehicle, cons, bases, scales)
-
-    def _instance(self, nlp: NLP, fixed: dict[str, float],
-                  given: Mapping[tuple[int, str], float],
-                  p0: np.ndarray, vehicle: Vehicle, cons: list[Any], bases: list[float],
-                  scales: np.ndarray) -> NLPInstance:
-        lbg, ubg = nlp.lbg.copy(), nlp.ubg.copy()
-        row_scales = np.ones(len(cons))
-        for (owner, sl) in nlp.blocks:
-            if not isinstance(owner, Constraint):
-                continue
-            ci = _index(self.constraints, owner)
-            con = cons[ci]
-            s = row_scales[ci] = con.scale(bases[ci])
-            lo, hi = con.bounds(bases[ci])
-            if isinstance(con.metric, BandPeak):
-                ubg[sl] = (hi / s) ** 2
-            else:
-                lbg[sl] = -np.inf if lo is None else lo / s
-                ubg[sl] = np.inf if hi is None else hi / s
-        lmap = _limit_map(cons)
-        eff = {k: given.get(lmap[k], _limit_value(cons[lmap[k][0]], lmap[k][1]))
-               for k in _limit_keys(cons) if lmap[k][0] >= 0}
-        nz = len(self.bound)
-        z0 = np.array([float(b.var.to_scaled(b.initial)) for b in self.bound])
-        inst = NLPInstance(fixed=dict(fixed), limits=eff, p0=p0, vehicle=vehicle,
-                           constraints=tuple(cons), baselines=tuple(float(b) for b in bases),
-                           term_scales=np.asarray(scales, dtype=float),
-                           row_scales=row_scales,
-                           fun_scale=(float(scales[0]) / nlp.terms[0]["weight"]
-                                      if len(nlp.terms) == 1 and nlp.terms[0]["weight"] != 0
-                                      else 1.0),
-                           lbg=lbg, ubg=ubg, x0=np.zeros(len(nlp.x_names)))
-        inst.x0[:nz] = z0
-        inst.x0 = self.start_point(inst, inst.x0, margin=1.001)
-        return inst
+        return _runtime.instance(self, fixed, limits)
 
     def start_point(self, inst: NLPInstance, x: np.ndarray, margin: float = 1.001,
                     grids: Mapping[str, np.ndarray] | None = None,
                     aux: bool = True) -> np.ndarray:
         """x with the epigraph variables t set to ``margin``·(grid peak)/scale at its
         design (feasible), and (``aux``) the auxiliary variables to their start values."""
-        nlp = self.nlp()
-        x = np.array(x, dtype=float)
-        nz = len(self.bound)
-        p = self.parameters(self.design_values(x[:nz]), inst.p0)
-        for k, term in enumerate(nlp.terms):
-            if "t_index" in term:
-                grid = None if grids is None else grids.get(term["grid_key"])
-                x[term["t_index"]] = margin * term["metric"].numeric(
-                    self.model, p, grid) / inst.term_scales[k]
-        if aux:
-            for con in self.constraints:
-                if id(con) in nlp.aux_slices:
-                    x[nlp.aux_slices[id(con)]] = con.aux_start(self.model, p)
-        return x
+        return _runtime.start_point(self, inst, x, margin, grids, aux)
 
     # ---------------------------------------------------------------- numeric twin
     def numeric_nlp(self, x: np.ndarray, grids: dict[str, np.ndarray] | None = None,
@@ -727,98 +435,3 @@ class DesignProblem:
 
 def _grid_key(problem: DesignProblem, con: Any) -> str:
     return f"grid.constraint{_index(problem.constraints, con)}.{con.label}"
-
-
-def _index(items: Sequence[Any], obj: Any) -> int:
-    """Position of ``obj`` in ``items`` by identity (equal constraints may repeat)."""
-    for i, c in enumerate(items):
-        if c is obj:
-            return i
-    raise ValueError(f"{obj!r} is not one of the problem's constraints")
-
-
-def _sides(con: Any) -> list[str]:
-    return [s for s in ("lower", "upper") if getattr(con, s) is not None]
-
-
-def _limit_keys(cons: Sequence[Any]) -> list[str]:
-    """The keys of the effective limits: ``label`` (one-sided) or ``label.lower/upper``."""
-    out = []
-    for c in cons:
-        if isinstance(c, Constraint):
-            sides = _sides(c)
-            out += [c.label] if len(sides) == 1 else [f"{c.label}.{s}" for s in sides]
-    return out
-
-
-def _limit_map(cons: Sequence[Any]) -> dict[str, tuple[int, str]]:
-    """Accepted limit keys -> (constraint index or -1 if ambiguous, side)."""
-    out: dict[str, tuple[int, str]] = {}
-    for ci, c in enumerate(cons):
-        if not isinstance(c, Constraint):
-            continue
-        sides = _sides(c)
-        keys = [(f"{c.label}.{s}", s) for s in sides]
-        if len(sides) == 1:
-            keys.insert(0, (c.label, sides[0]))
-        for k, side in keys:
-            out[k] = (-1, side) if k in out else (ci, side)
-    return out
-
-
-def _limit_value(con: Constraint, side: str) -> float:
-    """The constraint's own bound ``side`` (a multiple of the baseline if relative)."""
-    return float(getattr(con, side))
-
-
-@dataclass
-class NLPInstance:
-    """The numbers of one solve of a built NLP: run-time overrides applied.
-
-    Attributes
-    ----------
-    fixed : dict
-        Overridden parameters {name: value} [SI] (wildcards expanded).
-    limits : dict
-        Effective limit of every Constraint by key (:meth:`DesignProblem.instance`).
-    p0 : numpy.ndarray
-        Baseline flat parameter vector with the overrides (value of NLP parameter
-        ``"fixed"``).
-    vehicle : Vehicle
-        The overridden baseline vehicle.
-    constraints : tuple
-        The constraints with their effective limits (same order as the problem's).
-    baselines : tuple of float
-        Each constraint's metric at :attr:`vehicle` (relative bounds refer to it).
-    term_scales : numpy.ndarray
-        Objective scales (each term's baseline at :attr:`vehicle`; NLP parameter
-        ``"objective_scale"``).
-    row_scales : numpy.ndarray
-        Row scale of each constraint (its baseline at :attr:`vehicle`; NLP
-        parameter ``"constraint_scale"``; 1 for ModeBounds).
-    fun_scale : float
-        result.fun = fun_scale · (NLP objective).
-    lbg, ubg : numpy.ndarray
-        Row bounds.
-    x0 : numpy.ndarray
-        Default start point (variables' initial values; t, aux at that design).
-    """
-
-    fixed: dict[str, float]
-    limits: dict[str, float]
-    p0: np.ndarray
-    vehicle: Vehicle
-    constraints: tuple[Any, ...]
-    baselines: tuple[float, ...]
-    term_scales: np.ndarray
-    row_scales: np.ndarray
-    fun_scale: float
-    lbg: np.ndarray
-    ubg: np.ndarray
-    x0: np.ndarray
-
-    def parameter_values(self) -> dict[str, np.ndarray]:
-        """Values of the NLP parameters ``"fixed"``, ``"objective_scale"`` and
-        ``"constraint_scale"``."""
-        return {"fixed": self.p0, "objective_scale": self.term_scales,
-                "constraint_scale": self.row_scales}
