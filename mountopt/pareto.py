@@ -34,6 +34,7 @@ from .design import DesignProblem
 from .executors import chunks, run_tasks
 from .objectives import Metric
 from .params import Vehicle
+from .sweep import result_record
 
 __all__ = ["ParetoFront", "ParetoError", "pareto_front", "load_front"]
 
@@ -383,13 +384,7 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
         r = rec.pop("_result")
         row: dict[str, Any] = {"level": level, "limit_value": level * factor}
         if r is not None:
-            row["objective"] = float(r.objective_after) if r.success else math.nan
-            for k, v in (r.metrics_after or {}).items():
-                row[k] = float(v) if r.success else math.nan
-            for k, v in ((r.x if r.success else r.last_iterate) or {}).items():
-                row[f"x.{k}"] = float(v)
-            row.update(success=bool(r.success), status=str(r.status), message=str(r.message),
-                       nit=int(rec["nit_total"]))
+            row.update(result_record(r), nit=int(rec["nit_total"]))
         else:
             row.update(success=False, status=rec["status"], message=rec["message"], nit=0)
         row["time"] = rec["time"]

@@ -203,7 +203,7 @@ def _optimise_chain(problem: Any, points: list[dict], solve_kwargs: dict,
             out.append(rec)
             prev = None
             continue
-        rec.update(_result_record(r))
+        rec.update(result_record(r))
         rec["nit"] += extra_nit
         rec["start"] = start
         rec["time"] = time.perf_counter() - t0
@@ -213,7 +213,10 @@ def _optimise_chain(problem: Any, points: list[dict], solve_kwargs: dict,
     return out
 
 
-def _result_record(r: Any) -> dict[str, Any]:
+def result_record(r: Any) -> dict[str, Any]:
+    """The table row of an OptimizationResult: ``objective``, the metrics after (NaN if
+    it failed), the design ``x.<name>`` (IPOPT's last iterate if it failed),
+    ``success``, ``status``, ``message`` and ``nit``."""
     rec: dict[str, Any] = {"objective": float(r.objective_after) if r.success else math.nan}
     for k, v in (r.metrics_after or {}).items():
         rec[k] = float(v) if r.success else math.nan
