@@ -34,7 +34,7 @@ from .design import DesignProblem
 from .executors import chunks, run_tasks
 from .objectives import Metric
 from .params import Vehicle
-from .sweep import result_record
+from .sweep import records_frame, result_record
 
 __all__ = ["ParetoFront", "ParetoError", "pareto_front", "load_front"]
 
@@ -184,9 +184,7 @@ class ParetoFront:
     @property
     def frame(self) -> Any:
         """A tidy pandas DataFrame, one row per level."""
-        import pandas as pd
-        return pd.DataFrame([{k: v for k, v in r.items() if not k.startswith("_")}
-                             for r in self.records])
+        return records_frame(self.records)
 
     def to_frame(self) -> Any:
         return self.frame

@@ -105,14 +105,9 @@ def run_problem_file(path: str, argv: Sequence[str] | None = None) -> int:
     from .problem_file import load_problem_file
     ap = argparse.ArgumentParser(prog=f"mountopt optimize {path}",
                                  description="Solve a mount design problem file.")
-    ap.add_argument("--out", default=None, help="directory for result.json and the plots")
-    ap.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
-    ap.add_argument("--jit", dest="jit", action="store_true", default=None,
-                    help="compile the NLP with gcc (default: the file's solver.jit)")
-    ap.add_argument("--no-jit", dest="jit", action="store_false", help="interpreted CasADi")
-    ap.add_argument("--max-iter", type=int, default=None, help="IPOPT max_iter")
-    ap.add_argument("--vehicle", default=None, metavar="FILE.toml",
-                    help="solve on this vehicle file instead of the problem file's vehicle")
+    _solver_arguments(ap, out="directory for result.json and the plots",
+                      jit="compile the NLP with gcc (default: the file's solver.jit)",
+                      vehicle="solve on this vehicle file instead of the problem file's vehicle")
     args = ap.parse_args(argv)
     spec = load_problem_file(find_problem_file(path))
     if args.vehicle:
@@ -141,19 +136,24 @@ def problem_arguments(description: str) -> Any:
     """The common argparse parser of the problem scripts."""
     import argparse
     ap = argparse.ArgumentParser(description=description)
-    ap.add_argument("--out", default=None, help="directory for the before/after plots")
-    ap.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
-    ap.add_argument("--jit", dest="jit", action="store_true", default=None,
-                    help="compile the NLP with gcc (cached on disk; default if gcc exists)")
-    ap.add_argument("--no-jit", dest="jit", action="store_false", help="interpreted CasADi")
-    ap.add_argument("--max-iter", type=int, default=None, help="IPOPT max_iter")
+    _solver_arguments(ap, out="directory for the before/after plots",
+                      jit="compile the NLP with gcc (cached on disk; default if gcc exists)",
+                      vehicle="vehicle file (default: the paper_2025 preset)")
     ap.add_argument("--n-elements", type=int, default=80,
                     help="chain elements N per mount (default 80)")
     ap.add_argument("--n-frequencies", type=int, default=500,
                     help="grid points of the 1-5 kHz band (default 500)")
-    ap.add_argument("--vehicle", default=None, metavar="FILE.toml",
-                    help="vehicle file (default: the paper_2025 preset)")
     return ap
+
+
+def _solver_arguments(ap: Any, *, out: str, jit: str, vehicle: str) -> None:
+    """--out, --quiet, --jit/--no-jit, --max-iter and --vehicle of a problem run."""
+    ap.add_argument("--out", default=None, help=out)
+    ap.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
+    ap.add_argument("--jit", dest="jit", action="store_true", default=None, help=jit)
+    ap.add_argument("--no-jit", dest="jit", action="store_false", help="interpreted CasADi")
+    ap.add_argument("--max-iter", type=int, default=None, help="IPOPT max_iter")
+    ap.add_argument("--vehicle", default=None, metavar="FILE.toml", help=vehicle)
 
 
 def vehicle_argument(args: Any) -> Any:

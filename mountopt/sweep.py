@@ -213,6 +213,13 @@ def _optimise_chain(problem: Any, points: list[dict], solve_kwargs: dict,
     return out
 
 
+def records_frame(records: Sequence[dict]) -> Any:
+    """A tidy pandas DataFrame of study records (keys starting with ``_`` left out)."""
+    import pandas as pd
+    return pd.DataFrame([{k: v for k, v in r.items() if not k.startswith("_")}
+                         for r in records])
+
+
 def result_record(r: Any) -> dict[str, Any]:
     """The table row of an OptimizationResult: ``objective``, the metrics after (NaN if
     it failed), the design ``x.<name>`` (IPOPT's last iterate if it failed),
@@ -286,9 +293,7 @@ class SweepResult:
     @property
     def frame(self) -> Any:
         """A tidy pandas DataFrame, one row per point."""
-        import pandas as pd
-        return pd.DataFrame([{k: v for k, v in r.items() if not k.startswith("_")}
-                             for r in self.records])
+        return records_frame(self.records)
 
     def to_frame(self) -> Any:
         return self.frame
