@@ -99,7 +99,7 @@ _MODELS: dict[str, Any] = {}
 def _model(vehicle: Vehicle, mount_model: Any, n_elements: Any) -> Any:
     """A PlanarModel per (structure, representation), cached in each process."""
     from .model import PlanarModel
-    key = repr((flatten(vehicle)[0], mount_model, n_elements, vehicle))
+    key = repr((mount_model, n_elements, vehicle))   # the vehicle fixes the structure
     if key not in _MODELS:
         if len(_MODELS) > 8:
             _MODELS.clear()
