@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt import paper_2025
-from mountopt.model import PlanarModel
+from mountopt.physics import PlanarModel
 
 F = np.logspace(-1, np.log10(5000), 1000)
 PARAMS = ["k_f", "c_r", "m_p", "I_p", "mounts.front_vertical.D", "mounts.rear_vertical.h",

@@ -20,10 +20,9 @@ import numpy as np
 from mountopt.problems import tradeoff
 
 import mountopt as mo
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.pareto import pareto_front
-from mountopt.problem_runner import default_jit
-from mountopt.sweep import Evaluate, sweep
+from mountopt.design import default_jit
+from mountopt.metrics import PeakForce, RideComfort
+from mountopt.studies import Evaluate, pareto_front, sweep
 
 E0 = "mounts.front_vertical.material.E0"
 

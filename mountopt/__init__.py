@@ -1,15 +1,86 @@
 """mountopt: planar dynamics and mount optimisation of an electric motorcycle powertrain.
 
-The public API: the parameter dataclasses and the preset, the CasADi model and
-its results. Studies live in :mod:`mountopt.studies` (convergence in N),
-:mod:`mountopt.modes`, :mod:`mountopt.road` and :mod:`mountopt.comfort`.
+The house, lowest layer first (each imports only layers above it in this list):
+
+- :mod:`mountopt.errors`: :class:`MountoptError` and its children;
+- :mod:`mountopt.plotting`: drawings of results (matplotlib imported on call);
+- :mod:`mountopt.vehicle`: the parameter dataclasses, presets, units;
+- :mod:`mountopt.physics`: material laws, elements, the planar model, statics;
+- :mod:`mountopt.modes`: natural modes of the full system;
+- :mod:`mountopt.metrics`: the one metric family (force, ride, parameters);
+- :mod:`mountopt.design`: variables, constraints, problems, :func:`solve`;
+- :mod:`mountopt.analysis`: sensitivities, convergence in N, peaks;
+- :mod:`mountopt.io`: vehicle and problem files, result archives, tables;
+- :mod:`mountopt.studies`: sweeps, Pareto fronts, multi-start, :func:`reproduce`;
+- :mod:`mountopt.cli`: the ``mountopt`` command.
+
+The names a user needs are attributes of this package (``mo.PlanarModel``,
+``mo.solve``, ...), as is every subpackage (``mo.metrics``) and the comfort and
+road modules (``mo.comfort.weighting``, ``mo.road.psd``). They are loaded on
+first use (PEP 562), so ``import mountopt`` itself imports neither CasADi,
+SciPy nor matplotlib.
 """
 
-from .model import DOFS, EXCITATIONS, PlanarModel
-from .params import Material, Mount, ParameterError, Point, Vehicle
-from .presets import paper_2025
-from .response import FrequencyResponse
+from __future__ import annotations
 
-__all__ = ["DOFS", "EXCITATIONS", "FrequencyResponse", "Material", "Mount", "ParameterError",
-           "PlanarModel", "Point", "Vehicle", "paper_2025"]
-__version__ = "0.1.0"
+import importlib
+from typing import Any
+
+from mountopt.errors import (
+    CompileError,
+    ConfigError,
+    DesignError,
+    MountoptError,
+    NonFiniteError,
+    OptionError,
+    ParameterError,
+)
+from mountopt.version import __version__
+
+_SUBPACKAGES = ("vehicle", "physics", "modes", "metrics", "design", "analysis", "io",
+                "studies", "plotting", "cli", "errors")
+_MODULES = {"comfort": "mountopt.metrics.comfort", "road": "mountopt.metrics.road",
+            "elements": "mountopt.physics.elements", "material": "mountopt.physics.material",
+            "statics": "mountopt.physics.statics", "sensitivity": "mountopt.analysis.sensitivity",
+            "units": "mountopt.vehicle.units", "presets": "mountopt.vehicle.presets"}
+_NAMES = {
+    "mountopt.vehicle": ("Material", "Mount", "Point", "Vehicle", "flatten", "unflatten",
+                         "parameter_names", "paper_2025"),
+    "mountopt.physics": ("PlanarModel", "DOFS", "EXCITATIONS", "FrequencyResponse",
+                         "complex_modulus", "static_deflection", "mode_frequencies", "GRAVITY"),
+    "mountopt.modes": ("modes", "ModalResult"),
+    "mountopt.metrics": ("Metric", "BandPeak", "PeakForce", "RideComfort", "StaticSag",
+                         "MountMass", "ParameterCombination", "ParameterExpression"),
+    "mountopt.design": ("DesignVariable", "DesignProblem", "solve", "Constraint", "ModeBounds",
+                        "at_most", "at_least", "not_worse_than", "OptimizationResult",
+                        "kkt_check", "optimum_sensitivity"),
+    "mountopt.analysis": ("elasticities", "frequency_sensitivity", "convergence", "peaks"),
+    "mountopt.io": ("load_vehicle", "loads_vehicle", "save_vehicle", "dump_vehicle",
+                    "load_problem_file", "save_result", "load_result", "save_table",
+                    "load_table"),
+    "mountopt.studies": ("sweep", "Evaluate", "pareto_front", "multistart", "reproduce",
+                         "load_sweep", "load_front", "load_problem"),
+}
+_WHERE = {name: mod for mod, names in _NAMES.items() for name in names}
+
+__all__ = ["__version__", "MountoptError", "ParameterError", "ConfigError", "DesignError",
+           "OptionError", "CompileError", "NonFiniteError"]
+__all__ += sorted([*_SUBPACKAGES, *_MODULES, *_WHERE])
+
+
+def __getattr__(name: str) -> Any:
+    """Load a public name, a subpackage or a module on first access (PEP 562)."""
+    if name in _WHERE:
+        value = getattr(importlib.import_module(_WHERE[name]), name)
+    elif name in _SUBPACKAGES:
+        value = importlib.import_module(f"mountopt.{name}")
+    elif name in _MODULES:
+        value = importlib.import_module(_MODULES[name])
+    else:
+        raise AttributeError(f"module 'mountopt' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return __all__

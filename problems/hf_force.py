@@ -23,21 +23,18 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from mountopt.constraints import (
+from mountopt.design import (
+    DesignProblem,
+    DesignVariable,
     ModeBounds,
-    MountMass,
-    ParameterCombination,
-    StaticSag,
     at_least,
     at_most,
     not_worse_than,
 )
-from mountopt.design import DesignProblem, DesignVariable
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.params import Vehicle
-from mountopt.presets import paper_2025
-from mountopt.problem_runner import solve_and_report
-from mountopt.units import MPa, mm
+from mountopt.metrics import MountMass, ParameterCombination, PeakForce, RideComfort, StaticSag
+from mountopt.studies import solve_and_report
+from mountopt.vehicle import Vehicle, paper_2025
+from mountopt.vehicle.units import MPa, mm
 
 
 def design_variables() -> list[DesignVariable]:

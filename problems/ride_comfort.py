@@ -17,12 +17,10 @@ from collections.abc import Sequence
 
 from mountopt.problems.hf_force import design_variables, engineering_constraints
 
-from mountopt.constraints import not_worse_than
-from mountopt.design import DesignProblem
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.params import Vehicle
-from mountopt.presets import paper_2025
-from mountopt.problem_runner import solve_and_report
+from mountopt.design import DesignProblem, not_worse_than
+from mountopt.metrics import PeakForce, RideComfort
+from mountopt.studies import solve_and_report
+from mountopt.vehicle import Vehicle, paper_2025
 
 
 def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,

@@ -5,7 +5,7 @@ force of :mod:`hf_force` being at most ε times the preset's, for
 ε in :data:`LEVELS`, with the engineering constraints of :mod:`hf_force`.
 Each point is warm-started from the previous, looser one; the NLP is the
 same for every ε (ε only changes a bound, ``solve(limits=...)``), so it is
-built and compiled once. :func:`front` is :func:`mountopt.pareto.pareto_front`
+built and compiled once. :func:`front` is :func:`mountopt.studies.pareto.pareto_front`
 at :data:`LEVELS`; ``mountopt pareto`` chooses the levels from two anchor
 solves instead.
 
@@ -19,14 +19,10 @@ from typing import Any
 
 from mountopt.problems.hf_force import design_variables, engineering_constraints
 
-from mountopt.constraints import Constraint
-from mountopt.design import DesignProblem
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.optimize import default_jit, problem_arguments
-from mountopt.params import Vehicle
-from mountopt.pareto import ParetoFront, pareto_front
-from mountopt.presets import paper_2025
-from mountopt.problem_runner import vehicle_argument
+from mountopt.design import Constraint, DesignProblem, default_jit
+from mountopt.metrics import PeakForce, RideComfort
+from mountopt.studies import ParetoFront, pareto_front, problem_arguments, vehicle_argument
+from mountopt.vehicle import Vehicle, paper_2025
 
 LEVELS = (1.0, 0.63, 0.4, 0.25, 0.16)
 """Peak-force limits ε as fractions of the preset's peak, loose to tight."""
@@ -49,7 +45,7 @@ def front(vehicle: Vehicle | None = None, levels: Sequence[float] = LEVELS, *,
           n_elements: int = 80, n_frequencies: int = 500, executor: Any = "serial",
           **solve_options: Any) -> ParetoFront:
     """The ε-constraint points at ``levels``, loose to tight, each warm-started from the
-    previous (:func:`mountopt.pareto.pareto_front` with one chain)."""
+    previous (:func:`mountopt.studies.pareto.pareto_front` with one chain)."""
     return pareto_front(make_problem(vehicle, n_elements=n_elements,
                                      n_frequencies=n_frequencies),
                         levels=levels, executor=executor, chain_length=len(levels),

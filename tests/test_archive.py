@@ -17,29 +17,27 @@ from hypothesis import strategies as st
 
 import mountopt
 from mountopt import paper_2025
-from mountopt.archive import (
-    MissingDependencyError,
+from mountopt.design import (
+    DesignProblem,
+    DesignVariable,
+    ModeBounds,
+    at_most,
+    not_worse_than,
+    solve,
+)
+from mountopt.errors import MissingDependencyError
+from mountopt.io import (
     SavedResult,
     load_json,
     load_result,
     load_table,
-    result_to_dict,
+    problems_equal,
     save_json,
     save_result,
     save_table,
-    to_jsonable,
 )
-from mountopt.constraints import (
-    ModeBounds,
-    ParameterExpression,
-    StaticSag,
-    at_most,
-    not_worse_than,
-)
-from mountopt.design import DesignProblem, DesignVariable
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.optimize import solve
-from mountopt.problem_file import problems_equal
+from mountopt.io.archive import result_to_dict, to_jsonable
+from mountopt.metrics import ParameterExpression, PeakForce, RideComfort, StaticSag
 
 
 def small_problem(**kw) -> DesignProblem:
@@ -165,8 +163,8 @@ def test_to_jsonable_and_save_json(tmp_path):
     assert j["a"] == [0, 1, 2] and j["b"] == [1.5, "Infinity"] and j["c"] == 0.25
     assert j["z"] == {"re": [1.0], "im": [2.0]} and j["3"] is None
     assert j["v"]["parameters"]["m"] == 200.0
-    doc = load_json(save_json(data, tmp_path / "d.json", kind="mountopt.sweep", n=3))
-    assert doc["format"] == "mountopt.sweep" and doc["metadata"]["n"] == 3
+    doc = load_json(save_json(data, tmp_path / "d.json", kind="mountopt.studies.sweep", n=3))
+    assert doc["format"] == "mountopt.studies.sweep" and doc["metadata"]["n"] == 3
     assert doc["metadata"]["mountopt_version"] == mountopt.__version__
     with pytest.raises(TypeError, match="object"):
         to_jsonable(object())

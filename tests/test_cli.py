@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 import mountopt as mo
-from mountopt.cli import build_parser, main
-from mountopt.config import save_vehicle
-from mountopt.constraints import StaticSag
-from mountopt.model import PlanarModel
-from mountopt.sensitivity import elasticities, weighted_rms
+from mountopt.analysis import elasticities, weighted_rms
+from mountopt.cli import main
+from mountopt.cli.main import build_parser
+from mountopt.io import save_vehicle
+from mountopt.metrics import StaticSag
+from mountopt.physics import PlanarModel
 
 COMMANDS = ["reproduce", "frf", "converge", "modes", "optimize", "sensitivity", "sweep",
             "pareto"]
@@ -93,7 +94,7 @@ def _small_problem_file(tmp_path):
     sys.path.insert(0, str(Path(__file__).parent))
     from test_pareto import tradeoff
 
-    from mountopt.problem_file import save_problem_file
+    from mountopt.io import save_problem_file
     path = tmp_path / "small.toml"
     save_problem_file(tradeoff(), path, {"jit": False})
     return path, tradeoff
@@ -102,7 +103,7 @@ def _small_problem_file(tmp_path):
 def test_pareto_and_optimisation_sweep_from_a_problem_file(tmp_path, capsys):
     import pandas as pd
 
-    from mountopt.pareto import pareto_front
+    from mountopt.studies import pareto_front
     path, tradeoff = _small_problem_file(tmp_path)
     rc = main(["pareto", "--problem", str(path), "--levels", "1,0.6", "--executor", "serial",
                "--no-progress", "--out", str(tmp_path / "front")])

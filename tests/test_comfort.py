@@ -1,4 +1,4 @@
-"""Tests of mountopt.comfort: ISO 2631-1 weightings, quadrature, RMS, CasADi path.
+"""Tests of mountopt.metrics.comfort: ISO 2631-1 weightings, quadrature, RMS, CasADi path.
 
 ISO 2631-1:1997 Table 3 weighting factors (x 1000) at the one-third-octave
 bands 0.5 ... 80 Hz, Wk (vertical) and Wd (horizontal), as transcribed in a
@@ -16,7 +16,7 @@ import pytest
 from scipy import linalg, signal
 
 from mountopt import comfort, road
-from mountopt.params import ParameterError
+from mountopt.errors import ParameterError
 
 # Band n has the exact mid-band frequency 10^(n/10) Hz: n = -3 (0.5 Hz) ... 19 (80 Hz).
 BANDS = np.arange(-3, 20)

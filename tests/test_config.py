@@ -8,15 +8,9 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from mountopt import Material, Mount, ParameterError, Point, Vehicle, paper_2025
-from mountopt.config import (
-    ConfigError,
-    dump_vehicle,
-    load_vehicle,
-    loads_vehicle,
-    preset_path,
-    save_vehicle,
-)
-from mountopt.params import flatten
+from mountopt.errors import ConfigError
+from mountopt.io import dump_vehicle, load_vehicle, loads_vehicle, preset_path, save_vehicle
+from mountopt.vehicle import flatten
 
 
 @pytest.fixture(scope="module")

@@ -5,10 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from mountopt import casadi_complex as cc
-from mountopt.elements import chain_2x2, chain_profile, rod_2x2, spring_2x2
-from mountopt.material import complex_modulus
-from mountopt.presets import paper_material
+from mountopt.physics import chain_2x2, chain_profile, complex_modulus, rod_2x2, spring_2x2
+from mountopt.physics import complex_pairs as cc
+from mountopt.vehicle import paper_material
 
 A = math.pi * 0.04**2 / 4
 H = 0.04

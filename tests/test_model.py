@@ -9,7 +9,7 @@ import pytest
 from conftest import perturbed_vehicle
 
 from mountopt import ParameterError, paper_2025
-from mountopt.model import DOFS, EXCITATIONS, PlanarModel
+from mountopt.physics import DOFS, EXCITATIONS, PlanarModel
 
 TOL = 1e-9
 
@@ -206,7 +206,7 @@ def test_bad_inputs():
 
 
 def test_jit_without_compiler_is_a_clear_error(monkeypatch):
-    import mountopt.model as mm
+    import mountopt.physics.model as mm
     monkeypatch.setattr(mm.shutil, "which", lambda name: None)
     with pytest.raises(RuntimeError, match="needs a C compiler, and 'gcc' was not found"):
         PlanarModel(paper_2025(), "spring", jit=True)

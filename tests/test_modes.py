@@ -11,8 +11,9 @@ from conftest import perturbed_vehicle
 from scipy.optimize import brentq
 
 from mountopt import Material, ParameterError, paper_2025
-from mountopt.model import PlanarModel
-from mountopt.modes import RIGID_LABELS, assemble_system, modes, plot_modes
+from mountopt.modes import RIGID_LABELS, assemble_system, modes
+from mountopt.physics import PlanarModel
+from mountopt.plotting import plot_modes
 
 
 def _undamped(v):
@@ -89,7 +90,7 @@ def test_damped_modes_solve_the_oracle_problem_at_their_own_frequency():
         assert m.damping_ratio > 0                         # passive: every mode decays
 
 
-def _modulus(mat, omega):
+def mount_modulus(mat, omega):
     """Independent numpy complex modulus, principal branch of (i w tau)^a."""
     z = 1j * omega * mat.tau
     return mat.E0 + mat.E_alpha * z**mat.alpha + mat.E_beta * z**mat.beta
@@ -115,7 +116,7 @@ def test_internal_modes_match_clamped_chain_with_consistent_modulus():
         g = (N + 1) * mt.area / mt.h * 2 * (1 - math.cos(n * math.pi / (N + 1)))
 
         def lam_of(w, g=g):
-            return 1j * np.sqrt(_modulus(mat, w) * g / m_bar)
+            return 1j * np.sqrt(mount_modulus(mat, w) * g / m_bar)
 
         w_star = brentq(lambda w, f=lam_of: f(w).imag - w, 100.0, 1e6, xtol=1e-12)
         lam = lam_of(w_star)
@@ -124,7 +125,7 @@ def test_internal_modes_match_clamped_chain_with_consistent_modulus():
         for m in found:
             assert m.eigenvalue == pytest.approx(lam, rel=1e-6)
             assert m.damping_ratio == pytest.approx(
-                math.sin(np.angle(_modulus(mat, w_star)) / 2), rel=1e-5)
+                math.sin(np.angle(mount_modulus(mat, w_star)) / 2), rel=1e-5)
     # a modulus frozen at another frequency (here 10 Hz) would be > 5 % off
     assert abs(abs(lam_of(2 * np.pi * 10.0)) / abs(lam) - 1) > 0.05
 
@@ -155,7 +156,8 @@ def test_rod_internal_modes_match_clamped_rod():
     mt = v.mounts[0]
     for n in (1, 2):
         def lam_of(w, n=n):
-            return 1j * n * math.pi / mt.h * np.sqrt(_modulus(mt.material, w) / mt.material.rho)
+            E = mount_modulus(mt.material, w)
+            return 1j * n * math.pi / mt.h * np.sqrt(E / mt.material.rho)
 
         w_star = brentq(lambda w, f=lam_of: f(w).imag - w, 100.0, 1e6, xtol=1e-12)
         found = [m for m in res if m.label.startswith(f"mount internal {n} ")]

@@ -14,21 +14,24 @@ import scipy.linalg
 import scipy.optimize
 
 from mountopt import Material, Mount, Point, comfort, paper_2025, road
-from mountopt.constraints import (
-    GRAVITY,
-    Constraint,
-    ModeBounds,
+from mountopt.design import Constraint, ModeBounds, not_worse_than
+from mountopt.errors import ParameterError
+from mountopt.metrics import (
+    GraphContext,
     MountMass,
+    NumericParameters,
     ParameterCombination,
+    PeakForce,
+    RideComfort,
     StaticSag,
+)
+from mountopt.physics import (
+    GRAVITY,
+    PlanarModel,
     mode_frequencies,
     mode_invariants,
-    not_worse_than,
     static_deflection,
 )
-from mountopt.model import PlanarModel
-from mountopt.objectives import GraphContext, NumericParameters, PeakForce, RideComfort
-from mountopt.params import ParameterError
 
 
 def decoupled_vehicle(a_front=0.3, a_rear=0.2, Dv=(0.04, 0.05), Dh=0.04, E0=5.5e6,
@@ -145,7 +148,7 @@ def test_storage_modulus_modes_are_fixed_points_of_the_frequency_dependent_probl
     f = mode_frequencies(model, model.p0, "storage")
     f_static = mode_frequencies(model, model.p0, "static")
     assert np.all(f > f_static)                       # Re E(ω) > E0: stiffer
-    from mountopt.material import complex_modulus
+    from mountopt.physics import complex_modulus
     M = np.diag([preset.m_p, preset.m_p, preset.I_p])
     for j in range(3):
         K = np.zeros((3, 3))

@@ -12,20 +12,25 @@ import numpy as np
 import pytest
 
 from mountopt import Material, Mount, Point, paper_2025
-from mountopt.constraints import (
-    GRAVITY,
+from mountopt.design import (
+    DesignProblem,
+    DesignVariable,
     ModeBounds,
+    at_most,
+    kkt_check,
+    not_worse_than,
+    solve,
+)
+from mountopt.errors import DesignError, OptionError
+from mountopt.metrics import (
+    BandPeak,
     MountMass,
     ParameterExpression,
+    PeakForce,
+    RideComfort,
     StaticSag,
-    at_most,
-    mode_frequencies,
-    not_worse_than,
 )
-from mountopt.design import DesignError, DesignProblem, DesignVariable
-from mountopt.model import PlanarModel
-from mountopt.objectives import BandPeak, PeakForce, RideComfort
-from mountopt.optimize import OptionError, kkt_check, solve
+from mountopt.physics import GRAVITY, PlanarModel, mode_frequencies
 
 DV = DesignVariable
 

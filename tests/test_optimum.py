@@ -13,12 +13,17 @@ import numpy as np
 import pytest
 
 from mountopt import paper_2025
-from mountopt.constraints import MountMass, StaticSag, at_most, not_worse_than
-from mountopt.design import DesignError, DesignProblem, DesignVariable
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.optimize import solve
-from mountopt.optimum import OptimumSensitivity, optimum_sensitivity
-from mountopt.params import ParameterError
+from mountopt.design import (
+    DesignProblem,
+    DesignVariable,
+    OptimumSensitivity,
+    at_most,
+    not_worse_than,
+    optimum_sensitivity,
+    solve,
+)
+from mountopt.errors import DesignError, ParameterError
+from mountopt.metrics import MountMass, PeakForce, RideComfort, StaticSag
 
 DV = DesignVariable
 

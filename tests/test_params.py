@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from mountopt import Material, Mount, ParameterError, Point, Vehicle, paper_2025
-from mountopt.params import flatten, parameter_names, unflatten
+from mountopt.vehicle import flatten, parameter_names, unflatten
 
 
 @pytest.fixture

@@ -9,14 +9,11 @@ import numpy as np
 import pytest
 
 import mountopt as mo
-from mountopt.constraints import Constraint, StaticSag, at_most
-from mountopt.design import DesignProblem, DesignVariable
-from mountopt.model import PlanarModel
-from mountopt.multistart import multistart
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.optimize import solve
-from mountopt.pareto import ParetoError, load_front, pareto_front
-from mountopt.sweep import sweep
+from mountopt.design import Constraint, DesignProblem, DesignVariable, at_most, solve
+from mountopt.errors import ParetoError
+from mountopt.metrics import PeakForce, RideComfort, StaticSag
+from mountopt.physics import PlanarModel
+from mountopt.studies import load_front, multistart, pareto_front, sweep
 
 LEVELS = [1.0, 0.6, 0.4]
 

@@ -12,37 +12,41 @@ import pytest
 
 from mountopt import paper_2025
 from mountopt.cli import main
-from mountopt.config import ConfigError, save_vehicle
-from mountopt.constraints import (
+from mountopt.design import (
     Constraint,
+    DesignProblem,
+    DesignVariable,
     ModeBounds,
-    MountMass,
-    ParameterCombination,
-    ParameterExpression,
-    ParameterMetric,
-    StaticSag,
     at_least,
     at_most,
     not_worse_than,
+    solve,
 )
-from mountopt.design import DesignProblem, DesignVariable
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.optimize import solve
-from mountopt.problem_file import (
-    NotRepresentable,
+from mountopt.errors import ConfigError, NotRepresentable
+from mountopt.io import (
     dump_problem,
+    is_problem_file,
     load_problem_file,
     loads_problem,
     problems_equal,
     save_problem_file,
+    save_vehicle,
     shipped_problem_files,
 )
-from mountopt.problem_runner import is_problem_file
+from mountopt.metrics import (
+    MountMass,
+    ParameterCombination,
+    ParameterExpression,
+    ParameterMetric,
+    PeakForce,
+    RideComfort,
+    StaticSag,
+)
 
 try:
     from mountopt.problems import hf_force, ride_comfort
 except ImportError:  # mountopt.problems not installed: register the problems/ folder
-    from mountopt.optimize import load_problem
+    from mountopt.studies import load_problem
     hf_force, ride_comfort = (load_problem(n) for n in ("hf_force", "ride_comfort"))
 
 SMALL = """\
@@ -140,7 +144,7 @@ def test_shipped_file_is_the_python_problem(module):
 def test_the_example_of_the_module_docstring_reads():
     import textwrap
 
-    import mountopt.problem_file as pf
+    import mountopt.io.problem_file as pf
     doc = pf.__doc__.split("::\n\n", 1)[1]
     block = doc[:re.search(r"\n(?=\S)", doc).start()]   # up to the first unindented line
     spec = loads_problem(textwrap.dedent(block))
@@ -265,7 +269,7 @@ def test_user_metrics_by_class_name_or_import_path():
     assert 'type = "ShapeFactor"' in text and 'reference = "50 mm"' in text
     assert problems_equal(loads_problem(text).problem, p)
     explicit = SMALL.replace('metric = "StaticSag"',
-                             'metric = "mountopt.constraints:StaticSag"')
+                             'metric = "mountopt.metrics.parameters:StaticSag"')
     assert problems_equal(loads_problem(explicit).problem, small_python_problem())
     with pytest.raises(ConfigError, match="cannot import") as err:
         loads_problem(SMALL.replace('metric = "StaticSag"', 'metric = "nowhere:Thing"'))
@@ -484,7 +488,7 @@ def test_errors_inside_an_inline_vehicle_and_a_combination():
 # --------------------------------------------------------------------------- CLI
 
 def test_cli_runs_a_problem_file_and_writes_result_json(tmp_path, capsys):
-    from mountopt.archive import load_result
+    from mountopt.io import load_result
     path = tmp_path / "small.toml"
     path.write_text(SMALL)
     out = tmp_path / "out"
@@ -499,7 +503,7 @@ def test_cli_runs_a_problem_file_and_writes_result_json(tmp_path, capsys):
 
 
 def test_cli_vehicle_and_max_iter_override_the_file(tmp_path, capsys):
-    from mountopt.archive import load_result
+    from mountopt.io import load_result
     path = tmp_path / "small.toml"
     path.write_text(SMALL)
     bike = dataclasses.replace(paper_2025(), m_p=120.0)

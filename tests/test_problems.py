@@ -7,14 +7,14 @@ import shutil
 
 import pytest
 
-from mountopt.design import DesignProblem
-from mountopt.objectives import PeakForce, RideComfort
-from mountopt.optimize import available_problems, kkt_check, run_problem, solve
+from mountopt.design import DesignProblem, kkt_check, solve
+from mountopt.metrics import PeakForce, RideComfort
+from mountopt.studies import available_problems, run_problem
 
 try:
     from mountopt.problems import hf_force, ride_comfort, tradeoff
 except ImportError:  # mountopt.problems not installed: register the problems/ folder
-    from mountopt.optimize import load_problem
+    from mountopt.studies import load_problem
     hf_force, ride_comfort, tradeoff = (load_problem(n) for n in
                                         ("hf_force", "ride_comfort", "tradeoff"))
 

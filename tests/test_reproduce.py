@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from mountopt.cli import main
-from mountopt.reproduce import reproduce
+from mountopt.studies import reproduce
 
 
 @pytest.fixture(scope="module")

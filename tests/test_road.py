@@ -1,4 +1,4 @@
-"""Tests of mountopt.road: ISO 8608 classes, temporal PSD, wheelbase filter, CasADi path."""
+"""Tests of mountopt.metrics.road: ISO 8608 classes, temporal PSD, wheelbase filter, CasADi path."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from mountopt import comfort, road
-from mountopt.params import ParameterError
+from mountopt.errors import ParameterError
 
 # ---------------------------------------------------------------- ISO 8608 classes
 

@@ -10,7 +10,7 @@ import pytest
 
 from mountopt import ParameterError, paper_2025
 from mountopt import sensitivity as sens
-from mountopt.model import PlanarModel
+from mountopt.physics import PlanarModel
 
 
 @pytest.fixture(scope="module")

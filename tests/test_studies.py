@@ -6,15 +6,9 @@ import oracle
 import pytest
 
 from mountopt import ParameterError, paper_2025
-from mountopt.model import PlanarModel
-from mountopt.studies import (
-    convergence,
-    convergence_order,
-    n_sequence,
-    plot_convergence,
-    plot_order,
-    relative_deviation,
-)
+from mountopt.analysis import convergence, convergence_order, n_sequence, relative_deviation
+from mountopt.physics import PlanarModel
+from mountopt.plotting import plot_convergence, plot_order
 
 
 def test_relative_deviation_definitions():

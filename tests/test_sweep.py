@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 import mountopt as mo
-from mountopt.constraints import StaticSag
-from mountopt.model import PlanarModel
-from mountopt.objectives import Metric, PeakForce, RideComfort
-from mountopt.sweep import Evaluate, SweepError, load_sweep, sweep
+from mountopt.errors import SweepError
+from mountopt.metrics import Metric, PeakForce, RideComfort, StaticSag
+from mountopt.physics import PlanarModel
+from mountopt.studies import Evaluate, load_sweep, sweep
 
 E0 = "mounts.front_vertical.material.E0"
 N = 12

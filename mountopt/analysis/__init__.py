@@ -1,0 +1,25 @@
+"""Analyses of a model: AD sensitivities, convergence in N, peaks of response curves."""
+
+from mountopt.analysis.convergence import (
+    METRICS,
+    ConvergenceResult,
+    OrderResult,
+    convergence,
+    convergence_order,
+    n_sequence,
+    relative_deviation,
+)
+from mountopt.analysis.peaks import band_difference_db, peaks
+from mountopt.analysis.sensitivity import (
+    SensitivityResult,
+    elasticities,
+    frequency_sensitivity,
+    peak_force,
+    response_at,
+    weighted_rms,
+)
+
+__all__ = ["elasticities", "SensitivityResult", "frequency_sensitivity", "peak_force",
+           "weighted_rms", "response_at", "convergence", "convergence_order",
+           "ConvergenceResult", "OrderResult", "n_sequence", "relative_deviation", "METRICS",
+           "peaks", "band_difference_db"]

@@ -1,0 +1,521 @@
+"""Studies over the model: convergence of the chain mount in its number of masses N.
+
+The paper chooses the number N of lumped masses per mount by raising N until
+the transmitted force changes by less than 5 % (its N = 80).
+:func:`convergence` runs that procedure and, beside it, measures the error of
+each N against the exact continuous ``rod`` mount (the N → ∞ limit, MODEL.md
+section 4), so the user sees whether the change criterion says anything about
+the error. :func:`convergence_order` measures the observed order p of the
+chain's error, error ∝ N^(−p), well below the chain's cut-off frequency.
+
+Metrics (both on the magnitude |F_T| of MODEL.md section 4, over the grid):
+
+- ``"peak"`` (default): max_f |a(f) − b(f)| / max_f |b(f)|, the largest
+  deviation relative to the largest force of the band. It is blind to
+  deviations where the force is small compared with its band maximum.
+- ``"pointwise"``: max_f |a(f) − b(f)| / |b(f)|, the largest relative
+  deviation at any frequency, the strict measure.
+
+Here a is the response under test and b the reference: for the change, the
+newer N (b = |F_T(N_k)|, a = |F_T(N_{k−1})|); for the error, the rod.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from mountopt.physics.model import EXCITATIONS, PlanarModel
+from mountopt.plotting.draw import plot_convergence, plot_order
+from mountopt.vehicle.params import ParameterError, Vehicle
+
+__all__ = ["METRICS", "ConvergenceResult", "OrderResult", "convergence",
+           "convergence_order", "n_sequence", "relative_deviation", "plot_convergence",
+           "plot_order"]
+
+METRICS = ("peak", "pointwise")
+
+
+def relative_deviation(a: np.ndarray, b: np.ndarray, metric: str = "peak") -> float:
+    """Relative deviation of ``a`` from the reference ``b`` (real, non-negative arrays).
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        Magnitudes on the same frequency grid; ``b`` is the reference.
+    metric : {"peak", "pointwise"}
+        ``"peak"``: max|a − b| / max|b|; ``"pointwise"``: max(|a − b| / |b|).
+
+    Returns
+    -------
+    float
+        The deviation [-] (0.05 is 5 %).
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    if metric == "peak":
+        return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+    if metric == "pointwise":
+        return float(np.max(np.abs(a - b) / np.abs(b)))
+    raise ParameterError(f"metric must be one of {METRICS}; got {metric!r}.")
+
+
+def n_sequence(n_start: int, growth: float, n_max: int) -> list[int]:
+    """The N tried by :func:`convergence`: N_0 = n_start, N_{k+1} = max(N_k + 1, round(g·N_k)).
+
+    Parameters
+    ----------
+    n_start : int
+        First N, >= 1.
+    growth : float
+        Growth factor g > 1 (2: doubling).
+    n_max : int
+        Last N allowed (the sequence stops at or below it).
+
+    Returns
+    -------
+    list of int
+    """
+    if isinstance(n_start, bool) or not isinstance(n_start, (int, np.integer)) or n_start < 1:
+        raise ParameterError(f"n_start must be an integer >= 1; got {n_start!r}.")
+    if not (isinstance(growth, (int, float)) and math.isfinite(growth) and growth > 1.0):
+        raise ParameterError(f"growth must be a number > 1 (2: doubling N); got {growth!r}.")
+    if isinstance(n_max, bool) or not isinstance(n_max, (int, np.integer)) or n_max < n_start:
+        raise ParameterError(f"n_max must be an integer >= n_start = {n_start}; got {n_max!r}.")
+    out = [int(n_start)]
+    while True:
+        nxt = max(out[-1] + 1, int(round(growth * out[-1])))
+        if nxt > n_max:
+            return out
+        out.append(nxt)
+
+
+def _split(model_or_vehicle: Any) -> tuple[Vehicle, dict[str, str], bool]:
+    """Vehicle, the base mount representation by name and the jit flag."""
+    if isinstance(model_or_vehicle, PlanarModel):
+        m = model_or_vehicle
+        return m.vehicle, {n: rep for n, (rep, _) in m.mounts.items()}, m.jit
+    if isinstance(model_or_vehicle, Vehicle):
+        return model_or_vehicle, {n: "chain" for n in model_or_vehicle.mount_names}, False
+    raise ParameterError(f"expected a PlanarModel or a Vehicle; got {model_or_vehicle!r}.")
+
+
+def _grid(band: Sequence[float], n_freq: int) -> np.ndarray:
+    try:
+        lo, hi = (float(x) for x in band)
+    except (TypeError, ValueError):
+        raise ParameterError(f"band must be a pair (f_lo, f_hi) [Hz]; got {band!r}.") from None
+    if not (0 < lo < hi and math.isfinite(hi)):
+        raise ParameterError(f"band must satisfy 0 < f_lo < f_hi [Hz]; got {band!r}.")
+    if isinstance(n_freq, bool) or not isinstance(n_freq, (int, np.integer)) or n_freq < 2:
+        raise ParameterError(f"n_freq must be an integer >= 2; got {n_freq!r}.")
+    return np.geomspace(lo, hi, int(n_freq))
+
+
+def _force(vehicle: Vehicle, models: dict[str, str], n: int, f: np.ndarray, speed: float,
+           excitation: str, jit: bool) -> np.ndarray:
+    model = PlanarModel(vehicle, mount_model=dict(models), n_elements=n, jit=jit)
+    return model.frequency_response(f, speed, excitation).transmitted_force_norm
+
+
+def _fit_order(n: np.ndarray, err: np.ndarray) -> float:
+    """Least-squares slope p of log(err) = c − p·log(N) (nan if fewer than 2 points)."""
+    ok = np.isfinite(err) & (err > 0)
+    if ok.sum() < 2:
+        return float("nan")
+    slope = np.polyfit(np.log(n[ok]), np.log(err[ok]), 1)[0]
+    return float(-slope)
+
+
+def _check_excitation(excitation: str) -> None:
+    if excitation not in EXCITATIONS:
+        raise ParameterError(f"excitation must be one of {EXCITATIONS}; got {excitation!r}.")
+
+
+@dataclass(frozen=True)
+class ConvergenceResult:
+    """The N-convergence study of :func:`convergence`.
+
+    Attributes
+    ----------
+    n : numpy.ndarray
+        The N tried, in order (int).
+    change : numpy.ndarray
+        Deviation of |F_T(N_{k−1})| from |F_T(N_k)| [-]; nan for the first N.
+    error : numpy.ndarray
+        Deviation of |F_T(N_k)| from the rod's |F_T| [-] (nan without reference).
+    time : numpy.ndarray
+        Wall time to build and evaluate the model at each N [s].
+    frequency : numpy.ndarray
+        The frequency grid [Hz].
+    force : numpy.ndarray
+        |F_T| for each N, shape (len(n), len(frequency)) [N per unit input].
+    force_rod : numpy.ndarray or None
+        |F_T| of the rod model, or None.
+    criterion : float
+        The change criterion [-].
+    metric : str
+        ``"peak"`` or ``"pointwise"`` (module docstring).
+    band : tuple of float
+        (f_lo, f_hi) [Hz].
+    excitation : str
+        The excitation.
+    speed : float
+        Forward speed [m/s].
+    n_converged : int or None
+        First N whose change is below the criterion (the paper's choice), None if none.
+    rod_time : float
+        Wall time of the rod reference [s] (nan without reference).
+    """
+
+    n: np.ndarray
+    change: np.ndarray
+    error: np.ndarray
+    time: np.ndarray
+    frequency: np.ndarray
+    force: np.ndarray
+    force_rod: np.ndarray | None
+    criterion: float
+    metric: str
+    band: tuple[float, float]
+    excitation: str
+    speed: float
+    n_converged: int | None
+    rod_time: float = float("nan")
+
+    def to_frame(self) -> Any:
+        """One row per N: change and error against the rod [relative], time [s]
+        (save with :func:`mountopt.io.archive.save_table`)."""
+        import pandas as pd
+        return pd.DataFrame({"N": self.n, "change": self.change, "error_vs_rod": self.error,
+                             "time_s": self.time,
+                             "converged": [int(k) == self.n_converged for k in self.n]})
+
+    @property
+    def converged(self) -> bool:
+        """True if some N met the change criterion."""
+        return self.n_converged is not None
+
+    @property
+    def error_at_converged(self) -> float:
+        """Error against the rod at :attr:`n_converged` (nan if not converged or no rod)."""
+        if self.n_converged is None:
+            return float("nan")
+        return float(self.error[list(self.n).index(self.n_converged)])
+
+    @property
+    def reliable(self) -> bool | None:
+        """Whether the error against the rod at :attr:`n_converged` is within the criterion.
+
+        None if the study did not converge or had no rod reference.
+        """
+        e = self.error_at_converged
+        return None if not np.isfinite(e) else bool(e <= self.criterion)
+
+    @property
+    def n_error_below(self) -> int | None:
+        """First N tried whose error against the rod is below the criterion (None if none)."""
+        ok = np.flatnonzero(self.error < self.criterion)
+        return int(self.n[ok[0]]) if ok.size else None
+
+    @property
+    def estimated_error(self) -> np.ndarray:
+        """Richardson estimate of each N's error from the changes alone (no rod needed).
+
+        error_k ≈ change_k / ((N_k / N_{k−1})^p − 1), with p the order fitted
+        to the changes themselves (:attr:`change_order`); nan for the first N
+        or when p cannot be fitted.
+        """
+        p = self.change_order
+        out = np.full(self.n.shape, np.nan)
+        if not np.isfinite(p) or p <= 0:
+            return out
+        ratio = self.n[1:] / self.n[:-1]
+        out[1:] = self.change[1:] / (ratio**p - 1.0)
+        return out
+
+    @property
+    def change_order(self) -> float:
+        """Order p of the changes, change ∝ N^(−p), fitted like :attr:`order` (nan if < 3 N)."""
+        if len(self.n) < 3:
+            return float("nan")
+        k = max(1, len(self.n) - max(2, len(self.n) // 2))
+        return _fit_order(self.n[k:].astype(float), self.change[k:])
+
+    @property
+    def order(self) -> float:
+        """Observed order p of the error against the rod, error ∝ N^(−p).
+
+        Least-squares fit over the second half of the N tried (at least two
+        points), where the chain is in its asymptotic range; nan without a
+        reference. Its meaning needs the band well below the chain's cut-off
+        (see :func:`convergence_order`).
+        """
+        k = max(0, len(self.n) - max(2, len(self.n) // 2))
+        return _fit_order(self.n[k:].astype(float), self.error[k:])
+
+    def table(self) -> str:
+        """Plain-text table: N, change, error against the rod, Richardson estimate, time."""
+        lo, hi = self.band
+        lines = [f"Convergence in N: |F_T|, excitation {self.excitation!r}, "
+                 f"V = {self.speed:g} m/s, band {lo:g}-{hi:g} Hz ({self.frequency.size} "
+                 f"frequencies), metric {self.metric!r}, criterion {100 * self.criterion:g} %",
+                 f"{'N':>6} {'change [%]':>11} {'error vs rod [%]':>17} "
+                 f"{'Richardson est. [%]':>20} {'time [s]':>9}"]
+
+        def pct(x: float) -> str:
+            return "-" if not np.isfinite(x) else f"{100 * x:.4g}"
+
+        for n, c, e, r, t in zip(self.n, self.change, self.error, self.estimated_error,
+                                 self.time, strict=True):
+            mark = "  <- change below criterion" if n == self.n_converged else ""
+            lines.append(f"{int(n):>6} {pct(c):>11} {pct(e):>17} {pct(r):>20} {t:>9.3f}{mark}")
+        if self.n_converged is None:
+            lines.append(f"not converged up to N = {int(self.n[-1])}")
+        else:
+            lines.append(f"N needed (change criterion): {self.n_converged}")
+        if self.force_rod is not None:
+            nb = self.n_error_below
+            lines.append("N needed (error vs rod below criterion): "
+                         + (str(nb) if nb is not None else f"> {int(self.n[-1])}"))
+            if self.n_converged is not None:
+                lines.append(f"error vs rod at N = {self.n_converged}: "
+                             f"{100 * self.error_at_converged:.4g} % -> criterion "
+                             + ("reliable" if self.reliable else "NOT reliable"))
+            lines.append(f"observed order of the error vs rod: {self.order:.3f}")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.table()
+
+    def plot(self, ax: Any = None) -> Any:
+        """Change and error against N (log-log); see :func:`plot_convergence`."""
+        return plot_convergence(self, ax=ax)
+
+
+def convergence(model_or_vehicle: PlanarModel | Vehicle, criterion: float = 0.05,
+                band: tuple[float, float] = (0.1, 5000.0), excitation: str = "road",
+                speed: float = 30.0, n_start: int = 5, growth: float = 2.0,
+                n_max: int = 640, n_freq: int = 400, metric: str = "peak",
+                reference: bool = True, stop: bool = True) -> ConvergenceResult:
+    """Raise the number N of chain masses until |F_T| changes by less than ``criterion``.
+
+    The paper's procedure. N runs through :func:`n_sequence` (n_start,
+    growth, n_max); at each N_k the change is the deviation of
+    |F_T(N_{k−1})| from |F_T(N_k)| over a log-spaced grid of ``n_freq``
+    frequencies in ``band``, with ``metric``:
+
+    - ``"peak"``: change_k = max_f |F_T(N_k) − F_T(N_{k−1})| / max_f |F_T(N_k)|;
+    - ``"pointwise"``: change_k = max_f |F_T(N_k) − F_T(N_{k−1})| / |F_T(N_k)|,
+
+    with |F_T| the norm of the transmitted force vector (MODEL.md section 4).
+    The accepted N (:attr:`ConvergenceResult.n_converged`) is the first N_k
+    whose change is below the criterion. The same metric against the exact
+    ``rod`` mount gives the error of each N, error_k = dev(F_T(N_k), F_T,rod),
+    normalised by the rod, which tells whether the criterion is reliable.
+
+    Parameters
+    ----------
+    model_or_vehicle : PlanarModel or Vehicle
+        The vehicle. For a model, its ``chain`` mounts get the N tried and
+        its ``spring`` and ``rod`` mounts stay as they are (its own N is
+        ignored); for a vehicle, every mount is a chain.
+    criterion : float
+        Change criterion [-] (0.05: 5 %).
+    band : (float, float)
+        Frequency band (f_lo, f_hi) [Hz].
+    excitation : str
+        One of :data:`mountopt.physics.model.EXCITATIONS`.
+    speed : float
+        Forward speed [m/s] (enters the road input).
+    n_start, growth, n_max : int, float, int
+        The N sequence, :func:`n_sequence`.
+    n_freq : int
+        Number of log-spaced frequencies in the band.
+    metric : {"peak", "pointwise"}
+        See above.
+    reference : bool
+        Compute the rod reference and the errors.
+    stop : bool
+        Stop at the first N meeting the criterion (the paper's procedure);
+        False runs the whole sequence (the table then shows the error
+        beyond the accepted N too).
+
+    Returns
+    -------
+    ConvergenceResult
+    """
+    if not (isinstance(criterion, (int, float)) and 0 < criterion < 1):
+        raise ParameterError(f"criterion must be in (0, 1) (0.05 is 5 %); got {criterion!r}.")
+    if metric not in METRICS:
+        raise ParameterError(f"metric must be one of {METRICS}; got {metric!r}.")
+    _check_excitation(excitation)
+    vehicle, models, jit = _split(model_or_vehicle)
+    if "chain" not in models.values():
+        raise ParameterError("convergence: the model has no chain mount, so N changes nothing.")
+    f = _grid(band, n_freq)
+    seq = n_sequence(n_start, growth, n_max)
+
+    rod = None
+    rod_time = float("nan")
+    if reference:
+        t0 = time.perf_counter()
+        rod = _force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
+                     0, f, speed, excitation, jit)
+        rod_time = time.perf_counter() - t0
+
+    ns: list[int] = []
+    forces: list[np.ndarray] = []
+    changes: list[float] = []
+    errors: list[float] = []
+    times: list[float] = []
+    n_conv = None
+    for n in seq:
+        t0 = time.perf_counter()
+        F = _force(vehicle, models, n, f, speed, excitation, jit)
+        times.append(time.perf_counter() - t0)
+        changes.append(relative_deviation(forces[-1], F, metric) if forces else float("nan"))
+        errors.append(relative_deviation(F, rod, metric) if rod is not None else float("nan"))
+        ns.append(n)
+        forces.append(F)
+        if n_conv is None and np.isfinite(changes[-1]) and changes[-1] < criterion:
+            n_conv = n
+            if stop:
+                break
+    lo, hi = float(f[0]), float(f[-1])
+    return ConvergenceResult(
+        n=np.asarray(ns, dtype=int), change=np.asarray(changes), error=np.asarray(errors),
+        time=np.asarray(times), frequency=f, force=np.vstack(forces), force_rod=rod,
+        criterion=float(criterion), metric=metric, band=(lo, hi), excitation=excitation,
+        speed=float(speed), n_converged=n_conv, rod_time=rod_time)
+
+
+@dataclass(frozen=True)
+class OrderResult:
+    """Observed convergence order of the chain towards the rod (:func:`convergence_order`).
+
+    Attributes
+    ----------
+    n : numpy.ndarray
+        The N (int).
+    error : numpy.ndarray
+        Deviation of |F_T(N)| from the rod [-] (``metric``).
+    local_order : numpy.ndarray
+        log(e_k / e_{k+1}) / log(N_{k+1} / N_k) between neighbours (length len(n) − 1).
+    order : float
+        Least-squares p of error ∝ N^(−p) over all N.
+    band : tuple of float
+        (f_lo, f_hi) [Hz].
+    cutoff_ratio : float
+        f_hi over the lowest chain cut-off frequency (1/π)·sqrt(k/m̄) of the
+        smallest N, at f_hi: how far below the cut-off the band is.
+    excitation : str
+        The excitation.
+    metric : str
+        The metric.
+    """
+
+    n: np.ndarray
+    error: np.ndarray
+    local_order: np.ndarray
+    order: float
+    band: tuple[float, float]
+    cutoff_ratio: float
+    excitation: str
+    metric: str
+
+    def table(self) -> str:
+        """Plain-text table: N, error against the rod, local order."""
+        lo, hi = self.band
+        lines = [f"Order of the chain's error vs rod: |F_T|, {self.excitation!r}, band "
+                 f"{lo:g}-{hi:g} Hz (f_hi / chain cut-off <= {self.cutoff_ratio:.3g}), "
+                 f"metric {self.metric!r}",
+                 f"{'N':>6} {'error [%]':>12} {'local order':>12}"]
+        for k, (n, e) in enumerate(zip(self.n, self.error, strict=True)):
+            lo_s = f"{self.local_order[k - 1]:.3f}" if k > 0 else "-"
+            lines.append(f"{int(n):>6} {100 * e:>12.4g} {lo_s:>12}")
+        lines.append(f"observed order (least squares): {self.order:.3f}")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.table()
+
+    def plot(self, ax: Any = None) -> Any:
+        """Error against N (log-log); see :func:`plot_order`."""
+        return plot_order(self, ax=ax)
+
+
+def _min_cutoff_hz(vehicle: Vehicle, n: int, f_hz: float) -> float:
+    """Lowest chain cut-off (1/π)·sqrt(Re k / m̄) over the mounts, k at f_hz [Hz]."""
+    from mountopt.physics.material import complex_modulus
+
+    out = math.inf
+    for mt in vehicle.mounts:
+        mat = mt.material
+        E = complex_modulus(mat.E0, mat.E_alpha, mat.E_beta, mat.tau, mat.alpha, mat.beta,
+                            2 * math.pi * f_hz)
+        k = (n + 1) * mt.area * float(E[0]) / mt.h
+        out = min(out, math.sqrt(k / (mt.mass / n)) / math.pi)
+    return out
+
+
+def convergence_order(model_or_vehicle: PlanarModel | Vehicle,
+                      band: tuple[float, float] = (1.0, 500.0),
+                      n_values: Sequence[int] = (10, 20, 40, 80, 160, 320),
+                      excitation: str = "powertrain_fy", speed: float = 30.0,
+                      n_freq: int = 200, metric: str = "pointwise") -> OrderResult:
+    """Observed order p of the chain's error against the rod, error ∝ N^(−p).
+
+    The error at each N is ``metric`` (module docstring) of |F_T(N)| against
+    the rod's |F_T|, over a log-spaced grid in ``band``. Choose the band
+    well below the cut-off of the smallest N (:attr:`OrderResult.cutoff_ratio`
+    ≪ 1), where the error is governed by the discretisation's leading term.
+
+    Parameters
+    ----------
+    model_or_vehicle : PlanarModel or Vehicle
+        As in :func:`convergence`.
+    band : (float, float)
+        (f_lo, f_hi) [Hz].
+    n_values : sequence of int
+        The N, increasing.
+    excitation : str
+        One of :data:`mountopt.physics.model.EXCITATIONS`.
+    speed : float
+        Forward speed [m/s].
+    n_freq : int
+        Number of frequencies.
+    metric : {"peak", "pointwise"}
+        The deviation measure.
+
+    Returns
+    -------
+    OrderResult
+    """
+    if metric not in METRICS:
+        raise ParameterError(f"metric must be one of {METRICS}; got {metric!r}.")
+    _check_excitation(excitation)
+    ns = np.asarray([int(n) for n in n_values], dtype=int)
+    if ns.size < 2 or np.any(np.diff(ns) <= 0) or ns[0] < 1:
+        raise ParameterError(f"n_values must be >= 2 increasing integers >= 1; got {n_values!r}.")
+    vehicle, models, jit = _split(model_or_vehicle)
+    if "chain" not in models.values():
+        raise ParameterError("convergence_order: the model has no chain mount.")
+    f = _grid(band, n_freq)
+    rod = _force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
+                 0, f, speed, excitation, jit)
+    err = np.array([relative_deviation(_force(vehicle, models, int(n), f, speed, excitation,
+                                              jit), rod, metric) for n in ns])
+    local = np.log(err[:-1] / err[1:]) / np.log(ns[1:] / ns[:-1])
+    return OrderResult(n=ns, error=err, local_order=local,
+                       order=_fit_order(ns.astype(float), err), band=(float(f[0]),
+                                                                       float(f[-1])),
+                       cutoff_ratio=float(f[-1]) / _min_cutoff_hz(vehicle, int(ns[0]),
+                                                                   float(f[-1])),
+                       excitation=excitation, metric=metric)
+

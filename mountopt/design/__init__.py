@@ -1,0 +1,37 @@
+"""Design problems and their solution with IPOPT on the model's own graph.
+
+Variables and constraints (:mod:`~mountopt.design.variables`,
+:mod:`~mountopt.design.constraints`), the problem and its NLP
+(:mod:`~mountopt.design.problem`, :mod:`~mountopt.design.nlp_instance`), the
+solve (:mod:`~mountopt.design.solve`) with its options, compiled NLPs, results,
+KKT check and the sensitivity of an optimum.
+"""
+
+from mountopt.design.compiled import cache_directory, compiled_nlp, default_jit
+from mountopt.design.constraints import (
+    Constraint,
+    ModeBounds,
+    ReportEntry,
+    at_least,
+    at_most,
+    not_worse_than,
+)
+from mountopt.design.kkt import KKTReport, kkt_check
+from mountopt.design.optimum import OptimumSensitivity, ResolveCheck, optimum_sensitivity
+from mountopt.design.problem import DesignProblem
+from mountopt.design.result import Active, OptimizationResult, before_after_table
+from mountopt.design.solve import WARM_START_OPTIONS, solve
+from mountopt.design.solver_options import (
+    DEFAULT_IPOPT_OPTIONS,
+    SUCCESS_STATUSES,
+    ipopt_option_names,
+    ipopt_options,
+)
+from mountopt.design.variables import DesignVariable
+
+__all__ = ["DesignVariable", "DesignProblem", "solve", "Constraint", "ModeBounds",
+           "ReportEntry", "at_most", "at_least", "not_worse_than", "OptimizationResult",
+           "Active", "before_after_table", "KKTReport", "kkt_check", "OptimumSensitivity",
+           "ResolveCheck", "optimum_sensitivity", "DEFAULT_IPOPT_OPTIONS",
+           "WARM_START_OPTIONS", "SUCCESS_STATUSES", "ipopt_option_names", "ipopt_options",
+           "compiled_nlp", "cache_directory", "default_jit"]

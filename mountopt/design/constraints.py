@@ -1,0 +1,254 @@
+"""Constraints of a design problem: bounds on metrics and the powertrain mode window.
+
+:class:`Constraint` bounds any :class:`~mountopt.metrics.base.Metric` (absolute
+or relative to the baseline design); :class:`ModeBounds` keeps the rigid-body
+modes of the powertrain on its mounts, frame held (:mod:`mountopt.physics.statics`),
+inside a window. ``at_most``, ``at_least`` and ``not_worse_than`` build them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from mountopt.errors import ParameterError
+from mountopt.metrics.base import BandPeak, GraphContext, Metric
+from mountopt.physics.statics import LOWER_TRIANGLE, mode_frequencies, mode_matrix
+from mountopt.vehicle.params import NumericParameters
+
+__all__ = ["Constraint", "ModeBounds", "ReportEntry", "at_most", "at_least", "not_worse_than"]
+
+
+
+@dataclass(frozen=True)
+class ReportEntry:
+    """A constraint's value against its bounds, in the metric's units."""
+
+    name: str
+    value: float
+    lower: float | None
+    upper: float | None
+    unit: str
+
+    @property
+    def violation(self) -> float:
+        v = 0.0
+        if self.lower is not None:
+            v = max(v, self.lower - self.value)
+        if self.upper is not None:
+            v = max(v, self.value - self.upper)
+        return v
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """lower <= metric <= upper (an ε-constraint when the metric could be an objective).
+
+    Parameters
+    ----------
+    metric : Metric
+        Any metric; a :class:`~mountopt.metrics.base.BandPeak` gives one row per
+        grid frequency (|F(f_i)|² <= upper²) and admits only an upper bound.
+    lower, upper : float, optional
+        Bounds in the metric's unit, or, with ``relative=True``, as multiples
+        of the metric's value at the baseline vehicle.
+    relative : bool
+        Bounds relative to the baseline (``upper=1.05``: at most 5 % worse).
+    name : str, optional
+        Defaults to the metric's name.
+    """
+
+    metric: Metric
+    lower: float | None = None
+    upper: float | None = None
+    relative: bool = False
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.lower is None and self.upper is None:
+            raise ParameterError(f"Constraint {self.label!r}: give a lower or an upper bound.")
+        for b in (self.lower, self.upper):
+            if b is not None and not math.isfinite(float(b)):
+                raise ParameterError(f"Constraint {self.label!r}: bounds must be finite; got "
+                                     f"{b!r} (omit a side instead of passing inf).")
+        if self.lower is not None and self.upper is not None and self.lower > self.upper:
+            raise ParameterError(f"Constraint {self.label!r}: lower {self.lower!r} > upper "
+                                 f"{self.upper!r}.")
+        if isinstance(self.metric, BandPeak) and self.lower is not None:
+            raise ParameterError(f"Constraint {self.label!r}: a band peak admits only an "
+                                 "upper bound.")
+
+    @property
+    def label(self) -> str:
+        return self.name or self.metric.name
+
+    def bounds(self, baseline: float) -> tuple[float | None, float | None]:
+        """Absolute bounds [metric unit]."""
+        f = baseline if self.relative else 1.0
+        return (None if self.lower is None else self.lower * f,
+                None if self.upper is None else self.upper * f)
+
+    def scale(self, baseline: float) -> float:
+        """Row scale: the baseline value (or the largest bound if it is zero)."""
+        lo, hi = self.bounds(baseline)
+        cands = [abs(baseline)] + [abs(b) for b in (lo, hi) if b is not None]
+        s = abs(baseline) if abs(baseline) > 0 else max(cands)
+        return s if s > 0 else 1.0
+
+    n_aux = 0
+
+    def baseline(self, model: Any, p0: np.ndarray) -> float:
+        return float(self.metric.numeric(model, p0))
+
+    def rows(self, ctx: GraphContext, baseline: float, grid_key: str,
+             aux: Any = None) -> tuple[Any, np.ndarray, np.ndarray, list[str]]:
+        """(expression column, lower, upper, row names) of the scaled rows."""
+        lo, hi = self.bounds(baseline)
+        s = self.scale(baseline)
+        if isinstance(self.metric, BandPeak):
+            f = self.metric.grid_parameter(ctx, grid_key)
+            e = self.metric.samples(ctx, f) / s**2
+            n = self.metric.n_frequencies
+            return (e, np.full(n, -np.inf), np.full(n, (hi / s) ** 2),
+                    [f"{self.label}[{i}]" for i in range(n)])
+        e = self.metric.symbolic(ctx) / s
+        return (e, np.array([-np.inf if lo is None else lo / s]),
+                np.array([np.inf if hi is None else hi / s]), [self.label])
+
+    def numeric_rows(self, model: Any, p: np.ndarray, baseline: float,
+                     grid: np.ndarray | None = None, aux: Any = None) -> np.ndarray:
+        s = self.scale(baseline)
+        if isinstance(self.metric, BandPeak):
+            return self.metric.numeric_samples(model, p, self.metric.grid if grid is None
+                                               else grid) / s**2
+        return np.array([self.metric.numeric(model, p) / s])
+
+    def report(self, model: Any, p: np.ndarray, baseline: float,
+               grid: np.ndarray | None = None) -> list[ReportEntry]:
+        lo, hi = self.bounds(baseline)
+        if isinstance(self.metric, BandPeak):
+            v = self.metric.numeric(model, p, grid)
+        else:
+            v = self.metric.numeric(model, p)
+        return [ReportEntry(self.label, float(v), lo, hi, self.metric.unit)]
+
+
+@dataclass(frozen=True)
+class ModeBounds:
+    """Every rigid-body mode of the powertrain on its mounts within [f_min, f_max].
+
+    Parameters
+    ----------
+    f_min, f_max : float, optional
+        Bounds [Hz]: e.g. above the sprung bounce, and below the wheel-hop
+        modes / the motor's lowest excitation order.
+    modulus : {"storage", "static"}
+        Mount stiffness at the bound frequency (storage modulus) or static.
+    name : str
+    """
+
+    f_min: float | None = None
+    f_max: float | None = None
+    modulus: str = "storage"
+    name: str = "powertrain_modes"
+
+    def __post_init__(self) -> None:
+        if self.f_min is None and self.f_max is None:
+            raise ParameterError("ModeBounds: give f_min or f_max [Hz].")
+        for b in (self.f_min, self.f_max):
+            if b is not None and not (math.isfinite(b) and b > 0):
+                raise ParameterError(f"ModeBounds: bounds must be finite and > 0 Hz; got {b!r}.")
+        if self.f_min is not None and self.f_max is not None and self.f_min >= self.f_max:
+            raise ParameterError(f"ModeBounds: f_min {self.f_min} Hz must be < f_max "
+                                 f"{self.f_max} Hz.")
+        if self.modulus not in ("storage", "static"):
+            raise ParameterError(f"ModeBounds: modulus must be 'storage' or 'static'; got "
+                                 f"{self.modulus!r}.")
+
+    @property
+    def label(self) -> str:
+        return self.name
+
+    def _sides(self) -> list[tuple[str, float]]:
+        return [(s, b) for s, b in (("min", self.f_min), ("max", self.f_max)) if b is not None]
+
+    def baseline(self, model: Any, p0: np.ndarray) -> float:
+        return 0.0
+
+    @property
+    def n_aux(self) -> int:
+        """Auxiliary NLP variables: one lower-triangular 3×3 factor per bound."""
+        return 6 * len(self._sides())
+
+    def aux_names(self) -> list[str]:
+        return [f"{self.name}.{side}.L{i}{j}" for side, _ in self._sides()
+                for i, j in LOWER_TRIANGLE]
+
+    def aux_start(self, model: Any, p: np.ndarray) -> np.ndarray:
+        """Start values of the factors: Cholesky of B projected onto the PSD cone."""
+        P = NumericParameters(model.parameter_names, p)
+        out = []
+        for side, b in self._sides():
+            B = np.array(mode_matrix(P, P.mount_names, b, side, self.modulus), dtype=float)
+            w, V = np.linalg.eigh(0.5 * (B + B.T))
+            Bp = (V * np.maximum(w, 1e-3)) @ V.T
+            L = np.linalg.cholesky(Bp)
+            out += [L[i, j] for i, j in LOWER_TRIANGLE]
+        return np.array(out)
+
+    def _residual(self, P: Any, aux: Any) -> list[Any]:
+        out = []
+        for k, (side, b) in enumerate(self._sides()):
+            B = mode_matrix(P, P.mount_names, b, side, self.modulus)
+            L = [[0.0] * 3 for _ in range(3)]
+            for m, (i, j) in enumerate(LOWER_TRIANGLE):
+                L[i][j] = aux[6 * k + m]
+            for i, j in LOWER_TRIANGLE:
+                llt = sum(L[i][q] * L[j][q] for q in range(3))
+                out.append(B[i][j] - llt)
+        return out
+
+    def rows(self, ctx: GraphContext, baseline: float, grid_key: str,
+             aux: Any = None) -> tuple[Any, np.ndarray, np.ndarray, list[str]]:
+        names = [f"{self.name}.{side}.B{i}{j}" for side, _ in self._sides()
+                 for i, j in LOWER_TRIANGLE]
+        n = len(names)
+        return ca.vertcat(*self._residual(ctx, aux)), np.zeros(n), np.zeros(n), names
+
+    def numeric_rows(self, model: Any, p: np.ndarray, baseline: float,
+                     grid: np.ndarray | None = None, aux: Any = None) -> np.ndarray:
+        P = NumericParameters(model.parameter_names, p)
+        return np.array(self._residual(P, np.asarray(aux, dtype=float)), dtype=float)
+
+    def report(self, model: Any, p: np.ndarray, baseline: float,
+               grid: np.ndarray | None = None) -> list[ReportEntry]:
+        f = mode_frequencies(model, p, self.modulus)
+        out = []
+        if self.f_min is not None:
+            out.append(ReportEntry(f"{self.name}.lowest", float(f[0]), self.f_min, None, "Hz"))
+        if self.f_max is not None:
+            out.append(ReportEntry(f"{self.name}.highest", float(f[-1]), None, self.f_max,
+                                   "Hz"))
+        return out
+
+
+def at_most(metric: Metric, upper: float, name: str | None = None) -> Constraint:
+    """metric <= upper [metric unit]."""
+    return Constraint(metric, upper=upper, name=name)
+
+
+def at_least(metric: Metric, lower: float, name: str | None = None) -> Constraint:
+    """metric >= lower [metric unit]."""
+    return Constraint(metric, lower=lower, name=name)
+
+
+def not_worse_than(metric: Metric, fraction: float = 0.0, name: str | None = None) -> Constraint:
+    """metric <= (1 + fraction)·(its baseline value): 'not worse than the baseline by more
+    than ``fraction``'."""
+    if not (math.isfinite(fraction) and fraction > -1.0):
+        raise ParameterError(f"not_worse_than: fraction must be > -1; got {fraction!r}.")
+    return Constraint(metric, upper=1.0 + fraction, relative=True, name=name)

@@ -1,0 +1,131 @@
+"""IPOPT options of the design solves: one defaults dict, user options merged, names checked.
+
+The defaults (:data:`DEFAULT_IPOPT_OPTIONS`) are the result of trials on the
+problems of ``problems/``: ``hessian_approximation="limited-memory"`` (about
+ten design variables; the exact Hessian of the 500-frequency graph would cost
+far more than it saves); the adaptive barrier update with the *probing* oracle
+(iterations on ``hf_force`` / ``ride_comfort``, N = 80, 500 frequencies:
+probing 113 / 50, quality-function 50 / 136, monotone 132 / 94, to the same
+optima); and ``honor_original_bounds``, so a returned design never leaves its
+bounds. Unknown option names are rejected against the option list that the
+linked IPOPT itself documents.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import difflib
+import io
+import os
+import re
+import tempfile
+from collections.abc import Mapping
+from typing import Any
+
+import casadi as ca
+
+from mountopt.errors import OptionError
+
+__all__ = ["DEFAULT_IPOPT_OPTIONS", "SUCCESS_STATUSES", "OptionError", "ipopt_option_names",
+           "ipopt_options"]
+
+DEFAULT_IPOPT_OPTIONS: dict[str, Any] = {
+    "hessian_approximation": "limited-memory",
+    "limited_memory_max_history": 10,
+    "tol": 1e-8,
+    "acceptable_tol": 1e-6,
+    "acceptable_iter": 10,
+    "max_iter": 300,
+    "mu_strategy": "adaptive",
+    "mu_oracle": "probing",
+    "honor_original_bounds": "yes",
+    "print_level": 5,
+}
+"""IPOPT options of every solve; the user's ``options`` are merged over these."""
+
+SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+_IPOPT_NAMES: list[str] | None = None
+
+
+def ipopt_option_names() -> list[str]:
+    """All option names of the linked IPOPT, read from its own documentation output.
+
+    IPOPT prints the documentation of every option (``print_options_documentation``);
+    it is captured from the C-level stdout once and cached.
+    """
+    global _IPOPT_NAMES
+    if _IPOPT_NAMES is None:
+        x = ca.MX.sym("x")
+        opts = {"ipopt.print_options_documentation": "yes",
+                "ipopt.print_advanced_options": "yes", "ipopt.max_iter": 0,
+                "print_time": False}
+        # IPOPT prints the documentation while the solver is created, from C++.
+        text = _capture_output(lambda: ca.nlpsol("doc", "ipopt", {"x": x, "f": x**2},
+                                                 opts)(x0=1.0))
+        _IPOPT_NAMES = sorted(set(re.findall(r"^([a-z][a-z0-9_]+) {2,}", text, re.M)))
+    return list(_IPOPT_NAMES)
+
+
+def _capture_output(fn: Any) -> str:
+    """Run ``fn()`` and return what it printed: CasADi routes IPOPT's journal through
+    Python's ``sys.stdout``; anything written by C stdio to descriptor 1 is caught too."""
+    import ctypes
+    import sys
+    try:
+        libc = ctypes.CDLL(None)
+    except OSError:  # pragma: no cover - no C library handle (e.g. Windows)
+        libc = None
+    sys.stdout.flush()
+    buf = io.StringIO()
+    with tempfile.TemporaryFile(mode="w+b") as tmp:
+        saved = os.dup(1)
+        try:
+            os.dup2(tmp.fileno(), 1)
+            with contextlib.redirect_stdout(buf):
+                fn()
+        finally:
+            if libc is not None:
+                libc.fflush(None)
+            os.dup2(saved, 1)
+            os.close(saved)
+        tmp.seek(0)
+        return buf.getvalue() + tmp.read().decode(errors="replace")
+
+
+def ipopt_options(options: Mapping[str, Any] | None, quiet: bool) -> dict[str, Any]:
+    """Defaults merged with the user's IPOPT options; unknown names rejected.
+
+    Parameters
+    ----------
+    options : mapping, optional
+        IPOPT options, names with or without the ``"ipopt."`` prefix.
+    quiet : bool
+        Silence IPOPT (``print_level`` 0, no banner).
+
+    Raises
+    ------
+    OptionError
+        For a name IPOPT does not document (with close matches). If the list
+        could not be read, CasADi's own check at solver creation still rejects
+        unknown names.
+    """
+    merged = dict(DEFAULT_IPOPT_OPTIONS)
+    if quiet:
+        merged["print_level"] = 0
+        merged["sb"] = "yes"
+    for k, v in (options or {}).items():
+        name = k[len("ipopt."):] if k.startswith("ipopt.") else k
+        merged[name] = v
+    user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
+    names = set(ipopt_option_names()) | {"sb"} if user else set()
+    if len(names) > 100:                    # the documentation was read
+        unknown = sorted(user - names)
+        if unknown:
+            hints = {u: difflib.get_close_matches(u, sorted(names), n=3) for u in unknown}
+            raise OptionError(
+                "unknown IPOPT option(s): " + "; ".join(
+                    f"{u!r}" + (f" (did you mean {h}?)" if h else "") for u, h in hints.items())
+                + ". See https://coin-or.github.io/Ipopt/OPTIONS.html.")
+    return merged

@@ -1,0 +1,484 @@
+"""Reading problem files: the TOML document -> a design problem and its solve options.
+
+The format is described in :mod:`mountopt.io.problem_file`, whose
+:func:`~mountopt.io.problem_file.loads_problem` drives :class:`ProblemReader`
+(package-internal). Every malformed entry raises
+:class:`~mountopt.io.vehicle_file.ConfigError` naming the key path and its line.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import importlib
+import inspect
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from mountopt.design.constraints import Constraint, ModeBounds
+from mountopt.design.problem import DesignProblem, DesignVariable, match_paths
+from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
+from mountopt.io.vehicle_file import (
+    ConfigError,
+    QuantityError,
+    TableReader,
+    find_line,
+    load_vehicle,
+    preset_path,
+    to_si,
+)
+from mountopt.metrics.base import Metric
+from mountopt.vehicle.params import ParameterError, Vehicle, parameter_names
+
+__all__ = ["ProblemReader"]
+
+_TOP = ("name", "description", "vehicle", "mount_model", "n_elements", "variables",
+        "objective", "constraints", "solver")
+_VAR = ("path", "position", "lower", "upper", "initial", "scale", "ties", "tie", "name")
+_CONSTRAINT_KEYS = {"at_most": ("metric", "upper", "name"),
+                    "at_least": ("metric", "lower", "name"),
+                    "not_worse_than": ("metric", "fraction", "name"),
+                    "range": ("metric", "lower", "upper", "relative", "name")}
+_NUMBERISH = re.compile(r"^\s*[-+]?(\d|\.\d|inf|nan)", re.I)
+
+
+class ProblemReader(TableReader):
+    """Walks a problem document (the key/line machinery of :mod:`mountopt.io.vehicle_file`)."""
+
+    def __init__(self, text: str, path: str | None) -> None:
+        super().__init__(text, path)
+        self.base = Path(path).parent if path else Path.cwd()
+
+    def keys(self, value: Any, key: str, known: tuple[str, ...],
+             required: tuple[str, ...] = ()) -> dict:
+        """``value``, checked to be a table of keys in ``known`` that has ``required``."""
+        self.known_keys(value, key, known)
+        for k in required:
+            if k not in value:
+                raise self.error(f"{key}.{k}" if key else k, "missing field.")
+        return value
+
+    def q(self, value: Any, key: str, si: str) -> float:
+        """``value`` (a quantity string or a plain SI number) in the unit ``si``."""
+        if isinstance(value, str) and not unit_known(si):
+            raise self.error(key, f"the unit {si!r} is not known to pint; give a plain "
+                                  f"number in {si}.")
+        try:
+            return to_si(value, si)
+        except QuantityError as err:
+            raise self.error(key, str(err)) from None
+
+    def typed(self, value: Any, key: str, kind: type | tuple[type, ...], what: str) -> Any:
+        """``value``, checked to be of type ``kind`` (a bool only where asked: ``what``)."""
+        kinds = kind if isinstance(kind, tuple) else (kind,)
+        if (isinstance(value, bool) and bool not in kinds) or not isinstance(value, kinds):
+            raise self.error(key, f"must be {what}; got {value!r}.")
+        return value
+
+    # ---------------------------------------------------------------- document
+    def problem(self, doc: dict, name: str) -> tuple[DesignProblem, dict[str, Any], str]:
+        """The design problem, the keyword arguments of ``solve`` and the description."""
+        self.keys(doc, "", _TOP, ("vehicle", "variables", "objective"))
+        vehicle = self.vehicle_entry(doc["vehicle"])
+        self.names = parameter_names(vehicle)
+        per_mount = {}
+        for k, default in (("mount_model", "chain"), ("n_elements", 80)):
+            per_mount[k] = self.per_mount(vehicle, doc.get(k, default), k)
+        raw_vars = doc["variables"]
+        if not isinstance(raw_vars, list) or not raw_vars:
+            raise self.error("variables", "must be a non-empty array of tables ([[variables]]).")
+        variables = [self.variable(v, f"variables[{i}]") for i, v in enumerate(raw_vars)]
+        self.var_units = {v.label: self.path_unit(v.path, f"variables[{i}].path")
+                          for i, v in enumerate(variables)}
+        objective = self.objective(doc["objective"])
+        raw_cons = doc.get("constraints", [])
+        if not isinstance(raw_cons, list):
+            raise self.error("constraints", "must be an array of tables ([[constraints]]).")
+        constraints = [self.constraint(c, f"constraints[{i}]") for i, c in enumerate(raw_cons)]
+        pname = self.typed(doc.get("name", name), "name", str, "a string")
+        try:
+            problem = DesignProblem(vehicle=vehicle, variables=variables, objective=objective,
+                                    constraints=constraints, name=pname, **per_mount)
+        except ParameterError as err:
+            raise self.error(self.blame_variable(str(err), variables), str(err)) from None
+        opts = self.solver(doc.get("solver", {}), problem)
+        desc = self.typed(doc.get("description", ""), "description", str, "a string")
+        return problem, opts, desc
+
+    def vehicle_entry(self, raw: Any) -> Vehicle:
+        if isinstance(raw, dict):
+            return self.vehicle({"vehicle": raw})
+        self.typed(raw, "vehicle", str, 'a preset name ("paper_2025"), a path to a vehicle '
+                                        "file, or a [vehicle] table")
+        if not raw.endswith(".toml") and "/" not in raw and "\\" not in raw:
+            try:
+                return load_vehicle(preset_path(raw))
+            except KeyError as err:
+                raise self.error("vehicle", str(err.args[0])) from None
+        file = (self.base / raw) if not Path(raw).is_absolute() else Path(raw)
+        if not file.is_file():
+            raise self.error("vehicle", f"no vehicle file {str(file)!r} (a path relative to "
+                                        "the problem file).")
+        return load_vehicle(file)
+
+    def per_mount(self, vehicle: Vehicle, value: Any, key: str) -> Any:
+        from mountopt.physics.model import check_mount_model, check_n_elements, per_mount_values
+        try:
+            per_mount_values(vehicle, value, key, check_mount_model if key == "mount_model"
+                                 else check_n_elements)
+        except ParameterError as err:
+            raise self.error(key, str(err)) from None
+        return value
+
+    def path_unit(self, pattern: str, key: str) -> tuple[str, str]:
+        """(SI, display) unit of the fields a path matches; errors for no match."""
+        hit = match_paths(pattern, self.names)
+        if not hit:
+            close = difflib.get_close_matches(pattern, self.names, n=3, cutoff=0.6)
+            hint = f" Did you mean {close}?" if close else ""
+            raise self.error(key, f"{pattern!r} matches no parameter of the vehicle.{hint} "
+                                  "Names are those of mountopt.vehicle.parameter_names(vehicle).")
+        units = {name_unit(n) for n in hit}
+        if len(units) > 1:
+            raise self.error(key, f"{pattern!r} matches fields of different units "
+                                  f"{sorted(u[0] for u in units)}: {hit}.")
+        return units.pop()
+
+    def variable(self, raw: Any, key: str) -> DesignVariable:
+        t = self.keys(raw, key, _VAR, ("lower", "upper"))
+        if ("path" in t) == ("position" in t):
+            raise self.error(f"{key}.path", "give either path = \"...\" or position = "
+                                            '{ mount = "...", axis = "x" }.')
+        if "position" in t:
+            for k in ("ties", "tie", "scale"):
+                if k in t:
+                    raise self.error(f"{key}.{k}", "not allowed with position (a position "
+                                                   "moves both points together, linearly).")
+            pos = self.keys(t["position"], f"{key}.position", ("mount", "axis"),
+                            ("mount", "axis"))
+            mount = self.typed(pos["mount"], f"{key}.position.mount", str, "a mount name")
+            axis = self.typed(pos["axis"], f"{key}.position.axis", str, '"x" or "y"')
+            if axis not in ("x", "y"):
+                raise self.error(f"{key}.position.axis", f'must be "x" or "y"; got {axis!r}.')
+            path = f"mounts.{mount}.on_powertrain.{axis}"
+            if path not in self.names:
+                raise self.error(f"{key}.position.mount", f"no mount {mount!r}; mounts are "
+                                 f"{sorted({n.split('.')[1] for n in self.names if '.' in n})}.")
+            si = "m"
+        else:
+            path = self.typed(t["path"], f"{key}.path", str, "a parameter path")
+            si = self.path_unit(path, f"{key}.path")[0]
+            ties = self.typed(t.get("ties", []), f"{key}.ties", list, "a list of paths")
+            for j, tp in enumerate(ties):
+                self.typed(tp, f"{key}.ties", str, "a list of paths")
+                if self.path_unit(tp, f"{key}.ties")[0] != si:
+                    raise self.error(f"{key}.ties", f"tie {ties[j]!r} is not in [{si}] like "
+                                                    f"{path!r}.")
+        vals = {k: self.q(t[k], f"{key}.{k}", si) for k in ("lower", "upper", "initial")
+                if k in t}
+        name = self.typed(t["name"], f"{key}.name", str, "a string") if "name" in t else None
+        try:
+            if "position" in t:
+                return DesignVariable.position(mount, axis, name=name, **vals)
+            scale: Any = t.get("scale", "log")
+            if not (isinstance(scale, str) and scale in ("log", "linear")):
+                scale = self.q(scale, f"{key}.scale", si)
+            return DesignVariable(path, scale=scale, ties=tuple(ties), name=name,
+                                  tie=t.get("tie", "equal"), **vals)
+        except ParameterError as err:
+            msg = str(err)
+            bad = next((k for k in ("initial", "tie", "scale", "lower") if k in msg and k in t),
+                       None)
+            raise self.error(f"{key}.{bad}" if bad else key, msg) from None
+
+    def blame_variable(self, message: str, variables: list[DesignVariable]) -> str:
+        m = re.match(r"DesignVariable '([^']*)'", message)
+        labels = [v.label for v in variables]
+        if m and m.group(1) in labels:
+            return f"variables[{labels.index(m.group(1))}]"
+        return "variables" if "variable" in message.lower() else "objective"
+
+    # ---------------------------------------------------------------- metrics
+    def objective(self, raw: Any) -> Any:
+        if isinstance(raw, dict) and "terms" in raw:
+            self.keys(raw, "objective", ("terms",))
+            terms = raw["terms"]
+            if not isinstance(terms, list) or not terms:
+                raise self.error("objective.terms", "must be a non-empty array of tables "
+                                                    "([[objective.terms]]) with weight and metric.")
+            out = []
+            for i, t in enumerate(terms):
+                k = f"objective.terms[{i}]"
+                self.keys(t, k, ("weight", "metric"), ("metric",))
+                w = self.typed(t.get("weight", 1.0), f"{k}.weight", (int, float), "a number")
+                out.append((float(w), self.metric(t["metric"], f"{k}.metric")))
+            return out
+        return self.metric(raw, "objective")
+
+    def metric(self, raw: Any, key: str) -> Metric:
+        if isinstance(raw, str):
+            raw = {"type": raw}
+        if not isinstance(raw, dict):
+            raise self.error(key, f'must be a metric table (type = "PeakForce", ...) or a '
+                                  f"metric type name; got {raw!r}.")
+        if "type" not in raw:
+            raise self.error(f"{key}.type", f"missing field (one of "
+                                            f"{', '.join(sorted(metric_types()))}).")
+        tname = self.typed(raw["type"], f"{key}.type", str, "a metric type name")
+        cls = self.metric_class(tname, f"{key}.type")
+        m = self.dataclass(cls, raw, key)
+        if type(m).__name__ == "ParameterCombination":
+            for p, _ in m.coefficients:
+                if p not in self.names:
+                    close = difflib.get_close_matches(p, self.names, n=3, cutoff=0.6)
+                    raise self.error(f"{key}.coefficients", f"unknown parameter path {p!r}."
+                                     + (f" Did you mean {close}?" if close else ""))
+        if type(m).__name__ == "MountMass" and m.mounts is not None:
+            known = {n.split(".")[1] for n in self.names if n.startswith("mounts.")}
+            bad = sorted(set(m.mounts) - known)
+            if bad:
+                raise self.error(f"{key}.mounts", f"unknown mounts {bad}; mounts are "
+                                                  f"{sorted(known)}.")
+        return m
+
+    def metric_class(self, name: str, key: str) -> type:
+        if ":" in name:
+            mod, _, qual = name.partition(":")
+            try:
+                cls: Any = importlib.import_module(mod)
+                for part in qual.split("."):
+                    cls = getattr(cls, part)
+            except (ImportError, AttributeError) as err:
+                raise self.error(key, f"cannot import metric {name!r}: {err}.") from None
+            if not (isinstance(cls, type) and issubclass(cls, Metric)
+                    and dataclasses.is_dataclass(cls)):
+                raise self.error(key, f"{name!r} is not a dataclass subclass of "
+                                      "mountopt.metrics.base.Metric.")
+            return cls
+        types = metric_types()
+        if name not in types:
+            close = difflib.get_close_matches(name, list(types), n=1)
+            hint = f" Did you mean {close[0]!r}?" if close else ""
+            raise self.error(key, f"unknown metric type {name!r}.{hint} Known types: "
+                                  f"{', '.join(sorted(types))} (or 'package.module:Class').")
+        return types[name]
+
+    def dataclass(self, cls: type, raw: dict, key: str, skip: tuple[str, ...] = ("type",)
+                  ) -> Any:
+        """An instance of the dataclass ``cls`` from a table of its fields (with units)."""
+        fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+        self.keys(raw, key, (*skip, *fields))
+        units = field_units(cls)
+        kw = {n: self.field_value(raw[n], fields[n], units.get(n), f"{key}.{n}")
+              for n in fields if n in raw}
+        try:
+            return cls(**kw)
+        except (ParameterError, TypeError) as err:
+            msg = str(err)
+            bad = [n for n in sorted(kw, key=len, reverse=True) if re.search(rf"\b{n}\b", msg)]
+            raise self.error(f"{key}.{bad[0]}" if bad else key, msg) from None
+
+    def field_value(self, raw: Any, f: dataclasses.Field, unit: tuple[str, str] | None,
+                    key: str) -> Any:
+        ann = str(f.type)
+        if isinstance(raw, str) and raw.strip().lower() == "none" and "None" in ann:
+            return None
+        if isinstance(raw, list):
+            if not re.search(r"\b(tuple|Sequence|list)\b", ann):
+                raise self.error(key, f"must be a single value ({ann}); got a list {raw!r}.")
+            return tuple(self.scalar(x, ann, unit, key) for x in raw)
+        if isinstance(raw, dict):
+            if not re.search(r"\b(Mapping|dict)\b", ann):
+                raise self.error(key, f"must not be a table ({ann}); got {raw!r}.")
+            return {str(k): float(self.typed(v, key, (int, float), "a table of numbers"))
+                    for k, v in raw.items()}
+        return self.scalar(raw, ann, unit, key)
+
+    def scalar(self, raw: Any, ann: str, unit: tuple[str, str] | None, key: str) -> Any:
+        has = {t: bool(re.search(rf"\b{t}\b", ann)) for t in ("int", "float", "str", "bool",
+                                                               "Any")}
+        if has["Any"]:
+            return raw
+        if unit is not None and not (isinstance(raw, str) and has["str"]
+                                     and not _NUMBERISH.match(raw)):
+            return self.q(raw, key, unit[0])
+        if isinstance(raw, bool):
+            if has["bool"]:
+                return raw
+        elif isinstance(raw, int) and (has["int"] or has["float"]):
+            return raw if has["int"] else float(raw)
+        elif isinstance(raw, float) and has["float"]:
+            return raw
+        elif isinstance(raw, str) and has["str"]:
+            return raw
+        raise self.error(key, f"must be of type {ann}; got {raw!r}.")
+
+    # ---------------------------------------------------------------- constraints
+    def constraint(self, raw: Any, key: str) -> Any:
+        if not isinstance(raw, dict):
+            raise self.error(key, "must be a table ([[constraints]]).")
+        kinds = (*_CONSTRAINT_KEYS, "ModeBounds")
+        if "type" not in raw:
+            raise self.error(f"{key}.type", f"missing field (one of {', '.join(kinds)}).")
+        kind = self.typed(raw["type"], f"{key}.type", str, "a constraint type")
+        if kind == "ModeBounds":
+            return self.dataclass(ModeBounds, raw, key)
+        if kind not in _CONSTRAINT_KEYS:
+            close = difflib.get_close_matches(kind, kinds, n=1)
+            hint = f" Did you mean {close[0]!r}?" if close else ""
+            raise self.error(f"{key}.type", f"unknown constraint type {kind!r}.{hint} Known "
+                                            f"types: {', '.join(kinds)}.")
+        known = _CONSTRAINT_KEYS[kind]
+        required = {"at_most": ("metric", "upper"), "at_least": ("metric", "lower")}.get(
+            kind, ("metric",))
+        t = self.keys(raw, key, ("type", *known), required)
+        metric = self.metric(t["metric"], f"{key}.metric")
+        relative = self.typed(t.get("relative", False), f"{key}.relative", bool, "true/false")
+        si = "" if relative else str(metric.unit)
+        b = {k: self.q(t[k], f"{key}.{k}", si) for k in ("lower", "upper") if k in t}
+        name = self.typed(t["name"], f"{key}.name", str, "a string") if "name" in t else None
+        try:
+            if kind == "not_worse_than":
+                frac = self.q(t.get("fraction", 0.0), f"{key}.fraction", "")
+                if not (math.isfinite(frac) and frac > -1.0):
+                    raise self.error(f"{key}.fraction", f"must be > -1; got {frac!r}.")
+                return Constraint(metric, upper=1.0 + frac, relative=True, name=name)
+            return Constraint(metric, relative=relative, name=name, **b)
+        except ParameterError as err:
+            if isinstance(err, ConfigError):
+                raise
+            bad = next((k for k in ("lower", "upper") if k in t), None)
+            raise self.error(f"{key}.{bad}" if bad else key, str(err)) from None
+
+    # ---------------------------------------------------------------- solver
+    def solver(self, raw: Any, problem: DesignProblem) -> dict[str, Any]:
+        from mountopt.design.solve import solve
+        t = self.keys(raw, "solver", SOLVER_KEYS)
+        accepted = set(inspect.signature(solve).parameters)
+        out: dict[str, Any] = {}
+        for k in t:
+            if k != "ipopt" and k not in accepted:
+                raise self.error(f"solver.{k}", f"this version of mountopt.design.solve.solve() "
+                                                f"does not take {k!r}.")
+        if "ipopt" in t:
+            out["options"] = self.ipopt(t["ipopt"])
+        for k in ("quiet", "refine"):
+            if k in t:
+                out[k] = self.typed(t[k], f"solver.{k}", bool, "true or false")
+        if "jit" in t:
+            jit = self.typed(t["jit"], "solver.jit", (bool, str), 'true, false or "auto"')
+            if isinstance(jit, str) and jit != "auto":
+                raise self.error("solver.jit", f'must be true, false or "auto"; got {jit!r}.')
+            from mountopt.design.compiled import default_jit
+            out["jit"] = default_jit(None if jit == "auto" else jit)
+        for k in ("max_refinements", "verify_factor"):
+            if k in t:
+                v = self.typed(t[k], f"solver.{k}", int, "an integer")
+                if v < (0 if k == "max_refinements" else 1):
+                    raise self.error(f"solver.{k}", f"must be >= "
+                                     f"{0 if k == 'max_refinements' else 1}; got {v}.")
+                out[k] = v
+        if "peak_rtol" in t:
+            v = self.q(t["peak_rtol"], "solver.peak_rtol", "")
+            if not (math.isfinite(v) and v > 0):
+                raise self.error("solver.peak_rtol", f"must be > 0; got {v!r}.")
+            out["peak_rtol"] = v
+        if "cache_dir" in t:
+            out["cache_dir"] = str(self.base / self.typed(t["cache_dir"], "solver.cache_dir",
+                                                          str, "a directory"))
+        if "x0" in t:
+            units = {b.var.label: self.var_units[b.var.label][0] for b in problem.bound}
+            tab = self.keys(t["x0"], "solver.x0", tuple(units))
+            out["x0"] = {n: self.q(v, f"solver.x0.{n}", units[n]) for n, v in tab.items()}
+        if "fixed" in t:
+            out["fixed"] = self.fixed(t["fixed"], problem)
+        if "limits" in t:
+            out["limits"] = self.limits(t["limits"], problem)
+        return out
+
+    def dotted(self, raw: Any, key: str) -> list[tuple[str, Any]]:
+        """(dotted name, value) of a table whose keys are dotted names, quoted or not."""
+        if not isinstance(raw, dict):
+            raise self.error(key, f"must be a table; got {raw!r}.")
+        out = []
+        for k, v in raw.items():
+            if isinstance(v, dict):
+                out += [(f"{k}.{n}", x) for n, x in self.dotted(v, key)]
+            else:
+                out.append((k, v))
+        return out
+
+    def entry_error(self, table: str, name: str, message: str) -> ConfigError:
+        """An error at entry ``name`` of ``table`` (its line: the first one after the
+        table's header that mentions the name's last segment)."""
+        start = find_line(self.text, table)
+        line = start
+        if start is not None:
+            last = name.rsplit(".", 1)[-1]
+            for i, ln in enumerate(self.text.splitlines()[start:], start + 1):
+                if ln.lstrip().startswith("["):
+                    break
+                if last in ln.split("#", 1)[0]:
+                    line = i
+                    break
+        return ConfigError(message, key=f'{table}."{name}"', line=line, path=self.path)
+
+    def fixed(self, raw: Any, problem: DesignProblem) -> dict[str, float]:
+        out = {}
+        for name, v in self.dotted(raw, "solver.fixed"):
+            hit = match_paths(name, problem.names)
+            units = {name_unit(n)[0] for n in hit}
+            if len(units) != 1:
+                raise self.entry_error("solver.fixed", name, (
+                    "matches no parameter of the vehicle (names of mountopt.vehicle.params."
+                    "parameter_names)." if not units else
+                    f"matches fields of different units {sorted(units)}."))
+            try:
+                out[name] = to_si(v, units.pop())
+                problem.vehicle_at({}, problem.fixed_vector({name: out[name]})[1])
+            except QuantityError as err:
+                raise self.entry_error("solver.fixed", name, str(err)) from None
+            except ParameterError as err:
+                raise self.entry_error("solver.fixed", name, str(err)) from None
+        try:                     # the overridden vehicle, at the start values of the design
+            problem.vehicle_at({}, problem.fixed_vector(out)[1])
+        except ParameterError as err:
+            raise self.error("solver.fixed", str(err)) from None
+        return out
+
+    def limits(self, raw: Any, problem: DesignProblem) -> dict[str, float]:
+        from mountopt.design.problem import limit_map
+        lmap = limit_map(problem.constraints)
+        out = {}
+        for name, v in self.dotted(raw, "solver.limits"):
+            if name not in lmap or lmap[name][0] < 0:
+                why = ("names several constraints; give them distinct names" if name in lmap
+                       else f"unknown constraint label; labels are {problem.limit_labels()} "
+                            "(ModeBounds take no run-time limits)")
+                raise self.entry_error("solver.limits", name, f"{why}.")
+            con = problem.constraints[lmap[name][0]]
+            try:
+                out[name] = to_si(v, "" if con.relative else str(con.metric.unit))
+            except QuantityError as err:
+                raise self.entry_error("solver.limits", name, str(err)) from None
+        return out
+
+    def ipopt(self, raw: Any) -> dict[str, Any]:
+        from mountopt.design.solver_options import ipopt_option_names
+        if not isinstance(raw, dict):
+            raise self.error("solver.ipopt", f"must be a table of IPOPT options; got {raw!r}.")
+        names = set(ipopt_option_names()) | {"sb"}
+        out = {}
+        for k, v in raw.items():
+            if len(names) > 100 and k not in names:
+                close = difflib.get_close_matches(k, sorted(names), n=3)
+                raise self.error(f"solver.ipopt.{k}", "unknown IPOPT option."
+                                 + (f" Did you mean {close}?" if close else "")
+                                 + " See https://coin-or.github.io/Ipopt/OPTIONS.html.")
+            if isinstance(v, bool):
+                v = "yes" if v else "no"
+            out[k] = self.typed(v, f"solver.ipopt.{k}", (int, float, str),
+                                "a number, a string or true/false")
+        return out

@@ -1,0 +1,384 @@
+"""TOML files with units <-> :class:`~mountopt.vehicle.Vehicle` (SI inside, units at the edge).
+
+A vehicle file holds one ``[vehicle]`` table; every quantity is a string with its
+unit, as people write it, or a plain number taken as SI::
+
+    [vehicle]
+    p = "1.4 m"              # wheelbase
+    m = "200 kg"
+    I = "38 kg*m^2"
+    k_f = "15 kN/m"
+    c_f = "1.0 kN*s/m"
+    phi = "10 deg"
+    ...
+
+    [[vehicle.mounts]]
+    name = "front_vertical"
+    angle = "90 deg"
+    on_powertrain = { x = "325 mm", y = "20 mm" }
+    on_frame = { x = "325 mm", y = "0 mm" }
+    D = "40 mm"
+    h = "40 mm"
+
+    [vehicle.mounts.material]   # the material of the mount above
+    E0 = "5.5 MPa"
+    E_alpha = "0.23 MPa"
+    E_beta = "331 MPa"
+    tau = "1e-9 s"
+    alpha = 0.1
+    beta = 0.3
+    rho = "1100 kg/m^3"
+
+Quantities are parsed with pint and converted to the SI unit of their field.
+Other top-level tables are left alone (a study file may carry its own sections
+beside ``[vehicle]``); inside ``[vehicle]`` every key must be known.
+
+Every error is a :class:`ConfigError` that names the key path
+(``vehicle.mounts[1].material.E0``) and, when it can be found, the line.
+
+Besides its public API (``__all__``), the module lends its TOML-with-units
+machinery to :mod:`mountopt.io.problem_file` (package-internal, not in ``__all__``):
+:func:`parse_toml`, :class:`TableReader`, :func:`find_line`, :func:`to_si`,
+:class:`QuantityError`, :func:`quantity_str`, :func:`unit_registry` and the
+field-unit tables ``VEHICLE_UNITS``, ``MOUNT_UNITS``, ``POINT_UNITS``,
+``MATERIAL_UNITS`` (field -> (SI unit, unit written)).
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+from mountopt.errors import ConfigError
+from mountopt.vehicle.params import Material, Mount, ParameterError, Point, Vehicle
+from mountopt.vehicle.presets import PRESET_DIR
+
+__all__ = ["ConfigError", "load_vehicle", "loads_vehicle", "dump_vehicle", "save_vehicle",
+           "preset_path"]
+
+# field -> (SI unit, unit written by dump_vehicle); "" means dimensionless (plain number).
+VEHICLE_UNITS: dict[str, tuple[str, str]] = {
+    "p": ("m", "m"), "b": ("m", "m"),
+    "m": ("kg", "kg"), "I": ("kg*m^2", "kg*m^2"),
+    "m_f": ("kg", "kg"), "m_r": ("kg", "kg"), "m_p": ("kg", "kg"),
+    "I_p": ("kg*m^2", "kg*m^2"),
+    "k_f": ("N/m", "kN/m"), "k_r": ("N/m", "kN/m"),
+    "c_f": ("N*s/m", "kN*s/m"), "c_r": ("N*s/m", "kN*s/m"),
+    "k_pf": ("N/m", "kN/m"), "k_pr": ("N/m", "kN/m"),
+    "c_pf": ("N*s/m", "N*s/m"), "c_pr": ("N*s/m", "N*s/m"),
+    "x_sa": ("m", "mm"), "y_sa": ("m", "mm"),
+    "phi": ("rad", "deg"),
+    "k_sa": ("N/m", "N/m"),
+}
+MOUNT_UNITS: dict[str, tuple[str, str]] = {
+    "angle": ("rad", "deg"), "D": ("m", "mm"), "h": ("m", "mm"),
+}
+POINT_UNITS: dict[str, tuple[str, str]] = {"x": ("m", "mm"), "y": ("m", "mm")}
+MATERIAL_UNITS: dict[str, tuple[str, str]] = {
+    "E0": ("Pa", "MPa"), "E_alpha": ("Pa", "MPa"), "E_beta": ("Pa", "MPa"),
+    "tau": ("s", "s"), "alpha": ("", ""), "beta": ("", ""), "rho": ("kg/m^3", "kg/m^3"),
+}
+_MOUNT_KEYS = ("name", "angle", "on_powertrain", "on_frame", "D", "h", "material")
+
+
+@functools.lru_cache(maxsize=1)
+def unit_registry() -> Any:
+    """The module's pint UnitRegistry, created on first use (~0.5 s)."""
+    import pint
+
+    return pint.UnitRegistry()
+
+
+# --------------------------------------------------------------------------- reading
+
+class TableReader:
+    """Walks the parsed TOML document, keeping the source text to find lines."""
+
+    def __init__(self, text: str, path: str | None) -> None:
+        self.text, self.path = text, path
+
+    def error(self, key: str, message: str) -> ConfigError:
+        return ConfigError(message, key=key, line=find_line(self.text, key), path=self.path)
+
+    def known_keys(self, value: Any, key: str, known: tuple[str, ...] | list[str]) -> dict:
+        """``value``, checked to be a table whose keys are all in ``known``.
+
+        ``key`` is the table's key path (``""`` for the top level of the document).
+        """
+        if not isinstance(value, dict):
+            raise self.error(key, f"must be a table; got {value!r}.")
+        for k in value:
+            if k not in known:
+                close = difflib.get_close_matches(k, known, n=1)
+                hint = f" Did you mean {close[0]!r}?" if close else ""
+                raise self.error(f"{key}.{k}" if key else k, f"unknown key.{hint} Known keys: "
+                                 f"{', '.join(known)}.")
+        return value
+
+    def table(self, value: Any, key: str, known: tuple[str, ...] | list[str]) -> dict:
+        """``value``, checked to be a table with exactly the keys ``known``."""
+        self.known_keys(value, key, known)
+        for k in known:
+            if k not in value:
+                raise self.error(f"{key}.{k}", f"missing field ({_example(k)}).")
+        return value
+
+    def quantity(self, table: dict, name: str, key: str, si: str) -> float:
+        key = f"{key}.{name}"
+        try:
+            return to_si(table[name], si)
+        except QuantityError as err:
+            raise self.error(key, str(err)) from None
+
+    def scalars(self, table: dict, units: dict[str, tuple[str, str]], key: str) -> dict:
+        return {f: self.quantity(table, f, key, si) for f, (si, _) in units.items()}
+
+    def validated(self, key: str, build: Any, **kwargs: Any) -> Any:
+        try:
+            return build(**kwargs)
+        except ParameterError as err:
+            raise self.error(_blame(key, str(err), kwargs), str(err)) from None
+
+    def vehicle(self, doc: dict) -> Vehicle:
+        for k in doc:
+            if k != "vehicle" and difflib.get_close_matches(k, ["vehicle"], n=1, cutoff=0.7):
+                raise self.error(k, "unknown table; did you mean 'vehicle'?")
+        if "vehicle" not in doc:
+            raise self.error("vehicle", "missing [vehicle] table.")
+        veh = self.table(doc["vehicle"], "vehicle", [*VEHICLE_UNITS, "mounts"])
+        raw = veh["mounts"]
+        if not isinstance(raw, list):
+            raise self.error("vehicle.mounts", "must be an array of tables "
+                             "([[vehicle.mounts]]).")
+        mounts = tuple(self.mount(m, f"vehicle.mounts[{i}]") for i, m in enumerate(raw))
+        return self.validated("vehicle", Vehicle, mounts=mounts,
+                              **self.scalars(veh, VEHICLE_UNITS, "vehicle"))
+
+    def mount(self, raw: Any, key: str) -> Mount:
+        mt = self.table(raw, key, _MOUNT_KEYS)
+        points = {}
+        for side in ("on_powertrain", "on_frame"):
+            pt = self.table(mt[side], f"{key}.{side}", list(POINT_UNITS))
+            points[side] = self.validated(f"{key}.{side}", Point,
+                                          **self.scalars(pt, POINT_UNITS, f"{key}.{side}"))
+        mat = self.table(mt["material"], f"{key}.material", list(MATERIAL_UNITS))
+        material = self.validated(f"{key}.material", Material,
+                                  **self.scalars(mat, MATERIAL_UNITS, f"{key}.material"))
+        return self.validated(key, Mount, name=mt["name"], material=material, **points,
+                              **self.scalars(mt, MOUNT_UNITS, key))
+
+
+class QuantityError(Exception):
+    """A value is not a quantity of the field's unit (the message says why, without key)."""
+
+
+def to_si(value: Any, si: str) -> float:
+    """Convert a TOML value (quantity string or plain SI number) to a float in ``si``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise QuantityError(f"must be a quantity string such as {_example_value(si)!r} or "
+                            f"a plain number in SI [{si or 'dimensionless'}]; got {value!r}.")
+    if not isinstance(value, str):
+        return float(value)
+    ureg = unit_registry()
+    if not value.strip():
+        raise QuantityError(f"empty quantity string; expected e.g. {_example_value(si)!r}.")
+    try:
+        q = ureg.parse_expression(value)
+    except Exception as err:  # pint raises many kinds (UndefinedUnitError, tokenizer errors)
+        detail = f" ({err})" if str(err) else ""
+        raise QuantityError(f"cannot parse quantity {value!r}{detail}; expected e.g. "
+                            f"{_example_value(si)!r}.") from None
+    if not isinstance(q, ureg.Quantity):
+        q = ureg.Quantity(q)
+    try:
+        mag = q.to(si or "dimensionless").magnitude
+    except Exception:  # DimensionalityError, or an offset unit
+        raise QuantityError(
+            f"{value!r} has dimension {q.dimensionality}, but this field is in "
+            f"[{si or 'dimensionless'}] with dimension "
+            f"{ureg.Quantity(1, si or 'dimensionless').dimensionality}; "
+            f"e.g. {_example_value(si)!r}.") from None
+    try:
+        return float(mag)
+    except (TypeError, ValueError):
+        raise QuantityError(f"{value!r} is not a real number.") from None
+
+
+def _example_value(si: str) -> str:
+    return {"m": "40 mm", "kg": "200 kg", "kg*m^2": "38 kg*m^2", "N/m": "15 kN/m",
+            "N*s/m": "1.0 kN*s/m", "rad": "10 deg", "Pa": "5.5 MPa", "s": "1e-9 s",
+            "kg/m^3": "1100 kg/m^3", "": "0.1"}.get(si, f"1 {si}")
+
+
+def _example(field: str) -> str:
+    for units in (VEHICLE_UNITS, MOUNT_UNITS, POINT_UNITS, MATERIAL_UNITS):
+        if field in units:
+            si = units[field][0]
+            return f"e.g. {field} = {_example_value(si)!r}, in [{si or 'dimensionless'}]"
+    return {"name": 'e.g. name = "front_vertical"',
+            "mounts": "one [[vehicle.mounts]] table per mount",
+            "on_powertrain": 'e.g. on_powertrain = { x = "325 mm", y = "20 mm" }',
+            "on_frame": 'e.g. on_frame = { x = "325 mm", y = "0 mm" }',
+            "material": "a [vehicle.mounts.material] table after the mount"}.get(field, "")
+
+
+_OWNER = re.compile(r"^(?:Vehicle|Material|Point|Mount(?: '[^']*')?): (\w+)\b")
+
+
+def _blame(key: str, message: str, fields: dict) -> str:
+    """Key path of the field a ParameterError message names (else the table's)."""
+    m = _OWNER.match(message)
+    if m and m.group(1) in fields:
+        return f"{key}.{m.group(1)}"
+    if key == "vehicle" and "mount" in message:
+        return "vehicle.mounts"
+    return key
+
+
+_HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]*?)\s*\]")
+_PART = re.compile(r"([^.\[]+)(?:\[(\d+)\])?")
+
+
+def find_line(text: str, key: str) -> int | None:
+    """1-based line of a key path such as ``vehicle.mounts[1].material.E0`` (a scan)."""
+    lines = [ln.split("#", 1)[0] for ln in text.splitlines()]
+    lo, hi, found, prefix = 0, len(lines), None, ""
+    for name, idx in _PART.findall(key):
+        full = f"{prefix}.{name}" if prefix else name
+        hit, end = None, hi
+        if idx:
+            heads = [i for i in range(lo, hi) if (h := _HEADER.match(lines[i]))
+                     and h.group(1) == "[[" and h.group(2).replace(" ", "") == full]
+            if int(idx) < len(heads):
+                hit = heads[int(idx)]
+                end = heads[int(idx) + 1] if int(idx) + 1 < len(heads) else hi
+        else:
+            pat = re.compile(rf"(^|[\s{{,.]){re.escape(name)}\s*[=.]")
+            for i in range(lo, hi):
+                h = _HEADER.match(lines[i])
+                if (h.group(2).replace(" ", "") == full) if h else pat.search(lines[i]):
+                    hit = i
+                    break
+        if hit is None:
+            break
+        found, lo, hi, prefix = hit + 1, hit, end, full
+    return found
+
+
+def loads_vehicle(text: str, *, path: str | None = None) -> Vehicle:
+    """Read a vehicle from TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML document, with a ``[vehicle]`` table (see the module docstring).
+    path : str, optional
+        File name used in error messages.
+
+    Raises
+    ------
+    ConfigError
+        Naming the key path and line, for a TOML syntax error, a missing or
+        unknown key, an unparseable quantity, a wrong unit dimension, or a
+        value the dataclasses reject.
+    """
+    return TableReader(text, path).vehicle(parse_toml(text, path))
+
+
+def parse_toml(text: str, path: str | None = None) -> dict[str, Any]:
+    """The parsed TOML document; a syntax error is a :class:`ConfigError` with its line."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        m = re.search(r"line (\d+)", str(err))
+        raise ConfigError(f"invalid TOML: {err}", line=int(m.group(1)) if m else None,
+                          path=path) from None
+
+
+def load_vehicle(path: str | Path) -> Vehicle:
+    """Read a vehicle from a TOML file (see :func:`loads_vehicle`)."""
+    path = Path(path)
+    return loads_vehicle(path.read_text(encoding="utf-8"), path=str(path))
+
+
+def preset_path(name: str) -> Path:
+    """Path of a vehicle file shipped with the package, e.g. ``preset_path("paper_2025")``."""
+    p = PRESET_DIR / f"{name}.toml"
+    if not p.is_file():
+        known = sorted(f.stem for f in p.parent.glob("*.toml"))
+        raise KeyError(f"no preset {name!r}; presets are {known}")
+    return p
+
+
+# --------------------------------------------------------------------------- writing
+
+def _fmt(x: float) -> str:
+    """Shortest exact text of ``x``: ``40``, ``0.325``, ``1e8``, ``1.5e-09``."""
+    if not (x.is_integer() and abs(x) < 1e17):
+        return repr(x)
+    digits = str(abs(int(x)))
+    mant = digits.rstrip("0")
+    zeros = len(digits) - len(mant)
+    if zeros < 6:
+        return str(int(x))
+    sign = "-" if x < 0 else ""
+    return f"{sign}{mant[0]}{'.' + mant[1:] if len(mant) > 1 else ''}e{zeros + len(mant) - 1}"
+
+
+def quantity_str(value: float, si: str, unit: str) -> str:
+    """TOML text of ``value`` [si], in ``unit`` when that reads back exactly."""
+    value = float(value)
+    if not si:
+        return repr(value)
+    if unit != si:
+        scale = float(unit_registry().Quantity(1.0, unit).to(si).magnitude)
+        d = value / scale
+        for cand in (d, math.nextafter(d, math.inf), math.nextafter(d, -math.inf)):
+            s = f"{_fmt(cand)} {unit}"
+            if to_si(s, si) == value:
+                return f'"{s}"'
+    s = f"{_fmt(value)} {si}"
+    return f'"{s}"' if to_si(s, si) == value else repr(value)
+
+
+def _lines(obj: Any, units: dict[str, tuple[str, str]]) -> list[str]:
+    return [f"{f} = {quantity_str(getattr(obj, f), si, u)}" for f, (si, u) in units.items()]
+
+
+def _point(pt: Point) -> str:
+    return "{ " + ", ".join(_lines(pt, POINT_UNITS)) + " }"
+
+
+def dump_vehicle(vehicle: Vehicle) -> str:
+    """TOML text of ``vehicle``, with units, such that ``loads_vehicle(text) == vehicle``.
+
+    Values are written in readable units (mm, kN/m, MPa, deg, ...) with full
+    float precision; a value that would not read back bit-exactly in that
+    unit is written in SI instead.
+    """
+    out = ["# mountopt vehicle file: quantities are strings with units (plain numbers are SI).",
+           "", "[vehicle]", *_lines(vehicle, VEHICLE_UNITS)]
+    for mt in vehicle.mounts:
+        name = mt.name.replace("\\", "\\\\").replace('"', '\\"')
+        out += ["", "[[vehicle.mounts]]", f'name = "{name}"',
+                f"angle = {quantity_str(mt.angle, *MOUNT_UNITS['angle'])}",
+                f"on_powertrain = {_point(mt.on_powertrain)}",
+                f"on_frame = {_point(mt.on_frame)}",
+                f"D = {quantity_str(mt.D, *MOUNT_UNITS['D'])}",
+                f"h = {quantity_str(mt.h, *MOUNT_UNITS['h'])}",
+                "", "[vehicle.mounts.material]", *_lines(mt.material, MATERIAL_UNITS)]
+    return "\n".join(out) + "\n"
+
+
+def save_vehicle(vehicle: Vehicle, path: str | Path) -> None:
+    """Write ``vehicle`` to a TOML file (see :func:`dump_vehicle`)."""
+    Path(path).write_text(dump_vehicle(vehicle), encoding="utf-8")

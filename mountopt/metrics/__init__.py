@@ -1,0 +1,32 @@
+"""The one metric family: every scalar quantity of a design, as objective, constraint,
+sensitivity target or sweep column, with the same defaults everywhere.
+
+- :mod:`~mountopt.metrics.base`: :class:`Metric`, :class:`BandPeak`, the graph context;
+- :mod:`~mountopt.metrics.force`: the band peak of |F_T|;
+- :mod:`~mountopt.metrics.ride`: ISO 2631-1 ride comfort on an ISO 8608 road
+  (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.metrics.road`);
+- :mod:`~mountopt.metrics.parameters`: static sag, mount mass, parameter combinations.
+"""
+
+from mountopt.metrics import comfort, road
+from mountopt.metrics.base import (
+    BandPeak,
+    GraphContext,
+    Metric,
+    NumericParameters,
+    PeakCheck,
+    local_maxima,
+)
+from mountopt.metrics.force import PeakForce
+from mountopt.metrics.parameters import (
+    MountMass,
+    ParameterCombination,
+    ParameterExpression,
+    ParameterMetric,
+    StaticSag,
+)
+from mountopt.metrics.ride import RideComfort
+
+__all__ = ["Metric", "BandPeak", "GraphContext", "NumericParameters", "PeakCheck",
+           "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
+           "MountMass", "ParameterCombination", "ParameterExpression", "comfort", "road"]

@@ -1,0 +1,129 @@
+"""Parameter metrics: closed-form functions of the named parameters (sag, mass, combinations).
+
+Each is a :class:`~mountopt.metrics.base.Metric`: one expression of ``P[name]``
+serves the NLP (an MX entry) and the numeric check (a float). The statics they
+read are in :mod:`mountopt.physics.statics`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from mountopt.errors import ParameterError
+from mountopt.metrics.base import GraphContext, Metric
+from mountopt.physics.statics import GRAVITY, static_deflection
+from mountopt.vehicle.params import NumericParameters
+
+__all__ = ["ParameterMetric", "StaticSag", "MountMass", "ParameterCombination",
+           "ParameterExpression"]
+
+
+
+@dataclass(frozen=True)
+class ParameterMetric(Metric):
+    """A metric that is a closed-form function ``_value(P)`` of the named parameters.
+
+    ``P[name]`` is an MX entry of the NLP's parameter vector in :meth:`symbolic`
+    and a float in :meth:`numeric`: one expression serves both.
+    """
+
+    def _value(self, P: Any) -> Any:
+        raise NotImplementedError
+
+    def symbolic(self, ctx: GraphContext) -> Any:
+        return self._value(ctx)
+
+    def numeric(self, model: Any, p: np.ndarray) -> float:
+        return float(self._value(NumericParameters(model.parameter_names, p)))
+
+
+@dataclass(frozen=True)
+class StaticSag(ParameterMetric):
+    """Static sag of the powertrain on its mounts under its weight [m] (module docstring).
+
+    Parameters
+    ----------
+    point : (float, float)
+        Powertrain point (a, b) from its centre of mass [m] where the vertical
+        deflection is measured; default the centre of mass.
+    gravity : float
+        [m/s²].
+    """
+
+    point: tuple[float, float] = (0.0, 0.0)
+    gravity: float = GRAVITY
+    name: str = "static_sag"
+    unit: str = "m"
+
+    def _value(self, P: Any) -> Any:
+        d = static_deflection(P, P.mount_names, self.gravity)
+        return -(d[1] + self.point[0] * d[2])
+
+
+@dataclass(frozen=True)
+class MountMass(ParameterMetric):
+    """Total mass ρ·(πD²/4)·h of the mounts [kg] (all, or the named ones)."""
+
+    mounts: tuple[str, ...] | None = None
+    name: str = "mount_mass"
+    unit: str = "kg"
+
+    def _value(self, P: Any) -> Any:
+        total = 0.0
+        for m in (self.mounts or P.mount_names):
+            pre = f"mounts.{m}."
+            total = total + P[pre + "material.rho"] * math.pi / 4 * P[pre + "D"] ** 2 * P[pre + "h"]
+        return total
+
+
+@dataclass(frozen=True)
+class ParameterCombination(ParameterMetric):
+    """Σ c_j·p_j over named parameters: packaging bounds such as a mount spacing.
+
+    Example: ``ParameterCombination({"mounts.front_vertical.on_powertrain.x": 1.0,
+    "mounts.rear_vertical.on_powertrain.x": -1.0}, name="vertical_spacing")``.
+    """
+
+    coefficients: Mapping[str, float] | tuple[tuple[str, float], ...] = ()
+    name: str = "parameter_combination"
+    unit: str = ""
+
+    def __post_init__(self) -> None:
+        items = tuple(dict(self.coefficients).items())
+        if not items:
+            raise ParameterError("ParameterCombination: coefficients must name at least one "
+                                 "parameter.")
+        object.__setattr__(self, "coefficients", items)
+
+    def _value(self, P: Any) -> Any:
+        total = 0.0
+        for path, c in self.coefficients:
+            try:
+                total = total + float(c) * P[path]
+            except KeyError:
+                raise ParameterError(f"{self.name}: unknown parameter path {path!r}.") from None
+        return total
+
+
+@dataclass(frozen=True)
+class ParameterExpression(ParameterMetric):
+    """A user metric ``function(P)`` of the parameters, P[name] an MX or a float.
+
+    Write the function with operators and ``casadi`` functions (``ca.sqrt``
+    works on floats too), e.g. ``lambda P: P["mounts.front_vertical.D"] /
+    P["mounts.front_vertical.h"]``.
+    """
+
+    function: Callable[[Any], Any] = lambda P: 0.0  # noqa: E731
+    name: str = "expression"
+    unit: str = ""
+
+    def _value(self, P: Any) -> Any:
+        return self.function(P)
+
+

@@ -1,0 +1,117 @@
+"""Ride metrics: ISO 2631-1 weighted RMS acceleration on an ISO 8608 road."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from mountopt.errors import ParameterError
+from mountopt.metrics import comfort, road
+from mountopt.metrics.base import GraphContext, Metric, refined_grid
+from mountopt.physics.model import PlanarModel
+
+__all__ = ["RideComfort"]
+
+
+@dataclass(frozen=True)
+class RideComfort(Metric):
+    """ISO 2631-1 frequency-weighted RMS vertical acceleration on an ISO 8608 road.
+
+    a_w(V) = sqrt(Σ_i w_i |W(f_i)|² |A(f_i)|² G(f_i; V)), with A the vertical
+    acceleration of a point of the sprung mass per unit road displacement
+    (front input, rear delayed by the wheelbase), G the road PSD
+    (:func:`mountopt.metrics.road.psd`) and w_i the quadrature weights of
+    :func:`mountopt.metrics.comfort.weighted_rms_weights` on a log grid of the band.
+    Several speeds: the weighted mean of a_w(V).
+
+    Parameters
+    ----------
+    road : str or float
+        ISO 8608 class, ``"good"``/``"average"`` (B/C), or G_d(n0) [m³].
+    speeds : float or sequence of float
+        Speed(s) V [m/s].
+    weights : sequence of float, optional
+        Weights of the speeds (default equal); normalised to sum 1.
+    seat_x : float
+        Forward position of the seat from the sprung centre of mass [m]
+        (0: the sprung mass's bounce acceleration); A = −ω²(Y + seat_x·Θ).
+    band : (float, float)
+        Integration band [Hz] (ISO 2631-1: 0.5 ... 80 Hz).
+    n_frequencies : int
+        Log-spaced grid points in the band.
+    weighting : {"Wk", "Wd"} or None
+        ISO 2631-1 weighting (None: unweighted RMS).
+    """
+
+    road: str | float = "average"
+    speeds: float | tuple[float, ...] = 20.0
+    weights: tuple[float, ...] | None = None
+    seat_x: float = 0.0
+    band: tuple[float, float] = (0.5, 80.0)
+    n_frequencies: int = 240
+    weighting: str | None = "Wk"
+    name: str = "ride_comfort"
+    unit: str = "m/s^2"
+
+    def __post_init__(self) -> None:
+        road.road_roughness(self.road)          # validates the road
+        sp = np.atleast_1d(np.asarray(self.speeds, dtype=float))
+        if sp.size == 0 or np.any(~np.isfinite(sp) | (sp <= 0)):
+            raise ParameterError(f"RideComfort: speeds must be > 0 m/s; got {self.speeds!r}.")
+        object.__setattr__(self, "speeds", tuple(float(v) for v in sp))
+        w = np.ones(sp.size) if self.weights is None else np.asarray(self.weights, dtype=float)
+        if w.shape != sp.shape or np.any(w < 0) or w.sum() <= 0:
+            raise ParameterError(f"RideComfort: weights must be one non-negative number per "
+                                 f"speed, not all zero; got {self.weights!r}.")
+        object.__setattr__(self, "weights", tuple(float(x) for x in w / w.sum()))
+        if int(self.n_frequencies) != self.n_frequencies or self.n_frequencies < 16:
+            raise ParameterError(f"RideComfort: n_frequencies must be an integer >= 16; got "
+                                 f"{self.n_frequencies!r}.")
+        comfort.weighted_rms_weights(self.grid, self.weighting, self.band)   # validates
+
+    @property
+    def grid(self) -> np.ndarray:
+        return np.geomspace(self.band[0], self.band[1], int(self.n_frequencies))
+
+    def _fine_grid(self, factor: int) -> np.ndarray:
+        return refined_grid(self.grid, factor, log=True)
+
+    def symbolic(self, ctx: GraphContext) -> Any:
+        f = self.grid
+        w2 = (2 * np.pi * f) ** 2
+        total = 0.0
+        for V, wt in zip(self.speeds, self.weights):
+            o = ctx.response(f, V, "road")
+            re = -ca.DM(w2[None, :]) * (o["X_re"][0, :] + self.seat_x * o["X_re"][1, :])
+            im = -ca.DM(w2[None, :]) * (o["X_im"][0, :] + self.seat_x * o["X_im"][1, :])
+            G = road.psd(f, V, self.road)
+            total = total + wt * comfort.weighted_rms_from_pair(re, im, f, G, self.weighting,
+                                                                self.band)
+        return total
+
+    def numeric(self, model: PlanarModel, p: np.ndarray, f: np.ndarray | None = None) -> float:
+        f = self.grid if f is None else f
+        total = 0.0
+        for V, wt in zip(self.speeds, self.weights):
+            fr = model.frequency_response(f, V, "road", params=p)
+            acc = fr.acceleration("y") + self.seat_x * fr.acceleration("theta")
+            total += wt * comfort.weighted_rms_acceleration(acc, f, road.psd(f, V, self.road),
+                                                            self.weighting, self.band)
+        return float(total)
+
+    def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
+        return self.numeric(model, p, self._fine_grid(factor))
+
+    def curve(self, model: PlanarModel, p: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray, str, str]:
+        f = self._fine_grid(2)
+        V = self.speeds[0]
+        fr = model.frequency_response(f, V, "road", params=p)
+        acc = fr.acceleration("y") + self.seat_x * fr.acceleration("theta")
+        W = np.ones_like(f) if self.weighting is None else np.abs(
+            comfort.weighting(self.weighting, f))
+        psd = (W * np.abs(acc)) ** 2 * road.psd(f, V, self.road)
+        return f, psd, f"weighted acceleration PSD at {V:g} m/s [(m/s²)²/Hz]", "log"

@@ -1,0 +1,29 @@
+"""The physics: complex pairs, material laws, elements, the planar model and its statics.
+
+Everything here takes floats or CasADi symbols alike, so one function builds the
+graph and checks a hand calculation. Depends only on :mod:`mountopt.vehicle`.
+"""
+
+from mountopt.physics.elements import (
+    MOUNT_MODELS,
+    chain_2x2,
+    chain_profile,
+    mount_2x2,
+    rod_2x2,
+    spring_2x2,
+)
+from mountopt.physics.material import complex_modulus, loss_factor
+from mountopt.physics.model import DOFS, EXCITATIONS, PlanarModel, assemble
+from mountopt.physics.response import FrequencyResponse
+from mountopt.physics.statics import (
+    GRAVITY,
+    mode_frequencies,
+    mode_invariants,
+    powertrain_stiffness,
+    static_deflection,
+)
+
+__all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble", "FrequencyResponse",
+           "complex_modulus", "loss_factor", "MOUNT_MODELS", "spring_2x2", "chain_2x2",
+           "rod_2x2", "mount_2x2", "chain_profile", "GRAVITY", "powertrain_stiffness",
+           "static_deflection", "mode_frequencies", "mode_invariants"]

@@ -1,0 +1,442 @@
+"""The planar model as one CasADi graph (MODEL.md sections 1, 2, 4, 5).
+
+:class:`PlanarModel` assembles the 8×8 complex dynamic stiffness of the rigid
+DOFs from elements, each mount condensed exactly to its 2×2 block
+(:mod:`mountopt.physics.elements`), and solves it in real block form
+[[A, −B], [B, A]]·[x_re; x_im] = [b_re; b_im]. The per-frequency SX Function
+
+    frf_1(p, f, V, u) -> X_re, X_im, FT_re, FT_im, FS_re, FS_im, qP_re, qP_im, qS_re, qS_im
+
+is a function of the whole flat parameter vector p (every numeric field of
+the vehicle, :func:`mountopt.vehicle.params.flatten`), the frequency f [Hz], the speed
+V [m/s] and the excitation weights u = (road, F_x, F_y, M) of MODEL.md
+section 5. It is mapped over the frequency grid. The same Function gives the
+numbers of :meth:`PlanarModel.frequency_response` and is the model inside the
+optimiser: there is no second model.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from collections.abc import Mapping
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from mountopt.physics import complex_pairs as cc
+from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
+from mountopt.physics.linsolve import solve_symmetric
+from mountopt.physics.material import complex_modulus
+from mountopt.physics.response import FrequencyResponse
+from mountopt.vehicle.params import ParameterError, ParameterView, Vehicle, flatten, parameter_names
+
+__all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble"]
+
+DOFS = ("y", "theta", "y_f", "x_r", "y_r", "x_p", "y_p", "gamma")
+"""The 8 rigid DOFs, in the order of MODEL.md section 1."""
+EXCITATIONS = ("road", "powertrain_fx", "powertrain_fy", "powertrain_moment")
+"""Excitation names; the input vector u has one weight for each."""
+
+_I = {name: i for i, name in enumerate(DOFS)}
+_TRANSLATION = ("y", "y_f", "y_r", "y_p")
+SHIFT_HZ = 1.0
+"""Corner of the quasi-static road translation taken out of the unknowns [Hz] (see assemble)."""
+"""DOFs that a rigid vertical translation of the whole vehicle moves by 1."""
+_N_DOF = len(DOFS)
+
+
+def _add_element(K: list[list[cc.C]], g1: dict[int, Any], g2: dict[int, Any],
+                 D11: cc.C, D12: cc.C, D22: cc.C) -> None:
+    """K += D11·g1g1ᵀ + D12·(g1g2ᵀ + g2g1ᵀ) + D22·g2g2ᵀ (symmetric by construction)."""
+    for (ga, gb, D) in ((g1, g1, D11), (g1, g2, D12), (g2, g1, D12), (g2, g2, D22)):
+        for i, ci in ga.items():
+            for j, cj in gb.items():
+                K[i][j] = cc.add(K[i][j], cc.scale(ci * cj, D))
+
+
+def _mount_geometry(P: ParameterView, name: str) -> tuple[Any, Any, dict[int, Any], dict[int, Any]]:
+    """Direction e and the projections q_P = g_P·X, q_S = g_S·X of mount ``name``."""
+    pre = f"mounts.{name}."
+    ang = P[pre + "angle"]
+    ex, ey = ca.cos(ang), ca.sin(ang)
+    a, b = P[pre + "on_powertrain.x"], P[pre + "on_powertrain.y"]
+    aS, bS = P[pre + "on_frame.x"], P[pre + "on_frame.y"]
+    gP = {_I["x_p"]: ex, _I["y_p"]: ey, _I["gamma"]: a * ey - b * ex}
+    gS = {_I["y"]: ey, _I["theta"]: aS * ey - bS * ex}
+    return ex, ey, gP, gS
+
+
+def _mount_block(P: ParameterView, name: str, model: str, N: int,
+                 omega: Any) -> tuple[cc.C, cc.C, cc.C]:
+    pre = f"mounts.{name}."
+    mat = [P[pre + "material." + k] for k in ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta")]
+    E = complex_modulus(*mat, omega)
+    D, h, rho = P[pre + "D"], P[pre + "h"], P[pre + "material.rho"]
+    return mount_2x2(model, math.pi / 4 * D * D, h, rho, E, omega, N)
+
+
+def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any, V: Any,
+             u: Any) -> tuple[list[list[cc.C]], list[cc.C], dict[str, Any]]:
+    """Assemble the condensed 8×8 dynamic stiffness K(ω) and the load vector.
+
+    The unknowns are the displacements *relative to a rigid vertical
+    translation by the road input*: X = x' + a·u_road·t, with t = 1 on y,
+    y_f, y_r, y_p and 0 elsewhere, and a = 1/(1 + (f/f_s)⁴), f_s = 1 Hz
+    (:data:`SHIFT_HZ`). The identity holds for any a; the choice takes the
+    quasi-static translation out where the vehicle follows the road (f → 0)
+    and leaves the unknowns alone where it does not. A translation strains no
+    element, so its load K·t is known in closed form (the inertia of the bodies
+    and of the mounts, and the tyre springs). At low frequency this keeps the
+    relative deflections of the mounts, and so the transmitted force, free of
+    cancellation.
+
+    Parameters
+    ----------
+    P : ParameterView
+        Named parameter entries (floats or CasADi symbols).
+    mounts : mapping
+        ``{mount name: (representation, N)}``.
+    omega : float or casadi
+        Angular frequency [rad/s].
+    V : float or casadi
+        Forward speed [m/s].
+    u : sequence of 4
+        Excitation weights (road displacement [m], F_x [N], F_y [N], M [N m]).
+
+    Returns
+    -------
+    K : list of lists of (re, im)
+        The 8×8 complex dynamic stiffness, entries as pairs.
+    rhs : list of (re, im)
+        The load vector of x' (= b − u_road·K·t).
+    blocks : dict
+        Per mount: (D11, D12, Dsum, gP, gS, ex, ey) for the force recovery.
+    """
+    zero = (0.0, 0.0)
+    K = [[zero] * _N_DOF for _ in range(_N_DOF)]
+    rhs = [zero] * _N_DOF
+    w2 = omega * omega
+    masses = (P["m"], P["I"], P["m_f"], P["m_r"], P["m_r"], P["m_p"], P["m_p"], P["I_p"])
+    for i, mi in enumerate(masses):
+        K[i][i] = (K[i][i][0] - w2 * mi, K[i][i][1])
+    # Load of x': b − a·u_road·K·t. The bodies' inertia under the translation t:
+    r = (omega / (2 * math.pi * SHIFT_HZ)) ** 4
+    a, one_minus_a = 1.0 / (1.0 + r), r / (1.0 + r)
+    ua = u[0] * a
+    for dof in _TRANSLATION:
+        rhs[_I[dof]] = (ua * w2 * masses[_I[dof]], 0.0)
+
+    def kc(k: str, c: str) -> cc.C:
+        return (P[k], omega * P[c])
+
+    p, b = P["p"], P["b"]
+    # Suspensions: sprung point (vertical) to axle.
+    for (a, axle, k, c) in ((p - b, "y_f", "k_f", "c_f"), (-b, "y_r", "k_r", "c_r")):
+        kk = kc(k, c)
+        _add_element(K, {_I["y"]: 1.0, _I["theta"]: a}, {_I[axle]: 1.0}, kk, cc.neg(kk), kk)
+    # Tyres: axle to road; road 1 at the front and e^{-iωp/V} at the rear, less a·t.
+    kt_f, kt_r = kc("k_pf", "c_pf"), kc("k_pr", "c_pr")
+    K[_I["y_f"]][_I["y_f"]] = cc.add(K[_I["y_f"]][_I["y_f"]], kt_f)
+    K[_I["y_r"]][_I["y_r"]] = cc.add(K[_I["y_r"]][_I["y_r"]], kt_r)
+    delay_m1 = cc.expm1((0.0, -omega * p / V))          # e^{-iωp/V} − 1, exact for small ω
+    rhs[_I["y_f"]] = cc.add(rhs[_I["y_f"]], cc.scale(u[0] * one_minus_a, kt_f))
+    rhs[_I["y_r"]] = cc.add(rhs[_I["y_r"]], cc.scale(
+        u[0], cc.mul(kt_r, (delay_m1[0] + one_minus_a, delay_m1[1]))))
+    rhs[_I["x_p"]] = cc.add(rhs[_I["x_p"]], (u[1], 0.0))
+    rhs[_I["y_p"]] = cc.add(rhs[_I["y_p"]], (u[2], 0.0))
+    rhs[_I["gamma"]] = cc.add(rhs[_I["gamma"]], (u[3], 0.0))
+    # Swing arm: axial link from the rear axle to the pivot (−x_sa, −y_sa) on the powertrain.
+    cphi, sphi = ca.cos(P["phi"]), ca.sin(P["phi"])
+    g_axle = {_I["x_r"]: cphi, _I["y_r"]: sphi}
+    g_pivot = {_I["x_p"]: cphi, _I["y_p"]: sphi,
+               _I["gamma"]: P["y_sa"] * cphi - P["x_sa"] * sphi}
+    ksa = (P["k_sa"], 0.0)
+    _add_element(K, g_axle, g_pivot, ksa, cc.neg(ksa), ksa)
+    # Mounts, each condensed to its 2×2 block; under t both ends move by e_y along e,
+    # which loads them with their own inertia, Dsum = D11 + D12.
+    blocks = {}
+    for name, (model, N) in mounts.items():
+        ex, ey, gP, gS = _mount_geometry(P, name)
+        D11, D12, Dsum = _mount_block(P, name, model, N, omega)
+        _add_element(K, gP, gS, D11, D12, D11)
+        load = cc.scale(-ua * ey, Dsum)
+        for g in (gP, gS):
+            for i, c in g.items():
+                rhs[i] = cc.add(rhs[i], cc.scale(c, load))
+        blocks[name] = (D11, D12, Dsum, gP, gS, ex, ey)
+    return K, rhs, blocks
+
+
+def _dot(g: dict[int, Any], x: tuple[Any, Any]) -> cc.C:
+    re = sum((c * x[0][i] for i, c in g.items()), 0.0)
+    im = sum((c * x[1][i] for i, c in g.items()), 0.0)
+    return (re, im)
+
+
+_ELIMINATION_ORDER = [_I[d] for d in ("y_f", "y", "theta", "y_r", "y_p", "x_p", "gamma", "x_r")]
+"""Damped DOFs first; x_r (undamped swing-arm axial) last: see :mod:`mountopt.physics.linsolve`."""
+
+
+def per_mount_values(vehicle: Vehicle, value: Any, what: str, check: Any) -> dict[str, Any]:
+    names = vehicle.mount_names
+    if isinstance(value, Mapping):
+        unknown = set(value) - set(names)
+        if unknown:
+            raise ParameterError(f"PlanarModel: {what} names unknown mounts {sorted(unknown)}; "
+                                 f"mounts are {list(names)}.")
+        missing = set(names) - set(value)
+        if missing:
+            raise ParameterError(f"PlanarModel: {what} has no entry for mounts "
+                                 f"{sorted(missing)}.")
+        out = dict(value)
+    else:
+        out = {n: value for n in names}
+    for n, v in out.items():
+        check(n, v)
+    return out
+
+
+def check_mount_model(name: str, v: Any) -> None:
+    if v not in MOUNT_MODELS:
+        raise ParameterError(f"PlanarModel: mount_model for mount '{name}' must be one of "
+                             f"{MOUNT_MODELS}; got {v!r}.")
+
+
+def check_n_elements(name: str, v: Any) -> None:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+        raise ParameterError(f"PlanarModel: n_elements for mount '{name}' must be an integer "
+                             f">= 0 (number of lumped masses); got {v!r}.")
+
+
+def _jit_options(jit: bool) -> dict[str, Any]:
+    if not jit:
+        return {}
+    if shutil.which("gcc") is None:
+        raise RuntimeError("PlanarModel(jit=True) needs a C compiler, and 'gcc' was not found "
+                           "on PATH. Install gcc or use jit=False (interpreted, slower).")
+    return {"jit": True, "compiler": "shell",
+            "jit_options": {"compiler": "gcc", "flags": ["-O1"], "verbose": False}}
+
+
+class PlanarModel:
+    """The 8-DOF planar motorcycle with condensed mounts, as a CasADi graph.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle; its numbers are the default parameter vector ``p0``,
+        its mounts fix the structure of the graph.
+    mount_model : {"chain", "spring", "rod"} or dict
+        Mount representation, for all mounts or by mount name.
+    n_elements : int or dict
+        Number of lumped masses N of each ``chain`` mount (0: a massless spring).
+    jit : bool
+        Compile the per-frequency Function with gcc (faster evaluation, a few
+        seconds of compilation). Raises RuntimeError if gcc is missing.
+
+    Attributes
+    ----------
+    frf_1 : casadi.Function
+        The per-frequency SX Function (p, f [Hz], V [m/s], u) -> responses.
+    parameter_names : list of str
+        Names of the entries of p.
+    p0 : numpy.ndarray
+        The vehicle's own parameter vector.
+    """
+
+    def __init__(self, vehicle: Vehicle, mount_model: Any = "chain", n_elements: Any = 80,
+                 jit: bool = False) -> None:
+        if not isinstance(vehicle, Vehicle):
+            raise ParameterError(f"PlanarModel: vehicle must be a Vehicle; got {vehicle!r}.")
+        self.vehicle = vehicle
+        models = per_mount_values(vehicle, mount_model, "mount_model", check_mount_model)
+        ns = per_mount_values(vehicle, n_elements, "n_elements", check_n_elements)
+        self.mounts = {n: (models[n], int(ns[n]) if models[n] == "chain" else 0)
+                       for n in vehicle.mount_names}
+        self.parameter_names, self.p0 = flatten(vehicle)
+        self.jit = jit
+        self._opts = _jit_options(jit)
+        self.frf_1 = self._build()
+        self._mapped: dict[int, ca.Function] = {}
+
+    # ------------------------------------------------------------------ graph
+    def _build(self) -> ca.Function:
+        names = parameter_names(self.vehicle)
+        p = ca.SX.sym("p", len(names))
+        f = ca.SX.sym("f")
+        V = ca.SX.sym("V")
+        u = ca.SX.sym("u", len(EXCITATIONS))
+        P = ParameterView(names, p)
+        omega = 2 * math.pi * f
+        K, rhs, blocks = assemble(P, self.mounts, omega, V, u)
+        ua = u[0] / (1.0 + (f / SHIFT_HZ) ** 4)           # a·u_road of assemble
+        re, im = solve_symmetric(K, rhs, _ELIMINATION_ORDER)
+        xr_rel, xi = ca.vertcat(*re), ca.vertcat(*im)
+        t = ca.DM([1.0 if d in _TRANSLATION else 0.0 for d in DOFS])
+        xr = xr_rel + ua * t
+        FT = [(0.0, 0.0), (0.0, 0.0)]
+        FS, qPs, qSs = [], [], []
+        for name in self.mounts:
+            D11, D12, Dsum, gP, gS, ex, ey = blocks[name]
+            qP, qS = _dot(gP, (xr_rel, xi)), _dot(gS, (xr_rel, xi))
+            # F_S = −(D21 q_P + D22 q_S) with q = q' + u_road·e_y at both ends
+            F = cc.sub(cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS))),
+                       cc.scale(ua * ey, Dsum))
+            FT = [cc.add(FT[0], cc.scale(ex, F)), cc.add(FT[1], cc.scale(ey, F))]
+            FS.append(F)
+            qPs.append((qP[0] + ua * ey, qP[1]))
+            qSs.append((qS[0] + ua * ey, qS[1]))
+
+        def col(pairs: list[cc.C], k: int) -> ca.SX:
+            return ca.vertcat(*[z[k] for z in pairs]) if pairs else ca.SX(0, 1)
+
+        outs = [xr, xi, col(FT, 0), col(FT, 1), col(FS, 0), col(FS, 1),
+                col(qPs, 0), col(qPs, 1), col(qSs, 0), col(qSs, 1)]
+        onames = ["X_re", "X_im", "FT_re", "FT_im", "FS_re", "FS_im",
+                  "qP_re", "qP_im", "qS_re", "qS_im"]
+        return ca.Function("frf_1", [p, f, V, u], outs, ["p", "f", "V", "u"], onames,
+                           dict(self._opts))
+
+    def frf(self, n: int) -> ca.Function:
+        """The per-frequency Function mapped over ``n`` frequencies (cached).
+
+        Inputs p (n_p×1, shared), f (1×n), V (1×1, shared), u (4×1, shared);
+        each output is (rows × n).
+        """
+        if n not in self._mapped:
+            self._mapped[n] = self.frf_1.map("frf", "serial", n, [0, 2, 3], [])
+        return self._mapped[n]
+
+    # ------------------------------------------------------------------ numbers
+    def parameters(self, params: Any = None) -> np.ndarray:
+        """The parameter vector: ``p0`` updated by a dict ``{name: value}``, or a full vector."""
+        if params is None:
+            return self.p0.copy()
+        if isinstance(params, Vehicle):
+            names, vec = flatten(params)
+            if names != self.parameter_names:
+                raise ParameterError("PlanarModel: the vehicle given as params has another "
+                                     "mount structure than the model's; build a new model.")
+            return vec
+        if isinstance(params, Mapping):
+            vec = self.p0.copy()
+            idx = {n: i for i, n in enumerate(self.parameter_names)}
+            for k, v in params.items():
+                if k not in idx:
+                    raise KeyError(f"unknown parameter {k!r}; see PlanarModel.parameter_names")
+                vec[idx[k]] = float(v)
+            return vec
+        vec = np.asarray(params, dtype=float).ravel()
+        if vec.size != len(self.parameter_names):
+            raise ParameterError(f"PlanarModel: params must have {len(self.parameter_names)} "
+                                 f"entries; got {vec.size}.")
+        return vec
+
+    @staticmethod
+    def excitation_vector(excitation: str) -> np.ndarray:
+        """The weights u of a named excitation (one of :data:`EXCITATIONS`)."""
+        if excitation not in EXCITATIONS:
+            raise ParameterError(f"excitation must be one of {EXCITATIONS}; got {excitation!r}.")
+        u = np.zeros(len(EXCITATIONS))
+        u[EXCITATIONS.index(excitation)] = 1.0
+        return u
+
+    def _evaluate(self, f_hz: Any, speed: float, excitation: str, params: Any) -> dict:
+        f = _check_frequencies(f_hz)
+        V = _check_speed(speed)
+        u = self.excitation_vector(excitation)
+        out = self.frf(f.size).call([self.parameters(params), f[None, :], V, u])
+        return {k: np.asarray(v) for k, v in zip(self.frf_1.name_out(), out)}
+
+    def frequency_response(self, f_hz: Any, speed: float = 30.0, excitation: str = "road",
+                           params: Any = None) -> FrequencyResponse:
+        """Frequency response per unit input (MODEL.md section 5).
+
+        Parameters
+        ----------
+        f_hz : array_like
+            Frequencies [Hz], > 0.
+        speed : float
+            Forward speed V [m/s], > 0 (sets the wheelbase delay of the road input).
+        excitation : str
+            One of :data:`EXCITATIONS`.
+        params : dict, array or Vehicle, optional
+            Parameter values other than the model's vehicle (no rebuild).
+
+        Returns
+        -------
+        FrequencyResponse
+        """
+        f = _check_frequencies(f_hz)
+        o = self._evaluate(f, speed, excitation, params)
+        X = (o["X_re"] + 1j * o["X_im"]).T
+        FT = (o["FT_re"] + 1j * o["FT_im"]).T
+        FS = (o["FS_re"] + 1j * o["FS_im"]).T
+        names = list(self.mounts)
+        return FrequencyResponse(
+            frequency=f, responses={d: X[:, i] for i, d in enumerate(DOFS)},
+            transmitted_force=FT, mount_forces={n: FS[:, i] for i, n in enumerate(names)},
+            excitation=excitation, speed=float(speed),
+            mount_model={n: self.mounts[n][0] for n in names})
+
+    def mount_profile(self, mount: str, f_hz: Any, speed: float = 30.0,
+                      excitation: str = "road", params: Any = None) -> np.ndarray:
+        """Displacement along a chain mount: the internal wave shape.
+
+        Returns a complex array of shape (n_f, N + 2): column 0 is the
+        powertrain end q_P, columns 1..N the lumped masses z_1..z_N, column
+        N + 1 the frame end q_S, all along the mount axis e [m per unit input].
+        """
+        if mount not in self.mounts:
+            raise KeyError(f"no mount {mount!r}; mounts are {list(self.mounts)}")
+        model, N = self.mounts[mount]
+        if model != "chain" or N == 0:
+            raise ParameterError(f"mount_profile: mount '{mount}' is a {model!r} with N = {N}; "
+                                 "the profile needs a chain mount with N >= 1.")
+        f = _check_frequencies(f_hz)
+        o = self._evaluate(f, speed, excitation, params)
+        k = list(self.mounts).index(mount)
+        qP = o["qP_re"][k] + 1j * o["qP_im"][k]
+        qS = o["qS_re"][k] + 1j * o["qS_im"][k]
+        pv = ParameterView(self.parameter_names, self.parameters(params))
+        pre = f"mounts.{mount}."
+        mat = [pv[pre + "material." + s] for s in ("E0", "E_alpha", "E_beta", "tau",
+                                                   "alpha", "beta")]
+        omega = 2 * np.pi * f
+        E = complex_modulus(*mat, omega)
+        D, h, rho = pv[pre + "D"], pv[pre + "h"], pv[pre + "material.rho"]
+        A = np.pi / 4 * D * D
+        z = [chain_profile(A, h, rho, E, omega, N, (qP.real, qP.imag), (qS.real, qS.imag), j)
+             for j in range(1, N + 1)]
+        inner = np.stack([cc.to_complex(zj) for zj in z], axis=1)
+        return np.column_stack([qP, inner, qS])
+
+    def dynamic_stiffness(self, f_hz: float, params: Any = None) -> np.ndarray:
+        """The condensed 8×8 complex dynamic stiffness matrix at one frequency [SI]."""
+        f = float(_check_frequencies([f_hz])[0])
+        P = ParameterView(self.parameter_names, self.parameters(params))
+        K, _, _ = assemble(P, self.mounts, 2 * math.pi * f, 1.0, np.zeros(4))
+        return np.array([[complex(float(re), float(im)) for (re, im) in row] for row in K])
+
+
+def _check_frequencies(f_hz: Any) -> np.ndarray:
+    f = np.atleast_1d(np.asarray(f_hz, dtype=float)).ravel()
+    if f.size == 0:
+        raise ParameterError("f_hz must hold at least one frequency [Hz]; got an empty array.")
+    bad = ~np.isfinite(f) | (f <= 0)
+    if bad.any():
+        raise ParameterError(f"f_hz must be finite and > 0 Hz; got {float(f[bad][0])!r} "
+                             f"(at index {int(np.argmax(bad))}).")
+    return f
+
+
+def _check_speed(speed: Any) -> float:
+    try:
+        V = float(speed)
+    except (TypeError, ValueError):
+        raise ParameterError(f"speed must be a number > 0 m/s; got {speed!r}.") from None
+    if not math.isfinite(V) or V <= 0:
+        raise ParameterError(f"speed must be finite and > 0 m/s; got {V!r}.")
+    return V

@@ -1,0 +1,126 @@
+"""FrequencyResponse: the numbers of one frequency sweep, complex at the edge."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+__all__ = ["FrequencyResponse"]
+
+_UNITS_ROAD = {"theta": "rad/m", "gamma": "rad/m"}
+_ROT = ("theta", "gamma")
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """Responses per unit input over a frequency grid.
+
+    Attributes
+    ----------
+    frequency : numpy.ndarray
+        Frequencies [Hz], shape (n,).
+    responses : dict of str to numpy.ndarray
+        Complex displacement of each rigid DOF per unit input, shape (n,)
+        each ([m/m] or [rad/m] for road input, [m/N] or [rad/N] for a force,
+        per [N m] for the moment).
+    transmitted_force : numpy.ndarray
+        Complex force vector on the sprung mass through all mounts,
+        shape (n, 2): (x, y) [N per unit input].
+    mount_forces : dict of str to numpy.ndarray
+        Complex force on the sprung mass along each mount's axis [N per unit input].
+    excitation : str
+        The excitation.
+    speed : float
+        Forward speed [m/s].
+    mount_model : dict
+        Mount representation by mount name.
+    """
+
+    frequency: np.ndarray
+    responses: dict[str, np.ndarray]
+    transmitted_force: np.ndarray
+    mount_forces: dict[str, np.ndarray] = field(default_factory=dict)
+    excitation: str = "road"
+    speed: float = 30.0
+    mount_model: dict[str, str] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.responses[name]
+        except KeyError:
+            raise KeyError(f"no response {name!r}; DOFs are {list(self.responses)}") from None
+
+    @property
+    def dofs(self) -> list[str]:
+        return list(self.responses)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular frequency ω = 2πf [rad/s]."""
+        return 2 * np.pi * self.frequency
+
+    def acceleration(self, name: str) -> np.ndarray:
+        """Complex acceleration −ω²·X of DOF ``name`` per unit input."""
+        return -(self.omega**2) * self[name]
+
+    def point_displacement(self, x: float, y: float = 0.0, direction: str = "y") -> np.ndarray:
+        """Displacement of a point (x, y) of the sprung mass, from its centre of mass [m].
+
+        u_y = y + x·θ (``direction="y"``), u_x = −y·θ (``"x"``), MODEL.md section 1.
+        """
+        if direction == "y":
+            return self["y"] + x * self["theta"]
+        if direction == "x":
+            return -y * self["theta"]
+        raise ValueError(f"direction must be 'x' or 'y'; got {direction!r}")
+
+    def point_acceleration(self, x: float, y: float = 0.0, direction: str = "y") -> np.ndarray:
+        """Acceleration −ω²·u of a sprung-mass point, e.g. the rider's seat at x = x_seat."""
+        return -(self.omega**2) * self.point_displacement(x, y, direction)
+
+    @property
+    def transmitted_force_norm(self) -> np.ndarray:
+        """|F_T| = sqrt(|F_Tx|² + |F_Ty|²) per unit input (paper eqs. 41–42)."""
+        return np.sqrt(np.sum(np.abs(self.transmitted_force) ** 2, axis=1))
+
+    def to_frame(self) -> Any:
+        """A pandas DataFrame: frequency, |X| of each DOF, |F_Tx|, |F_Ty|, |F_T|.
+
+        The complex values are kept in columns ``<name>_re`` and ``<name>_im``.
+        Needs pandas (``pip install pandas``).
+        """
+        try:
+            import pandas as pd
+        except ImportError as err:  # pragma: no cover - depends on the environment
+            raise ImportError("FrequencyResponse.to_frame needs pandas: pip install pandas") \
+                from err
+        cols: dict[str, np.ndarray] = {"frequency_hz": self.frequency}
+        for n, z in self.responses.items():
+            cols[f"{n}_abs"] = np.abs(z)
+            cols[f"{n}_re"] = z.real
+            cols[f"{n}_im"] = z.imag
+        for k, axis in enumerate("xy"):
+            cols[f"F_T{axis}_re"] = self.transmitted_force[:, k].real
+            cols[f"F_T{axis}_im"] = self.transmitted_force[:, k].imag
+        cols["F_T_norm"] = self.transmitted_force_norm
+        return pd.DataFrame(cols)
+
+    def to_csv(self, path: Any) -> None:
+        """Write the columns of :meth:`to_frame` as CSV, without needing pandas."""
+        cols = {"frequency_hz": self.frequency}
+        for n, z in self.responses.items():
+            cols[f"{n}_abs"] = np.abs(z)
+            cols[f"{n}_re"] = z.real
+            cols[f"{n}_im"] = z.imag
+        cols["F_T_norm"] = self.transmitted_force_norm
+        header = ",".join(cols)
+        np.savetxt(path, np.column_stack(list(cols.values())), delimiter=",",
+                   header=header, comments="")
+
+    def plot(self, names: Any = None, quantity: str = "displacement", ax: Any = None,
+             **kwargs: Any) -> Any:
+        """Plot |response| over frequency (log-log); see :func:`mountopt.plotting.draw.plot_frf`."""
+        from mountopt.plotting.draw import plot_frf
+        return plot_frf(self, names=names, quantity=quantity, ax=ax, **kwargs)

@@ -1,0 +1,243 @@
+"""The main job: the source paper's figures for the preset, as PNG and CSV, plus a summary.
+
+``mountopt reproduce --out DIR`` calls :func:`reproduce`. Figures 3–7 of the
+paper: displacement transmissibility of front hop, rear hop and sprung bounce
+at 10, 20 and 30 m/s; sprung bounce acceleration on the 30 mm sinusoidal bump
+course at 30 m/s; and |F_T| at 30 m/s for the spring, chain (N = 80) and rod
+mounts, with the band above 1 kHz shaded. Figures 8–10: PSD of rear hop,
+sprung bounce and pitch at 10 m/s on the good (ISO 8608 B) and average (C)
+roads. Tables: peaks, the ISO 2631-1 weighted seat acceleration at 10, 20,
+30 m/s on classes A–D with its comfort label, and the natural modes.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mountopt.analysis.peaks import band_difference_db, peaks
+from mountopt.physics.model import PlanarModel
+from mountopt.vehicle.params import Vehicle
+from mountopt.vehicle.presets import paper_2025
+
+__all__ = ["reproduce", "ReproduceResult", "BUMP_AMPLITUDE", "SPEEDS"]
+
+BUMP_AMPLITUDE = 0.03
+"""Amplitude of the paper's sinusoidal bump course [m]."""
+SPEEDS = (10.0, 20.0, 30.0)
+"""The paper's three speeds [m/s]."""
+HF_BAND = (1000.0, 5000.0)
+"""The band above 1 kHz where the mount's internal resonances live [Hz]."""
+
+
+@dataclass
+class ReproduceResult:
+    """What :func:`reproduce` computed: curves, peak table rows and files written."""
+
+    curves: dict[str, dict[str, Any]] = field(default_factory=dict)
+    peak_rows: list[tuple[str, str, list[tuple[float, float]]]] = field(default_factory=list)
+    hf_rows: list[tuple[str, dict]] = field(default_factory=list)
+    files: list[Path] = field(default_factory=list)
+    elapsed: float = 0.0
+    comfort_rows: list[tuple[float, str, float, str]] = field(default_factory=list)
+    modes: Any = None
+    modes_time: float = 0.0
+
+    def summary(self) -> str:
+        """The printed table: peaks of each curve, and chain/rod against spring above 1 kHz."""
+        lines = ["Peaks of each curve (frequency [Hz]: value)", "-" * 72]
+        for fig, label, pk in self.peak_rows:
+            txt = ", ".join(f"{f:8.2f} Hz: {v:.4g}" for f, v in pk) or "(none)"
+            lines.append(f"{fig:<6} {label:<34} {txt}")
+        lines += ["", f"Transmitted force above 1 kHz ({HF_BAND[0]:g}-{HF_BAND[1]:g} Hz), "
+                  "road input 30 mm at 30 m/s, against the spring mount", "-" * 72,
+                  f"{'mount':<12}{'peak |F_T| [N]':>16}{'peak ratio':>12}"
+                  f"{'max diff [dB]':>15}{'rms diff [dB]':>15}"]
+        for name, d in self.hf_rows:
+            lines.append(f"{name:<12}{d['peak']:>16.4g}{d.get('peak_ratio', 1.0):>12.3g}"
+                         f"{d.get('max_db', 0.0):>15.1f}{d.get('rms_db', 0.0):>15.1f}")
+        if self.comfort_rows:
+            lines += ["", "ISO 2631-1 Wk-weighted RMS vertical seat acceleration (0.5-80 Hz), "
+                      "ISO 8608 class-mean roads", "-" * 72,
+                      f"{'V [m/s]':>8}{'class':>7}{'a_w [m/s^2]':>14}  comfort (ISO 2631-1)"]
+            for V, cls, a_w, label in self.comfort_rows:
+                lines.append(f"{V:>8g}{cls:>7}{a_w:>14.3f}  {label}")
+        if self.modes is not None:
+            lines += ["", f"Natural modes up to 2 kHz (chain mounts; each mode solved at its own "
+                      f"frequency, {self.modes_time:.1f} s)", "-" * 72, self.modes.table()]
+        lines.append(f"\n{len(self.files)} files written in {self.elapsed:.1f} s")
+        return "\n".join(lines)
+
+
+def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
+    np.savetxt(path, np.column_stack(list(columns.values())), delimiter=",",
+               header=",".join(columns), comments="")
+    return path
+
+
+def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
+              n_elements: int = 80, n_freq: int = 1200, jit: bool = False,
+              verbose: bool = True, x_seat: float = 0.0,
+              with_modes: bool = True) -> ReproduceResult:
+    """Compute and write the paper's Figures 3–7 for ``vehicle`` (default: the preset).
+
+    Parameters
+    ----------
+    out : path
+        Output directory (created).
+    vehicle : Vehicle, optional
+        Default :func:`mountopt.vehicle.presets.paper_2025`.
+    n_elements : int
+        N of the chain mounts (the paper's 80).
+    n_freq : int
+        Points of each log-spaced frequency grid.
+    jit : bool
+        Compile the model with gcc.
+    verbose : bool
+        Print the summary table.
+    x_seat : float
+        Rider's seat on the sprung mass, x from its centre of mass [m] (assumed 0:
+        the paper gives no seat position), for the ISO 2631-1 comfort table.
+    with_modes : bool
+        Also compute the natural modes up to 2 kHz (:func:`mountopt.modes.solver.modes`).
+
+    Returns
+    -------
+    ReproduceResult
+    """
+    import matplotlib.pyplot as plt
+
+    from mountopt.plotting.draw import plot_transmitted_force
+
+    t0 = time.perf_counter()
+    vehicle = vehicle or paper_2025()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    res = ReproduceResult()
+    chain = PlanarModel(vehicle, "chain", n_elements, jit=jit)
+
+    # Figures 3-5: displacement transmissibility, road input, three speeds.
+    f_low = np.logspace(-1, 2, n_freq)
+    frs = {V: chain.frequency_response(f_low, speed=V, excitation="road") for V in SPEEDS}
+    for fig, dof, title in (("fig3", "y_f", "Front unsprung mass hop"),
+                            ("fig4", "y_r", "Rear unsprung mass hop"),
+                            ("fig5", "y", "Sprung mass bounce")):
+        fig_, ax = plt.subplots(figsize=(7, 4.5))
+        cols = {"frequency_hz": f_low}
+        for V in SPEEDS:
+            mag = np.abs(frs[V][dof])
+            ax.loglog(f_low, mag, label=f"V = {V:g} m/s")
+            cols[f"T_{dof}_V{V:g}"] = mag
+            res.peak_rows.append((fig, f"|{dof}/Y_fi| at {V:g} m/s", peaks(f_low, mag)))
+        ax.set(xlabel="frequency [Hz]", ylabel=f"|{dof} / Y_fi| [m/m]",
+               title=f"Displacement transmissibility: {title}")
+        res.files += _finish(fig_, ax, out / f"{fig}_transmissibility_{dof}", cols, plt)
+
+    # Figure 6: sprung bounce acceleration on the 30 mm bump course at 30 m/s.
+    fr30 = frs[30.0]
+    acc = BUMP_AMPLITUDE * np.abs(fr30.acceleration("y"))
+    fig_, ax = plt.subplots(figsize=(7, 4.5))
+    ax.semilogx(f_low, acc, label="V = 30 m/s, 30 mm bump course")
+    ax.set(xlabel="frequency [Hz]", ylabel="sprung bounce acceleration [m/s²]",
+           title="Sprung mass bounce acceleration")
+    res.peak_rows.append(("fig6", "bounce acceleration [m/s^2]", peaks(f_low, acc)))
+    res.files += _finish(fig_, ax, out / "fig6_bounce_acceleration",
+                         {"frequency_hz": f_low, "acceleration_m_s2": acc}, plt)
+
+    # Figure 7: transmitted force, spring vs chain vs rod, 0.1 Hz .. 5 kHz.
+    f_all = np.logspace(-1, np.log10(HF_BAND[1]), 5 * n_freq)
+    models = {"spring": PlanarModel(vehicle, "spring", jit=jit), f"chain N={n_elements}": chain,
+              "rod": PlanarModel(vehicle, "rod", jit=jit)}
+    fig_, ax = plt.subplots(figsize=(7, 4.5))
+    cols = {"frequency_hz": f_all}
+    mags = {}
+    for name, mdl in models.items():
+        fr = mdl.frequency_response(f_all, speed=30.0, excitation="road")
+        mags[name] = BUMP_AMPLITUDE * fr.transmitted_force_norm
+        plot_transmitted_force(fr, ax=ax, label=name, scale=BUMP_AMPLITUDE,
+                               ls={"spring": "--", "rod": ":"}.get(name, "-"))
+        cols[f"F_T_{name.split()[0]}_N"] = mags[name]
+        res.peak_rows.append(("fig7", f"|F_T| {name} [N]", peaks(f_all, mags[name],
+                                                                 max_peaks=4)))
+    ax.axvspan(*HF_BAND, color="0.9", zorder=0, label="above 1 kHz")
+    ax.set(title="Force transmitted to the sprung mass (V = 30 m/s, 30 mm bump)")
+    res.files += _finish(fig_, ax, out / "fig7_transmitted_force", cols, plt)
+    sel = (f_all >= HF_BAND[0]) & (f_all <= HF_BAND[1])
+    spring = mags["spring"]
+    for name, mag in mags.items():
+        d = {"peak": float(mag[sel].max())}
+        if name != "spring":
+            d.update(band_difference_db(f_all, mag, spring, HF_BAND))
+        res.hf_rows.append((name, d))
+    res.curves = {"f_low": f_low, "f_all": f_all, "transmitted_force": mags}
+
+    _ride_comfort(chain, out, res, plt, x_seat=x_seat)
+    if with_modes:
+        from mountopt.modes.solver import modes
+        t_m = time.perf_counter()
+        res.modes = modes(chain, f_max=2000.0)
+        (out / "modes.txt").write_text(str(res.modes) + "\n")
+        res.files.append(out / "modes.txt")
+        res.modes_time = time.perf_counter() - t_m
+    res.elapsed = time.perf_counter() - t0
+    (out / "summary.txt").write_text(res.summary() + "\n")
+    res.files.append(out / "summary.txt")
+    if verbose:
+        print(res.summary())
+    return res
+
+
+def _finish(fig: Any, ax: Any, stem: Path, columns: dict[str, np.ndarray],
+            plt: Any) -> list[Path]:
+    """Grid and legend on ``ax``, then write ``stem``.png and ``stem``.csv."""
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    return [_save(fig, stem.with_suffix(".png"), plt),
+            _write_csv(stem.with_suffix(".csv"), columns)]
+
+
+def _save(fig: Any, path: Path, plt: Any) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
+                  x_seat: float) -> None:
+    """Figures 8-10 (PSD at 10 m/s on the good and average roads) and the comfort table."""
+    from mountopt.metrics.comfort import comfort_label, response_psd, weighted_rms_acceleration
+    from mountopt.metrics.road import psd
+
+    f = np.logspace(np.log10(0.3), 2, 1500)
+    fr10 = model.frequency_response(f, speed=10.0, excitation="road")
+    for fig, dof, title, unit in (("fig8", "y_r", "Rear unsprung mass hop", "m²/Hz"),
+                                  ("fig9", "y", "Sprung mass bounce", "m²/Hz"),
+                                  ("fig10", "theta", "Sprung mass pitch", "rad²/Hz")):
+        fig_, ax = plt.subplots(figsize=(7, 4.5))
+        cols = {"frequency_hz": f}
+        for road, cls in (("good", "B"), ("average", "C")):
+            S = response_psd(fr10[dof], psd(f, 10.0, road))
+            ax.loglog(f, S, label=f"{road} road (ISO 8608 class {cls})")
+            cols[f"S_{dof}_{road}"] = S
+            res.peak_rows.append((fig, f"PSD {dof} {road} road 10 m/s", peaks(f, S, 2)))
+        ax.set(xlabel="frequency [Hz]", ylabel=f"PSD of {dof} [{unit}]",
+               title=f"Power spectral density: {title} (V = 10 m/s)")
+        res.files += _finish(fig_, ax, out / f"{fig}_psd_{dof}", cols, plt)
+    rows = []
+    for V in SPEEDS:
+        fr = model.frequency_response(f, speed=V, excitation="road")
+        acc = fr.point_acceleration(x_seat)
+        for cls in "ABCD":
+            a_w = weighted_rms_acceleration(acc, f, psd(f, V, cls), "Wk", (0.5, 80.0))
+            rows.append((V, cls, float(a_w), comfort_label(float(a_w))))
+    res.comfort_rows = rows
+    with open(out / "comfort_table.csv", "w") as fh:
+        fh.write("speed_m_s,road_class,a_w_m_s2,comfort\n")
+        for V, cls, a_w, label in rows:
+            fh.write(f"{V:g},{cls},{a_w:.6g},{label}\n")
+    res.files.append(out / "comfort_table.csv")

@@ -1,0 +1,18 @@
+"""Vehicle data: the frozen parameter dataclasses, the flat parameter vector, presets, units.
+
+The lowest layer: it imports nothing else of mountopt but :mod:`mountopt.errors`.
+"""
+
+from mountopt.vehicle.params import (
+    Material,
+    Mount,
+    Point,
+    Vehicle,
+    flatten,
+    parameter_names,
+    unflatten,
+)
+from mountopt.vehicle.presets import PRESET_DIR, paper_2025, paper_material
+
+__all__ = ["Material", "Mount", "Point", "Vehicle", "flatten", "unflatten", "parameter_names",
+           "paper_2025", "paper_material", "PRESET_DIR"]
