@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.physics.model import EXCITATIONS, PlanarModel
-from mountopt.plotting.draw import plot_convergence, plot_order
+from mountopt.plotting.convergence import plot_convergence, plot_order
 from mountopt.vehicle.params import ParameterError, Vehicle
 
 __all__ = ["METRICS", "ConvergenceResult", "OrderResult", "convergence",

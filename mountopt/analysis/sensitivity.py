@@ -22,7 +22,7 @@ ranked together. It is undefined for a parameter whose value is 0 (e.g. a
 frame attachment at y = 0); there the plain derivative dJ/dp is reported and
 the elasticity is NaN.
 
-The drawings live in :mod:`mountopt.plotting.draw` (matplotlib imported lazily there);
+The drawings live in :mod:`mountopt.plotting` (matplotlib imported lazily there);
 :func:`plot_frequency_sensitivity` is re-exported from it.
 """
 
@@ -40,7 +40,7 @@ import numpy as np
 from mountopt.metrics import comfort
 from mountopt.metrics import road as road_mod
 from mountopt.physics.model import DOFS, PlanarModel
-from mountopt.plotting.draw import plot_frequency_sensitivity, plot_tornado
+from mountopt.plotting.sensitivity import plot_frequency_sensitivity, plot_tornado
 from mountopt.vehicle.params import ParameterError
 
 __all__ = [
@@ -373,7 +373,7 @@ class SensitivityResult:
     def plot(self, ax: Any = None, n: int = 12) -> Any:
         """Tornado chart of the ``n`` largest |elasticities| (parameters of value 0 omitted).
 
-        Returns the matplotlib Axes; see :func:`mountopt.plotting.draw.plot_tornado`.
+        Returns the matplotlib Axes; see :func:`mountopt.plotting.sensitivity.plot_tornado`.
         """
         return plot_tornado(self.names, self.elasticity, ax=ax, n=n,
                             title=f"{self.metric} = {self.value:.4g} {self.unit}")

@@ -47,7 +47,7 @@ from mountopt.design.constraints import ModeBounds
 from mountopt.design.problem import DesignError, DesignProblem, limit_keys, limit_map, match_paths
 from mountopt.design.result import OptimizationResult
 from mountopt.metrics.base import BandPeak, GraphContext
-from mountopt.plotting.draw import plot_tornado
+from mountopt.plotting.sensitivity import plot_tornado
 
 __all__ = ["OptimumSensitivity", "ResolveCheck", "optimum_sensitivity"]
 
@@ -183,7 +183,7 @@ class OptimumSensitivity:
 
     def plot(self, ax: Any = None, n: int = 12) -> Any:
         """Tornado chart of the ``n`` largest |elasticities| (matplotlib Axes); see
-        :func:`mountopt.plotting.draw.plot_tornado`."""
+        :func:`mountopt.plotting.sensitivity.plot_tornado`."""
         return plot_tornado(self.names, self.elasticity, ax=ax, n=n,
                             title=f"J* ({self.objective}) = {self.value:.4g} {self.unit}",
                             xlabel="elasticity of the optimum ∂ln J* / ∂ln θ [-]")

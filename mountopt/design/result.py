@@ -192,7 +192,7 @@ class OptimizationResult:
 
         Returns the array of Axes. The curves are computed here (on grids twice
         as fine as the optimisation grids) and drawn by
-        :func:`mountopt.plotting.draw.plot_before_after`.
+        :func:`mountopt.plotting.design.plot_before_after`.
         """
         metrics = [m for _, m in self.problem.terms] + [
             c.metric for c in self.problem.constraints if isinstance(c, Constraint)]
@@ -204,7 +204,7 @@ class OptimizationResult:
             c0 = m.curve(model, p_before)
             if c0 is not None:
                 curves.append((m.name, c0, m.curve(model, p_after)))
-        from mountopt.plotting.draw import plot_before_after
+        from mountopt.plotting.design import plot_before_after
         return plot_before_after(curves, axes=axes, success=self.success)
 
 

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from mountopt.physics.model import DOFS
-from mountopt.plotting.draw import plot_modes
+from mountopt.plotting.modes import plot_modes
 
 if TYPE_CHECKING:
     from mountopt.modes.system import ModalSystem
@@ -167,7 +167,7 @@ class ModalResult:
         return self.table()
 
     def plot(self, ax: Any = None) -> Any:
-        """Damping ratio against frequency; see :func:`mountopt.plotting.draw.plot_modes`."""
+        """Damping ratio against frequency; see :func:`mountopt.plotting.modes.plot_modes`."""
         return plot_modes(self, ax=ax)
 
 

@@ -38,7 +38,7 @@ This module holds the solver; the pieces it uses, all re-exported here, are
 :mod:`mountopt.modes.system` (assembly, :class:`ModalSystem`),
 :mod:`mountopt.modes.rod` (the rods' clamped modes and remainder),
 :mod:`mountopt.modes.result` (:class:`Mode`, :class:`ModalResult`, labels) and
-:func:`mountopt.plotting.draw.plot_modes`.
+:func:`mountopt.plotting.modes.plot_modes`.
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ from mountopt.modes.system import (
     representation_n,
 )
 from mountopt.physics.model import PlanarModel
-from mountopt.plotting.draw import plot_modes
+from mountopt.plotting.modes import plot_modes
 from mountopt.vehicle.params import ParameterError, Vehicle
 
 __all__ = ["RIGID_LABELS", "ModalSystem", "Mode", "ModalResult", "assemble_system", "modes",

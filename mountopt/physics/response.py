@@ -121,6 +121,6 @@ class FrequencyResponse:
 
     def plot(self, names: Any = None, quantity: str = "displacement", ax: Any = None,
              **kwargs: Any) -> Any:
-        """Plot |response| over frequency (log-log); see :func:`mountopt.plotting.draw.plot_frf`."""
-        from mountopt.plotting.draw import plot_frf
+        """Plot |response| over frequency (log-log); see :func:`mountopt.plotting.plot_frf`."""
+        from mountopt.plotting.response import plot_frf
         return plot_frf(self, names=names, quantity=quantity, ax=ax, **kwargs)

@@ -227,8 +227,8 @@ class ParetoFront:
         return self.table()
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """See :func:`mountopt.plotting.draw.plot_pareto`."""
-        from mountopt.plotting.draw import plot_pareto
+        """See :func:`mountopt.plotting.studies.plot_pareto`."""
+        from mountopt.plotting.studies import plot_pareto
         return plot_pareto(self, ax=ax, **kwargs)
 
     def save(self, directory: str | Path) -> Path:

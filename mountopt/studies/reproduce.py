@@ -111,7 +111,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     """
     import matplotlib.pyplot as plt
 
-    from mountopt.plotting.draw import plot_transmitted_force
+    from mountopt.plotting.response import plot_transmitted_force
 
     t0 = time.perf_counter()
     vehicle = vehicle or paper_2025()

@@ -356,9 +356,9 @@ class SweepResult:
         """Plot a column: a line (one axis), contour or family of lines (two axes),
         or ``kind="carpet"`` with ``x=`` and ``y=`` two columns.
 
-        See :func:`mountopt.plotting.draw.plot_sweep`.
+        See :func:`mountopt.plotting.studies.plot_sweep`.
         """
-        from mountopt.plotting.draw import plot_sweep
+        from mountopt.plotting.studies import plot_sweep
         return plot_sweep(self, column, kind=kind, ax=ax, **kwargs)
 
 

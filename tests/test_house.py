@@ -1,0 +1,177 @@
+"""Guards of the package's architecture: layers, import cycles, private names, a light import.
+
+The layers of ``mountopt/__init__.py`` point one way: a module may import its
+own layer and the layers below it, never one above. Imports inside functions
+count (a lazy import hides a cycle, it does not remove it); only type-only
+imports under ``if TYPE_CHECKING:`` are exempt.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "mountopt"
+
+LAYERS = ["errors", "version", "plotting", "vehicle", "physics", "modes", "metrics", "design",
+          "analysis", "io", "studies", "cli"]
+"""Lowest first; ``mountopt/__init__.py`` (lazy, by importlib) sits above them all."""
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+MODULES = {_module_name(p): p for p in PACKAGE.rglob("*.py")}
+
+
+def _imports(tree: ast.AST):
+    """Every import node, also inside functions, except those under ``if TYPE_CHECKING:``."""
+    for node in ast.iter_child_nodes(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            for sub in node.orelse:
+                yield from _imports(sub) if not isinstance(sub, (ast.Import, ast.ImportFrom)) \
+                    else [sub]
+            continue
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            yield node
+        yield from _imports(node)
+
+
+def _resolve(module: str, node: ast.ImportFrom) -> str:
+    if not node.level:
+        return node.module or ""
+    base = module.split(".")
+    if MODULES[module].name != "__init__.py":
+        base = base[:-1]
+    base = base[: len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def _edges() -> tuple[dict[str, set[str]], list[str]]:
+    """Module dependency graph and the private names imported from other modules."""
+    edges: dict[str, set[str]] = {}
+    private: list[str] = []
+    for name, path in MODULES.items():
+        deps: set[str] = set()
+        for node in _imports(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                target = _resolve(name, node)
+                if not target.startswith("mountopt"):
+                    continue
+                for alias in node.names:
+                    full = f"{target}.{alias.name}"
+                    deps.add(full if full in MODULES else target)
+                    if alias.name.startswith("_") and not alias.name.startswith("__"):
+                        private.append(f"{name} imports {alias.name} from {target}")
+            else:
+                deps.update(a.name for a in node.names if a.name.startswith("mountopt"))
+        edges[name] = {d for d in deps if d in MODULES and d != name}
+    return edges, private
+
+
+def _layer(module: str) -> int:
+    parts = module.split(".")
+    if len(parts) == 1:
+        return len(LAYERS)  # the top-level package face
+    return LAYERS.index(parts[1])
+
+
+def _cycles(edges: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on: set[str] = set()
+    out: list[list[str]] = []
+    counter = [0]
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in edges[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in edges:
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_every_module_belongs_to_a_layer():
+    for name in MODULES:
+        parts = name.split(".")
+        assert len(parts) == 1 or parts[1] in LAYERS, f"{name} is in no layer of {LAYERS}"
+
+
+def test_no_import_cycle_between_modules():
+    edges, _ = _edges()
+    assert _cycles(edges) == []
+
+
+def test_lower_layers_never_import_higher_ones():
+    edges, _ = _edges()
+    upward = [f"{a} -> {b}" for a, deps in edges.items() for b in deps
+              if _layer(b) > _layer(a)]
+    assert upward == []
+
+
+def test_no_private_name_crosses_a_module():
+    _, private = _edges()
+    assert private == []
+
+
+def test_the_guard_sees_a_cycle_and_an_upward_import():
+    # the checks themselves can fail: a made-up graph with a cycle and an upward edge
+    edges = {"mountopt.physics.a": {"mountopt.design.b"}, "mountopt.design.b":
+             {"mountopt.physics.a"}}
+    assert _cycles(edges) == [["mountopt.design.b", "mountopt.physics.a"]]
+    assert _layer("mountopt.design.b") > _layer("mountopt.physics.a")
+
+
+@pytest.mark.parametrize("heavy", ["casadi", "scipy", "matplotlib", "pandas"])
+def test_import_mountopt_is_light(heavy):
+    code = f"import sys, mountopt; print({heavy!r} in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_public_face_names_resolve():
+    import mountopt as mo
+    for name in mo.__all__:
+        assert getattr(mo, name) is not None, name
+    assert mo.comfort.weighting is mo.metrics.comfort.weighting
+    assert issubclass(mo.ParameterError, mo.MountoptError)
+    assert issubclass(mo.ParameterError, ValueError)
+    with pytest.raises(AttributeError, match="no attribute 'nonexistent'"):
+        mo.nonexistent  # noqa: B018
+
+
+def test_every_error_derives_from_the_base():
+    from mountopt import errors
+    for name in errors.__all__:
+        assert issubclass(getattr(errors, name), errors.MountoptError), name
