@@ -30,16 +30,15 @@ from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.linsolve import solve_symmetric
 from mountopt.physics.material import complex_modulus
 from mountopt.physics.response import FrequencyResponse
+from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses
 from mountopt.vehicle.params import ParameterError, ParameterView, Vehicle, flatten, parameter_names
 
 __all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble"]
 
-DOFS = ("y", "theta", "y_f", "x_r", "y_r", "x_p", "y_p", "gamma")
-"""The 8 rigid DOFs, in the order of MODEL.md section 1."""
 EXCITATIONS = ("road", "powertrain_fx", "powertrain_fy", "powertrain_moment")
 """Excitation names; the input vector u has one weight for each."""
 
-_I = {name: i for i, name in enumerate(DOFS)}
+_I = DOF_INDEX
 _TRANSLATION = ("y", "y_f", "y_r", "y_p")
 SHIFT_HZ = 1.0
 """Corner of the quasi-static road translation taken out of the unknowns [Hz] (see assemble)."""
@@ -54,18 +53,6 @@ def _add_element(K: list[list[cc.C]], g1: dict[int, Any], g2: dict[int, Any],
         for i, ci in ga.items():
             for j, cj in gb.items():
                 K[i][j] = cc.add(K[i][j], cc.scale(ci * cj, D))
-
-
-def _mount_geometry(P: ParameterView, name: str) -> tuple[Any, Any, dict[int, Any], dict[int, Any]]:
-    """Direction e and the projections q_P = g_P·X, q_S = g_S·X of mount ``name``."""
-    pre = f"mounts.{name}."
-    ang = P[pre + "angle"]
-    ex, ey = ca.cos(ang), ca.sin(ang)
-    a, b = P[pre + "on_powertrain.x"], P[pre + "on_powertrain.y"]
-    aS, bS = P[pre + "on_frame.x"], P[pre + "on_frame.y"]
-    gP = {_I["x_p"]: ex, _I["y_p"]: ey, _I["gamma"]: a * ey - b * ex}
-    gS = {_I["y"]: ey, _I["theta"]: aS * ey - bS * ex}
-    return ex, ey, gP, gS
 
 
 def _mount_block(P: ParameterView, name: str, model: str, N: int,
@@ -118,54 +105,43 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
     K = [[zero] * _N_DOF for _ in range(_N_DOF)]
     rhs = [zero] * _N_DOF
     w2 = omega * omega
-    masses = (P["m"], P["I"], P["m_f"], P["m_r"], P["m_r"], P["m_p"], P["m_p"], P["I_p"])
-    for i, mi in enumerate(masses):
+    mass = masses(P)
+    for i, mi in enumerate(mass):
         K[i][i] = (K[i][i][0] - w2 * mi, K[i][i][1])
     # Load of x': b − a·u_road·K·t. The bodies' inertia under the translation t:
     r = (omega / (2 * math.pi * SHIFT_HZ)) ** 4
     a, one_minus_a = 1.0 / (1.0 + r), r / (1.0 + r)
     ua = u[0] * a
     for dof in _TRANSLATION:
-        rhs[_I[dof]] = (ua * w2 * masses[_I[dof]], 0.0)
-
-    def kc(k: str, c: str) -> cc.C:
-        return (P[k], omega * P[c])
-
-    p, b = P["p"], P["b"]
-    # Suspensions: sprung point (vertical) to axle.
-    for (a, axle, k, c) in ((p - b, "y_f", "k_f", "c_f"), (-b, "y_r", "k_r", "c_r")):
-        kk = kc(k, c)
-        _add_element(K, {_I["y"]: 1.0, _I["theta"]: a}, {_I[axle]: 1.0}, kk, cc.neg(kk), kk)
-    # Tyres: axle to road; road 1 at the front and e^{-iωp/V} at the rear, less a·t.
-    kt_f, kt_r = kc("k_pf", "c_pf"), kc("k_pr", "c_pr")
-    K[_I["y_f"]][_I["y_f"]] = cc.add(K[_I["y_f"]][_I["y_f"]], kt_f)
-    K[_I["y_r"]][_I["y_r"]] = cc.add(K[_I["y_r"]][_I["y_r"]], kt_r)
-    delay_m1 = cc.expm1((0.0, -omega * p / V))          # e^{-iωp/V} − 1, exact for small ω
-    rhs[_I["y_f"]] = cc.add(rhs[_I["y_f"]], cc.scale(u[0] * one_minus_a, kt_f))
-    rhs[_I["y_r"]] = cc.add(rhs[_I["y_r"]], cc.scale(
-        u[0], cc.mul(kt_r, (delay_m1[0] + one_minus_a, delay_m1[1]))))
-    rhs[_I["x_p"]] = cc.add(rhs[_I["x_p"]], (u[1], 0.0))
-    rhs[_I["y_p"]] = cc.add(rhs[_I["y_p"]], (u[2], 0.0))
-    rhs[_I["gamma"]] = cc.add(rhs[_I["gamma"]], (u[3], 0.0))
-    # Swing arm: axial link from the rear axle to the pivot (−x_sa, −y_sa) on the powertrain.
-    cphi, sphi = ca.cos(P["phi"]), ca.sin(P["phi"])
-    g_axle = {_I["x_r"]: cphi, _I["y_r"]: sphi}
-    g_pivot = {_I["x_p"]: cphi, _I["y_p"]: sphi,
-               _I["gamma"]: P["y_sa"] * cphi - P["x_sa"] * sphi}
-    ksa = (P["k_sa"], 0.0)
-    _add_element(K, g_axle, g_pivot, ksa, cc.neg(ksa), ksa)
-    # Mounts, each condensed to its 2×2 block; under t both ends move by e_y along e,
-    # which loads them with their own inertia, Dsum = D11 + D12.
+        rhs[_I[dof]] = (ua * w2 * mass[_I[dof]], 0.0)
+    for j, dof in enumerate(("x_p", "y_p", "gamma"), start=1):  # F_x, F_y, M on the powertrain
+        rhs[_I[dof]] = cc.add(rhs[_I[dof]], (u[j], 0.0))
     blocks = {}
-    for name, (model, N) in mounts.items():
-        ex, ey, gP, gS = _mount_geometry(P, name)
-        D11, D12, Dsum = _mount_block(P, name, model, N, omega)
-        _add_element(K, gP, gS, D11, D12, D11)
-        load = cc.scale(-ua * ey, Dsum)
-        for g in (gP, gS):
-            for i, c in g.items():
-                rhs[i] = cc.add(rhs[i], cc.scale(c, load))
-        blocks[name] = (D11, D12, Dsum, gP, gS, ex, ey)
+    for el in elements(P, mounts):
+        if el.kind != "mount":
+            k = el.spring(omega)
+            _add_element(K, el.g1, el.g2, k, cc.neg(k), k)
+        if el.kind == "tyre":
+            # Its load: the road under it, less the translation a·t of the axle; the
+            # road is the front input delayed by road_lag/V (e^{-iωl/V} − 1 by expm1).
+            if isinstance(el.road_lag, (int, float)) and el.road_lag == 0:
+                load = cc.scale(u[0] * one_minus_a, k)
+            else:
+                delay_m1 = cc.expm1((0.0, -omega * el.road_lag / V))
+                load = cc.scale(u[0], cc.mul(k, (delay_m1[0] + one_minus_a, delay_m1[1])))
+            (i, c), = el.g1.items()
+            rhs[i] = cc.add(rhs[i], cc.scale(c, load))
+        if el.kind == "mount":
+            # Condensed to its 2×2 block; under t both ends move by e_y along e, which
+            # loads them with their own inertia, Dsum = D11 + D12.
+            m = el.mount
+            D11, D12, Dsum = _mount_block(P, el.name, *mounts[el.name], omega)
+            _add_element(K, el.g1, el.g2, D11, D12, D11)
+            load = cc.scale(-ua * m.ey, Dsum)
+            for g in (el.g1, el.g2):
+                for i, c in g.items():
+                    rhs[i] = cc.add(rhs[i], cc.scale(c, load))
+            blocks[el.name] = (D11, D12, Dsum, el.g1, el.g2, m.ex, m.ey)
     return K, rhs, blocks
 
 

@@ -53,13 +53,22 @@ import numpy as np
 import scipy.linalg
 
 from mountopt.errors import ParameterError
-from mountopt.physics.material import complex_modulus
+from mountopt.physics.topology import (
+    DOF_INDEX,
+    POWERTRAIN_DOFS,
+    MountData,
+    masses,
+    mount_element,
+    projection,
+)
 from mountopt.vehicle.params import NumericParameters
 
 __all__ = [
     "GRAVITY",
     "LOWER_TRIANGLE",
+    "mount_stiffness",
     "powertrain_stiffness",
+    "powertrain_mass",
     "static_deflection",
     "mode_matrix",
     "mode_frequencies",
@@ -74,25 +83,25 @@ def _lib(*xs: Any) -> Any:
     return ca if any(isinstance(x, (ca.MX, ca.SX, ca.DM)) for x in xs) else math
 
 
-def _mount_stiffness(P: Any, name: str, modulus: str, f_hz: float | None) -> Any:
-    pre = f"mounts.{name}."
-    D, h = P[pre + "D"], P[pre + "h"]
+def mount_stiffness(mount: MountData, modulus: str, f_hz: float | None) -> Any:
+    """Axial stiffness A·E/h of a mount [N/m]: E = E0 (``"static"``) or Re E(2π f_hz)."""
     if modulus == "static":
-        E = P[pre + "material.E0"]
+        E = mount.law[0]
     elif modulus == "storage":
         if f_hz is None or not f_hz > 0:
             raise ParameterError("modulus='storage' needs a frequency f_hz > 0 [Hz].")
-        mat = [P[pre + "material." + k] for k in ("E0", "E_alpha", "E_beta", "tau",
-                                                  "alpha", "beta")]
-        E = complex_modulus(*mat, 2.0 * math.pi * f_hz)[0]
+        E = mount.modulus(2.0 * math.pi * f_hz)[0]
     else:
         raise ParameterError(f"modulus must be 'static' or 'storage'; got {modulus!r}.")
-    return math.pi / 4.0 * D * D * E / h
+    return mount.axial_stiffness(E)
 
 
 def powertrain_stiffness(P: Any, mounts: Sequence[str], modulus: str = "static",
                          f_hz: float | None = None) -> list[list[Any]]:
     """3×3 stiffness of the powertrain (x_p, y_p, γ) on its mounts, frame held.
+
+    The mount elements of :func:`mountopt.physics.topology.elements`, their
+    powertrain ends g_P restricted to (x_p, y_p, γ), the frame ends held.
 
     Parameters
     ----------
@@ -112,16 +121,19 @@ def powertrain_stiffness(P: Any, mounts: Sequence[str], modulus: str = "static",
     """
     K: list[list[Any]] = [[0.0] * 3 for _ in range(3)]
     for name in mounts:
-        pre = f"mounts.{name}."
-        lib = _lib(P[pre + "angle"])
-        ex, ey = lib.cos(P[pre + "angle"]), lib.sin(P[pre + "angle"])
-        a, b = P[pre + "on_powertrain.x"], P[pre + "on_powertrain.y"]
-        g = (ex, ey, a * ey - b * ex)
-        k = _mount_stiffness(P, name, modulus, f_hz)
+        el = mount_element(P, name)
+        g = projection(el.g1, POWERTRAIN_DOFS)
+        k = mount_stiffness(el.mount, modulus, f_hz)
         for i in range(3):
             for j in range(3):
                 K[i][j] = K[i][j] + k * g[i] * g[j]
     return K
+
+
+def powertrain_mass(P: Any) -> list[Any]:
+    """Diagonal of the powertrain's mass matrix (m_p, m_p, I_p) [kg, kg, kg m²]."""
+    mass = masses(P)
+    return [mass[DOF_INDEX[d]] for d in POWERTRAIN_DOFS]
 
 
 def _det3(K: list[list[Any]]) -> Any:
@@ -150,8 +162,9 @@ def _scaled_stiffness(P: Any, mounts: Sequence[str], modulus: str,
                       f_hz: float | None) -> list[list[Any]]:
     """M^(−½) K M^(−½) [1/s²]."""
     K = powertrain_stiffness(P, mounts, modulus, f_hz)
-    lib = _lib(P["m_p"], P["I_p"])
-    s = (1.0 / lib.sqrt(P["m_p"]), 1.0 / lib.sqrt(P["m_p"]), 1.0 / lib.sqrt(P["I_p"]))
+    M = powertrain_mass(P)
+    lib = _lib(*M)
+    s = [1.0 / lib.sqrt(m) for m in M]
     return [[s[i] * K[i][j] * s[j] for j in range(3)] for i in range(3)]
 
 
@@ -204,7 +217,7 @@ def mode_frequencies(model_or_names: Any, p: Any, modulus: str = "static",
     """
     names = getattr(model_or_names, "parameter_names", model_or_names)
     P = NumericParameters(names, p)
-    M = np.diag([P["m_p"], P["m_p"], P["I_p"]])
+    M = np.diag(powertrain_mass(P))
 
     def eig(modulus_: str, f: float | None) -> np.ndarray:
         K = np.array(powertrain_stiffness(P, P.mount_names, modulus_, f), dtype=float)
