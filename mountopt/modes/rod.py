@@ -17,14 +17,15 @@ which the whole modal system evaluates.
 
 from __future__ import annotations
 
-import cmath
 import math
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from mountopt.physics.elements import rod_2x2
 from mountopt.physics.material import complex_modulus
+from mountopt.physics.topology import MountData
 from mountopt.vehicle.params import Material, Mount
 
 if TYPE_CHECKING:
@@ -39,7 +40,7 @@ def mount_modulus(mat: Material, omega: float) -> complex:
 
 
 def add_rod_ritz(Mb: SystemBuilder, gb: SystemBuilder, tP: dict[int, float], tS: dict[int, float],
-                  idx: np.ndarray, mt: Mount) -> None:
+                  idx: np.ndarray, mt: MountData) -> None:
     """Add a rod's Ritz mass (end shapes and clamped modes, to ``Mb``) and the modal
     stiffness of its clamped modes η at ``idx`` (per unit modulus, to ``gb``)."""
     me = mt.mass
@@ -49,7 +50,22 @@ def add_rod_ritz(Mb: SystemBuilder, gb: SystemBuilder, tP: dict[int, float], tS:
         Mb.link({int(i): 1.0}, {}, me / 2)
         Mb.cross(tP, int(i), c_P)
         Mb.cross(tS, int(i), c_S)
-        gb.link({int(i): 1.0}, {}, mt.area / mt.h * (j * math.pi) ** 2 / 2)
+        gb.link({int(i): 1.0}, {}, mt.A / mt.h * (j * math.pi) ** 2 / 2)
+
+
+def exact_rod_ends(A: float, h: float, rho: float, E: complex, lam: complex
+                   ) -> tuple[complex, complex]:
+    """(D11, D12) of the exact rod, :func:`mountopt.physics.elements.rod_2x2`, at λ (λ = iω).
+
+    rod_2x2(A, h, ρ, E, ω) depends on ω only through u² = −ω²h²ρ/E and is
+    proportional to A·E/h. At ω = 1 with the modulus E' = −E/λ² its u² is
+    λ²h²ρ/E, that of λ, and its factor A·E'/h; so D(λ) = −λ²·rod_2x2(A, h, ρ, E', 1)
+    (u·coth u and u/sinh u are even in u, so the branch of u does not matter).
+    """
+    s = -lam * lam
+    Ep = E / s
+    D11, D12, _ = rod_2x2(A, h, rho, (Ep.real, Ep.imag), 1.0)
+    return s * complex(D11[0], D11[1]), s * complex(D12[0], D12[1])
 
 
 def default_rod_modes(rods: Iterable[Mount], f_top: float) -> int:
@@ -81,19 +97,19 @@ class RodRemainder:
             npi2 = (math.pi * np.arange(1, nk + 1)) ** 2
             sign = np.where(np.arange(1, nk + 1) % 2 == 1, 1.0, -1.0)
             self.rods.append(dict(
-                me=mt.mass, k0=mt.area * E / mt.h, c=mt.h * cmath.sqrt(mt.material.rho / E),
+                me=mt.mass, k0=mt.area * E / mt.h, E=E, A=mt.area, h=mt.h, rho=mt.material.rho,
                 npi2=npi2, w0=mt.mass**2 / npi2, ws=sign * mt.mass**2 / npi2,
                 tP=tP[:8], tS=tS[:8]))
 
     @staticmethod
     def _d(r: dict[str, Any], lam: complex) -> tuple[complex, complex]:
-        u = lam * r["c"]
         me, k0 = r["me"], r["k0"]
         den = 1.0 / (lam * lam * me / 2 + k0 * r["npi2"] / 2)
         l4 = lam**4
         r11 = lam * lam * me / 3 + k0 - l4 * complex(r["w0"] @ den)
         r12 = lam * lam * me / 6 - k0 - l4 * complex(r["ws"] @ den)
-        return k0 * u / cmath.tanh(u) - r11, -k0 * u / cmath.sinh(u) - r12
+        d11, d12 = exact_rod_ends(r["A"], r["h"], r["rho"], r["E"], lam)
+        return d11 - r11, d12 - r12
 
     def __call__(self, lam: complex) -> np.ndarray:
         out = np.zeros((8, 8), dtype=complex)

@@ -25,12 +25,16 @@ import scipy.sparse as sp
 
 from mountopt.modes.rod import RodRemainder, add_rod_ritz, mount_modulus
 from mountopt.physics.model import DOFS, PlanarModel
-from mountopt.vehicle.params import Material, ParameterError, Vehicle
+from mountopt.physics.topology import elements, masses
+from mountopt.vehicle.params import (
+    Material,
+    NumericParameters,
+    ParameterError,
+    Vehicle,
+    flatten,
+)
 
 __all__ = ["ModalSystem", "assemble_system"]
-
-_I = {d: i for i, d in enumerate(DOFS)}
-
 
 @dataclass(frozen=True)
 class ModalSystem:
@@ -217,50 +221,39 @@ def assemble_system(vehicle_or_model: Vehicle | PlanarModel, mount_model: Any = 
         sym = "eta" if rep == "rod" else "z"
         dofs += [f"{name}.{sym}{j}" for j in range(1, len(internal[name]) + 1)]
     n = len(dofs)
-    v = vehicle
+    P = NumericParameters(*flatten(vehicle))
     Mb, Ks, Cb = SystemBuilder(), SystemBuilder(), SystemBuilder()
-    for i, mi in enumerate((v.m, v.I, v.m_f, v.m_r, v.m_r, v.m_p, v.m_p, v.I_p)):
+    for i, mi in enumerate(masses(P)):
         Mb.link({i: 1.0}, {}, mi)
-    # Suspensions (vertical): sprung point at x = p − b (front), −b (rear) to the axle.
-    for a, axle, k, c in ((v.p - v.b, "y_f", v.k_f, v.c_f), (-v.b, "y_r", v.k_r, v.c_r)):
-        t_s = {_I["y"]: 1.0, _I["theta"]: a}
-        Ks.link(t_s, {_I[axle]: 1.0}, k)
-        Cb.link(t_s, {_I[axle]: 1.0}, c)
-    # Tyres: axle to the (fixed) road.
-    for axle, k, c in (("y_f", v.k_pf, v.c_pf), ("y_r", v.k_pr, v.c_pr)):
-        Ks.link({_I[axle]: 1.0}, {}, k)
-        Cb.link({_I[axle]: 1.0}, {}, c)
-    # Swing arm: rear axle to the pivot (−x_sa, −y_sa) on the powertrain, along φ.
-    cf, sf = math.cos(v.phi), math.sin(v.phi)
-    Ks.link({_I["x_r"]: cf, _I["y_r"]: sf},
-            {_I["x_p"]: cf, _I["y_p"]: sf, _I["gamma"]: v.y_sa * cf - v.x_sa * sf}, v.k_sa)
     G: dict[str, sp.csr_matrix] = {}
     materials: dict[str, Material] = {}
     rods: dict[str, Any] = {}
     ends: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    for mt in vehicle.mounts:
-        rep, N = mounts[mt.name]
-        ex, ey = mt.direction
-        a, b = mt.on_powertrain.x, mt.on_powertrain.y
-        aS, bS = mt.on_frame.x, mt.on_frame.y
-        tP = {_I["x_p"]: ex, _I["y_p"]: ey, _I["gamma"]: a * ey - b * ex}
-        tS = {_I["y"]: ey, _I["theta"]: aS * ey - bS * ex}
+    # The elements of physics.topology: springs into K_s and C, mounts per unit modulus.
+    for el in elements(P, vehicle.mount_names):
+        if el.kind != "mount":
+            Ks.link(el.g1, el.g2, el.k)
+            if el.damped:
+                Cb.link(el.g1, el.g2, el.c)
+            continue
+        rep, N = mounts[el.name]
+        m, tP, tS = el.mount, el.g1, el.g2
         gb = SystemBuilder()
-        idx = internal[mt.name]
+        idx = internal[el.name]
         if rep == "chain" and N > 0:
             nodes = [tP] + [{int(i): 1.0} for i in idx] + [tS]
             for j in range(len(nodes) - 1):
-                gb.link(nodes[j], nodes[j + 1], (N + 1) * mt.area / mt.h)
+                gb.link(nodes[j], nodes[j + 1], (N + 1) * m.A / m.h)
             for i in idx:
-                Mb.link({int(i): 1.0}, {}, mt.mass / N)
+                Mb.link({int(i): 1.0}, {}, m.mass / N)
         else:
-            gb.link(tP, tS, mt.area / mt.h)
+            gb.link(tP, tS, m.A / m.h)
         if rep == "rod":
-            add_rod_ritz(Mb, gb, tP, tS, idx, mt)
-            rods[mt.name] = mt
-        G[mt.name] = gb.matrix(n)
-        materials[mt.name] = mt.material
-        ends[mt.name] = (_dense(tP, n), _dense(tS, n))
+            add_rod_ritz(Mb, gb, tP, tS, idx, m)
+            rods[el.name] = vehicle.mount(el.name)
+        G[el.name] = gb.matrix(n)
+        materials[el.name] = vehicle.mount(el.name).material
+        ends[el.name] = (_dense(tP, n), _dense(tS, n))
     return ModalSystem(dofs=tuple(dofs), M=Mb.matrix(n), C=Cb.matrix(n), K_s=Ks.matrix(n),
                        G=G, materials=materials, internal=internal, mounts=mounts,
                        rods=rods, ends=ends)

@@ -140,11 +140,14 @@ class Element:
     road_lag: Any = None
     mount: MountData | None = None
 
+    @property
+    def damped(self) -> bool:
+        """Whether the element has a viscous damper (c is not the constant 0)."""
+        return not (isinstance(self.c, (int, float)) and self.c == 0)
+
     def spring(self, omega: Any) -> cc.C:
         """Complex stiffness k + iωc of a spring element, as an (re, im) pair [N/m]."""
-        if isinstance(self.c, (int, float)) and self.c == 0:
-            return (self.k, 0.0)
-        return (self.k, omega * self.c)
+        return (self.k, omega * self.c) if self.damped else (self.k, 0.0)
 
 
 def mount_data(P: Any, name: str) -> MountData:
