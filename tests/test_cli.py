@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 import mountopt as mo
-from mountopt.analysis import elasticities, weighted_rms
+from mountopt.analysis import elasticities
 from mountopt.cli import main
 from mountopt.cli.main import build_parser
 from mountopt.io import save_vehicle
-from mountopt.metrics import StaticSag
+from mountopt.metrics import RideComfort, StaticSag
 from mountopt.physics import PlanarModel
 
 COMMANDS = ["reproduce", "frf", "converge", "modes", "optimize", "sensitivity", "sweep",
@@ -56,7 +56,7 @@ def test_sensitivity_table_is_the_library_one(capsys):
                  "--rows", "4", "--fd-check"]) == 0
     out = capsys.readouterr().out
     model = PlanarModel(mo.paper_2025(), mount_model="spring")
-    res = elasticities(model, weighted_rms(model, 0.0, road="C", speed=20.0))
+    res = elasticities(model, RideComfort(road="C", speeds=20.0))
     rows = [line.split() for line in out.splitlines() if line.strip()[:2] in ("1 ", "2 ")]
     assert rows[0][1] == res.names[0]
     assert float(rows[0][4]) == pytest.approx(res.elasticity[0], abs=1e-5)

@@ -236,8 +236,17 @@ def test_ride_comfort_averages_speeds_and_the_graph_equals_the_numbers(preset):
     assert rc.numeric(model, model.p0) == pytest.approx(0.25 * a10 + 0.75 * a30, rel=1e-12)
     p = ca.MX.sym("p", len(model.parameter_names))
     ctx = GraphContext(model, p)
-    sym = ca.Function("rc", [p], [rc.symbolic(ctx)])
-    assert float(sym(model.p0)) == pytest.approx(rc.numeric(model, model.p0), rel=1e-12)
+    J = rc.symbolic(ctx)
+    q, q0 = ctx.parameter_column()                 # the speeds are NLP parameters
+    sym = ca.Function("rc", [p, q], [J])
+    assert float(sym(model.p0, q0)) == pytest.approx(rc.numeric(model, model.p0), rel=1e-12)
+    # the same graph at another speed: set the parameter, no rebuild
+    assert list(ctx.nlp_parameters["speed"][1]) == [10.0, 30.0]
+    q25 = q0.copy()
+    q25[:2] = 25.0
+    a25 = RideComfort(speeds=25.0, n_frequencies=64).numeric(model, model.p0)
+    assert float(sym(model.p0, q25)) == pytest.approx(a25, rel=1e-12)
+    assert rc.at_speed(25.0).numeric(model, model.p0) == pytest.approx(a25, rel=1e-12)
 
 
 def test_ride_comfort_validation():
@@ -273,10 +282,17 @@ def test_peak_force_graph_equals_frequency_response_and_validation(preset, excit
     assert pf.unit == ("N/m" if excitation == "road" else "N/N")
     p = ca.MX.sym("p", len(model.parameter_names))
     ctx = GraphContext(model, p)
-    s = ca.Function("s", [p], [pf.samples(ctx, pf.grid)])
+    e = pf.samples(ctx, pf.grid)
+    q, q0 = ctx.parameter_column()             # speed and excitation weights: parameters
+    s = ca.Function("s", [p, q], [e])
     fr = model.frequency_response(pf.grid, 12.0, excitation)
-    assert np.array(s(model.p0)).ravel() == pytest.approx(fr.transmitted_force_norm**2,
-                                                          rel=1e-12)
+    assert np.array(s(model.p0, q0)).ravel() == pytest.approx(fr.transmitted_force_norm**2,
+                                                              rel=1e-12)
+    q31 = q0.copy()
+    q31[list(ctx.nlp_parameters).index("speed")] = 31.0     # speed first, then u
+    fr31 = model.frequency_response(pf.grid, 31.0, excitation)
+    assert np.array(s(model.p0, q31)).ravel() == pytest.approx(
+        fr31.transmitted_force_norm**2, rel=1e-12)
     with pytest.raises(ParameterError, match="band"):
         PeakForce(band=(5000.0, 1000.0))
     with pytest.raises(ParameterError, match="excitation"):

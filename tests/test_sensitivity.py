@@ -1,5 +1,7 @@
-"""Tests of the AD sensitivities: central finite differences, an exact scaling sum rule,
-consistency of the frequency-resolved elasticities, and the result object."""
+"""Tests of the AD sensitivities of the one metric family: central finite differences
+of the numeric route (``metric.numeric``: PlanarModel.frequency_response and numpy, not
+the MX graph), an exact scaling sum rule, consistency of the frequency-resolved
+elasticities, and the result object."""
 
 from __future__ import annotations
 
@@ -10,6 +12,14 @@ import pytest
 
 from mountopt import ParameterError, paper_2025
 from mountopt import sensitivity as sens
+from mountopt.metrics import (
+    Metric,
+    ParameterExpression,
+    PeakForce,
+    ResponseMagnitude,
+    RideComfort,
+    StaticSag,
+)
 from mountopt.physics import PlanarModel
 
 
@@ -18,11 +28,12 @@ def model() -> PlanarModel:
     return PlanarModel(paper_2025())
 
 
-def _metrics(model: PlanarModel) -> dict[str, sens.Metric]:
+def _metrics(model: PlanarModel) -> dict[str, Metric]:
     return {
-        "peak_force": sens.peak_force(model),
-        "weighted_rms": sens.weighted_rms(model, 0.0, road="C", speed=20.0),
-        "response_at": sens.response_at(model, "y_p", 10.0, "powertrain_fy", 30.0),
+        "peak_force": PeakForce(),
+        "weighted_rms": RideComfort(road="C", speeds=20.0),
+        "response_at": ResponseMagnitude("y_p", 10.0, "powertrain_fy", 30.0),
+        "static_sag": StaticSag(),
     }
 
 
@@ -39,7 +50,7 @@ def impedance_group(model: PlanarModel) -> list[str]:
     return [n for n in model.parameter_names if n in scal or n.endswith(mat)]
 
 
-@pytest.mark.parametrize("which", ["peak_force", "weighted_rms", "response_at"])
+@pytest.mark.parametrize("which", ["peak_force", "weighted_rms", "response_at", "static_sag"])
 def test_elasticities_match_central_differences(model, which):
     res = sens.elasticities(model, _metrics(model)[which])
     # the top entries, relative 1e-4 (measured ~1e-9)
@@ -59,7 +70,8 @@ def test_scaling_sum_rule_is_exact(model):
     """
     group = impedance_group(model)
     assert len(group) == 15 + 4 * 4
-    expected = {"peak_force": 0.0, "weighted_rms": 0.0, "response_at": -1.0}
+    expected = {"peak_force": 0.0, "weighted_rms": 0.0, "response_at": -1.0,
+                "static_sag": 0.0}
     for name, metric in _metrics(model).items():
         res = sens.elasticities(model, metric, params=group)
         assert set(res.names) == set(group)
@@ -68,9 +80,9 @@ def test_scaling_sum_rule_is_exact(model):
         idx = [model.parameter_names.index(n) for n in group]
         p = model.p0.copy()
         p[idx] *= 1.7
-        J1 = float(metric.function(model)(p))
+        J1 = metric.numeric(model, p)
         assert J1 == pytest.approx(res.value * 1.7 ** expected[name], rel=1e-9), name
-    road = sens.response_at(model, "theta", 3.0, "road", 20.0)
+    road = ResponseMagnitude("theta", 3.0, "road", 20.0)
     assert float(np.sum(sens.elasticities(model, road, params=group).elasticity)) \
         == pytest.approx(0.0, abs=1e-7)
 
@@ -82,7 +94,7 @@ def test_frequency_sensitivity_matches_point_elasticities(model):
     S = sens.frequency_sensitivity(model, "y_p", names, f, "powertrain_fy", 30.0)
     assert S.shape == (f.size, len(names))
     for i, fi in enumerate(f):
-        res = sens.elasticities(model, sens.response_at(model, "y_p", fi, "powertrain_fy"),
+        res = sens.elasticities(model, ResponseMagnitude("y_p", fi, "powertrain_fy"),
                                 params=names)
         for j, n in enumerate(names[:4]):
             assert S[i, j] == pytest.approx(res[n], rel=1e-9, abs=1e-12)
@@ -96,21 +108,20 @@ def test_frequency_sensitivity_matches_point_elasticities(model):
 
 
 def test_peak_force_is_the_grid_maximum(model):
-    metric = sens.peak_force(model, band=(1000.0, 5000.0), n_freq=400)
+    metric = PeakForce(band=(1000.0, 5000.0), n_frequencies=400)
     f = np.linspace(1000.0, 5000.0, 400)
-    ft = model.frequency_response(f, 30.0, "powertrain_fy").transmitted_force_norm
-    J = float(metric.function(model)(model.p0))
-    assert J == pytest.approx(float(ft.max()), rel=1e-12)
+    ft = model.frequency_response(f, 20.0, "powertrain_fy").transmitted_force_norm
+    a = sens.elasticities(model, metric)              # J from the MX graph
+    assert a.value == pytest.approx(float(ft.max()), rel=1e-12)
     # its gradient is the gradient of |F_T| at the arg-max frequency
     f_star = float(f[int(np.argmax(ft))])
-    a = sens.elasticities(model, metric)
-    b = sens.elasticities(model, sens.response_at(model, "FT", f_star, "powertrain_fy", 30.0))
+    b = sens.elasticities(model, ResponseMagnitude("FT", f_star, "powertrain_fy"))
     assert a.names[:5] == b.names[:5]
     np.testing.assert_allclose(a.elasticity[:5], b.elasticity[:5], rtol=1e-10)
 
 
 def test_result_ranking_zero_parameters_and_outputs(model):
-    res = sens.elasticities(model, sens.weighted_rms(model, 0.0, road="C", speed=20.0))
+    res = sens.elasticities(model, RideComfort(road="C", speeds=20.0))
     finite = ~np.isnan(res.elasticity)
     k = int(finite.sum())
     assert np.all(finite[:k]) and not np.any(finite[k:])      # zero-valued last
@@ -128,7 +139,7 @@ def test_result_ranking_zero_parameters_and_outputs(model):
 
 
 def test_params_subset_and_errors(model):
-    metric = sens.response_at(model, "y", 5.0, "road", 20.0)
+    metric = ResponseMagnitude("y", 5.0, "road", 20.0)
     full = sens.elasticities(model, metric)
     sub = sens.elasticities(model, metric, params=["k_f", "m"])
     assert set(sub.names) == {"k_f", "m"}
@@ -137,13 +148,13 @@ def test_params_subset_and_errors(model):
     with pytest.raises(KeyError):
         sens.elasticities(model, metric, params=["no_such"])
     with pytest.raises(ParameterError):
-        sens.response_at(model, "z", 5.0)
+        ResponseMagnitude("z", 5.0)
+    with pytest.raises(ParameterError, match="Metric"):
+        sens.elasticities(model, lambda p: p[0])          # a metric is a Metric
     with pytest.raises(ParameterError):
-        sens.weighted_rms(model, "nope")
-    with pytest.raises(ParameterError):
-        sens.peak_force(model, band=(5000.0, 1000.0))
-    # a plain callable is a metric too
-    res = sens.elasticities(model, lambda p: p[model.parameter_names.index("k_f")] ** 2,
+        PeakForce(band=(5000.0, 1000.0))
+    # a user expression of the named parameters is a metric of the family
+    res = sens.elasticities(model, ParameterExpression(function=lambda P: P["k_f"] ** 2),
                             params=["k_f"])
     assert res["k_f"] == pytest.approx(2.0, rel=1e-12)
     assert math.isclose(res.check_fd(), 0.0, abs_tol=1e-6)
@@ -155,7 +166,7 @@ def test_plots(model):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    res = sens.elasticities(model, sens.peak_force(model, n_freq=100))
+    res = sens.elasticities(model, PeakForce(n_frequencies=100))
     ax = res.plot(n=6)
     assert len(ax.patches) == 6
     ax.figure.canvas.draw()

@@ -10,16 +10,9 @@ from mountopt.analysis.convergence import (
     relative_deviation,
 )
 from mountopt.analysis.peaks import band_difference_db, peaks
-from mountopt.analysis.sensitivity import (
-    SensitivityResult,
-    elasticities,
-    frequency_sensitivity,
-    peak_force,
-    response_at,
-    weighted_rms,
-)
+from mountopt.analysis.sensitivity import SensitivityResult, elasticities, frequency_sensitivity
 
-__all__ = ["elasticities", "SensitivityResult", "frequency_sensitivity", "peak_force",
-           "weighted_rms", "response_at", "convergence", "convergence_order",
+__all__ = ["elasticities", "SensitivityResult", "frequency_sensitivity", "convergence",
+           "convergence_order",
            "ConvergenceResult", "OrderResult", "n_sequence", "relative_deviation", "METRICS",
            "peaks", "band_difference_db"]

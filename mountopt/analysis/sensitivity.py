@@ -1,19 +1,19 @@
-"""AD sensitivities and elasticities of scalar metrics, with a finite-difference check.
+"""AD sensitivities and elasticities of any metric of :mod:`mountopt.metrics`, with a
+finite-difference check along an independent route.
 
-A :class:`Metric` builds a scalar CasADi MX expression J(p) of the flat
-parameter vector p of a :class:`~mountopt.physics.model.PlanarModel` (every numeric
-field of the vehicle, :func:`mountopt.vehicle.params.flatten`) by evaluating the
-mapped model Function ``model.frf(n)`` on an MX symbol. Ready metrics:
-
-- :func:`peak_force`: max over a frequency grid of |F_T| per unit excitation;
-- :func:`weighted_rms`: ISO 2631-1 weighted RMS acceleration on an ISO 8608 road;
-- :func:`response_at`: |X| (or |F_T|) at one frequency.
-
-:func:`elasticities` takes one reverse-mode gradient dJ/dp of the whole
-vector and returns the elasticities ∂ln J/∂ln p = (p/J)·dJ/dp, ranked, in a
+:func:`elasticities` takes a metric of the one family
+(:class:`~mountopt.metrics.force.PeakForce`,
+:class:`~mountopt.metrics.ride.RideComfort`,
+:class:`~mountopt.metrics.parameters.StaticSag`,
+:class:`~mountopt.metrics.response.ResponseMagnitude`, ...: the very objects
+that are objectives, constraints and sweep columns, with the same defaults),
+builds its CasADi MX expression J(p) with ``metric.symbolic(GraphContext(model,
+p))`` on a symbolic flat parameter vector p (every numeric field of the vehicle,
+:func:`mountopt.vehicle.params.flatten`), takes one reverse-mode gradient dJ/dp
+and returns the elasticities ∂ln J/∂ln p = (p/J)·dJ/dp, ranked, in a
 :class:`SensitivityResult` (table, DataFrame, tornado plot, central
-finite-difference check). :func:`frequency_sensitivity` gives the Jacobian
-∂ln|H(f)|/∂ln p of a frequency response over a grid, and
+finite-difference check through ``metric.numeric``). :func:`frequency_sensitivity`
+gives the Jacobian ∂ln|H(f)|/∂ln p of a frequency response over a grid, and
 :func:`plot_frequency_sensitivity` draws it.
 
 An elasticity is the percentage change of J per percent change of p; it is
@@ -28,267 +28,27 @@ The drawings live in :mod:`mountopt.plotting` (matplotlib imported lazily there)
 
 from __future__ import annotations
 
+import dataclasses
 import math
-import re
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from mountopt.metrics import comfort
-from mountopt.metrics import road as road_mod
-from mountopt.physics.model import DOFS, PlanarModel
+from mountopt.metrics.base import GraphContext, Metric
+from mountopt.metrics.response import check_response, response_magnitude_squared
+from mountopt.physics.model import PlanarModel
 from mountopt.plotting.sensitivity import plot_frequency_sensitivity, plot_tornado
 from mountopt.vehicle.params import ParameterError
 
 __all__ = [
-    "Metric",
     "SensitivityResult",
-    "peak_force",
-    "weighted_rms",
-    "response_at",
     "elasticities",
     "frequency_sensitivity",
     "plot_frequency_sensitivity",
 ]
-
-FORCE_TARGETS = ("FT", "FT_x", "FT_y")
-"""Names of the transmitted force (norm, x, y) accepted where a DOF name is."""
-
-
-# --------------------------------------------------------------------------- metrics
-
-@dataclass(frozen=True)
-class Metric:
-    """A scalar quantity J(p) of the parameter vector, as a CasADi MX expression.
-
-    Parameters
-    ----------
-    name : str
-        Short label used in tables and plots.
-    build : callable
-        ``build(p) -> casadi.MX``: a 1×1 expression of the MX column ``p``
-        (size ``len(model.p0)``, order ``model.parameter_names``).
-    unit : str
-        Unit of J, for display.
-    description : str
-        One line saying what J is (grid, excitation, speed).
-    """
-
-    name: str
-    build: Callable[[ca.MX], ca.MX]
-    unit: str = ""
-    description: str = ""
-
-    def expression(self, p: ca.MX) -> ca.MX:
-        """The scalar expression J(p); raises ParameterError if it is not 1×1."""
-        J = self.build(p)
-        if not isinstance(J, ca.MX):
-            J = ca.MX(J)
-        if J.numel() != 1:
-            raise ParameterError(f"Metric '{self.name}': build(p) must return a scalar "
-                                 f"expression; got shape {J.shape}.")
-        return J
-
-    def function(self, model: PlanarModel) -> ca.Function:
-        """A CasADi Function ``J(p)`` of the full parameter vector of ``model``."""
-        p = ca.MX.sym("p", len(model.p0))
-        return ca.Function(_function_name(self.name), [p], [self.expression(p)], ["p"], ["J"])
-
-
-def _function_name(label: str) -> str:
-    """A valid CasADi Function name from a display label."""
-    name = re.sub(r"_+", "_", re.sub(r"[^0-9A-Za-z]", "_", label)).strip("_")
-    return name if name[:1].isalpha() and name not in ("null", "jac", "hess") else "J"
-
-
-def _response(model: PlanarModel, p: ca.MX, f: np.ndarray, speed: float,
-              excitation: str) -> dict[str, ca.MX]:
-    """Outputs of ``model.frf(n)`` (rows × n) at the MX vector p."""
-    if not (math.isfinite(float(speed)) and float(speed) > 0):
-        raise ParameterError(f"speed must be finite and > 0 m/s; got {speed!r}.")
-    u = model.excitation_vector(excitation)
-    fn = model.frf(f.size)
-    out = fn.call({"p": p, "f": ca.DM(f[None, :]), "V": float(speed), "u": ca.DM(u)})
-    return out
-
-
-def _check_target(target: str) -> str:
-    if target not in DOFS and target not in FORCE_TARGETS:
-        raise ParameterError(f"response must be a DOF {DOFS} or a transmitted force "
-                             f"{FORCE_TARGETS}; got {target!r}.")
-    return target
-
-
-def _magnitude_sq(out: dict[str, ca.MX], target: str) -> ca.MX:
-    """|H|² (1×n) of a DOF or of the transmitted force from the frf outputs."""
-    if target in DOFS:
-        i = DOFS.index(target)
-        return out["X_re"][i, :] ** 2 + out["X_im"][i, :] ** 2
-    fx = out["FT_re"][0, :] ** 2 + out["FT_im"][0, :] ** 2
-    fy = out["FT_re"][1, :] ** 2 + out["FT_im"][1, :] ** 2
-    return {"FT": fx + fy, "FT_x": fx, "FT_y": fy}[target]
-
-
-def _freqs(f_hz: Any) -> np.ndarray:
-    f = np.atleast_1d(np.asarray(f_hz, dtype=float)).ravel()
-    if f.size == 0 or np.any(~np.isfinite(f) | (f <= 0)):
-        raise ParameterError(f"f_hz must hold finite frequencies > 0 Hz; got {f_hz!r}.")
-    return f
-
-
-def _check_band(band: Any) -> tuple[float, float]:
-    try:
-        lo, hi = (float(b) for b in band)
-    except (TypeError, ValueError):
-        raise ParameterError(f"band must be a pair (f_lo, f_hi) [Hz]; got {band!r}.") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise ParameterError(f"band must satisfy 0 < f_lo < f_hi [Hz]; got {band!r}.")
-    return lo, hi
-
-
-def peak_force(model: PlanarModel, band: tuple[float, float] = (1000.0, 5000.0),
-               excitation: str = "powertrain_fy", n_freq: int = 400,
-               speed: float = 30.0) -> Metric:
-    """Peak transmitted force max_f |F_T(f)| over a linear grid of a band.
-
-    Parameters
-    ----------
-    model : PlanarModel
-        The model whose ``frf(n_freq)`` is evaluated.
-    band : (float, float)
-        Frequency band [Hz].
-    excitation : str
-        One of :data:`mountopt.physics.model.EXCITATIONS` (unit input).
-    n_freq : int
-        Number of linearly spaced grid points in the band (>= 2).
-    speed : float
-        Forward speed [m/s] (matters only for the road input).
-
-    Returns
-    -------
-    Metric
-        J = max_i |F_T(f_i)| = sqrt(max_i (|F_Tx|² + |F_Ty|²)) [N per unit input].
-
-    Notes
-    -----
-    The maximum is not smooth where the arg-max jumps between grid points.
-    Its derivative here is that of the *active* peak: the gradient of
-    ``casadi.mmax`` is the gradient of the sample at the arg-max frequency,
-    held fixed. By the envelope theorem this is also the derivative of the
-    continuous peak value max_f |F_T(f)| when the peak is resolved by the
-    grid (it is not the derivative of the peak frequency). The
-    finite-difference check is valid as long as the step does not move the
-    arg-max to another grid point.
-    """
-    lo, hi = _check_band(band)
-    if int(n_freq) != n_freq or n_freq < 2:
-        raise ParameterError(f"n_freq must be an integer >= 2; got {n_freq!r}.")
-    model.excitation_vector(excitation)
-    f = np.linspace(lo, hi, int(n_freq))
-
-    def build(p: ca.MX) -> ca.MX:
-        return ca.sqrt(ca.mmax(_magnitude_sq(_response(model, p, f, speed, excitation), "FT")))
-
-    return Metric(name="peak_force", build=build, unit="N per unit input",
-                  description=f"max |F_T| over {lo:g}-{hi:g} Hz ({int(n_freq)} points), "
-                              f"{excitation}, V = {speed:g} m/s")
-
-
-def weighted_rms(model: PlanarModel, dof_or_point: str | float = 0.0, road: str | float = "C",
-                 speed: float = 20.0, band: tuple[float, float] = (0.5, 80.0),
-                 n_freq: int = 240, weighting: str | None = "Wk") -> Metric:
-    """ISO 2631-1 weighted RMS acceleration on an ISO 8608 road (road input).
-
-    Parameters
-    ----------
-    model : PlanarModel
-        The model.
-    dof_or_point : str or float
-        A DOF name of :data:`mountopt.physics.model.DOFS` (its acceleration −ω²X), or
-        the forward position x_seat [m] of a point of the sprung mass from its
-        centre of mass (vertical acceleration −ω²(Y + x_seat·Θ)).
-    road : str or float
-        ISO 8608 class ``"A"`` ... ``"H"``, ``"good"``/``"average"``, or G_d(n0) [m³].
-    speed : float
-        Forward speed V [m/s].
-    band : (float, float)
-        Integration band [Hz] (ISO 2631-1: 0.5 ... 80 Hz).
-    n_freq : int
-        Log-spaced grid points in the band (>= 16).
-    weighting : {"Wk", "Wd"} or None
-        ISO 2631-1 weighting (``None``: unweighted RMS).
-
-    Returns
-    -------
-    Metric
-        J = a_w = sqrt(Σ_i w_i |W(f_i)|² |A(f_i)|² G(f_i; V)) [m/s²], the
-        quadrature of :func:`mountopt.metrics.comfort.weighted_rms_weights`.
-    """
-    lo, hi = _check_band(band)
-    if int(n_freq) != n_freq or n_freq < 16:
-        raise ParameterError(f"n_freq must be an integer >= 16; got {n_freq!r}.")
-    road_mod.road_roughness(road)
-    if isinstance(dof_or_point, str):
-        if dof_or_point not in DOFS:
-            raise ParameterError(f"dof_or_point must be a DOF {DOFS} or a seat position x "
-                                 f"[m]; got {dof_or_point!r}.")
-        rows, where = {DOFS.index(dof_or_point): 1.0}, f"DOF {dof_or_point}"
-    else:
-        x = float(dof_or_point)
-        rows, where = {DOFS.index("y"): 1.0, DOFS.index("theta"): x}, f"seat x = {x:g} m"
-    f = np.geomspace(lo, hi, int(n_freq))
-    w2 = ca.DM(((2 * np.pi * f) ** 2)[None, :])
-    G = road_mod.psd(f, float(speed), road)
-
-    def build(p: ca.MX) -> ca.MX:
-        o = _response(model, p, f, speed, "road")
-        re = sum((c * o["X_re"][i, :] for i, c in rows.items()), ca.MX.zeros(1, f.size))
-        im = sum((c * o["X_im"][i, :] for i, c in rows.items()), ca.MX.zeros(1, f.size))
-        return comfort.weighted_rms_from_pair(-w2 * re, -w2 * im, f, G, weighting, (lo, hi))
-
-    return Metric(name="weighted_rms", build=build, unit="m/s^2",
-                  description=f"{weighting or 'unweighted'} RMS acceleration, {where}, "
-                              f"road {road}, V = {speed:g} m/s, {lo:g}-{hi:g} Hz")
-
-
-def response_at(model: PlanarModel, dof: str, f_hz: float, excitation: str = "road",
-                speed: float = 30.0) -> Metric:
-    """Magnitude |X(f)| of a DOF (or |F_T|) at one frequency.
-
-    Parameters
-    ----------
-    model : PlanarModel
-        The model.
-    dof : str
-        A DOF of :data:`mountopt.physics.model.DOFS`, or ``"FT"``, ``"FT_x"``,
-        ``"FT_y"`` for the transmitted force (norm, components).
-    f_hz : float
-        Frequency [Hz], > 0.
-    excitation : str
-        One of :data:`mountopt.physics.model.EXCITATIONS`.
-    speed : float
-        Forward speed [m/s].
-
-    Returns
-    -------
-    Metric
-        J = |X_dof(f)| [m or rad, or N, per unit input].
-    """
-    target = _check_target(dof)
-    f = _freqs(f_hz)
-    if f.size != 1:
-        raise ParameterError(f"f_hz must be one frequency [Hz]; got {f.size}.")
-    model.excitation_vector(excitation)
-
-    def build(p: ca.MX) -> ca.MX:
-        return ca.sqrt(_magnitude_sq(_response(model, p, f, speed, excitation), target))
-
-    return Metric(name=f"|{target}|", build=build, unit="per unit input",
-                  description=f"|{target}| at {float(f[0]):g} Hz, {excitation}, "
-                              f"V = {speed:g} m/s")
 
 
 # --------------------------------------------------------------------------- elasticities
@@ -326,7 +86,8 @@ class SensitivityResult:
     values: np.ndarray
     derivative: np.ndarray
     elasticity: np.ndarray
-    _function: ca.Function | None = field(default=None, repr=False, compare=False)
+    _metric: Metric | None = field(default=None, repr=False, compare=False)
+    _model: PlanarModel | None = field(default=None, repr=False, compare=False)
     _p: np.ndarray | None = field(default=None, repr=False, compare=False)
     _index: tuple[int, ...] = field(default=(), repr=False, compare=False)
 
@@ -381,11 +142,14 @@ class SensitivityResult:
     def fd_derivatives(self, rel_step: float = 1e-6, n: int | None = None) -> np.ndarray:
         """Central finite-difference dJ/dp of the ``n`` top-ranked entries (``None``: all).
 
-        The step is h = rel_step·|p| (rel_step in SI units where p = 0).
+        J is re-evaluated by ``metric.numeric(model, p)``: through
+        :meth:`PlanarModel.frequency_response` and numpy, not the MX graph whose
+        gradient is checked. The step is h = rel_step·|p| (rel_step in SI units
+        where p = 0).
         """
-        if self._function is None or self._p is None:
-            raise RuntimeError("SensitivityResult has no metric function to re-evaluate; "
-                               "build it with sensitivity.elasticities().")
+        if self._metric is None or self._model is None or self._p is None:
+            raise RuntimeError("SensitivityResult has no metric to re-evaluate; build it "
+                               "with sensitivity.elasticities().")
         if not (math.isfinite(rel_step) and rel_step > 0):
             raise ParameterError(f"rel_step must be finite and > 0; got {rel_step!r}.")
         k = len(self.names) if n is None else min(int(n), len(self.names))
@@ -396,7 +160,8 @@ class SensitivityResult:
             pp, pm = self._p.copy(), self._p.copy()
             pp[i] += h
             pm[i] -= h
-            out[r] = (float(self._function(pp)) - float(self._function(pm))) / (2 * h)
+            out[r] = (self._metric.numeric(self._model, pp)
+                      - self._metric.numeric(self._model, pm)) / (2 * h)
         return out
 
     def check_fd(self, rel_step: float = 1e-6, n: int | None = None,
@@ -427,14 +192,6 @@ class SensitivityResult:
         return float(np.max(np.abs(s_fd - s_ad) / np.maximum(np.abs(s_ad), atol)))
 
 
-def _as_metric(metric: Metric | Callable[[ca.MX], ca.MX]) -> Metric:
-    if isinstance(metric, Metric):
-        return metric
-    if callable(metric):
-        return Metric(name=getattr(metric, "__name__", "J"), build=metric)
-    raise ParameterError(f"metric must be a Metric or a callable p -> MX; got {metric!r}.")
-
-
 def _selection(model: PlanarModel, params: Sequence[str] | None) -> list[int]:
     names = list(model.parameter_names)
     if params is None:
@@ -448,16 +205,20 @@ def _selection(model: PlanarModel, params: Sequence[str] | None) -> list[int]:
     return [idx[n] for n in params]
 
 
-def elasticities(model: PlanarModel, metric: Metric | Callable[[ca.MX], ca.MX],
-                 params: Sequence[str] | None = None, p: Any = None) -> SensitivityResult:
+def elasticities(model: PlanarModel, metric: Metric, params: Sequence[str] | None = None,
+                 p: Any = None) -> SensitivityResult:
     """Derivatives dJ/dp and elasticities ∂ln J/∂ln p by one reverse-mode gradient.
 
     Parameters
     ----------
     model : PlanarModel
         The model (parameter names and default values ``p0``).
-    metric : Metric or callable
-        The scalar J(p); a plain callable ``p -> casadi.MX`` is accepted.
+    metric : Metric
+        Any metric of :mod:`mountopt.metrics` (``PeakForce()``, ``RideComfort()``,
+        ``StaticSag()``, ``ResponseMagnitude("y_p", 10.0)``, ...). Its
+        expression is ``metric.symbolic(GraphContext(model, p))`` at a symbolic
+        flat vector p, with its run-time inputs (band-peak grid, speeds,
+        excitation weights) at the metric's own values.
     params : sequence of str, optional
         Parameter names to report (default: every entry of the vector).
     p : dict, array or Vehicle, optional
@@ -472,15 +233,34 @@ def elasticities(model: PlanarModel, metric: Metric | Callable[[ca.MX], ca.MX],
     Raises
     ------
     ParameterError
-        If J is 0 or not finite at the point (elasticities undefined).
+        If ``metric`` is not a Metric, or J is 0 or not finite at the point
+        (elasticities undefined).
+
+    Notes
+    -----
+    A band peak (:class:`~mountopt.metrics.base.BandPeak`) is J = sqrt(max_i s_i)
+    over the squared samples s_i on its grid, and ``casadi.mmax`` passes the
+    derivative of the *active* sample: dJ/dp is the derivative of the sample at
+    the arg-max frequency, that frequency held fixed. By the envelope theorem
+    this is also the derivative of the continuous peak max_f |H(f)| when the
+    grid resolves the peak (it is not the derivative of the peak frequency).
+    Where two samples tie the maximum is not differentiable; a finite difference
+    agrees only while the step leaves the arg-max on the same grid point.
     """
-    metric = _as_metric(metric)
+    if not isinstance(metric, Metric):
+        raise ParameterError(f"metric must be a Metric of mountopt.metrics (PeakForce(), "
+                             f"RideComfort(), StaticSag(), ResponseMagnitude(...), ...); got "
+                             f"{metric!r}.")
     psym = ca.MX.sym("p", len(model.p0))
-    J = metric.expression(psym)
-    fun = ca.Function(_function_name(metric.name), [psym], [J], ["p"], ["J"])
-    grad = ca.Function("grad", [psym], [J, ca.gradient(J, psym)], ["p"], ["J", "dJ"])
+    ctx = GraphContext(model, psym)
+    J = ca.MX(metric.symbolic(ctx))
+    if J.numel() != 1:
+        raise ParameterError(f"Metric '{metric.name}': symbolic(ctx) must be a scalar "
+                             f"expression; got shape {J.shape}.")
+    q, q0 = ctx.parameter_column()
+    grad = ca.Function("grad", [psym, q], [J, ca.gradient(J, psym)], ["p", "q"], ["J", "dJ"])
     pv = model.parameters(p)
-    Jv, g = grad(pv)
+    Jv, g = grad(pv, q0)
     Jv, g = float(Jv), np.asarray(g, dtype=float).ravel()
     if not math.isfinite(Jv) or Jv == 0.0:
         raise ParameterError(f"Metric '{metric.name}' is {Jv!r} at this point: its "
@@ -493,17 +273,26 @@ def elasticities(model: PlanarModel, metric: Metric | Callable[[ca.MX], ca.MX],
            for i, (e, d) in enumerate(zip(el, der))]
     order = [k[2] for k in sorted(key)]
     names = tuple(model.parameter_names[sel[i]] for i in order)
-    return SensitivityResult(metric=metric.name, description=metric.description,
+    return SensitivityResult(metric=metric.name, description=_description(metric),
                              unit=metric.unit, value=Jv, names=names, values=vals[order],
-                             derivative=der[order], elasticity=el[order], _function=fun,
-                             _p=pv, _index=tuple(sel[i] for i in order))
+                             derivative=der[order], elasticity=el[order], _metric=metric,
+                             _model=model, _p=pv, _index=tuple(sel[i] for i in order))
+
+
+def _description(metric: Metric) -> str:
+    """One line naming the metric's fields that differ from its defaults."""
+    fields = getattr(metric, "__dataclass_fields__", {})
+    parts = [f"{k}={getattr(metric, k)!r}" for k, f in fields.items()
+             if k != "name" and f.default is not dataclasses.MISSING
+             and getattr(metric, k) != f.default]
+    return f"{type(metric).__name__}({', '.join(parts)})"
 
 
 # --------------------------------------------------------------------------- over frequency
 
 def frequency_sensitivity(model: PlanarModel, dof_or_force: str,
                           params: Sequence[str] | None, f_hz: Any,
-                          excitation: str = "road", speed: float = 30.0,
+                          excitation: str = "road", speed: float = 20.0,
                           p: Any = None) -> np.ndarray:
     """Elasticities ∂ln|H(f)|/∂ln p of a frequency response over a grid.
 
@@ -533,20 +322,22 @@ def frequency_sensitivity(model: PlanarModel, dof_or_force: str,
         of parameters whose value is 0 are 0 (p ∂/∂p vanishes). Rows where
         |H| = 0 are not finite.
     """
-    target = _check_target(dof_or_force)
-    f = _freqs(f_hz)
-    model.excitation_vector(excitation)
+    target = check_response(dof_or_force)
+    f = np.atleast_1d(np.asarray(f_hz, dtype=float)).ravel()
+    if f.size == 0 or np.any(~np.isfinite(f) | (f <= 0)):
+        raise ParameterError(f"f_hz must hold finite frequencies > 0 Hz; got {f_hz!r}.")
     sel = _selection(model, params)
     pv = model.parameters(p)
-    q = ca.MX.sym("q", len(sel))
+    qsel = ca.MX.sym("q", len(sel))
     E = ca.DM.zeros(len(pv), len(sel))
     base = pv.copy()
     for j, i in enumerate(sel):
         E[i, j] = 1.0
         base[i] = 0.0
-    pexpr = ca.DM(base) + ca.mtimes(E, q)
-    logH = 0.5 * ca.log(_magnitude_sq(_response(model, pexpr, f, speed, excitation), target))
-    jac = ca.Function("dlogH", [q], [ca.jacobian(ca.vec(logH), q)])
-    Jm = np.asarray(jac(pv[sel]), dtype=float).reshape(f.size, len(sel))
+    ctx = GraphContext(model, ca.DM(base) + ca.mtimes(E, qsel))
+    out = ctx.response(f, ctx.speed(speed), excitation)
+    logH = 0.5 * ca.log(response_magnitude_squared(out, target))
+    q, q0 = ctx.parameter_column()
+    jac = ca.Function("dlogH", [qsel, q], [ca.jacobian(ca.vec(logH), qsel)])
+    Jm = np.asarray(jac(pv[sel], q0), dtype=float).reshape(f.size, len(sel))
     return Jm * pv[sel][None, :]
-

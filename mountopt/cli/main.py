@@ -149,16 +149,12 @@ def _cmd_optimum_sensitivity(args: argparse.Namespace) -> int:
 
 
 def _cmd_sensitivity(args: argparse.Namespace) -> int:
-    from mountopt.analysis.sensitivity import elasticities, peak_force, weighted_rms
+    from mountopt.analysis.sensitivity import elasticities
     from mountopt.physics.model import PlanarModel
     if args.problem:
         return _cmd_optimum_sensitivity(args)
     model = PlanarModel(_vehicle(args), args.mount_model, args.n_elements, jit=bool(args.jit))
-    if args.metric == "peak_force":
-        metric = peak_force(model, band=tuple(args.band), excitation=args.excitation,
-                            n_freq=args.n_freq, speed=args.speed)
-    else:
-        metric = weighted_rms(model, args.seat_x, road=args.road, speed=args.speed)
+    metric = _metrics([args.metric], args)[args.metric]     # the sweep's metrics, one family
     res = elasticities(model, metric, params=args.params)
     print(res.table(args.rows))
     if args.fd_check:
@@ -254,8 +250,9 @@ def _metrics(names: Sequence[str], args: argparse.Namespace) -> dict:
     from mountopt.metrics.ride import RideComfort
     make = {"peak_force": lambda: PeakForce(band=(args.f_min, args.f_max),
                                             n_frequencies=args.n_frequencies,
-                                            excitation=args.excitation),
-            "ride_comfort": lambda: RideComfort(road=args.road, speeds=args.speed),
+                                            excitation=args.excitation, speed=args.speed),
+            "ride_comfort": lambda: RideComfort(road=args.road, speeds=args.speed,
+                                                seat_x=args.seat_x),
             "static_sag": StaticSag, "mount_mass": MountMass}
     bad = [n for n in names if n not in make]
     if bad:
@@ -293,6 +290,17 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--jit", action="store_true", default=None,
                        help="compile with gcc (studies and optimisations: the default when "
                             "gcc exists)")
+
+    def metric_options(p: argparse.ArgumentParser) -> None:
+        """The fields of the metrics of ``_metrics`` (sensitivity and sweep alike)."""
+        p.add_argument("--excitation", default="powertrain_fy",
+                       choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
+        p.add_argument("--f-min", type=float, default=1000.0, help="peak_force band start [Hz]")
+        p.add_argument("--f-max", type=float, default=5000.0, help="peak_force band end [Hz]")
+        p.add_argument("--road", default="C", help="ride_comfort: ISO 8608 class (C)")
+        p.add_argument("--speed", type=float, default=20.0, help="forward speed [m/s]")
+        p.add_argument("--seat-x", type=float, default=0.0,
+                       help="ride_comfort: seat position from the sprung centre of mass [m]")
 
     p = sub.add_parser("reproduce", help="the paper's figures 3-7 as PNG + CSV, and a summary")
     common(p, "reproduce_out")
@@ -350,17 +358,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sensitivity", help="ranked elasticities d ln J / d ln p of a metric "
                                            "to every parameter (AD), tornado plot")
     common(p)
-    p.add_argument("--metric", default="peak_force", choices=["peak_force", "ride_comfort"])
+    p.add_argument("--metric", default="peak_force",
+                   choices=["peak_force", "ride_comfort", "static_sag", "mount_mass"])
     p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
     p.add_argument("--n-elements", type=int, default=80)
-    p.add_argument("--band", type=float, nargs=2, default=[1000.0, 5000.0], metavar=("LO", "HI"),
-                   help="peak_force band [Hz]")
-    p.add_argument("--n-freq", type=int, default=400, help="peak_force grid points")
-    p.add_argument("--excitation", default="powertrain_fy",
-                   choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-    p.add_argument("--road", default="C", help="ride_comfort: ISO 8608 class (C)")
-    p.add_argument("--speed", type=float, default=20.0, help="[m/s]")
-    p.add_argument("--seat-x", type=float, default=0.0, help="ride_comfort: seat position [m]")
+    metric_options(p)
     p.add_argument("--params", nargs="+", default=None, help="parameters (default all)")
     p.add_argument("--rows", type=int, default=15, help="rows printed")
     p.add_argument("--fd-check", action="store_true",
@@ -369,7 +371,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="instead: solve this problem (name or FILE.toml) and give the "
                         "optimum's sensitivity to the fixed parameters and constraint limits")
     p.add_argument("--n-frequencies", type=int, default=500,
-                   help="--problem: grid points of the 1-5 kHz band")
+                   help="peak_force grid points (with --problem: of the problem's band)")
     p.add_argument("--no-jit", dest="jit", action="store_false", default=None,
                    help="--problem: interpreted CasADi (default: compiled if gcc exists)")
     p.add_argument("--max-iter", type=int, default=None, help="--problem: IPOPT max_iter")
@@ -398,12 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--problem", default=None,
                    help="optimise at each point instead: a problem name or FILE.toml")
     p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--excitation", default="powertrain_fy",
-                   choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-    p.add_argument("--f-min", type=float, default=1000.0, help="peak_force band start [Hz]")
-    p.add_argument("--f-max", type=float, default=5000.0, help="peak_force band end [Hz]")
-    p.add_argument("--road", default="C", help="ride_comfort: ISO 8608 class (C)")
-    p.add_argument("--speed", type=float, default=20.0, help="ride_comfort speed [m/s]")
+    metric_options(p)
     p.add_argument("--store", default=None, metavar="FILE.jsonl",
                    help="journal written as the sweep runs; an interrupted sweep resumes")
     p.add_argument("--no-resume", action="store_true", help="overwrite the store")

@@ -240,6 +240,8 @@ class DesignProblem:
         t_syms, J, terms = [], 0.0, []
         g_expr, lbg, ubg, g_names, blocks = [], [], [], [], []
         for k, (w, m) in enumerate(self.terms):
+            ctx_scope = ctx.scope(f"objective{k}.{m.name}")
+            ctx_scope.__enter__()
             base = float(m.numeric(model, self.p0))
             sc = abs(base) if base != 0 else 1.0
             term = {"weight": w, "metric": m, "scale": sc, "baseline": base}
@@ -261,6 +263,7 @@ class DesignProblem:
                 J = J + w * t
             else:
                 J = J + w * m.symbolic(ctx) / s_obj[k]
+            ctx_scope.__exit__(None, None, None)
             terms.append(term)
         baselines, aux_syms, aux_slices, row_scales = {}, [], {}, {}
         n_x = nz + len(t_syms)
@@ -277,11 +280,13 @@ class DesignProblem:
                 aux_slices[id(con)] = slice(n_x, n_x + con.n_aux)
                 n_x += con.n_aux
                 x_names += con.aux_names()
-            e, lo, hi, names = con.rows(ctx, base, key, aux)
+            with ctx.scope(f"constraint{ci}.{con.label}"):
+                e, lo, hi, names = con.rows(ctx, base, key, aux)
+                if isinstance(con, Constraint):
+                    # the raw metric rows (a baseline of 1 gives scale 1), divided by the row
+                    # scale as an NLP parameter: the graph holds no vehicle number
+                    e = con.rows(ctx, 1.0, key, aux)[0]
             if isinstance(con, Constraint):
-                # the raw metric rows (a baseline of 1 gives scale 1), divided by the row
-                # scale as an NLP parameter: the graph holds no vehicle number
-                e = con.rows(ctx, 1.0, key, aux)[0]
                 e = e / s_con[ci] ** 2 if isinstance(con.metric, BandPeak) else e / s_con[ci]
             start = sum(int(ca.MX(x).numel()) for x in g_expr)
             g_expr.append(e)

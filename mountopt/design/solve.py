@@ -222,8 +222,7 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
                 b.var._check_initial(float(x0[b.var.label]))
                 x_init[k] = float(b.var.to_scaled(float(x0[b.var.label])))
         x_init = problem.start_point(inst, x_init)
-    grids = {k: v.copy() for k, v in nlp.param_values.items()
-             if k not in RUNTIME_PARAMETERS}
+    grids = {k: v.copy() for k, v in nlp.param_values.items() if k.startswith("grid.")}
     lam_x0 = lam_g0 = None
     if warm_start is not None:
         grids.update({k: np.array(v, dtype=float) for k, v in warm_start.grids.items()

@@ -5,7 +5,8 @@ sensitivity target or sweep column, with the same defaults everywhere.
 - :mod:`~mountopt.metrics.force`: the band peak of |F_T|;
 - :mod:`~mountopt.metrics.ride`: ISO 2631-1 ride comfort on an ISO 8608 road
   (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.metrics.road`);
-- :mod:`~mountopt.metrics.parameters`: static sag, mount mass, parameter combinations.
+- :mod:`~mountopt.metrics.parameters`: static sag, mount mass, parameter combinations;
+- :mod:`~mountopt.metrics.response`: |X| of a DOF or |F_T| at one frequency.
 """
 
 from mountopt.metrics import comfort, road
@@ -25,8 +26,10 @@ from mountopt.metrics.parameters import (
     ParameterMetric,
     StaticSag,
 )
+from mountopt.metrics.response import ResponseMagnitude
 from mountopt.metrics.ride import RideComfort
 
 __all__ = ["Metric", "BandPeak", "GraphContext", "NumericParameters", "PeakCheck",
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
-           "MountMass", "ParameterCombination", "ParameterExpression", "comfort", "road"]
+           "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",
+           "comfort", "road"]

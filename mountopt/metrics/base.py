@@ -25,6 +25,8 @@ All quantities SI; frequencies in Hz.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -57,10 +59,17 @@ class GraphContext:
 
     Notes
     -----
+    Run-time inputs stay NLP *parameters*, never numbers baked into the graph:
+    the grid of a band peak (:meth:`parameter`), the forward speed of a metric
+    (:meth:`speed`) and the excitation weights u (registered by
+    :meth:`response`). The optimiser collects them in :attr:`nlp_parameters`
+    and sets their values at solve time, so one built (and compiled) NLP serves
+    every speed. The speed and the excitation of a metric are registered under
+    the current :meth:`scope` (one per objective term or constraint), so two
+    metrics never share a run-time value by accident.
+
     Calls of the mapped model are cached by (frequencies, speed, excitation), so
-    an objective and a constraint on the same grid share one call. Extra NLP
-    parameters (e.g. the grid of a band peak) are registered with
-    :meth:`parameter`; the optimiser collects them in :attr:`nlp_parameters`.
+    a metric that asks twice for the same response makes one call.
     """
 
     def __init__(self, model: PlanarModel, p: ca.MX) -> None:
@@ -69,6 +78,7 @@ class GraphContext:
         self.names = list(model.parameter_names)
         self._idx = {n: i for i, n in enumerate(self.names)}
         self._calls: dict[Any, dict[str, ca.MX]] = {}
+        self._scope = ""
         self.nlp_parameters: dict[str, tuple[ca.MX, np.ndarray]] = {}
 
     def __getitem__(self, name: str) -> ca.MX:
@@ -78,6 +88,24 @@ class GraphContext:
     def mount_names(self) -> list[str]:
         return list(self.model.mounts)
 
+    @contextmanager
+    def scope(self, key: str) -> Iterator[GraphContext]:
+        """Register the run-time parameters of the metrics built inside under ``key``.
+
+        ``ctx.speed(...)`` then registers ``"speed.<key>"`` (without a scope:
+        ``"speed"``); the optimiser uses one scope per objective term and
+        constraint.
+        """
+        outer, self._scope = self._scope, str(key)
+        try:
+            yield self
+        finally:
+            self._scope = outer
+
+    def scoped_name(self, name: str) -> str:
+        """``name`` qualified by the current scope (``"speed.objective0.peak_force"``)."""
+        return f"{name}.{self._scope}" if self._scope else name
+
     def parameter(self, name: str, value: Any) -> ca.MX:
         """An NLP parameter (a symbol whose value is set at solve time), registered once."""
         value = np.atleast_1d(np.asarray(value, dtype=float))
@@ -86,12 +114,47 @@ class GraphContext:
             self.nlp_parameters[name] = (sym, value)
         return self.nlp_parameters[name][0]
 
-    def response(self, f: Any, speed: float, excitation: str) -> dict[str, ca.MX]:
+    def speed(self, value: Any) -> ca.MX:
+        """The forward speed(s) V [m/s] of the metric being built, as an NLP parameter.
+
+        ``value`` (a number or one number per speed) is the default value;
+        the column symbol ``"speed.<scope>"`` is returned. Raises
+        ParameterError if the scope already holds a speed of another size.
+        """
+        v = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+        if v.size == 0 or np.any(~np.isfinite(v) | (v <= 0)):
+            raise ParameterError(f"speed must be finite and > 0 m/s; got {value!r}.")
+        name = self.scoped_name("speed")
+        if name in self.nlp_parameters and self.nlp_parameters[name][1].size != v.size:
+            raise ParameterError(f"GraphContext: scope {self._scope!r} already has a speed of "
+                                 f"{self.nlp_parameters[name][1].size} value(s); one metric "
+                                 "per scope.")
+        return self.parameter(name, v)
+
+    def excitation(self, excitation: str) -> ca.MX:
+        """The excitation weights u (4 × 1) of a named excitation, as an NLP parameter
+        ``"excitation.<scope>"`` (``"excitation.<scope>.<name>"`` for a second
+        excitation in one scope)."""
+        u = PlanarModel.excitation_vector(excitation)
+        name = self.scoped_name("excitation")
+        if name in self.nlp_parameters and not np.array_equal(self.nlp_parameters[name][1], u):
+            name = f"{name}.{excitation}"
+        return self.parameter(name, u)
+
+    def response(self, f: Any, speed: Any, excitation: str) -> dict[str, ca.MX]:
         """Outputs of ``model.frf(n)`` at frequencies ``f`` (numbers or a 1×n / n×1 MX).
 
-        Numeric grids are cached by their values, symbolic ones by their node.
+        ``speed`` is a scalar MX (an entry of :meth:`speed`) or a number (then
+        registered as the scope's speed parameter); the excitation weights are
+        the NLP parameter of :meth:`excitation`. Numeric grids are cached by
+        their values, symbolic ones (and speeds) by their node.
         """
-        u = PlanarModel.excitation_vector(excitation)
+        if not isinstance(speed, ca.MX):
+            speed = self.speed(speed)
+        if speed.numel() != 1:
+            raise ParameterError(f"GraphContext.response: speed must be one value; got "
+                                 f"{speed.numel()}.")
+        u = self.excitation(excitation)
         if isinstance(f, ca.MX):
             n = int(f.numel())
             fk = ("sym", f.__hash__())
@@ -101,11 +164,23 @@ class GraphContext:
             n = fa.size
             fk = ("num", fa.tobytes())
             frow = ca.DM(fa[None, :])
-        k = (fk, float(speed), excitation)
+        k = (fk, speed.__hash__(), u.__hash__())
         if k not in self._calls:
-            out = self.model.frf(n)(self.p, frow, float(speed), ca.DM(u))
+            out = self.model.frf(n)(self.p, frow, speed, u)
             self._calls[k] = dict(zip(self.model.frf_1.name_out(), out))
         return self._calls[k]
+
+    def parameter_column(self) -> tuple[ca.MX, np.ndarray]:
+        """(q, q0): every registered NLP parameter stacked in one column, and its defaults.
+
+        ``ca.Function("J", [p, q], [J])`` called with ``q0`` evaluates an expression
+        of this context outside an NLP (band-peak grids, speeds and excitation
+        weights at the metrics' own values).
+        """
+        syms = [s for s, _ in self.nlp_parameters.values()]
+        vals = [np.ravel(v) for _, v in self.nlp_parameters.values()]
+        q = ca.vertcat(*syms) if syms else ca.MX(0, 1)
+        return q, (np.concatenate(vals) if vals else np.zeros(0))
 
 
 class Metric:
@@ -130,6 +205,11 @@ class Metric:
     def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
         """The value on a grid ``factor`` times as fine (no grid: :meth:`numeric`)."""
         return self.numeric(model, p)
+
+    def at_speed(self, speed: float) -> Metric:
+        """This metric with every forward speed set to ``speed`` [m/s] (the same
+        number of speeds, so the same graph). Metrics without a speed: itself."""
+        return self
 
     def label(self) -> str:
         return f"{self.name} [{self.unit}]" if self.unit else self.name

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -66,8 +67,11 @@ class PeakForce(BandPeak):
     def unit(self) -> str:  # type: ignore[override]
         return {"road": "N/m", "powertrain_moment": "N/(N m)"}.get(self.excitation, "N/N")
 
+    def at_speed(self, speed: float) -> PeakForce:
+        return dataclasses.replace(self, speed=float(speed))
+
     def samples(self, ctx: GraphContext, f: Any) -> ca.MX:
-        o = ctx.response(f, self.speed, self.excitation)
+        o = ctx.response(f, ctx.speed(self.speed), self.excitation)
         s = (ca.sum1(o["FT_re"] * o["FT_re"]) + ca.sum1(o["FT_im"] * o["FT_im"]))
         return ca.vec(s)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -79,15 +80,21 @@ class RideComfort(Metric):
     def _fine_grid(self, factor: int) -> np.ndarray:
         return refined_grid(self.grid, factor, log=True)
 
+    def at_speed(self, speed: float) -> RideComfort:
+        """Every speed set to ``speed`` (as many speeds, the same weights: a_w(speed))."""
+        return dataclasses.replace(self, speeds=(float(speed),) * len(self.speeds),
+                                   weights=self.weights)
+
     def symbolic(self, ctx: GraphContext) -> Any:
         f = self.grid
         w2 = (2 * np.pi * f) ** 2
+        V = ctx.speed(self.speeds)          # NLP parameter: a new speed needs no rebuild
         total = 0.0
-        for V, wt in zip(self.speeds, self.weights):
-            o = ctx.response(f, V, "road")
+        for k, wt in enumerate(self.weights):
+            o = ctx.response(f, V[k], "road")
             re = -ca.DM(w2[None, :]) * (o["X_re"][0, :] + self.seat_x * o["X_re"][1, :])
             im = -ca.DM(w2[None, :]) * (o["X_im"][0, :] + self.seat_x * o["X_im"][1, :])
-            G = road.psd(f, V, self.road)
+            G = road.psd(f, V[k], self.road)
             total = total + wt * comfort.weighted_rms_from_pair(re, im, f, G, self.weighting,
                                                                 self.band)
         return total
@@ -95,11 +102,14 @@ class RideComfort(Metric):
     def numeric(self, model: PlanarModel, p: np.ndarray, f: np.ndarray | None = None) -> float:
         f = self.grid if f is None else f
         total = 0.0
+        at: dict[float, float] = {}                  # a_w of each distinct speed, once
         for V, wt in zip(self.speeds, self.weights):
-            fr = model.frequency_response(f, V, "road", params=p)
-            acc = fr.acceleration("y") + self.seat_x * fr.acceleration("theta")
-            total += wt * comfort.weighted_rms_acceleration(acc, f, road.psd(f, V, self.road),
-                                                            self.weighting, self.band)
+            if V not in at:
+                fr = model.frequency_response(f, V, "road", params=p)
+                acc = fr.acceleration("y") + self.seat_x * fr.acceleration("theta")
+                at[V] = comfort.weighted_rms_acceleration(acc, f, road.psd(f, V, self.road),
+                                                          self.weighting, self.band)
+            total += wt * at[V]
         return float(total)
 
     def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
