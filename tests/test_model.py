@@ -197,7 +197,7 @@ def test_bad_inputs():
     model = PlanarModel(veh, "spring")
     with pytest.raises(ParameterError, match="f_hz must be finite and > 0 Hz; got -1.0"):
         model.frequency_response([-1.0, 2.0])
-    with pytest.raises(ParameterError, match="speed must be finite and > 0 m/s; got 0.0"):
+    with pytest.raises(ParameterError, match="speed must be > 0 m/s; got 0.0"):
         model.frequency_response([1.0], speed=0.0)
     with pytest.raises(ParameterError, match="excitation must be one of"):
         model.frequency_response([1.0], excitation="wind")

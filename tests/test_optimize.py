@@ -21,7 +21,7 @@ from mountopt.design import (
     not_worse_than,
     solve,
 )
-from mountopt.errors import DesignError, OptionError
+from mountopt.errors import DesignError, NonFiniteError, OptionError
 from mountopt.metrics import (
     BandPeak,
     MountMass,
@@ -276,12 +276,21 @@ def test_an_infeasible_problem_fails_clearly(preset):
 
 
 def test_a_nan_producing_start_fails_clearly(preset):
+    # baseline k_f = 15 kN/m: the metric is finite there, NaN at the start 11 kN/m
+    prob = DesignProblem(preset, [DV("k_f", 1e4, 5e4)],
+                         ParameterExpression(lambda P: ca.sqrt(P["k_f"] - 1.2e4), name="nan"),
+                         n_elements=2)
+    r = solve(prob, quiet=True, x0={"k_f": 1.1e4})
+    assert not r.success and r.status == "Invalid_Number_Detected"
+    assert r.vehicle is None and "NaN" in r.message
+
+
+def test_a_metric_that_is_nan_at_the_baseline_is_a_clear_error(preset):
     prob = DesignProblem(preset, [DV("k_f", 1e4, 5e4)],
                          ParameterExpression(lambda P: ca.sqrt(P["k_f"] - 2e4), name="nan"),
                          n_elements=2)
-    r = solve(prob, quiet=True)
-    assert not r.success and r.status == "Invalid_Number_Detected"
-    assert r.vehicle is None and "NaN" in r.message
+    with pytest.raises(NonFiniteError, match=r"nan: the value is nan"):
+        solve(prob, quiet=True)
 
 
 def test_the_iteration_limit_fails_clearly(preset):

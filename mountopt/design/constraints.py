@@ -19,6 +19,7 @@ from mountopt.errors import ParameterError
 from mountopt.metrics.base import BandPeak, GraphContext, Metric
 from mountopt.physics.statics import LOWER_TRIANGLE, mode_frequencies, mode_matrix
 from mountopt.vehicle.params import NumericParameters
+from mountopt.vehicle.validation import check_real
 
 __all__ = ["Constraint", "ModeBounds", "ReportEntry", "at_most", "at_least", "not_worse_than"]
 
@@ -71,10 +72,14 @@ class Constraint:
     def __post_init__(self) -> None:
         if self.lower is None and self.upper is None:
             raise ParameterError(f"Constraint {self.label!r}: give a lower or an upper bound.")
-        for b in (self.lower, self.upper):
-            if b is not None and not math.isfinite(float(b)):
-                raise ParameterError(f"Constraint {self.label!r}: bounds must be finite; got "
-                                     f"{b!r} (omit a side instead of passing inf).")
+        if not isinstance(self.metric, Metric):
+            raise ParameterError(f"Constraint: metric must be a Metric; got {self.metric!r}.")
+        for side in ("lower", "upper"):
+            b = getattr(self, side)
+            if b is not None:
+                object.__setattr__(self, side, check_real(
+                    f"Constraint {self.label!r}: {side} (omit a side instead of passing inf)",
+                    b, self.metric.unit))
         if self.lower is not None and self.upper is not None and self.lower > self.upper:
             raise ParameterError(f"Constraint {self.label!r}: lower {self.lower!r} > upper "
                                  f"{self.upper!r}.")

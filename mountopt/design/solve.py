@@ -46,6 +46,7 @@ from mountopt.design.solver_options import (
     OptionError,
     ipopt_options,
 )
+from mountopt.errors import NonFiniteError
 from mountopt.metrics.base import BandPeak, PeakCheck
 from mountopt.physics.statics import mode_frequencies
 from mountopt.vehicle.params import ParameterError
@@ -491,6 +492,12 @@ def _result(problem: DesignProblem, nlp: Any, inst: NLPInstance, sol: dict[str, 
         except ParameterError as err:  # pragma: no cover - bounds are checked up front
             ok, message = False, f"FAILED: the optimum is not a valid vehicle: {err}"
     p_after = problem.parameters(last, inst.p0) if finite else inst.p0
+    if finite:
+        try:                      # a last iterate that re-evaluates to NaN has no tables
+            _metrics(problem, p_after, grids)
+        except NonFiniteError as err:
+            finite, ok, vehicle = False, False, None
+            message = f"{message} The last iterate does not re-evaluate to finite numbers: {err}"
     reports = _reports(problem, p_after, grids, inst) if finite else []
     if ok:                        # re-evaluated, every constraint must hold
         worst = max(reports, default=None,

@@ -33,6 +33,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from mountopt.errors import NonFiniteError
 from mountopt.physics.model import PlanarModel
 from mountopt.vehicle.params import NumericParameters, ParameterError
 
@@ -214,6 +215,14 @@ class Metric:
     def label(self) -> str:
         return f"{self.name} [{self.unit}]" if self.unit else self.name
 
+    def finite(self, value: Any, model: PlanarModel, p: np.ndarray) -> float:
+        """``value`` as a float, or NonFiniteError naming the metric and the parameters."""
+        v = float(value)
+        if not math.isfinite(v):
+            raise NonFiniteError(f"{self.name}: the value is {v!r} with "
+                                 f"{model.describe_changes(np.asarray(p, dtype=float))}.")
+        return v
+
     def curve(self, model: PlanarModel, p: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray, str, str] | None:
         """(f [Hz], y, y-label, x-scale) to plot before/after; None for a scalar metric."""
@@ -309,7 +318,8 @@ class BandPeak(Metric):
 
     def numeric(self, model: PlanarModel, p: np.ndarray, f: np.ndarray | None = None) -> float:
         f = self.grid if f is None else f
-        return float(math.sqrt(max(float(np.max(self.numeric_samples(model, p, f))), 0.0)))
+        return self.finite(math.sqrt(max(float(np.max(self.numeric_samples(model, p, f))), 0.0)),
+                           model, p)
 
     def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
         return self.numeric(model, p, refined_grid(self.grid, factor, self.spacing == "log"))

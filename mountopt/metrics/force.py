@@ -13,6 +13,7 @@ import numpy as np
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import BandPeak, GraphContext, refined_grid
 from mountopt.physics.model import EXCITATIONS, PlanarModel
+from mountopt.vehicle.validation import SPEED_RANGE, check_range, check_real
 
 __all__ = ["PeakForce"]
 
@@ -48,14 +49,21 @@ class PeakForce(BandPeak):
     name: str = "peak_force"
 
     def __post_init__(self) -> None:
-        lo, hi = (float(b) for b in self.band)
+        try:
+            lo, hi = (check_real("PeakForce: band", b, "Hz") for b in self.band)
+        except (TypeError, ValueError) as err:
+            raise ParameterError(f"PeakForce: band must be a pair (f_lo, f_hi) [Hz]; got "
+                                 f"{self.band!r}. {err}") from None
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
             raise ParameterError(f"PeakForce: band must satisfy 0 < f_lo < f_hi [Hz]; "
                                  f"got {self.band!r}.")
         object.__setattr__(self, "band", (lo, hi))
-        if int(self.n_frequencies) != self.n_frequencies or self.n_frequencies < 2:
+        if (isinstance(self.n_frequencies, bool)
+                or not isinstance(self.n_frequencies, (int, np.integer)) or self.n_frequencies < 2):
             raise ParameterError(f"PeakForce: n_frequencies must be an integer >= 2; got "
                                  f"{self.n_frequencies!r}.")
+        object.__setattr__(self, "speed", check_range("PeakForce: speed", self.speed,
+                                                      SPEED_RANGE))
         if self.excitation not in EXCITATIONS:
             raise ParameterError(f"PeakForce: excitation must be one of {EXCITATIONS}; got "
                                  f"{self.excitation!r}.")

@@ -18,6 +18,7 @@ from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
 from mountopt.physics.statics import GRAVITY, static_deflection
 from mountopt.vehicle.params import NumericParameters
+from mountopt.vehicle.validation import GRAVITY_RANGE, check_field, check_range
 
 __all__ = ["ParameterMetric", "StaticSag", "MountMass", "ParameterCombination",
            "ParameterExpression"]
@@ -39,7 +40,7 @@ class ParameterMetric(Metric):
         return self._value(ctx)
 
     def numeric(self, model: Any, p: np.ndarray) -> float:
-        return float(self._value(NumericParameters(model.parameter_names, p)))
+        return self.finite(self._value(NumericParameters(model.parameter_names, p)), model, p)
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,17 @@ class StaticSag(ParameterMetric):
     name: str = "static_sag"
     unit: str = "m"
 
+    def __post_init__(self) -> None:
+        try:
+            a, b = self.point
+        except (TypeError, ValueError):
+            raise ParameterError(f"StaticSag: point must be an (x, y) pair [m]; got "
+                                 f"{self.point!r}.") from None
+        object.__setattr__(self, "point", (check_field("Point", "x", a, "StaticSag: point"),
+                                           check_field("Point", "y", b, "StaticSag: point")))
+        object.__setattr__(self, "gravity", check_range("StaticSag: gravity", self.gravity,
+                                                        GRAVITY_RANGE))
+
     def _value(self, P: Any) -> Any:
         d = static_deflection(P, P.mount_names, self.gravity)
         return -(d[1] + self.point[0] * d[2])
@@ -73,8 +85,19 @@ class MountMass(ParameterMetric):
     name: str = "mount_mass"
     unit: str = "kg"
 
+    def __post_init__(self) -> None:
+        if self.mounts is not None:
+            if isinstance(self.mounts, str) or not all(isinstance(m, str) for m in self.mounts):
+                raise ParameterError(f"MountMass: mounts must be a sequence of mount names; "
+                                     f"got {self.mounts!r}.")
+            object.__setattr__(self, "mounts", tuple(self.mounts))
+
     def _value(self, P: Any) -> Any:
         total = 0.0
+        unknown = sorted(set(self.mounts or ()) - set(P.mount_names))
+        if unknown:
+            raise ParameterError(f"MountMass: mounts {unknown} are not mounts of the vehicle; "
+                                 f"its mounts are {list(P.mount_names)}.")
         for m in (self.mounts or P.mount_names):
             pre = f"mounts.{m}."
             total = total + P[pre + "material.rho"] * math.pi / 4 * P[pre + "D"] ** 2 * P[pre + "h"]

@@ -13,6 +13,7 @@ from mountopt.errors import ParameterError
 from mountopt.metrics import comfort, road
 from mountopt.metrics.base import GraphContext, Metric, refined_grid
 from mountopt.physics.model import PlanarModel
+from mountopt.vehicle.validation import SPEED_RANGE, check_field, check_range, check_real
 
 __all__ = ["RideComfort"]
 
@@ -59,16 +60,23 @@ class RideComfort(Metric):
 
     def __post_init__(self) -> None:
         road.road_roughness(self.road)          # validates the road
-        sp = np.atleast_1d(np.asarray(self.speeds, dtype=float))
-        if sp.size == 0 or np.any(~np.isfinite(sp) | (sp <= 0)):
-            raise ParameterError(f"RideComfort: speeds must be > 0 m/s; got {self.speeds!r}.")
+        object.__setattr__(self, "seat_x", check_field("Point", "x", self.seat_x,
+                                                       "RideComfort: seat_x"))
+        sp = np.array([check_range("RideComfort: speeds", v, SPEED_RANGE)
+                       for v in np.atleast_1d(np.asarray(self.speeds, dtype=object)).ravel()])
+        if sp.size == 0:
+            raise ParameterError(f"RideComfort: speeds must hold at least one speed > 0 m/s; "
+                                 f"got {self.speeds!r}.")
         object.__setattr__(self, "speeds", tuple(float(v) for v in sp))
-        w = np.ones(sp.size) if self.weights is None else np.asarray(self.weights, dtype=float)
+        w = np.ones(sp.size) if self.weights is None else np.array(
+            [check_real("RideComfort: weights", x) for x in np.atleast_1d(
+                np.asarray(self.weights, dtype=object)).ravel()])
         if w.shape != sp.shape or np.any(w < 0) or w.sum() <= 0:
             raise ParameterError(f"RideComfort: weights must be one non-negative number per "
                                  f"speed, not all zero; got {self.weights!r}.")
         object.__setattr__(self, "weights", tuple(float(x) for x in w / w.sum()))
-        if int(self.n_frequencies) != self.n_frequencies or self.n_frequencies < 16:
+        n = self.n_frequencies
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 16:
             raise ParameterError(f"RideComfort: n_frequencies must be an integer >= 16; got "
                                  f"{self.n_frequencies!r}.")
         comfort.weighted_rms_weights(self.grid, self.weighting, self.band)   # validates
@@ -110,7 +118,7 @@ class RideComfort(Metric):
                 at[V] = comfort.weighted_rms_acceleration(acc, f, road.psd(f, V, self.road),
                                                           self.weighting, self.band)
             total += wt * at[V]
-        return float(total)
+        return self.finite(total, model, p)
 
     def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
         return self.numeric(model, p, self._fine_grid(factor))

@@ -25,13 +25,27 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from mountopt.errors import NonFiniteError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.linsolve import solve_symmetric
 from mountopt.physics.material import complex_modulus
 from mountopt.physics.response import FrequencyResponse
 from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses
-from mountopt.vehicle.params import ParameterError, ParameterView, Vehicle, flatten, parameter_names
+from mountopt.vehicle.params import (
+    ParameterError,
+    ParameterView,
+    Vehicle,
+    flatten,
+    parameter_names,
+    unflatten,
+)
+from mountopt.vehicle.validation import (
+    SPEED_RANGE,
+    check_parameter,
+    check_parameters,
+    check_range,
+)
 
 __all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble"]
 
@@ -302,12 +316,13 @@ class PlanarModel:
             for k, v in params.items():
                 if k not in idx:
                     raise KeyError(f"unknown parameter {k!r}; see PlanarModel.parameter_names")
-                vec[idx[k]] = float(v)
-            return vec
-        vec = np.asarray(params, dtype=float).ravel()
-        if vec.size != len(self.parameter_names):
-            raise ParameterError(f"PlanarModel: params must have {len(self.parameter_names)} "
-                                 f"entries; got {vec.size}.")
+                vec[idx[k]] = check_parameter(k, v, "params")
+        else:
+            vec = check_parameters(self.parameter_names, params, "params")
+        try:                                # the checks across fields (b < p, load path)
+            unflatten(self.vehicle, vec)
+        except ParameterError as err:
+            raise ParameterError(f"params: {err}") from None
         return vec
 
     @staticmethod
@@ -323,8 +338,24 @@ class PlanarModel:
         f = _check_frequencies(f_hz)
         V = _check_speed(speed)
         u = self.excitation_vector(excitation)
-        out = self.frf(f.size).call([self.parameters(params), f[None, :], V, u])
-        return {k: np.asarray(v) for k, v in zip(self.frf_1.name_out(), out)}
+        p = self.parameters(params)
+        out = self.frf(f.size).call([p, f[None, :], V, u])
+        res = {k: np.asarray(v) for k, v in zip(self.frf_1.name_out(), out)}
+        for k, v in res.items():
+            bad = ~np.isfinite(v)
+            if bad.any():
+                i = int(np.flatnonzero(bad.any(axis=0))[0]) if v.ndim == 2 else 0
+                raise NonFiniteError(f"PlanarModel: the {excitation} response ({k}) is not "
+                                     f"finite at f = {f[i]:g} Hz, V = {V:g} m/s, with "
+                                     f"{self.describe_changes(p)}.")
+        return res
+
+    def describe_changes(self, p: np.ndarray) -> str:
+        """The parameters of ``p`` that differ from the model's vehicle, as text."""
+        diff = [f"{n} = {v:g}" for n, v, v0 in zip(self.parameter_names, p, self.p0) if v != v0]
+        if not diff:
+            return "the model's own vehicle parameters"
+        return "parameters " + ", ".join(diff[:8]) + (" ..." if len(diff) > 8 else "")
 
     def frequency_response(self, f_hz: Any, speed: float = 30.0, excitation: str = "road",
                            params: Any = None) -> FrequencyResponse:
@@ -398,7 +429,10 @@ class PlanarModel:
 
 
 def _check_frequencies(f_hz: Any) -> np.ndarray:
-    f = np.atleast_1d(np.asarray(f_hz, dtype=float)).ravel()
+    try:
+        f = np.atleast_1d(np.asarray(f_hz, dtype=float)).ravel()
+    except (TypeError, ValueError):
+        raise ParameterError(f"f_hz must be real frequencies > 0 [Hz]; got {f_hz!r}.") from None
     if f.size == 0:
         raise ParameterError("f_hz must hold at least one frequency [Hz]; got an empty array.")
     bad = ~np.isfinite(f) | (f <= 0)
@@ -409,10 +443,4 @@ def _check_frequencies(f_hz: Any) -> np.ndarray:
 
 
 def _check_speed(speed: Any) -> float:
-    try:
-        V = float(speed)
-    except (TypeError, ValueError):
-        raise ParameterError(f"speed must be a number > 0 m/s; got {speed!r}.") from None
-    if not math.isfinite(V) or V <= 0:
-        raise ParameterError(f"speed must be finite and > 0 m/s; got {V!r}.")
-    return V
+    return check_range("speed", speed, SPEED_RANGE)

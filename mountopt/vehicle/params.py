@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import ParameterError
+from mountopt.vehicle.validation import check_field, check_parameter, check_parameters
 
 __all__ = [
     "ParameterError",
@@ -37,30 +38,6 @@ __all__ = [
     "ParameterView",
     "NumericParameters",
 ]
-
-
-def _check(owner: str, name: str, value: Any, *, lo: float | None = None,
-           hi: float | None = None, lo_open: bool = True, hi_open: bool = True,
-           unit: str = "") -> float:
-    """Validate a scalar and return it as float; raise ParameterError otherwise."""
-    where = f"{owner}: {name}"
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ParameterError(f"{where} must be a real number [{unit}]; got {value!r} "
-                             f"of type {type(value).__name__}.")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ParameterError(f"{where} must be finite [{unit}]; got {v!r}.")
-    rng = []
-    if lo is not None:
-        rng.append(f"{'>' if lo_open else '>='} {lo:g}")
-    if hi is not None:
-        rng.append(f"{'<' if hi_open else '<='} {hi:g}")
-    bad = ((lo is not None and (v <= lo if lo_open else v < lo))
-           or (hi is not None and (v >= hi if hi_open else v > hi)))
-    if bad:
-        raise ParameterError(f"{where} must be {' and '.join(rng)} {unit}; got {v!r}. "
-                             f"Give it in SI units ({unit or 'dimensionless'}).")
-    return v
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -79,8 +56,8 @@ class Point:
     y: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "x", _check("Point", "x", self.x, unit="m"))
-        object.__setattr__(self, "y", _check("Point", "y", self.y, unit="m"))
+        object.__setattr__(self, "x", check_field("Point", "x", self.x))
+        object.__setattr__(self, "y", check_field("Point", "y", self.y))
 
 
 def _as_point(owner: str, name: str, value: Any) -> Point:
@@ -124,15 +101,8 @@ class Material:
     rho: float
 
     def __post_init__(self) -> None:
-        o = "Material"
-        for name, kw in (("E0", dict(lo=0.0, unit="Pa")),
-                         ("E_alpha", dict(lo=0.0, lo_open=False, unit="Pa")),
-                         ("E_beta", dict(lo=0.0, lo_open=False, unit="Pa")),
-                         ("tau", dict(lo=0.0, unit="s")),
-                         ("alpha", dict(lo=0.0, hi=1.0, unit="(dimensionless)")),
-                         ("beta", dict(lo=0.0, hi=1.0, unit="(dimensionless)")),
-                         ("rho", dict(lo=0.0, unit="kg/m^3"))):
-            object.__setattr__(self, name, _check(o, name, getattr(self, name), **kw))
+        for name in ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta", "rho"):
+            object.__setattr__(self, name, check_field("Material", name, getattr(self, name)))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -171,12 +141,12 @@ class Mount:
             raise ParameterError(f"Mount: name must be a non-empty identifier string "
                                  f"(letters, digits, underscores); got {self.name!r}.")
         o = f"Mount '{self.name}'"
-        object.__setattr__(self, "angle", _check(o, "angle", self.angle, unit="rad"))
+        object.__setattr__(self, "angle", check_field("Mount", "angle", self.angle, o))
         object.__setattr__(self, "on_powertrain",
                            _as_point(o, "on_powertrain", self.on_powertrain))
         object.__setattr__(self, "on_frame", _as_point(o, "on_frame", self.on_frame))
-        object.__setattr__(self, "D", _check(o, "D", self.D, lo=0.0, unit="m"))
-        object.__setattr__(self, "h", _check(o, "h", self.h, lo=0.0, unit="m"))
+        object.__setattr__(self, "D", check_field("Mount", "D", self.D, o))
+        object.__setattr__(self, "h", check_field("Mount", "h", self.h, o))
         if not isinstance(self.material, Material):
             raise ParameterError(f"{o}: material must be a Material; got {self.material!r}.")
 
@@ -201,28 +171,9 @@ class Mount:
         return (math.cos(self.angle), math.sin(self.angle))
 
 
-_VEHICLE_SCALARS: dict[str, dict[str, Any]] = {
-    "p": dict(lo=0.0, unit="m"),
-    "b": dict(lo=0.0, unit="m"),
-    "m": dict(lo=0.0, unit="kg"),
-    "I": dict(lo=0.0, unit="kg m^2"),
-    "m_f": dict(lo=0.0, unit="kg"),
-    "m_r": dict(lo=0.0, unit="kg"),
-    "m_p": dict(lo=0.0, unit="kg"),
-    "I_p": dict(lo=0.0, unit="kg m^2"),
-    "k_f": dict(lo=0.0, unit="N/m"),
-    "k_r": dict(lo=0.0, unit="N/m"),
-    "c_f": dict(lo=0.0, lo_open=False, unit="N s/m"),
-    "c_r": dict(lo=0.0, lo_open=False, unit="N s/m"),
-    "k_pf": dict(lo=0.0, unit="N/m"),
-    "k_pr": dict(lo=0.0, unit="N/m"),
-    "c_pf": dict(lo=0.0, lo_open=False, unit="N s/m"),
-    "c_pr": dict(lo=0.0, lo_open=False, unit="N s/m"),
-    "x_sa": dict(unit="m"),
-    "y_sa": dict(unit="m"),
-    "phi": dict(lo=-math.pi / 2, hi=math.pi / 2, unit="rad"),
-    "k_sa": dict(lo=0.0, unit="N/m"),
-}
+_VEHICLE_SCALARS = ("p", "b", "m", "I", "m_f", "m_r", "m_p", "I_p", "k_f", "k_r", "c_f", "c_r",
+                    "k_pf", "k_pr", "c_pf", "c_pr", "x_sa", "y_sa", "phi", "k_sa")
+"""The scalar fields of Vehicle, in the order of the flat vector (ranges: validation.py)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -282,8 +233,8 @@ class Vehicle:
     mounts: tuple[Mount, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        for name, kw in _VEHICLE_SCALARS.items():
-            object.__setattr__(self, name, _check("Vehicle", name, getattr(self, name), **kw))
+        for name in _VEHICLE_SCALARS:
+            object.__setattr__(self, name, check_field("Vehicle", name, getattr(self, name)))
         if self.b >= self.p:
             raise ParameterError(f"Vehicle: b must be < p = {self.p:g} m (the sprung centre "
                                  f"of mass lies between the contacts); got {self.b!r} m.")
@@ -386,12 +337,9 @@ def unflatten(template: Vehicle, values: Any) -> Vehicle:
         for k, v in values.items():
             if k not in index:
                 raise KeyError(f"unknown parameter {k!r}; known: {names}")
-            vec[index[k]] = float(v)
+            vec[index[k]] = check_parameter(k, v, "unflatten")
     else:
-        vec = np.asarray(values, dtype=float).ravel()
-        if vec.size != len(names):
-            raise ParameterError(f"unflatten: values must have {len(names)} entries; "
-                                 f"got {vec.size}.")
+        vec = check_parameters(names, values, "unflatten")
     val = dict(zip(names, vec.tolist()))
     mounts = []
     for mt in template.mounts:
