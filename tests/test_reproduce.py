@@ -23,6 +23,12 @@ def test_files_written(result):
             assert stem + ext in names
             assert (out / (stem + ext)).stat().st_size > 1000
     assert "summary.txt" in names and "modes.txt" in names
+    # the claims table: one computed verdict per claim, in the CSV and the summary
+    claims = (out / "claims.csv").read_text().splitlines()
+    assert len(claims) == 1 + len(res.claims) == 17
+    assert all(ln.rsplit(",", 1)[1] in ("holds", "does not hold", "cannot be tested")
+               for ln in claims[1:])
+    assert "The paper's claims" in (out / "summary.txt").read_text()
     data = np.genfromtxt(out / "fig7_transmitted_force.csv", delimiter=",", names=True)
     assert set(data.dtype.names) >= {"frequency_hz", "F_T_spring_N", "F_T_chain_N", "F_T_rod_N"}
 

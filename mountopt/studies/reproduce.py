@@ -46,10 +46,13 @@ class ReproduceResult:
     comfort_rows: list[tuple[float, str, float, str]] = field(default_factory=list)
     modes: Any = None
     modes_time: float = 0.0
+    claims: list = field(default_factory=list)
+    title: str = ""
 
     def summary(self) -> str:
         """The printed table: peaks of each curve, and chain/rod against spring above 1 kHz."""
-        lines = ["Peaks of each curve (frequency [Hz]: value)", "-" * 72]
+        lines = [self.title] if self.title else []
+        lines += ["Peaks of each curve (frequency [Hz]: value)", "-" * 72]
         for fig, label, pk in self.peak_rows:
             txt = ", ".join(f"{f:8.2f} Hz: {v:.4g}" for f, v in pk) or "(none)"
             lines.append(f"{fig:<6} {label:<34} {txt}")
@@ -69,6 +72,9 @@ class ReproduceResult:
         if self.modes is not None:
             lines += ["", f"Natural modes up to 2 kHz (chain mounts; each mode solved at its own "
                       f"frequency, {self.modes_time:.1f} s)", "-" * 72, self.modes.table()]
+        if self.claims:
+            from mountopt.studies.claims import claims_table
+            lines += ["", claims_table(self.claims)]
         lines.append(f"\n{len(self.files)} files written in {self.elapsed:.1f} s")
         return "\n".join(lines)
 
@@ -173,9 +179,11 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
         if name != "spring":
             d.update(band_difference_db(f_all, mag, spring, HF_BAND))
         res.hf_rows.append((name, d))
-    res.curves = {"f_low": f_low, "f_all": f_all, "transmitted_force": mags}
+    res.curves.update({"f_low": f_low, "f_all": f_all, "transmitted_force": mags})
 
     _ride_comfort(chain, out, res, plt, x_seat=x_seat)
+    res.claims = _claims(chain, frs, acc, res, out, n_elements, jit)
+    res.files.append(out / "claims.csv")
     if with_modes:
         from mountopt.modes.solver import modes
         t_m = time.perf_counter()
@@ -214,6 +222,7 @@ def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
     from mountopt.metrics.road import psd
 
     f = np.logspace(np.log10(0.3), 2, 1500)
+    res.curves["f_psd"] = f
     fr10 = model.frequency_response(f, speed=10.0, excitation="road")
     for fig, dof, title, unit in (("fig8", "y_r", "Rear unsprung mass hop", "m²/Hz"),
                                   ("fig9", "y", "Sprung mass bounce", "m²/Hz"),
@@ -224,6 +233,7 @@ def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
             S = response_psd(fr10[dof], psd(f, 10.0, road))
             ax.loglog(f, S, label=f"{road} road (ISO 8608 class {cls})")
             cols[f"S_{dof}_{road}"] = S
+            res.curves.setdefault("psd", {})[dof, road] = S
             res.peak_rows.append((fig, f"PSD {dof} {road} road 10 m/s", peaks(f, S, 2)))
         ax.set(xlabel="frequency [Hz]", ylabel=f"PSD of {dof} [{unit}]",
                title=f"Power spectral density: {title} (V = 10 m/s)")
@@ -241,3 +251,31 @@ def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
         for V, cls, a_w, label in rows:
             fh.write(f"{V:g},{cls},{a_w:.6g},{label}\n")
     res.files.append(out / "comfort_table.csv")
+
+
+def _claims(chain: PlanarModel, frs: dict, acc: np.ndarray, res: ReproduceResult, out: Path,
+            n_elements: int, jit: bool) -> list:
+    """The claims table (:mod:`mountopt.studies.claims`) from the computed curves; claims.csv."""
+    from mountopt.studies.claims import ClaimInputs, evaluate_claims, write_claims_csv
+
+    f_hf = np.linspace(*HF_BAND, 600)
+    hf = {kind: PlanarModel(chain.vehicle, kind, jit=jit) for kind in ("spring", "rod")}
+    hf["chain"] = chain
+    hf = {k: m.frequency_response(f_hf, 30.0, "powertrain_fy").transmitted_force_norm
+          for k, m in hf.items()}
+    F = res.curves["transmitted_force"]
+    inputs = ClaimInputs(
+        f_low=res.curves["f_low"],
+        transmissibility={(d, V): np.abs(frs[V][d]) for d in ("y", "y_f", "y_r") for V in SPEEDS},
+        bounce_acceleration=acc, f_psd=res.curves["f_psd"], psd=res.curves["psd"],
+        f_force=res.curves["f_all"],
+        force={"spring": F["spring"], "chain": F[f"chain N={n_elements}"], "rod": F["rod"]},
+        f_hf=f_hf, hf_force=hf, n_elements=n_elements, n_dof=chain_dofs(chain))
+    rows = evaluate_claims(inputs)
+    write_claims_csv(out / "claims.csv", rows)
+    return rows
+
+
+def chain_dofs(model: PlanarModel) -> int:
+    """Degrees of freedom of ``model``: the 8 rigid ones and the chains' interior masses."""
+    return 8 + sum(n for kind, n in model.mounts.values() if kind == "chain")

@@ -1,0 +1,137 @@
+"""Each claim's verdict function against hand-made responses where it holds and where not."""
+
+import math
+
+import numpy as np
+import pytest
+
+from mountopt.studies import claims as cl
+
+F = np.geomspace(0.1, 100.0, 3000)
+FPSD = np.geomspace(0.3, 100.0, 2000)
+FHF = np.linspace(1000.0, 5000.0, 800)
+
+
+def sdof(f, fn, zeta, gain=1.0):
+    """|1 + 2iζr| / |1 − r² + 2iζr|: base-excited oscillator transmissibility (analytic)."""
+    r = np.asarray(f) / fn
+    return gain * np.abs((1 + 2j * zeta * r) / (1 - r**2 + 2j * zeta * r))
+
+
+def inputs(**over):
+    """Hand-made responses where every testable claim holds; ``over`` breaks one."""
+    tr = {}
+    for V, g in ((10.0, 1.10), (20.0, 1.0), (30.0, 0.95)):
+        tr["y_f", V] = sdof(F, 15.0, 0.3, g)
+        tr["y_r", V] = sdof(F, 13.0, 0.3, g)
+        # bounce at 1.5 Hz and a second, smaller peak that rises with speed
+        tr["y", V] = sdof(F, 1.5, 0.3) + 0.05 * sdof(F, 4.0 + V / 5, 0.05)
+    acc = (2 * np.pi * F) ** 2 * sdof(F, 1.7, 0.15)
+    psd = {}
+    for dof, fn in (("y_r", 17.0), ("y", 1.5), ("theta", 2.5)):
+        g = sdof(FPSD, fn, 0.1) ** 2 / FPSD**2
+        psd[dof, "good"], psd[dof, "average"] = g, 4.0 * g
+    low = sdof(np.geomspace(0.1, 5000, 4000), 9.0, 0.1)
+    force = {"spring": low, "chain": low * 1.001, "rod": low * 1.001}
+    hf_spring = 1.0 / FHF
+    hf_chain = hf_spring * (1 + 3 * sdof(FHF, 1450.0, 0.1))
+    d = dict(f_low=F, transmissibility=tr, bounce_acceleration=acc, f_psd=FPSD, psd=psd,
+             f_force=np.geomspace(0.1, 5000, 4000), force=force, f_hf=FHF,
+             hf_force={"spring": hf_spring, "chain": hf_chain, "rod": hf_chain * 1.01},
+             n_elements=80, n_dof=328)
+    d.update(over)
+    return cl.ClaimInputs(**d)
+
+
+def verdicts(d):
+    return {c.key: r.verdict for c, r in cl.evaluate_claims(d)}
+
+
+def test_all_hold_on_the_made_responses():
+    v = verdicts(inputs())
+    tested = {k: x for k, x in v.items() if x != "cannot be tested"}
+    assert set(tested.values()) == {"holds"}, tested
+    assert sum(x == "cannot be tested" for x in v.values()) == 3
+
+
+def test_primitives_against_analytic_values():
+    # |T| of the oscillator crosses 1 at r = sqrt(2) exactly, for any damping
+    assert cl.upper_edge(F, sdof(F, 10.0, 0.2)) == pytest.approx(10 * math.sqrt(2), rel=1e-3)
+    assert math.isnan(cl.upper_edge(F, 0.5 * np.ones_like(F)))
+    assert cl.near(20.0) == pytest.approx((14.142, 28.284), rel=1e-4)
+    # a monotone curve has no peak; the light oscillator's peak sits at ~fn
+    assert not cl.peak_in_band(F, F, (1, 10))
+    fpk, prom = cl.band_prominence_db(F, sdof(F, 5.0, 0.05), (3, 7))
+    assert fpk == pytest.approx(5.0, rel=0.01) and prom > 10
+
+
+def _scale_speed(dof, gains):
+    tr = dict(inputs().transmissibility)
+    for V, g in gains.items():
+        tr[dof, V] = tr[dof, V] * g
+    return tr
+
+
+@pytest.mark.parametrize("dof", ["y_f", "y_r"])
+def test_speed_order_fails_when_30_is_highest(dof):
+    d = inputs(transmissibility=_scale_speed(dof, {30.0: 1.2}))
+    r = cl.hop_speed_order(dof)(d)
+    assert r.verdict == "does not hold"
+    assert r.numbers["ratio_min"] == pytest.approx(1.10 / (0.95 * 1.2), rel=1e-6)
+
+
+@pytest.mark.parametrize("dof", ["y_f", "y_r"])
+def test_hop_band_fails_for_a_40hz_hop(dof):
+    tr = dict(inputs().transmissibility)
+    for V in cl.SPEEDS:
+        tr[dof, V] = sdof(F, 40.0, 0.3)
+    assert cl.hop_band(dof)(inputs(transmissibility=tr)).verdict == "does not hold"
+
+
+def test_bounce_band_and_second_peak_fail():
+    tr = dict(inputs().transmissibility)
+    for V in cl.SPEEDS:               # bounce at 4 Hz; second peak fixed at 8 Hz
+        tr["y", V] = sdof(F, 4.0, 0.3) + 0.1 * sdof(F, 8.0, 0.05)
+    d = inputs(transmissibility=tr)
+    assert cl.bounce_band(d).verdict == "does not hold"
+    assert cl.second_peak_moves(d).verdict == "does not hold"
+
+
+def test_acceleration_peak_fails_for_a_heavily_damped_bounce():
+    # with ζ = 0.5 the acceleration rises through the band: no local maximum
+    acc = (2 * np.pi * F) ** 2 * sdof(F, 1.7, 0.5)
+    r = cl.bounce_acceleration_peak(inputs(bounce_acceleration=acc))
+    assert r.verdict == "does not hold" and r.numbers["prominence_db"] < 1.0
+
+
+def test_force_claims_fail():
+    d0 = inputs()
+    off = dict(d0.force, spring=d0.force["chain"] * 1.2)
+    assert cl.spring_low_peaks(inputs(force=off)).verdict == "does not hold"
+    same = dict(d0.hf_force, spring=d0.hf_force["chain"])
+    assert cl.chain_only_hf_peaks(inputs(hf_force=same)).verdict == "does not hold"
+    far = dict(d0.hf_force, rod=d0.hf_force["chain"] * 1.2)
+    assert cl.n80_converged(inputs(hf_force=far)).verdict == "does not hold"
+    assert cl.n80_converged(inputs(hf_force=None)).verdict == "cannot be tested"
+    assert cl.dof_count(inputs(n_dof=330)).verdict == "does not hold"
+
+
+def test_psd_claims_fail():
+    d0 = inputs()
+    psd = dict(d0.psd)
+    psd["y_r", "good"] = psd["y_r", "average"] = sdof(FPSD, 13.0, 0.4) ** 2 / FPSD**2
+    assert cl.rear_psd_peak(inputs(psd=psd)).verdict == "does not hold"
+    psd = dict(d0.psd)
+    psd["theta", "average"] = psd["theta", "good"]
+    assert cl.average_above_good(inputs(psd=psd)).verdict == "does not hold"
+
+
+def test_table_and_csv(tmp_path):
+    rows = cl.evaluate_claims(inputs(transmissibility=_scale_speed("y_f", {30.0: 1.2})))
+    txt = cl.claims_table(rows)
+    assert "[does not hold] front unsprung" in txt and "12 holds, 1 does not hold" in txt
+    cl.write_claims_csv(tmp_path / "c.csv", rows)
+    lines = (tmp_path / "c.csv").read_text().splitlines()
+    assert lines[0] == "key,claim,source,quantity,value,verdict" and len(lines) == 17
+    with pytest.raises(ValueError, match="verdict"):
+        cl.ClaimResult("k", "maybe", "")
