@@ -97,7 +97,9 @@ def modulus(material: Any, f_hz: Any) -> np.ndarray:
     ----------
     material : object
         Anything with attributes ``E0``, ``E_alpha``, ``E_beta`` [Pa],
-        ``tau`` [s], ``alpha``, ``beta`` [-].
+        ``tau`` [s], ``alpha``, ``beta`` [-]; or, with ``law ==
+        "fractional_zener"``, ``E0``, ``E_inf`` [Pa], ``tau`` [s], ``alpha`` [-].
+        The oracle knows no temperature: give it the shifted ``tau``.
     f_hz : float or array_like
         Frequency [Hz]; ω = 2πf.
 
@@ -113,6 +115,12 @@ def modulus(material: Any, f_hz: Any) -> np.ndarray:
         # principal branch; np.angle(0j) == 0 and 0**order == 0 give 0 at ω = 0
         return np.abs(z) ** order * np.exp(1j * order * np.angle(z))
 
+    if getattr(material, "law", "two_fractional") == "fractional_zener":
+        # Standard linear solid with a fractional dashpot (MODEL.md section 11):
+        # E0 in parallel with a branch that relaxes from E_inf − E0 to zero.
+        zc = frac_power(float(material.alpha))
+        E = float(material.E0) + (float(material.E_inf) - float(material.E0)) * zc / (1.0 + zc)
+        return np.asarray(E, dtype=complex)
     E = (float(material.E0)
          + float(material.E_alpha) * frac_power(float(material.alpha))
          + float(material.E_beta) * frac_power(float(material.beta)))

@@ -61,8 +61,11 @@ def test_vehicle_rejects(veh, field, value, pattern):
     ("E0", 0.0, r"Material: E0 must be > 0 Pa"),
     ("E_alpha", -1.0, r"Material: E_alpha must be >= 0 Pa"),
     ("tau", 0.0, r"Material: tau must be > 0 s"),
-    ("alpha", 1.0, r"Material: alpha must be > 0 and < 1"),
-    ("beta", 0.0, r"Material: beta must be > 0 and < 1"),
+    ("alpha", 1.0 + 1e-12, r"Material: alpha must be > 0 and <= 1"),   # 1 is admitted
+    ("beta", 0.0, r"Material: beta must be > 0 and <= 1"),
+    ("C2", 0.0, r"Material: C2 must be > 0 K"),
+    ("law", "zener", r"Material: law must be one of"),
+    ("E_inf", 1e9, r"Material: E_inf is not a field of law 'two_fractional'"),
     ("rho", -1100.0, r"Material: rho must be > 0 kg/m\^3"),
 ])
 def test_material_rejects(veh, field, value, pattern):
@@ -106,7 +109,7 @@ def test_unrestrained_pitch(veh):
 def test_flatten_roundtrip(veh):
     names, x = flatten(veh)
     assert names == parameter_names(veh)
-    assert len(names) == len(set(names)) == 20 + 14 * 4
+    assert len(names) == len(set(names)) == 20 + 18 * 4   # 7 geometry, 10 material, T
     assert unflatten(veh, x) == veh
     i = names.index("mounts.rear_vertical.material.E0")
     x2 = x.copy()

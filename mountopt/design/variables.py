@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import difflib
 import math
-import re
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,8 +20,9 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import DesignError
+from mountopt.vehicle.params import match_paths
 
-__all__ = ["DesignError", "DesignVariable"]
+__all__ = ["DesignError", "DesignVariable", "match_paths"]
 
 TIES = ("equal", "shift", "scale")
 
@@ -134,12 +133,6 @@ class DesignVariable:
         if self.scale == "linear":
             return self.upper - self.lower
         return float(self.scale)
-
-
-def match_paths(pattern: str, names: Sequence[str]) -> list[str]:
-    rx = re.compile("^" + ".".join("[^.]+" if s == "*" else re.escape(s)
-                                   for s in pattern.split(".")) + "$")
-    return [n for n in names if rx.match(n)]
 
 
 @dataclass(frozen=True)

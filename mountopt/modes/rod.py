@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from mountopt.physics.elements import rod_2x2
-from mountopt.physics.material import complex_modulus
+from mountopt.physics.material import material_modulus
 from mountopt.physics.topology import MountData
 from mountopt.vehicle.params import Material, Mount
 
@@ -32,10 +32,10 @@ if TYPE_CHECKING:
     from mountopt.modes.system import ModalSystem, SystemBuilder
 
 
-def mount_modulus(mat: Material, omega: float) -> complex:
-    """E(ω) of ``mat`` at angular frequency ``omega`` [rad/s], as a Python complex [Pa]."""
-    re, im = complex_modulus(mat.E0, mat.E_alpha, mat.E_beta, mat.tau, mat.alpha, mat.beta,
-                             omega)
+def mount_modulus(mat: Material, omega: float, temperature: float | None = None) -> complex:
+    """E(ω, T) of ``mat`` at ``omega`` [rad/s] and ``temperature`` [K] (default its T_ref),
+    as a Python complex [Pa]; either law (MODEL.md sections 3, 11)."""
+    re, im = material_modulus(mat, omega, temperature)
     return complex(float(re), float(im))
 
 
@@ -75,7 +75,7 @@ def default_rod_modes(rods: Iterable[Mount], f_top: float) -> int:
     """
     n = 1
     for mt in rods:
-        E = mount_modulus(mt.material, 2 * math.pi * f_top)
+        E = mount_modulus(mt.material, 2 * math.pi * f_top, mt.temperature)
         f1 = math.sqrt(E.real / mt.material.rho) / (2 * mt.h)
         n = max(n, math.ceil(f_top / f1) + 1)
     return n
@@ -92,7 +92,7 @@ class RodRemainder:
         self.rods: list[dict[str, Any]] = []
         for name, mt in sys.rods.items():
             tP, tS = sys.ends[name]
-            E = mount_modulus(mt.material, omega)
+            E = mount_modulus(mt.material, omega, mt.temperature)
             nk = sys.mounts[name][1]
             npi2 = (math.pi * np.arange(1, nk + 1)) ** 2
             sign = np.where(np.arange(1, nk + 1) % 2 == 1, 1.0, -1.0)

@@ -57,6 +57,8 @@ class ModalSystem:
         Per mount, its stiffness per unit modulus [m] (K gets E_i(ω)·G_i).
     materials : dict of str to Material
         Per mount, its material.
+    temperatures : dict of str to float
+        Per mount, its operating temperature [K] (absent: the material's T_ref).
     internal : dict of str to numpy.ndarray
         Per mount, the indices of its internal DOFs: chain masses z_j, rod
         clamped-mode amplitudes η_n (``"<mount>.eta<n>"``), none for a spring.
@@ -78,6 +80,7 @@ class ModalSystem:
     mounts: dict[str, tuple[str, int]]
     rods: dict[str, Any] = field(default_factory=dict)
     ends: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    temperatures: dict[str, float] = field(default_factory=dict)
 
     @property
     def n(self) -> int:
@@ -92,7 +95,7 @@ class ModalSystem:
         """Complex stiffness K(ω) at angular frequency ``omega`` [rad/s]."""
         K = self.K_s.astype(complex)
         for name, G in self.G.items():
-            K = K + mount_modulus(self.materials[name], omega) * G
+            K = K + mount_modulus(self.materials[name], omega, self.temperatures.get(name)) * G
         return K.tocsr()
 
     def dynamic_stiffness(self, f_hz: float) -> np.ndarray:
@@ -256,7 +259,8 @@ def assemble_system(vehicle_or_model: Vehicle | PlanarModel, mount_model: Any = 
         ends[el.name] = (_dense(tP, n), _dense(tS, n))
     return ModalSystem(dofs=tuple(dofs), M=Mb.matrix(n), C=Cb.matrix(n), K_s=Ks.matrix(n),
                        G=G, materials=materials, internal=internal, mounts=mounts,
-                       rods=rods, ends=ends)
+                       rods=rods, ends=ends,
+                       temperatures={mt.name: mt.temperature for mt in vehicle.mounts})
 
 
 def _dense(t: dict[int, float], n: int) -> np.ndarray:

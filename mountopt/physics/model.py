@@ -29,7 +29,7 @@ from mountopt.errors import NonFiniteError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.linsolve import solve_symmetric
-from mountopt.physics.material import complex_modulus
+from mountopt.physics.material import mount_modulus
 from mountopt.physics.response import FrequencyResponse
 from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses
 from mountopt.vehicle.params import (
@@ -37,6 +37,7 @@ from mountopt.vehicle.params import (
     ParameterView,
     Vehicle,
     flatten,
+    match_paths,
     parameter_names,
     unflatten,
 )
@@ -72,8 +73,7 @@ def _add_element(K: list[list[cc.C]], g1: dict[int, Any], g2: dict[int, Any],
 def _mount_block(P: ParameterView, name: str, model: str, N: int,
                  omega: Any) -> tuple[cc.C, cc.C, cc.C]:
     pre = f"mounts.{name}."
-    mat = [P[pre + "material." + k] for k in ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta")]
-    E = complex_modulus(*mat, omega)
+    E = mount_modulus(P, name, omega)           # the mount's law, WLF-shifted to its temperature
     D, h, rho = P[pre + "D"], P[pre + "h"], P[pre + "material.rho"]
     return mount_2x2(model, math.pi / 4 * D * D, h, rho, E, omega, N)
 
@@ -314,9 +314,12 @@ class PlanarModel:
             vec = self.p0.copy()
             idx = {n: i for i, n in enumerate(self.parameter_names)}
             for k, v in params.items():
-                if k not in idx:
-                    raise KeyError(f"unknown parameter {k!r}; see PlanarModel.parameter_names")
-                vec[idx[k]] = check_parameter(k, v, "params")
+                hits = match_paths(k, self.parameter_names) if "*" in k else [k]
+                if not hits or hits[0] not in idx:
+                    raise KeyError(f"unknown parameter {k!r}; see PlanarModel.parameter_names"
+                                   " ('*' matches one name segment)")
+                for n in hits:
+                    vec[idx[n]] = check_parameter(n, v, "params")
         else:
             vec = check_parameters(self.parameter_names, params, "params")
         try:                                # the checks across fields (b < p, load path)
@@ -409,10 +412,8 @@ class PlanarModel:
         qS = o["qS_re"][k] + 1j * o["qS_im"][k]
         pv = ParameterView(self.parameter_names, self.parameters(params))
         pre = f"mounts.{mount}."
-        mat = [pv[pre + "material." + s] for s in ("E0", "E_alpha", "E_beta", "tau",
-                                                   "alpha", "beta")]
         omega = 2 * np.pi * f
-        E = complex_modulus(*mat, omega)
+        E = mount_modulus(pv, mount, omega)
         D, h, rho = pv[pre + "D"], pv[pre + "h"], pv[pre + "material.rho"]
         A = np.pi / 4 * D * D
         z = [chain_profile(A, h, rho, E, omega, N, (qP.real, qP.imag), (qS.real, qS.imag), j)

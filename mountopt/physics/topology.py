@@ -32,7 +32,8 @@ from typing import Any
 import casadi as ca
 
 from mountopt.physics import complex_pairs as cc
-from mountopt.physics.material import complex_modulus
+from mountopt.physics.material import law_modulus, wlf_shift
+from mountopt.vehicle.params import LAW_FIELDS, material_law
 
 __all__ = ["DOFS", "DOF_INDEX", "POWERTRAIN_DOFS", "ELEMENT_KINDS", "MountData", "Element",
            "masses", "mount_data", "mount_element", "elements", "projection"]
@@ -76,8 +77,12 @@ class MountData:
     rho : float or casadi
         Density [kg/m³].
     law : tuple
-        The material parameters (E0, E_alpha, E_beta, tau, alpha, beta) of
-        :func:`mountopt.physics.material.complex_modulus`.
+        The material parameters of its law, E0 first (:data:`LAW_FIELDS`):
+        (E0, E_alpha, E_beta, tau, alpha, beta) or (E0, E_inf, tau, alpha).
+    law_name : str
+        ``"two_fractional"`` or ``"fractional_zener"``.
+    shift : float or casadi
+        WLF shift factor a_T at the mount's temperature (1 at T_ref).
     """
 
     name: str
@@ -89,6 +94,8 @@ class MountData:
     h: Any
     rho: Any
     law: tuple[Any, ...]
+    law_name: str = "two_fractional"
+    shift: Any = 1.0
 
     @property
     def mass(self) -> Any:
@@ -96,8 +103,9 @@ class MountData:
         return self.rho * self.A * self.h
 
     def modulus(self, omega: Any) -> cc.C:
-        """E(ω) as an (re, im) pair [Pa] (MODEL.md section 3)."""
-        return complex_modulus(*self.law, omega)
+        """E(ω, T) = E_law(a_T·ω) as an (re, im) pair [Pa] (MODEL.md sections 3, 11)."""
+        values = dict(zip(LAW_FIELDS[self.law_name], self.law))
+        return law_modulus(self.law_name, values, self.shift * omega)
 
     def axial_stiffness(self, E: Any) -> Any:
         """A·E/h [N/m] for a modulus E (real, e.g. E0 or Re E(ω)) [Pa]."""
@@ -155,11 +163,14 @@ def mount_data(P: Any, name: str) -> MountData:
     pre = f"mounts.{name}."
     ang = P[pre + "angle"]
     D = P[pre + "D"]
+    law = material_law(P.names, name)
+    mat = pre + "material."
+    shift = wlf_shift(P[pre + "temperature"], P[mat + "T_ref"], P[mat + "C1"], P[mat + "C2"])
     return MountData(name=name, ex=ca.cos(ang), ey=ca.sin(ang),
                      on_powertrain=(P[pre + "on_powertrain.x"], P[pre + "on_powertrain.y"]),
                      on_frame=(P[pre + "on_frame.x"], P[pre + "on_frame.y"]),
                      A=math.pi / 4 * D * D, h=P[pre + "h"], rho=P[pre + "material.rho"],
-                     law=tuple(P[pre + "material." + k] for k in MATERIAL_LAW))
+                     law=tuple(P[mat + k] for k in LAW_FIELDS[law]), law_name=law, shift=shift)
 
 
 def mount_element(P: Any, name: str) -> Element:

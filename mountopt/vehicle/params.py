@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -37,6 +38,14 @@ __all__ = [
     "parameter_names",
     "ParameterView",
     "NumericParameters",
+    "LAWS",
+    "LAW_FIELDS",
+    "PRESET_WLF",
+    "material_fields",
+    "material_law",
+    "mount_fields",
+    "check_temperature",
+    "match_paths",
 ]
 
 
@@ -74,35 +83,123 @@ def _as_point(owner: str, name: str, value: Any) -> Point:
         raise ParameterError(f"{owner}: {name}: {err}") from None
 
 
+LAWS = ("two_fractional", "fractional_zener")
+"""The modulus laws of a Material (MODEL.md sections 3 and 11)."""
+LAW_FIELDS: dict[str, tuple[str, ...]] = {
+    "two_fractional": ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta"),
+    "fractional_zener": ("E0", "E_inf", "tau", "alpha"),
+}
+"""The numeric fields of each law, in the order of the flat vector."""
+_COMMON_MATERIAL_FIELDS = ("rho", "T_ref", "C1", "C2")
+_OPTIONAL_LAW_FIELDS = ("E_alpha", "E_beta", "beta", "E_inf")
+
+PRESET_WLF = {"T_ref": 296.15, "C1": 6.2, "C2": 145.0}
+"""ASSUMED WLF constants (MODEL.md section 11): T_ref = 23 °C [K], C1 [-], C2 [K].
+
+The universal WLF constants (8.86, 101.6 K at T_g + 50 K) moved to 23 °C for a
+natural rubber with T_g ≈ −70 °C. Not measured; fit your compound's DMA data
+(:func:`mountopt.material.fit`) to replace them."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class Material:
-    """Two-fractional-element complex modulus E(ω) = E0 + Eα(iωτ)^α + Eβ(iωτ)^β.
+    """The mount elastomer: a complex-modulus law, its WLF temperature shift and density.
+
+    ``law = "two_fractional"`` (the paper's, the default):
+    E(ω) = E0 + Eα(iωτ)^α + Eβ(iωτ)^β, fields E0, E_alpha, E_beta, tau, alpha, beta.
+    ``law = "fractional_zener"``: E(ω) = (E0 + E_inf(iωτ)^α)/(1 + (iωτ)^α),
+    fields E0, E_inf, tau, alpha (E_alpha, E_beta, beta must be left None).
+    At a temperature T the law is evaluated at a_T·ω (WLF, MODEL.md section 11);
+    the static modulus (ω → 0) is E0 for both laws at every temperature.
+
+    The law is a structural choice, like the number of mounts: the flat
+    parameter vector (:func:`flatten`) holds only the fields of each
+    material's own law, so every entry acts on the model.
 
     Attributes
     ----------
     E0 : float
         Equilibrium (static) modulus [Pa], > 0.
-    E_alpha, E_beta : float
-        Non-equilibrium moduli of the two fractional elements [Pa], >= 0.
+    E_alpha, E_beta : float or None
+        Non-equilibrium moduli of the two fractional elements [Pa], >= 0 (two_fractional).
     tau : float
-        Relaxation time [s], > 0.
-    alpha, beta : float
-        Fractional orders, in (0, 1).
+        Relaxation time at T_ref [s], > 0.
+    alpha : float
+        Fractional order, in (0, 1].
+    beta : float or None
+        Second fractional order, in (0, 1] (two_fractional; beta = 1 with
+        E_alpha = 0 is a Kelvin–Voigt solid).
     rho : float
         Density [kg/m^3], > 0.
+    law : {"two_fractional", "fractional_zener"}
+    E_inf : float or None
+        Glassy modulus [Pa], > E0 (fractional_zener).
+    T_ref : float
+        Reference temperature of the law [K] (default 296.15 K = 23 °C, assumed).
+    C1 : float
+        WLF constant [-], >= 0 (default 6.2, assumed).
+    C2 : float
+        WLF constant [K], > 0 (default 145 K, assumed).
     """
 
     E0: float
-    E_alpha: float
-    E_beta: float
+    E_alpha: float | None = None
+    E_beta: float | None = None
     tau: float
     alpha: float
-    beta: float
+    beta: float | None = None
     rho: float
+    law: str = "two_fractional"
+    E_inf: float | None = None
+    T_ref: float = PRESET_WLF["T_ref"]
+    C1: float = PRESET_WLF["C1"]
+    C2: float = PRESET_WLF["C2"]
 
     def __post_init__(self) -> None:
-        for name in ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta", "rho"):
+        if self.law not in LAWS:
+            raise ParameterError(f"Material: law must be one of {LAWS}; got {self.law!r}.")
+        used = LAW_FIELDS[self.law]
+        for name in _OPTIONAL_LAW_FIELDS:
+            given = getattr(self, name) is not None
+            if name in used and not given:
+                raise ParameterError(f"Material: {name} is required by law {self.law!r} "
+                                     f"(fields {list(used)}); got None.")
+            if name not in used and given:
+                raise ParameterError(f"Material: {name} is not a field of law {self.law!r} "
+                                     f"(fields {list(used)}); got {getattr(self, name)!r}. "
+                                     "Leave it None.")
+        for name in (*used, *_COMMON_MATERIAL_FIELDS):
             object.__setattr__(self, name, check_field("Material", name, getattr(self, name)))
+        if self.law == "fractional_zener" and not self.E_inf > self.E0:
+            raise ParameterError(f"Material: E_inf must be > E0 = {self.E0:g} Pa (a passive "
+                                 f"Zener solid stiffens with frequency); got {self.E_inf!r} Pa.")
+
+    @property
+    def fields(self) -> tuple[str, ...]:
+        """Names of this material's numeric fields, in the order of the flat vector."""
+        return material_fields(self.law)
+
+
+def material_fields(law: str) -> tuple[str, ...]:
+    """The flat-vector fields of a material of law ``law``."""
+    return (*LAW_FIELDS[law], *_COMMON_MATERIAL_FIELDS)
+
+
+def material_law(names: Sequence[str], mount: str) -> str:
+    """The law of mount ``mount``'s material, read from flat parameter ``names``."""
+    return ("fractional_zener" if f"mounts.{mount}.material.E_inf" in names
+            else "two_fractional")
+
+
+def check_temperature(material: Material, temperature: Any, owner: str = "Mount") -> float:
+    """``temperature`` [K], checked to be above the WLF pole T_ref − C2 of ``material``."""
+    T = check_field("Mount", "temperature", temperature, owner)
+    lim = material.T_ref - material.C2
+    if not T > lim:
+        raise ParameterError(f"{owner}: temperature must be > T_ref − C2 = {lim:g} K (the pole "
+                             f"of the WLF shift, T_ref = {material.T_ref:g} K, C2 = "
+                             f"{material.C2:g} K); got {T!r} K.")
+    return T
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -126,6 +223,10 @@ class Mount:
         Height (length along e) of the cylinder [m], > 0.
     material : Material
         Its complex modulus and density.
+    temperature : float, optional
+        Operating temperature of the elastomer [K], > T_ref − C2 of its
+        material; default the material's T_ref (a_T = 1, no shift). Static
+        sag does not depend on it (E at ω → 0 is E0 for both laws).
     """
 
     name: str
@@ -135,6 +236,7 @@ class Mount:
     D: float
     h: float
     material: Material
+    temperature: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -149,6 +251,8 @@ class Mount:
         object.__setattr__(self, "h", check_field("Mount", "h", self.h, o))
         if not isinstance(self.material, Material):
             raise ParameterError(f"{o}: material must be a Material; got {self.material!r}.")
+        T = self.material.T_ref if self.temperature is None else self.temperature
+        object.__setattr__(self, "temperature", check_temperature(self.material, T, o))
 
     @property
     def area(self) -> float:
@@ -291,17 +395,36 @@ class Vehicle:
 
 # --------------------------------------------------------------------------- flatten
 
-_MATERIAL_FIELDS = ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta", "rho")
-_MOUNT_FIELDS = ("angle", "on_powertrain.x", "on_powertrain.y", "on_frame.x",
-                 "on_frame.y", "D", "h") + tuple(f"material.{f}" for f in _MATERIAL_FIELDS)
+_GEOMETRY_FIELDS = ("angle", "on_powertrain.x", "on_powertrain.y", "on_frame.x",
+                    "on_frame.y", "D", "h")
+
+
+def mount_fields(mount: Mount) -> tuple[str, ...]:
+    """The flat-vector fields of ``mount`` (relative to ``"mounts.<name>."``), in order.
+
+    Geometry, then the fields of its material's law (:func:`material_fields`),
+    then the operating temperature.
+    """
+    return (*_GEOMETRY_FIELDS, *(f"material.{f}" for f in mount.material.fields),
+            "temperature")
 
 
 def parameter_names(vehicle: Vehicle) -> list[str]:
     """Names of the flat parameter vector of ``vehicle``, in order."""
     names = list(_VEHICLE_SCALARS)
     for mt in vehicle.mounts:
-        names += [f"mounts.{mt.name}.{f}" for f in _MOUNT_FIELDS]
+        names += [f"mounts.{mt.name}.{f}" for f in mount_fields(mt)]
     return names
+
+
+def match_paths(pattern: str, names: Sequence[str]) -> list[str]:
+    """The ``names`` matched by ``pattern``, where ``*`` matches one dotted segment.
+
+    ``match_paths("mounts.*.temperature", names)`` gives every mount's temperature.
+    """
+    rx = re.compile("^" + ".".join("[^.]+" if s == "*" else re.escape(s)
+                                   for s in pattern.split(".")) + "$")
+    return [n for n in names if rx.match(n)]
 
 
 def _get(obj: Any, dotted: str) -> float:
@@ -315,7 +438,7 @@ def flatten(vehicle: Vehicle) -> tuple[list[str], np.ndarray]:
     names = parameter_names(vehicle)
     values = [getattr(vehicle, n) for n in _VEHICLE_SCALARS]
     for mt in vehicle.mounts:
-        values += [_get(mt, f) for f in _MOUNT_FIELDS]
+        values += [_get(mt, f) for f in mount_fields(mt)]
     return names, np.asarray(values, dtype=float)
 
 
@@ -343,10 +466,11 @@ def unflatten(template: Vehicle, values: Any) -> Vehicle:
     val = dict(zip(names, vec.tolist()))
     mounts = []
     for mt in template.mounts:
-        g = {f: val[f"mounts.{mt.name}.{f}"] for f in _MOUNT_FIELDS}
-        mat = Material(**{f: g[f"material.{f}"] for f in _MATERIAL_FIELDS})
+        g = {f: val[f"mounts.{mt.name}.{f}"] for f in mount_fields(mt)}
+        mat = dataclasses.replace(mt.material,
+                                  **{f: g[f"material.{f}"] for f in mt.material.fields})
         mounts.append(dataclasses.replace(
-            mt, angle=g["angle"], D=g["D"], h=g["h"], material=mat,
+            mt, angle=g["angle"], D=g["D"], h=g["h"], material=mat, temperature=g["temperature"],
             on_powertrain=Point(x=g["on_powertrain.x"], y=g["on_powertrain.y"]),
             on_frame=Point(x=g["on_frame.x"], y=g["on_frame.y"])))
     return dataclasses.replace(template, mounts=tuple(mounts),

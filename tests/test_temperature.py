@@ -1,0 +1,191 @@
+"""Temperature (WLF shift) and the fractional Zener law (MODEL.md sections 3 and 11).
+
+References: the WLF formula by hand; the identity E(ω, T) = E_law(a_T·ω), i.e. the
+model at T equals the model at T_ref with τ replaced by a_T·τ, checked against the
+independent oracle (tests/oracle.py) given the shifted τ; closed forms of the
+laws at their limits; passivity (Re E > 0, Im E >= 0).
+"""
+
+import dataclasses
+import math
+
+import casadi as ca
+import numpy as np
+import oracle
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mountopt import ParameterError, paper_2025
+from mountopt.physics import PlanarModel
+from mountopt.physics.material import (
+    complex_modulus,
+    material_modulus,
+    wlf_shift,
+    zener_modulus,
+)
+from mountopt.vehicle.params import Material, flatten, unflatten
+
+T_REF, C1, C2 = 296.15, 6.2, 145.0
+
+
+def zener(E0=5.5e6, E_inf=400e6, tau=2e-7, alpha=0.45, **kw):
+    return Material(law="fractional_zener", E0=E0, E_inf=E_inf, tau=tau, alpha=alpha,
+                    rho=1100.0, **kw)
+
+
+def with_materials(veh, material=None, temperature=None, tau_factor=1.0):
+    """The vehicle with every mount's material replaced / τ scaled / temperature set."""
+    mounts = []
+    for mt in veh.mounts:
+        mat = material or mt.material
+        mat = dataclasses.replace(mat, tau=mat.tau * tau_factor)
+        mounts.append(dataclasses.replace(mt, material=mat, temperature=temperature))
+    return dataclasses.replace(veh, mounts=tuple(mounts))
+
+
+# --------------------------------------------------------------------------- WLF
+
+def test_wlf_is_one_at_reference_exactly():
+    assert wlf_shift(T_REF, T_REF, C1, C2) == 1.0
+    T = ca.SX.sym("T")
+    f = ca.Function("a", [T], [wlf_shift(T, T_REF, C1, C2)])
+    assert float(f(T_REF)) == 1.0
+
+
+@pytest.mark.parametrize("T_c,log10_aT", [
+    (-20.0, 6.2 * 43.0 / 102.0),         # 2.6137...: a_T ≈ 411 (MODEL.md: ≈ 400)
+    (60.0, -6.2 * 37.0 / 182.0),         # −1.2604...: a_T ≈ 0.055 (MODEL.md: ≈ 0.05)
+    (0.0, 6.2 * 23.0 / 122.0),
+])
+def test_wlf_hand_values(T_c, log10_aT):
+    aT = wlf_shift(273.15 + T_c, T_REF, C1, C2)
+    assert math.log10(aT) == pytest.approx(log10_aT, rel=1e-12)
+
+
+def test_temperature_at_or_below_the_pole_is_an_error():
+    veh = paper_2025()
+    mt = veh.mounts[0]
+    with pytest.raises(ParameterError, match=r"temperature must be > T_ref − C2 = 151.15 K"):
+        dataclasses.replace(mt, temperature=T_REF - C2)
+    with pytest.raises(ParameterError, match="pole of the WLF shift"):
+        wlf_shift(100.0, T_REF, C1, C2)
+    model = PlanarModel(veh, "spring")
+    with pytest.raises(ParameterError, match=r"front_vertical.*temperature must be > T_ref"):
+        model.parameters({"mounts.*.temperature": 150.0})
+
+
+def test_params_wildcard_sets_every_mount_temperature():
+    veh = paper_2025()
+    model = PlanarModel(veh, "spring")
+    p = model.parameters({"mounts.*.temperature": 253.15})
+    names = model.parameter_names
+    temps = [p[names.index(f"mounts.{n}.temperature")] for n in veh.mount_names]
+    assert temps == [253.15] * 4
+    v = unflatten(veh, p)
+    assert all(mt.temperature == 253.15 for mt in v.mounts)
+    with pytest.raises(KeyError, match="unknown parameter"):
+        model.parameters({"mounts.*.temprature": 253.15})
+
+
+# --------------------------------------------------------------------------- the identity
+
+@pytest.mark.parametrize("law", ["two_fractional", "fractional_zener"])
+@pytest.mark.parametrize("T_c", [-20.0, 60.0])
+def test_model_at_T_is_model_with_shifted_tau_against_oracle(law, T_c):
+    base = paper_2025()
+    mat = None if law == "two_fractional" else zener()
+    T = 273.15 + T_c
+    aT = wlf_shift(T, T_REF, C1, C2)
+    hot = with_materials(base, mat, temperature=T)
+    shifted = with_materials(base, mat, tau_factor=aT)       # at T_ref, τ → a_T·τ
+    f = np.logspace(0, np.log10(5000.0), 17)
+    for mm, N in (("chain", 6), ("rod", 0)):
+        model = PlanarModel(hot, mm, N)
+        fr = model.frequency_response(f, 20.0, "powertrain_fy")
+        o = oracle.response(shifted, f, 20.0, "powertrain_fy", mm, N)
+        ref = sum(np.abs(v) for v in o["mount_force"].values())
+        assert np.max(np.abs(fr.transmitted_force - o["F_T"]).max(axis=1) / ref) < 1e-9
+        # the same built model, temperature given at run time (no rebuild)
+        cold = PlanarModel(with_materials(base, mat), mm, N)
+        fr2 = cold.frequency_response(f, 20.0, "powertrain_fy",
+                                      params={"mounts.*.temperature": T})
+        assert np.allclose(fr2.transmitted_force, fr.transmitted_force, rtol=1e-12, atol=0)
+
+
+def test_reference_temperature_reproduces_the_numbers_exactly():
+    veh = paper_2025()
+    model = PlanarModel(veh, "chain", 10)
+    f = np.array([3.0, 150.0, 2500.0])
+    a = model.frequency_response(f, 20.0, "road").transmitted_force
+    b = model.frequency_response(f, 20.0, "road",
+                                 params={"mounts.*.temperature": T_REF}).transmitted_force
+    assert np.array_equal(a, b)
+    m = veh.mounts[0].material
+    w = 2 * np.pi * f
+    assert np.array_equal(np.array(material_modulus(m, w, T_REF)),
+                          np.array(complex_modulus(m.E0, m.E_alpha, m.E_beta, m.tau,
+                                                   m.alpha, m.beta, w)))
+
+
+# --------------------------------------------------------------------------- laws
+
+def test_zener_limits_and_oracle():
+    m = zener()
+    lo = complex(*material_modulus(m, 1e-20))      # (ωτ)^α ≈ 1e-12
+    hi = complex(*material_modulus(m, 1e40))
+    assert lo.real == pytest.approx(m.E0, rel=1e-6) and abs(lo.imag) < 1e-5 * m.E0
+    assert hi.real == pytest.approx(m.E_inf, rel=1e-6) and abs(hi.imag) < 1e-5 * m.E_inf
+    f = np.logspace(-2, 6, 40)
+    re, im = material_modulus(m, 2 * np.pi * f)
+    assert np.allclose(re + 1j * im, oracle.modulus(m, f), rtol=1e-13)
+
+
+def test_zener_with_alpha_one_is_the_standard_linear_solid():
+    E0, Ei, tau = 2e6, 50e6, 1e-4
+    w = np.logspace(1, 6, 9)
+    re, im = zener_modulus(E0, Ei, tau, 1.0, w)
+    z = 1j * w * tau
+    assert np.allclose(re + 1j * im, (E0 + Ei * z) / (1 + z), rtol=1e-12)
+
+
+def test_two_fractional_with_orders_one_is_kelvin_voigt():
+    E0, Eb, tau = 3e6, 40e6, 1e-6
+    w = np.logspace(0, 5, 7)
+    m = Material(E0=E0, E_alpha=0.0, E_beta=Eb, tau=tau, alpha=0.5, beta=1.0, rho=1000.0)
+    re, im = material_modulus(m, w)
+    # spring E0 and a viscous dashpot of coefficient Eβ·τ: E = E0 + i·ω·Eβ·τ
+    assert np.allclose(re, E0, rtol=1e-12) and np.allclose(im, w * Eb * tau, rtol=1e-12)
+    re, im = complex_modulus(E0, 7e6, 0.0, tau, 1.0, 0.3, w)
+    assert np.allclose(re, E0, rtol=1e-12) and np.allclose(im, 7e6 * w * tau, rtol=1e-12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(E0=st.floats(1e4, 1e9), ratio=st.floats(1.0 + 1e-6, 100.0), tau=st.floats(1e-12, 1e3),
+       alpha=st.floats(1e-3, 1.0), Ea=st.floats(0.0, 1e9), Eb=st.floats(0.0, 1e9),
+       beta=st.floats(1e-3, 1.0), logw=st.floats(-6.0, 9.0), T=st.floats(160.0, 420.0))
+def test_both_laws_are_passive(E0, ratio, tau, alpha, Ea, Eb, beta, logw, T):
+    w = 10.0 ** logw
+    for m in (zener(E0=E0, E_inf=E0 * ratio, tau=tau, alpha=alpha),
+              Material(E0=E0, E_alpha=Ea, E_beta=Eb, tau=tau, alpha=alpha, beta=beta,
+                       rho=1000.0)):
+        re, im = material_modulus(m, w, T)
+        assert re > 0 and im >= 0
+
+
+def test_zener_validation():
+    with pytest.raises(ParameterError, match=r"E_inf must be > E0"):
+        zener(E_inf=1e6)
+    with pytest.raises(ParameterError, match=r"E_beta is not a field of law 'fractional_zener'"):
+        zener(E_beta=1e6)
+    with pytest.raises(ParameterError, match=r"E_inf is required by law 'fractional_zener'"):
+        Material(law="fractional_zener", E0=1e6, tau=1e-6, alpha=0.5, rho=1000.0)
+
+
+def test_zener_flat_vector_holds_only_its_fields():
+    veh = with_materials(paper_2025(), zener())
+    names, x = flatten(veh)
+    fv = [n for n in names if n.startswith("mounts.front_vertical.material.")]
+    assert [n.rsplit(".", 1)[1] for n in fv] == ["E0", "E_inf", "tau", "alpha", "rho",
+                                                 "T_ref", "C1", "C2"]
+    assert unflatten(veh, x) == veh
