@@ -26,7 +26,7 @@ from collections.abc import Sequence
 from mountopt.design import (
     DesignProblem,
     DesignVariable,
-    ModeBounds,
+    MountSystemModeBounds,
     at_least,
     at_most,
     not_worse_than,
@@ -63,7 +63,7 @@ def engineering_constraints() -> list:
     spacing = ParameterCombination({"mounts.front_vertical.on_powertrain.x": 1.0,
                                     "mounts.rear_vertical.on_powertrain.x": -1.0},
                                    name="vertical_mount_spacing", unit="m")
-    return [at_most(StaticSag(), 5 * mm), ModeBounds(f_min=5.0, f_max=14.0),
+    return [at_most(StaticSag(), 5 * mm), MountSystemModeBounds(f_min=5.0, f_max=14.0),
             at_most(MountMass(), 0.5), at_least(spacing, 0.5)]
 
 

@@ -20,7 +20,7 @@ from mountopt import paper_2025
 from mountopt.design import (
     DesignProblem,
     DesignVariable,
-    ModeBounds,
+    MountSystemModeBounds,
     at_most,
     not_worse_than,
     solve,
@@ -46,7 +46,7 @@ def small_problem(**kw) -> DesignProblem:
         variables=[DesignVariable("mounts.*.material.E0", 2e6, 15e6, name="E0"),
                    DesignVariable.position("front_vertical", "x", 0.25, 0.4)],
         objective=PeakForce(n_frequencies=20),
-        constraints=[at_most(StaticSag(), 5e-3), ModeBounds(f_min=5.0, f_max=14.0),
+        constraints=[at_most(StaticSag(), 5e-3), MountSystemModeBounds(f_min=5.0, f_max=14.0),
                      not_worse_than(RideComfort(n_frequencies=32), 0.05)],
         mount_model="spring", n_elements=0, name="small")
     args.update(kw)

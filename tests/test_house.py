@@ -18,7 +18,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "mountopt"
 
 LAYERS = ["errors", "version", "plotting", "vehicle", "physics", "modes", "metrics", "design",
-          "analysis", "io", "studies", "cli"]
+          "analysis", "io", "studies", "explore", "cli"]
 """Lowest first; ``mountopt/__init__.py`` (lazy, by importlib) sits above them all."""
 
 

@@ -14,7 +14,7 @@ import scipy.linalg
 import scipy.optimize
 
 from mountopt import Material, Mount, Point, comfort, paper_2025, road
-from mountopt.design import Constraint, ModeBounds, not_worse_than
+from mountopt.design import Constraint, MountSystemModeBounds, not_worse_than
 from mountopt.errors import ParameterError
 from mountopt.metrics import (
     GraphContext,
@@ -177,7 +177,7 @@ def test_mode_bound_formulations_switch_exactly_at_the_mode_frequency(preset, mo
         # factor form B − L Lᵀ = 0: solvable 1e-4 inside the bound, not 1e-4 outside
         for rel, solvable in ((-1e-4, True), (1e-4, False)):
             fb_ = fb * (1 + rel) if side == "min" else fb * (1 - rel)
-            mb = ModeBounds(modulus=modulus, **({"f_min": fb_} if side == "min"
+            mb = MountSystemModeBounds(modulus=modulus, **({"f_min": fb_} if side == "min"
                                                 else {"f_max": fb_}))
             res = scipy.optimize.least_squares(
                 lambda L, mb=mb: mb.numeric_rows(model, model.p0, 0.0, None, L),
@@ -190,11 +190,11 @@ def test_mode_bound_formulations_switch_exactly_at_the_mode_frequency(preset, mo
 
 def test_mode_bounds_validation():
     with pytest.raises(ParameterError, match="f_min"):
-        ModeBounds()
+        MountSystemModeBounds()
     with pytest.raises(ParameterError, match="must be < f_max"):
-        ModeBounds(f_min=10.0, f_max=5.0)
+        MountSystemModeBounds(f_min=10.0, f_max=5.0)
     with pytest.raises(ParameterError, match="modulus"):
-        ModeBounds(f_min=5.0, modulus="dynamic")
+        MountSystemModeBounds(f_min=5.0, modulus="dynamic")
 
 
 # ------------------------------------------------------------------ mass, packaging

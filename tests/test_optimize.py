@@ -15,7 +15,7 @@ from mountopt import Material, Mount, Point, paper_2025
 from mountopt.design import (
     DesignProblem,
     DesignVariable,
-    ModeBounds,
+    MountSystemModeBounds,
     at_most,
     kkt_check,
     not_worse_than,
@@ -115,7 +115,7 @@ def test_nlp_gradients_agree_with_finite_differences_of_the_numeric_twin(preset)
          DV.position("front_vertical", "x", 0.25, 0.40),
          DV.position("rear_horizontal", "y", -0.105, -0.005)],
         [(1.0, PeakForce(n_frequencies=12)), (0.5, RideComfort(n_frequencies=24))],
-        [at_most(StaticSag(), 5e-3), ModeBounds(5.0, 14.0), at_most(MountMass(), 0.5),
+        [at_most(StaticSag(), 5e-3), MountSystemModeBounds(5.0, 14.0), at_most(MountMass(), 0.5),
          not_worse_than(PeakForce(band=(1e3, 2e3), n_frequencies=10,
                                   excitation="powertrain_moment"), 0.1)],
         n_elements=16)
@@ -176,7 +176,8 @@ def test_mode_bounds_meeting_at_one_frequency_are_solved_exactly():
     f_min = 9.0
     prob = DesignProblem(v, [DV("mounts.fv.D", 0.01, 0.2, ties=("mounts.rv.D",), name="Dv"),
                              DV("mounts.fh.D", 0.01, 0.2, ties=("mounts.rh.D",), name="Dh")],
-                         MountMass(), [ModeBounds(f_min=f_min, modulus="static")], n_elements=2)
+                         MountMass(), [MountSystemModeBounds(f_min=f_min, modulus="static")],
+                         n_elements=2)
     r = solve(prob, quiet=True)
     w2 = (2 * math.pi * f_min) ** 2
     kv, kh = v.I_p * w2 / (2 * 0.2**2), v.m_p * w2 / 2     # pitch binds: a² < I_p/m_p
@@ -187,7 +188,7 @@ def test_mode_bounds_meeting_at_one_frequency_are_solved_exactly():
     f = mode_frequencies(PlanarModel(r.vehicle, n_elements=2),
                          PlanarModel(r.vehicle, n_elements=2).p0)
     assert f[:2] == pytest.approx([f_min, f_min], rel=1e-6)
-    assert [a.name for a in r.active_constraints] == ["powertrain_modes.lowest"]
+    assert [a.name for a in r.active_constraints] == ["mount_system_modes.lowest"]
     assert kkt_check(r).ok
 
 

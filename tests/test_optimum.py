@@ -232,7 +232,7 @@ def test_weighted_sum_and_mode_bound_sensitivities():
     baselines m0, s0 move with it): the objective-scale chain must cancel the direct
     terms. Mode bounds: m* ∝ f_min² (elasticity 2), split between the pitch (I_p) and
     fore-aft (m_p) mounts by their mass shares; an inactive f_max has none."""
-    from test_optimize import ModeBounds, decoupled
+    from test_optimize import MountSystemModeBounds, decoupled
     prob = DesignProblem(paper_2025(), [DV("mounts.*.D", 0.02, 0.08, name="D")],
                          [(1.0, MountMass()), (3.0, StaticSag())], n_elements=2)
     r = solve(prob, quiet=True, options={"tol": 1e-12})
@@ -242,14 +242,15 @@ def test_weighted_sum_and_mode_bound_sensitivities():
     prob = DesignProblem(decoupled(a=0.2),
                          [DV("mounts.fv.D", 0.01, 0.2, ties=("mounts.rv.D",), name="Dv"),
                           DV("mounts.fh.D", 0.01, 0.2, ties=("mounts.rh.D",), name="Dh")],
-                         MountMass(), [ModeBounds(f_min=9.0, f_max=40.0, modulus="static")],
+                         MountMass(),
+                         [MountSystemModeBounds(f_min=9.0, f_max=40.0, modulus="static")],
                          n_elements=2)
     r = solve(prob, quiet=True, options={"tol": 1e-12})
     S = optimum_sensitivity(r, parameters=["I_p", "m_p"])
-    assert S.elasticity_of("powertrain_modes.f_min") == pytest.approx(2.0, rel=1e-7)
+    assert S.elasticity_of("mount_system_modes.f_min") == pytest.approx(2.0, rel=1e-7)
     assert S.elasticity_of("I_p") + S.elasticity_of("m_p") == pytest.approx(1.0, rel=1e-7)
-    assert abs(S.elasticity_of("powertrain_modes.f_max")) < 1e-12
-    chk = S.check_resolve(["powertrain_modes.f_min", "I_p"])      # f_min: a rebuilt problem
+    assert abs(S.elasticity_of("mount_system_modes.f_max")) < 1e-12
+    chk = S.check_resolve(["mount_system_modes.f_min", "I_p"])      # f_min: a rebuilt problem
     assert chk.success.all() and chk.max_rel_error < 1e-6
-    with pytest.raises(DesignError, match="ModeBounds"):
-        solve(prob, limits={"powertrain_modes": 10.0}, quiet=True)
+    with pytest.raises(DesignError, match="MountSystemModeBounds"):
+        solve(prob, limits={"mount_system_modes": 10.0}, quiet=True)

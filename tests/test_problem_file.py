@@ -16,7 +16,7 @@ from mountopt.design import (
     Constraint,
     DesignProblem,
     DesignVariable,
-    ModeBounds,
+    MountSystemModeBounds,
     at_least,
     at_most,
     not_worse_than,
@@ -77,7 +77,7 @@ metric = "StaticSag"
 upper = "5 mm"
 
 [[constraints]]
-type = "ModeBounds"
+type = "MountSystemModeBounds"
 f_min = "5 Hz"
 f_max = "14 Hz"
 
@@ -99,7 +99,7 @@ def small_python_problem() -> DesignProblem:
         [DesignVariable("mounts.*.material.E0", 2e6, 15e6, name="E0"),
          DesignVariable.position("front_vertical", "x", 0.25, 0.4)],
         PeakForce(band=(1000.0, 5000.0), n_frequencies=20),
-        [at_most(StaticSag(), 5e-3), ModeBounds(f_min=5.0, f_max=14.0),
+        [at_most(StaticSag(), 5e-3), MountSystemModeBounds(f_min=5.0, f_max=14.0),
          not_worse_than(RideComfort(road="average", speeds=20.0, n_frequencies=32), 0.05)],
         mount_model="spring", n_elements=0, name="small")
 
@@ -192,7 +192,7 @@ def rich_problem() -> tuple[DesignProblem, dict]:
          Constraint(comfort, lower=0.5, upper=1.5, relative=True),
          Constraint(StaticSag(), lower=1e-3, upper=6e-3),
          not_worse_than(PeakForce(n_frequencies=10), 0.25),
-         ModeBounds(f_min=4.5, modulus="static", name="modes")],
+         MountSystemModeBounds(f_min=4.5, modulus="static", name="modes")],
         mount_model={"front_vertical": "chain", "rear_vertical": "rod",
                      "front_horizontal": "spring", "rear_horizontal": "chain"},
         n_elements={"front_vertical": 3, "rear_vertical": 0, "front_horizontal": 0,
@@ -357,14 +357,15 @@ UNIT_CASES = [   # (field, snippet in SMALL, replacement equal in SI, getter)
     ("StaticSag.point", 'metric = "StaticSag"',
      'metric = { type = "StaticSag", point = ["0.1 m", "-20 mm"], gravity = "9.81 m/s^2" }',
      lambda p: (*p.constraints[0].metric.point, p.constraints[0].metric.gravity)),
-    ("ModeBounds.f_min", 'f_min = "5 Hz"', 'f_min = "0.005 kHz"', lambda p: p.constraints[1].f_min),
+    ("MountSystemModeBounds.f_min", 'f_min = "5 Hz"', 'f_min = "0.005 kHz"',
+     lambda p: p.constraints[1].f_min),
     ("at_most.upper", 'upper = "5 mm"', 'upper = "0.5 cm"', lambda p: p.constraints[0].upper),
 ]
 EXPECTED = {"variables.lower": 2e6, "variables.upper": 0.4, "variables.initial": 6e6,
             "variables.scale": 1e6, "PeakForce.band": (1000.0, 5000.0), "PeakForce.speed": 20.0,
             "RideComfort.speeds": (10.0, 20.0), "RideComfort.seat_x": 0.1,
             "RideComfort.band": (0.5, 80.0), "RideComfort.road": 64e-6,
-            "StaticSag.point": (0.1, -0.02, 9.81), "ModeBounds.f_min": 5.0,
+            "StaticSag.point": (0.1, -0.02, 9.81), "MountSystemModeBounds.f_min": 5.0,
             "at_most.upper": 0.005}
 
 

@@ -1,5 +1,5 @@
 """The ``mountopt`` command: ``reproduce | frf | converge | modes | optimize | sensitivity |
-sweep | pareto``."""
+sweep | pareto | explore``."""
 
 from __future__ import annotations
 
@@ -276,6 +276,13 @@ def _cmd_pareto(args: argparse.Namespace) -> int:
     return 0 if front.success.all() else 1
 
 
+def _cmd_explore(args: argparse.Namespace) -> int:
+    from mountopt.explore.server import serve
+    if args.vehicle:
+        _vehicle(args)                      # a bad file fails here, in one line
+    return serve(args.vehicle, port=args.port, save_path=args.save)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="mountopt",
@@ -417,6 +424,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n-points", type=int, default=6)
     study(p)
     p.set_defaults(func=_cmd_pareto)
+
+    p = sub.add_parser("explore", help="serve the design explorer (sliders, live views, "
+                                       "optimise from here) as a page on localhost (Voilà)")
+    p.add_argument("--vehicle", default=None, help="vehicle TOML file (default the preset)")
+    p.add_argument("--port", type=int, default=8866, help="port on localhost (8866)")
+    p.add_argument("--save", default="explored_vehicle.toml",
+                   help="file the page's 'save design' writes (explored_vehicle.toml)")
+    p.set_defaults(func=_cmd_explore)
     return parser
 
 

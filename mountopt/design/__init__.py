@@ -10,7 +10,7 @@ KKT check and the sensitivity of an optimum.
 from mountopt.design.compiled import cache_directory, compiled_nlp, default_jit
 from mountopt.design.constraints import (
     Constraint,
-    ModeBounds,
+    MountSystemModeBounds,
     ReportEntry,
     at_least,
     at_most,
@@ -29,7 +29,7 @@ from mountopt.design.solver_options import (
 )
 from mountopt.design.variables import DesignVariable
 
-__all__ = ["DesignVariable", "DesignProblem", "solve", "Constraint", "ModeBounds",
+__all__ = ["DesignVariable", "DesignProblem", "solve", "Constraint", "MountSystemModeBounds",
            "ReportEntry", "at_most", "at_least", "not_worse_than", "OptimizationResult",
            "Active", "before_after_table", "KKTReport", "kkt_check", "OptimumSensitivity",
            "ResolveCheck", "optimum_sensitivity", "DEFAULT_IPOPT_OPTIONS",

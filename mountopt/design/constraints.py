@@ -1,9 +1,10 @@
-"""Constraints of a design problem: bounds on metrics and the powertrain mode window.
+"""Constraints of a design problem: bounds on metrics and the mount-system mode window.
 
 :class:`Constraint` bounds any :class:`~mountopt.metrics.base.Metric` (absolute
-or relative to the baseline design); :class:`ModeBounds` keeps the rigid-body
-modes of the powertrain on its mounts, frame held (:mod:`mountopt.physics.statics`),
-inside a window. ``at_most``, ``at_least`` and ``not_worse_than`` build them.
+or relative to the baseline design); :class:`MountSystemModeBounds` keeps the
+mount-system modes (the rigid-body modes of the powertrain on its mounts with
+the frame held, :mod:`mountopt.physics.statics`) inside a window.
+``at_most``, ``at_least`` and ``not_worse_than`` build them.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from mountopt.physics.statics import LOWER_TRIANGLE, mode_frequencies, mode_matr
 from mountopt.vehicle.params import NumericParameters
 from mountopt.vehicle.validation import check_real
 
-__all__ = ["Constraint", "ModeBounds", "ReportEntry", "at_most", "at_least", "not_worse_than"]
+__all__ = ["Constraint", "MountSystemModeBounds", "ReportEntry", "at_most", "at_least",
+           "not_worse_than"]
 
 
 
@@ -143,8 +145,21 @@ class Constraint:
 
 
 @dataclass(frozen=True)
-class ModeBounds:
-    """Every rigid-body mode of the powertrain on its mounts within [f_min, f_max].
+class MountSystemModeBounds:
+    """Every mount-system mode within [f_min, f_max]: the powertrain on its mounts, frame held.
+
+    The bounded modes are the three rigid-body modes (fore-aft, bounce, pitch)
+    of the powertrain alone on its mounts, with the frame (sprung mass) held,
+    the swing arm, suspensions and tyres left out and the mounts massless
+    springs A·E/h (:mod:`mountopt.physics.statics`): the usual "mount-system
+    modes" of powertrain mounting. They are NOT the modes of the whole vehicle
+    that :func:`mountopt.modes.solver.modes` lists (whose ``"powertrain x"``,
+    ``"powertrain y"`` and ``"powertrain pitch"`` modes move the frame and the
+    swing arm too and lie elsewhere: 9.2, 12.9 and 14.3 Hz for the preset
+    against 9.8, 9.8 and 12.8 Hz held-frame). Check a design against the table
+    of :func:`mountopt.modes.mount_system.mount_system_modes`, also given as
+    ``modes(...).mount_system_modes``; the constraint's report reads the same
+    frequencies.
 
     Parameters
     ----------
@@ -152,27 +167,29 @@ class ModeBounds:
         Bounds [Hz]: e.g. above the sprung bounce, and below the wheel-hop
         modes / the motor's lowest excitation order.
     modulus : {"storage", "static"}
-        Mount stiffness at the bound frequency (storage modulus) or static.
+        Mount stiffness at each mode's own frequency (storage modulus Re E,
+        exact at the bound: module docstring of the statics) or static (E0).
     name : str
     """
 
     f_min: float | None = None
     f_max: float | None = None
     modulus: str = "storage"
-    name: str = "powertrain_modes"
+    name: str = "mount_system_modes"
 
     def __post_init__(self) -> None:
         if self.f_min is None and self.f_max is None:
-            raise ParameterError("ModeBounds: give f_min or f_max [Hz].")
+            raise ParameterError("MountSystemModeBounds: give f_min or f_max [Hz].")
         for b in (self.f_min, self.f_max):
             if b is not None and not (math.isfinite(b) and b > 0):
-                raise ParameterError(f"ModeBounds: bounds must be finite and > 0 Hz; got {b!r}.")
+                raise ParameterError(f"MountSystemModeBounds: bounds must be finite and > 0 Hz; "
+                                     f"got {b!r}.")
         if self.f_min is not None and self.f_max is not None and self.f_min >= self.f_max:
-            raise ParameterError(f"ModeBounds: f_min {self.f_min} Hz must be < f_max "
+            raise ParameterError(f"MountSystemModeBounds: f_min {self.f_min} Hz must be < f_max "
                                  f"{self.f_max} Hz.")
         if self.modulus not in ("storage", "static"):
-            raise ParameterError(f"ModeBounds: modulus must be 'storage' or 'static'; got "
-                                 f"{self.modulus!r}.")
+            raise ParameterError(f"MountSystemModeBounds: modulus must be 'storage' or 'static'; "
+                                 f"got {self.modulus!r}.")
 
     @property
     def label(self) -> str:

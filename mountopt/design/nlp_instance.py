@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mountopt.design.constraints import Constraint, ModeBounds
+from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.variables import DesignError, match_paths
 from mountopt.metrics.base import BandPeak
 from mountopt.vehicle.params import ParameterError, Vehicle, unflatten
@@ -70,7 +70,7 @@ class NLPInstance:
         ``"objective_scale"``).
     row_scales : numpy.ndarray
         Row scale of each constraint (its baseline at :attr:`vehicle`; NLP
-        parameter ``"constraint_scale"``; 1 for ModeBounds).
+        parameter ``"constraint_scale"``; 1 for MountSystemModeBounds).
     fun_scale : float
         result.fun = fun_scale · (NLP objective).
     lbg, ubg : numpy.ndarray
@@ -152,8 +152,8 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
     given: dict[tuple[int, str], float] = {}
     for key, val in (limits or {}).items():
         if key not in lmap:
-            mb = [c.label for c in problem.constraints if isinstance(c, ModeBounds)]
-            extra = (f" ModeBounds {mb} take no run-time limits (their frequencies are "
+            mb = [c.label for c in problem.constraints if isinstance(c, MountSystemModeBounds)]
+            extra = (f" MountSystemModeBounds {mb} take no run-time limits (their frequencies are "
                      "part of the graph): rebuild the problem with "
                      "dataclasses.replace(mode_bounds, f_min=...)." if mb else "")
             raise DesignError(f"limits: unknown constraint label {key!r}; labels are "

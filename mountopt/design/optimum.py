@@ -21,7 +21,7 @@ NLP depends on, L = f + λ_gᵀ g + λ_xᵀ x. So no re-solve is needed:
   −Σ λ_i/s (band peak: −Σ λ_i·2b/s²), and for a relative constraint
   b = r·baseline, dJ*/dr = baseline·dJ*/db. The limit's value is the
   number of ``solve(..., limits=)`` (the multiple r of a relative constraint).
-- a :class:`~mountopt.design.constraints.ModeBounds` frequency f_min / f_max enters
+- a :class:`~mountopt.design.constraints.MountSystemModeBounds` frequency f_min / f_max enters
   the rows B(f) − LLᵀ = 0 themselves: dJ*/df = λᵀ ∂g/∂f, ∂g/∂f by a central
   difference of the rows (numeric, in f only).
 
@@ -43,7 +43,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from mountopt.design.constraints import ModeBounds
+from mountopt.design.constraints import MountSystemModeBounds
 from mountopt.design.problem import DesignError, DesignProblem, limit_keys, limit_map, match_paths
 from mountopt.design.result import OptimizationResult
 from mountopt.metrics.base import BandPeak, GraphContext
@@ -253,10 +253,10 @@ class OptimumSensitivity:
 
 
 def _with_mode_bound(problem: DesignProblem, name: str, value: float) -> DesignProblem:
-    """The problem rebuilt with one ModeBounds frequency changed (``"<name>.f_min"``)."""
+    """The problem rebuilt with one MountSystemModeBounds frequency changed (``"<name>.f_min"``)."""
     label, side = name.rsplit(".", 1)
     cons = [dataclasses.replace(c, **{side: value})
-            if isinstance(c, ModeBounds) and c.label == label else c
+            if isinstance(c, MountSystemModeBounds) and c.label == label else c
             for c in problem.constraints]
     return DesignProblem(vehicle=problem.vehicle, variables=problem.variables,
                          objective=problem.objective, constraints=cons,
@@ -356,7 +356,7 @@ def optimum_sensitivity(result: OptimizationResult,
             continue
         ci = next(i for i, c in enumerate(problem.constraints) if c is owner)
         con, lam = inst.constraints[ci], lam_g[sl]
-        if isinstance(con, ModeBounds):
+        if isinstance(con, MountSystemModeBounds):
             for key, d, val, m in _mode_bound_sensitivity(problem, inst, ci, sol["x"], lam):
                 names.append(key)
                 kinds.append("mode bound")

@@ -35,7 +35,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.design import nlp_instance as _runtime
-from mountopt.design.constraints import Constraint, ModeBounds
+from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.nlp_instance import RUNTIME_PARAMETERS as RUNTIME_PARAMETERS
 from mountopt.design.nlp_instance import NLPInstance as NLPInstance
 from mountopt.design.nlp_instance import constraint_sides as constraint_sides
@@ -100,7 +100,7 @@ class DesignProblem:
         One metric, or a weighted sum of metrics each divided by its baseline
         value. :class:`~mountopt.metrics.base.BandPeak` metrics enter in epigraph
         form.
-    constraints : sequence of Constraint or ModeBounds
+    constraints : sequence of Constraint or MountSystemModeBounds
     mount_model, n_elements
         Passed to :class:`~mountopt.physics.model.PlanarModel`.
     name : str
@@ -124,9 +124,9 @@ class DesignProblem:
             raise DesignError("DesignProblem: give at least one DesignVariable.")
         self.constraints = tuple(self.constraints)
         for c in self.constraints:
-            if not isinstance(c, (Constraint, ModeBounds)):
-                raise DesignError(f"DesignProblem: constraints must be Constraint or ModeBounds "
-                                  f"objects; got {c!r}.")
+            if not isinstance(c, (Constraint, MountSystemModeBounds)):
+                raise DesignError(f"DesignProblem: constraints must be Constraint or "
+                                  f"MountSystemModeBounds objects; got {c!r}.")
         if isinstance(self.objective, Metric):
             self.terms = [(1.0, self.objective)]
         else:
@@ -379,7 +379,7 @@ class DesignProblem:
             multiple r of the baseline, bound = r·baseline
             (``not_worse_than(m, 0.05)`` has r = 1.05). A two-sided constraint
             takes ``"label.lower"`` / ``"label.upper"`` (accepted for any
-            constraint). :class:`~mountopt.design.constraints.ModeBounds` frequencies
+            constraint). :class:`~mountopt.design.constraints.MountSystemModeBounds` frequencies
             are compiled into the graph: rebuild the problem to change them.
 
         Raises

@@ -32,7 +32,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.design.compiled import compiled_nlp
-from mountopt.design.constraints import Constraint, ModeBounds, ReportEntry
+from mountopt.design.constraints import Constraint, MountSystemModeBounds, ReportEntry
 from mountopt.design.problem import (
     RUNTIME_PARAMETERS,
     DesignError,
@@ -378,7 +378,7 @@ def _active(problem: DesignProblem, nlp: Any, inst: NLPInstance, x: np.ndarray, 
     for owner, sl in nlp.blocks:
         if isinstance(owner, tuple):
             continue
-        if isinstance(owner, ModeBounds):
+        if isinstance(owner, MountSystemModeBounds):
             cons += _active_modes(problem, owner, x, lam_g[sl], lam_scale, inst)
             continue
         for i in range(sl.start, sl.stop):
@@ -407,8 +407,8 @@ def _ci(problem: DesignProblem, con: Any) -> int:
     return next(i for i, c in enumerate(problem.constraints) if c is con)
 
 
-def _active_modes(problem: DesignProblem, con: ModeBounds, x: np.ndarray, lam: np.ndarray,
-                  lam_scale: float, inst: NLPInstance, rtol: float = 1e-5) -> list[Active]:
+def _active_modes(problem: DesignProblem, con: MountSystemModeBounds, x: np.ndarray,
+                  lam: np.ndarray, lam_scale: float, inst: NLPInstance, rtol: float = 1e-5) -> list[Active]:
     """Active mode bounds; sensitivity d fun/d f_bound = λᵀ ∂g/∂f_bound (central difference)."""
     import dataclasses
     nlp = problem.nlp()

@@ -26,7 +26,7 @@ write them, or plain numbers taken as SI (the machinery of :mod:`mountopt.io.veh
     n_frequencies = 500
 
     [[constraints]]
-    type = "at_most"                         # at_least, not_worse_than, range, ModeBounds
+    type = "at_most"                    # at_least, not_worse_than, range, MountSystemModeBounds
     metric = "StaticSag"                     # a type name, or a table with type and fields
     upper = "5 mm"
 
@@ -49,7 +49,7 @@ A variable has ``path`` (with ``ties``, ``tie`` = equal / shift / scale,
 ``upper`` (required), ``initial``, ``name``, all in the unit of the field.
 Constraint types: ``at_most`` (metric, upper), ``at_least`` (metric, lower),
 ``not_worse_than`` (metric, fraction), ``range`` (metric, lower, upper,
-relative) and ``ModeBounds`` (f_min, f_max, modulus, name); all take ``name``.
+relative) and ``MountSystemModeBounds`` (f_min, f_max, modulus, name); all take ``name``.
 A weighted objective is ``[[objective.terms]]`` tables with ``weight`` and
 ``metric``.
 

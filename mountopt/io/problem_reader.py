@@ -17,7 +17,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from mountopt.design.constraints import Constraint, ModeBounds
+from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.problem import DesignProblem, DesignVariable, match_paths
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
 from mountopt.io.vehicle_file import (
@@ -319,12 +319,12 @@ class ProblemReader(TableReader):
     def constraint(self, raw: Any, key: str) -> Any:
         if not isinstance(raw, dict):
             raise self.error(key, "must be a table ([[constraints]]).")
-        kinds = (*_CONSTRAINT_KEYS, "ModeBounds")
+        kinds = (*_CONSTRAINT_KEYS, "MountSystemModeBounds")
         if "type" not in raw:
             raise self.error(f"{key}.type", f"missing field (one of {', '.join(kinds)}).")
         kind = self.typed(raw["type"], f"{key}.type", str, "a constraint type")
-        if kind == "ModeBounds":
-            return self.dataclass(ModeBounds, raw, key)
+        if kind == "MountSystemModeBounds":
+            return self.dataclass(MountSystemModeBounds, raw, key)
         if kind not in _CONSTRAINT_KEYS:
             close = difflib.get_close_matches(kind, kinds, n=1)
             hint = f" Did you mean {close[0]!r}?" if close else ""
@@ -456,7 +456,7 @@ class ProblemReader(TableReader):
             if name not in lmap or lmap[name][0] < 0:
                 why = ("names several constraints; give them distinct names" if name in lmap
                        else f"unknown constraint label; labels are {problem.limit_labels()} "
-                            "(ModeBounds take no run-time limits)")
+                            "(MountSystemModeBounds take no run-time limits)")
                 raise self.entry_error("solver.limits", name, f"{why}.")
             con = problem.constraints[lmap[name][0]]
             try:

@@ -27,7 +27,7 @@ METRIC_FIELD_UNITS: dict[str, dict[str, tuple[str, str]]] = {
     "RideComfort": {"road": ("m^3", "m^3"), "speeds": ("m/s", "m/s"), "seat_x": ("m", "mm"),
                     "band": ("Hz", "Hz")},
     "StaticSag": {"point": ("m", "mm"), "gravity": ("m/s^2", "m/s^2")},
-    "ModeBounds": {"f_min": ("Hz", "Hz"), "f_max": ("Hz", "Hz")},
+    "MountSystemModeBounds": {"f_min": ("Hz", "Hz"), "f_max": ("Hz", "Hz")},
 }
 """(SI unit, unit written by :func:`~mountopt.io.problem_file.dump_problem`) of the fields
 with a unit, by class name."""

@@ -16,7 +16,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from mountopt.design.constraints import Constraint, ModeBounds
+from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.problem import DesignProblem, DesignVariable, match_paths
 from mountopt.errors import NotRepresentable
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
@@ -140,8 +140,8 @@ def _variable_lines(v: DesignVariable, unit: tuple[str, str]) -> list[str]:
 
 
 def _constraint_lines(c: Any, what: str) -> list[str]:
-    if isinstance(c, ModeBounds):
-        return ['type = "ModeBounds"', *_dataclass_lines(c, what)]
+    if isinstance(c, MountSystemModeBounds):
+        return ['type = "MountSystemModeBounds"', *_dataclass_lines(c, what)]
     if type(c) is not Constraint:
         raise NotRepresentable(f"{what}: constraint type {type(c).__name__} has no problem-"
                                "file form.")

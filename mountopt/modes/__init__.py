@@ -1,7 +1,10 @@
-"""Natural modes of the full system (mount internal DOFs included) and their results."""
+"""Natural modes of the full system (mount internal DOFs included), the held-frame
+mount-system modes of the powertrain, and their results."""
 
+from mountopt.modes.mount_system import MountSystemMode, MountSystemModes, mount_system_modes
 from mountopt.modes.result import RIGID_LABELS, ModalResult, Mode
 from mountopt.modes.solver import modes
 from mountopt.modes.system import ModalSystem, assemble_system
 
-__all__ = ["modes", "ModalResult", "Mode", "ModalSystem", "assemble_system", "RIGID_LABELS"]
+__all__ = ["modes", "ModalResult", "Mode", "ModalSystem", "assemble_system", "RIGID_LABELS",
+           "mount_system_modes", "MountSystemModes", "MountSystemMode"]

@@ -19,6 +19,7 @@ from mountopt.physics.model import DOFS
 from mountopt.plotting.modes import plot_modes
 
 if TYPE_CHECKING:
+    from mountopt.modes.mount_system import MountSystemModes
     from mountopt.modes.system import ModalSystem
 
 __all__ = ["RIGID_LABELS", "Mode", "ModalResult"]
@@ -98,12 +99,17 @@ class ModalResult:
         Mount representation and N.
     f_max : float or None
         The frequency limit asked for [Hz].
+    mount_system_modes : MountSystemModes or None
+        The held-frame rigid-body modes of the powertrain on its mounts
+        (:mod:`mountopt.modes.mount_system`): not modes of the vehicle, but the
+        ones :class:`~mountopt.design.constraints.MountSystemModeBounds` bounds.
     """
 
     modes: tuple[Mode, ...]
     dofs: tuple[str, ...]
     mounts: dict[str, tuple[str, int]]
     f_max: float | None = None
+    mount_system_modes: MountSystemModes | None = None
 
     def __len__(self) -> int:
         return len(self.modes)
@@ -161,6 +167,8 @@ class ModalResult:
             mark = "" if m.converged else "  (not converged)"
             lines.append(f"{k:>3} {m.frequency:>10.4g} {m.damped_frequency:>10.4g} "
                          f"{m.damping_ratio:>7.4f}  {lab:<{w}}  {nxt}{mark}")
+        if self.mount_system_modes is not None:
+            lines += ["", self.mount_system_modes.table()]
         return "\n".join(lines)
 
     def __str__(self) -> str:

@@ -51,6 +51,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from mountopt.modes.mount_system import mount_system_modes
 from mountopt.modes.result import RIGID_LABELS, ModalResult, Mode, describe_mode
 from mountopt.modes.rod import RodRemainder, default_rod_modes
 from mountopt.modes.system import (
@@ -256,7 +257,10 @@ def modes(vehicle_or_model: Vehicle | PlanarModel, n_elements: Any = None,
     ModalResult
         The modes by increasing natural frequency; each with frequency
         |λ|/2π, damped frequency Im λ/2π, ζ = −Re λ/|λ|, label by
-        kinetic-energy share, shape.
+        kinetic-energy share, shape. Its ``mount_system_modes`` holds, apart
+        from these, the held-frame rigid-body modes of the powertrain on its
+        mounts (:func:`mountopt.modes.mount_system.mount_system_modes`, storage
+        modulus), the modes that ``MountSystemModeBounds`` bounds.
     """
     if f_max is not None and (isinstance(f_max, bool) or not isinstance(f_max, (int, float))
                               or not 0 < f_max < math.inf):
@@ -305,4 +309,5 @@ def modes(vehicle_or_model: Vehicle | PlanarModel, n_elements: Any = None,
     if n_modes is not None:
         found = found[:n_modes]
     return ModalResult(modes=tuple(found), dofs=sys.dofs, mounts=sys.mounts,
-                       f_max=None if f_max is None else float(f_max))
+                       f_max=None if f_max is None else float(f_max),
+                       mount_system_modes=mount_system_modes(vehicle, "storage"))

@@ -1,0 +1,88 @@
+"""Responsiveness of the explorer: a slider move, model evaluation plus drawing.
+
+Drives :class:`mountopt.explore.app.ExplorerApp` (hf_force's ten design variables, three
+built models: spring, chain N = 80, rod) the way a front end does, by setting a slider's
+value, and times each move from the assignment to the new PNG and numbers. The split:
+evaluation (``ExplorerState.snapshot``: |F_T| on 500 frequencies for each of the three
+models, ride comfort on 240, the powertrain modes, every constraint) and drawing
+(``ExplorerFigure.draw``: blitted lines, or a full draw when a curve leaves its axes, and
+the PNG). The budget of the issue is 150 ms per move.
+
+Run: ``python benchmarks/bench_explore.py [--moves 8]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+import numpy as np
+
+from mountopt.explore.app import ExplorerApp
+from mountopt.explore.state import ExplorerState
+
+BUDGET = 0.150
+"""Seconds per slider move (issue 16)."""
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--moves", type=int, default=8, help="moves per slider")
+    args = ap.parse_args()
+    t0 = time.perf_counter()
+    app = ExplorerApp(ExplorerState())
+    print(f"load average (1 min) of this 2-core machine: {os.getloadavg()[0]:.1f}")
+    print(f"app start (build 3 models, first evaluation, first full draw): "
+          f"{time.perf_counter() - t0:.2f} s\n")
+    timings: dict[str, list[tuple[float, float, float, bool]]] = {}
+    snapshot, draw = app.state.snapshot, app.figure.draw
+    split: dict[str, float] = {}
+
+    def timed_snapshot():
+        t = time.perf_counter()
+        out = snapshot()
+        split["eval"] = time.perf_counter() - t
+        return out
+
+    def timed_draw(snap):
+        n, t = app.figure.full_draws, time.perf_counter()
+        out = draw(snap)
+        split["draw"] = time.perf_counter() - t
+        split["full"] = app.figure.full_draws > n
+        return out
+
+    app.state.snapshot, app.figure.draw = timed_snapshot, timed_draw
+    sliders = [*app.sliders.items(), ("speed", app.speed)]
+    for name, s in sliders:
+        values = np.linspace(s.min, s.max, args.moves + 2)[1:-1]
+        rows = []
+        for v in values:
+            t = time.perf_counter()
+            s.value = float(v)
+            total = time.perf_counter() - t
+            rows.append((total, split["eval"], split["draw"], bool(split["full"])))
+        timings[name] = rows
+    head = (f"{'slider':<20}{'moves':>6}{'eval med':>10}{'draw med':>10}{'total med':>11}"
+            f"{'total max':>11}{'full draws':>12}{'<= 150 ms':>11}")
+    print(head)
+    print("-" * len(head))
+    every = []
+    for name, rows in timings.items():
+        tot = [r[0] for r in rows]
+        every += tot
+        print(f"{name:<20}{len(rows):>6}{1e3 * statistics.median(r[1] for r in rows):>8.1f}ms"
+              f"{1e3 * statistics.median(r[2] for r in rows):>8.1f}ms"
+              f"{1e3 * statistics.median(tot):>9.1f}ms{1e3 * max(tot):>9.1f}ms"
+              f"{sum(r[3] for r in rows):>12d}{sum(t <= BUDGET for t in tot):>8d}/{len(tot)}")
+    print("-" * len(head))
+    print(f"all {len(every)} moves: median {1e3 * statistics.median(every):.1f} ms, "
+          f"95th percentile {1e3 * float(np.percentile(every, 95)):.1f} ms, max "
+          f"{1e3 * max(every):.1f} ms; {sum(t <= BUDGET for t in every)}/{len(every)} within "
+          f"{BUDGET * 1e3:.0f} ms")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,427 @@
+"""The explorer's logic, without widgets: controls -> vehicle -> numbers.
+
+An :class:`ExplorerState` holds the value of every control of the explorer
+(the design variables of a :class:`~mountopt.design.problem.DesignProblem`,
+the elastomer temperature when the vehicle has one, the forward speed and the
+mount model) and turns them into a :class:`Snapshot`: the numbers and curves
+the views show. Nothing here imports a widget library, so every number the
+app displays can be checked without a browser.
+
+One :class:`~mountopt.physics.model.PlanarModel` per mount model is built once
+(the problem's own model for its mount model) and evaluated with ``params=``:
+moving a control never rebuilds a graph.
+
+All values SI; :class:`Control` carries the display unit of a slider.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mountopt.design.constraints import Constraint, ReportEntry
+from mountopt.design.problem import DesignProblem
+from mountopt.design.result import OptimizationResult
+from mountopt.design.solve import solve
+from mountopt.errors import DesignError, ParameterError
+from mountopt.explore.campbell import campbell_view
+from mountopt.explore.progress import IpoptProgress
+from mountopt.io.vehicle_file import save_vehicle
+from mountopt.metrics.base import Metric
+from mountopt.metrics.comfort import comfort_label
+from mountopt.metrics.force import PeakForce
+from mountopt.metrics.parameters import StaticSag
+from mountopt.metrics.ride import RideComfort
+from mountopt.physics.model import PlanarModel
+from mountopt.physics.statics import mode_frequencies
+from mountopt.vehicle.params import Vehicle, flatten, unflatten
+
+__all__ = ["Control", "Snapshot", "ExplorerState", "MOUNT_MODELS", "display_unit",
+           "KELVIN"]
+
+MOUNT_MODELS = ("spring", "chain", "rod")
+"""The mount representations the |F_T| view compares (MODEL.md section 2)."""
+KELVIN = 273.15
+"""0 °C in K (the temperature control is shown in °C)."""
+
+_UNITS: tuple[tuple[str, str, float], ...] = (
+    # (last path segment, display unit, SI per display unit)
+    ("D", "mm", 1e-3), ("h", "mm", 1e-3), ("x", "mm", 1e-3), ("y", "mm", 1e-3),
+    ("E0", "MPa", 1e6), ("E_alpha", "MPa", 1e6), ("E_beta", "MPa", 1e6), ("E_inf", "MPa", 1e6),
+    ("angle", "deg", math.pi / 180), ("tau", "ms", 1e-3), ("temperature", "°C", 1.0),
+)
+
+
+def display_unit(path: str) -> tuple[str, float]:
+    """(display unit, SI value of one display unit) of a flat parameter name."""
+    last = path.rsplit(".", 1)[-1]
+    for seg, unit, factor in _UNITS:
+        if last == seg:
+            return unit, factor
+    return "SI", 1.0
+
+
+@dataclass(frozen=True)
+class Control:
+    """One slider: a design variable (or temperature / speed) with its range.
+
+    Attributes
+    ----------
+    name : str
+        The design variable's name (``"temperature"``, ``"speed"``).
+    lower, upper : float
+        Range [SI].
+    unit : str
+        Display unit.
+    factor : float
+        SI value of one display unit (display value = SI / factor; the
+        temperature is shown as SI − 273.15 K in °C).
+    path : str
+        The flat parameter the control drives first ("" for the speed).
+    """
+
+    name: str
+    lower: float
+    upper: float
+    unit: str
+    factor: float
+    path: str = ""
+
+    def to_display(self, v: float) -> float:
+        return v - KELVIN if self.unit == "°C" else v / self.factor
+
+    def from_display(self, d: float) -> float:
+        return d + KELVIN if self.unit == "°C" else d * self.factor
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """The numbers and curves of one explorer state (what the views draw), SI.
+
+    Attributes
+    ----------
+    values : dict
+        Design values by variable name.
+    temperature : float or None
+        Elastomer temperature [K] (None: the vehicle has no temperature).
+    speed : float
+        Forward speed [m/s].
+    mount_model : str
+        The mount model of the numbers below (the |F_T| view shows all).
+    frequency : numpy.ndarray
+        Grid of the |F_T| curves [Hz] (the objective's grid for a PeakForce).
+    force : dict
+        |F_T| on ``frequency`` per mount model [N/N for a powertrain force].
+    force_unit : str
+    peak_force : dict
+        Max of each curve.
+    objective : float
+        The problem's objective (first term) with the selected mount model.
+    comfort, comfort_label : float, str
+        ISO 2631-1 weighted RMS acceleration [m/s²] at ``speed`` and its label.
+    sag, sag_limit : float, float or None
+        Static sag of the powertrain [m] and the problem's upper limit on it.
+    modes : numpy.ndarray
+        The powertrain's rigid-body modes on its mounts [Hz] (storage modulus).
+    mode_window : (float or None, float or None)
+        The window [Hz] of the problem's mode-bounds constraint.
+    constraints : list of ReportEntry
+        Every constraint of the problem at this design (value against bounds).
+    campbell : dict or None
+        The Campbell view (:func:`mountopt.explore.campbell.campbell_view`) when
+        the vehicle has a motor and the model computes orders.
+    error : str
+        Why the design is invalid ("" when it is valid; then no numbers).
+    """
+
+    values: dict[str, float]
+    temperature: float | None
+    speed: float
+    mount_model: str
+    frequency: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    force: dict[str, np.ndarray] = field(default_factory=dict)
+    force_unit: str = ""
+    peak_force: dict[str, float] = field(default_factory=dict)
+    objective: float = math.nan
+    objective_name: str = ""
+    comfort: float = math.nan
+    comfort_label: str = ""
+    sag: float = math.nan
+    sag_limit: float | None = None
+    modes: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    mode_window: tuple[float | None, float | None] = (None, None)
+    constraints: list[ReportEntry] = field(default_factory=list)
+    campbell: dict[str, Any] | None = None
+    error: str = ""
+
+    @property
+    def violated(self) -> list[ReportEntry]:
+        """The constraints this design violates (relative tolerance 1e-9)."""
+        return [c for c in self.constraints
+                if c.violation > 1e-9 * max(1.0, abs(c.value))]
+
+
+def _default_problem(vehicle: Vehicle | None) -> DesignProblem:
+    from mountopt.problems import hf_force
+    return hf_force.make_problem(vehicle)
+
+
+class ExplorerState:
+    """The explorer's controls and their numbers (no widgets; see the module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        The start design (default the problem's vehicle, or the paper preset).
+    problem : DesignProblem, optional
+        Whose design variables become sliders, whose objective and
+        constraints are shown and which "optimise" solves; default
+        ``mountopt.problems.hf_force.make_problem(vehicle)``. With both
+        given, ``vehicle`` replaces the problem's vehicle.
+    speed : float
+        Start forward speed [m/s].
+    speed_range : (float, float)
+        Range of the speed control [m/s].
+    temperature_range : (float, float)
+        Range of the temperature control [K].
+    """
+
+    def __init__(self, vehicle: Vehicle | None = None, problem: DesignProblem | None = None, *,
+                 speed: float = 20.0, speed_range: tuple[float, float] = (5.0, 40.0),
+                 temperature_range: tuple[float, float] = (KELVIN - 20.0, KELVIN + 80.0)
+                 ) -> None:
+        if vehicle is not None and not isinstance(vehicle, Vehicle):
+            raise ParameterError(f"explore: vehicle must be a Vehicle; got {vehicle!r}.")
+        if problem is None:
+            problem = _default_problem(vehicle)
+        elif not isinstance(problem, DesignProblem):
+            raise DesignError(f"explore: problem must be a DesignProblem; got {problem!r}.")
+        elif vehicle is not None:
+            problem = dataclasses.replace(problem, vehicle=vehicle)
+        self.problem = problem
+        self.names = list(problem.names)
+        self.controls = {b.var.label: Control(b.var.label, b.var.lower, b.var.upper,
+                                              *display_unit(b.var.path), path=b.var.path)
+                         for b in problem.bound}
+        self.values = dict(problem.initial_values())
+        lo, hi = (float(v) for v in speed_range)
+        self.speed_control = Control("speed", lo, hi, "m/s", 1.0)
+        self.speed = self._checked(self.speed_control, speed)
+        self.temperature_paths = [n for n in self.names if n.endswith(".temperature")]
+        self.temperature: float | None = None
+        self.temperature_control: Control | None = None
+        if self.temperature_paths:
+            t0 = float(problem.p0[self.names.index(self.temperature_paths[0])])
+            lo, hi = (float(v) for v in temperature_range)
+            self.temperature_control = Control("temperature", min(lo, t0), max(hi, t0), "°C",
+                                               1.0, path="mounts.*.temperature")
+            self.temperature = t0
+        self.mount_model = (problem.mount_model if isinstance(problem.mount_model, str)
+                            else "problem")
+        self._problems: dict[str, DesignProblem] = {self.mount_model: problem}
+        self._baselines: dict[Any, list[float]] = {}
+        self.last_result: OptimizationResult | None = None
+
+    # ------------------------------------------------------------------ controls
+    @staticmethod
+    def _checked(c: Control, value: Any) -> float:
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(f"explore: {c.name} must be a number [SI]; got "
+                                 f"{value!r}.") from None
+        if not (math.isfinite(v) and c.lower <= v <= c.upper):
+            raise ParameterError(f"explore: {c.name} must be within [{c.lower:g}, "
+                                 f"{c.upper:g}] (SI); got {v!r}.")
+        return v
+
+    @property
+    def mount_models(self) -> tuple[str, ...]:
+        """The choices of the mount-model control."""
+        return MOUNT_MODELS if self.mount_model in MOUNT_MODELS else ("problem", *MOUNT_MODELS)
+
+    def set(self, name: str, value: Any) -> None:
+        """Set a control [SI]: a design variable, ``"temperature"``, ``"speed"`` or
+        ``"mount_model"``. Raises ParameterError for an unknown name or a value
+        outside the control's range."""
+        if name == "mount_model":
+            if value not in self.mount_models:
+                raise ParameterError(f"explore: mount_model must be one of "
+                                     f"{self.mount_models}; got {value!r}.")
+            self.mount_model = value
+        elif name == "speed":
+            self.speed = self._checked(self.speed_control, value)
+        elif name == "temperature":
+            if self.temperature_control is None:
+                raise ParameterError("explore: this vehicle has no temperature parameter.")
+            self.temperature = self._checked(self.temperature_control, value)
+        elif name in self.controls:
+            self.values[name] = self._checked(self.controls[name], value)
+        else:
+            raise ParameterError(f"explore: no control {name!r}; controls are "
+                                 f"{[*self.controls, 'temperature', 'speed', 'mount_model']}.")
+
+    # ------------------------------------------------------------------ vehicle
+    def fixed(self) -> dict[str, float]:
+        """The non-design overrides of the current state (the temperature)."""
+        return {p: self.temperature for p in self.temperature_paths} if self.temperature_paths \
+            else {}
+
+    def _base(self) -> np.ndarray:
+        p0 = self.problem.p0.copy()
+        for k, v in self.fixed().items():
+            p0[self.names.index(k)] = v
+        return p0
+
+    def parameters(self) -> np.ndarray:
+        """The flat parameter vector of the current state."""
+        return self.problem.parameters(self.values, base=self._base())
+
+    def vehicle(self) -> Vehicle:
+        """The validated Vehicle of the current state (ParameterError if invalid)."""
+        return unflatten(self.problem.vehicle, self.parameters())
+
+    def problem_for(self, mount_model: str) -> DesignProblem:
+        """The problem with another mount model (built once; its model is the view's)."""
+        if mount_model not in self._problems:
+            self._problems[mount_model] = dataclasses.replace(self.problem,
+                                                              mount_model=mount_model)
+        return self._problems[mount_model]
+
+    def model(self, mount_model: str | None = None) -> PlanarModel:
+        """The built model of a mount model (default the selected one)."""
+        return self.problem_for(mount_model or self.mount_model).model
+
+    # ------------------------------------------------------------------ numbers
+    def _metric(self, kind: type) -> Metric | None:
+        for _, m in self.problem.terms:
+            if isinstance(m, kind):
+                return m
+        for c in self.problem.constraints:
+            if isinstance(c, Constraint) and isinstance(c.metric, kind):
+                return c.metric
+        return None
+
+    def force_metric(self) -> PeakForce:
+        """The |F_T| view's band peak: the problem's PeakForce, at the current speed."""
+        m = self._metric(PeakForce)
+        m = PeakForce() if m is None else m
+        return dataclasses.replace(m, speed=self.speed)
+
+    def comfort_metric(self) -> RideComfort:
+        """The comfort number: the problem's RideComfort at the current speed alone."""
+        m = self._metric(RideComfort)
+        m = RideComfort() if m is None else m
+        return dataclasses.replace(m, speeds=self.speed, weights=None)
+
+    def sag_limit(self) -> float | None:
+        """The problem's upper limit on the static sag [m] (None without one)."""
+        for c in self.problem.constraints:
+            if isinstance(c, Constraint) and isinstance(c.metric, StaticSag) and \
+                    c.upper is not None and not c.relative:
+                return float(c.upper)
+        return None
+
+    def mode_window(self) -> tuple[float | None, float | None]:
+        for c in self.problem.constraints:
+            if not isinstance(c, Constraint) and hasattr(c, "f_min") and hasattr(c, "f_max"):
+                return (c.f_min, c.f_max)           # the mode-window constraint
+        return (None, None)
+
+    def baselines(self) -> list[float]:
+        """Constraint baselines at the problem's vehicle with the current temperature
+        (what :func:`solve` with ``fixed=`` recomputes), for the selected mount model."""
+        key = (self.mount_model, self.temperature)
+        if key not in self._baselines:
+            model, p0 = self.model(), self._base()
+            self._baselines[key] = [c.baseline(model, p0) for c in self.problem.constraints]
+        return self._baselines[key]
+
+    def snapshot(self) -> Snapshot:
+        """Every number and curve of the current state."""
+        head = dict(values=dict(self.values), temperature=self.temperature, speed=self.speed,
+                    mount_model=self.mount_model)
+        p = self.parameters()
+        try:
+            unflatten(self.problem.vehicle, p)
+        except ParameterError as err:
+            return Snapshot(**head, error=str(err))
+        pf = self.force_metric()
+        f = pf.grid
+        force = {}
+        for mm in MOUNT_MODELS:
+            fr = self.model(mm).frequency_response(f, pf.speed, pf.excitation, params=p)
+            force[mm] = fr.transmitted_force_norm
+        model = self.model()
+        if self.mount_model not in force:
+            force[self.mount_model] = model.frequency_response(
+                f, pf.speed, pf.excitation, params=p).transmitted_force_norm
+        obj = self.problem.terms[0][1]
+        objective = (float(np.max(force[self.mount_model])) if obj == pf
+                     else float(obj.numeric(model, p)))
+        memo: dict[Metric, float] = {}
+
+        def value(m: Metric) -> float:        # a metric shown twice is evaluated once
+            if m not in memo:
+                memo[m] = float(m.numeric(model, p))
+            return memo[m]
+
+        a_w = value(self.comfort_metric())
+        reports = []
+        for c, b in zip(self.problem.constraints, self.baselines()):
+            if isinstance(c, Constraint):
+                reports.append(ReportEntry(c.label, value(c.metric), *c.bounds(b),
+                                           c.metric.unit))
+            else:
+                reports += c.report(model, p, b)
+        return Snapshot(
+            **head, frequency=f, force=force, force_unit=pf.unit,
+            peak_force={k: float(np.max(v)) for k, v in force.items()},
+            objective=objective, objective_name=obj.label(),
+            comfort=a_w, comfort_label=comfort_label(a_w),
+            sag=StaticSag().numeric(model, p), sag_limit=self.sag_limit(),
+            modes=mode_frequencies(model, p, "storage"), mode_window=self.mode_window(),
+            constraints=reports, campbell=campbell_view(model, p, self.speed))
+
+    # ------------------------------------------------------------------ actions
+    def optimise(self, progress: Callable[[int, float], None] | None = None,
+                 options: Mapping[str, Any] | None = None, **kw: Any) -> OptimizationResult:
+        """Solve the problem from the current design ("optimise from here").
+
+        Runs :func:`mountopt.design.solve.solve` with ``x0`` = the current
+        design values and ``fixed`` = the current temperature, on the problem
+        of the selected mount model. ``progress(iteration, objective)`` is
+        called as IPOPT iterates (read from its log file). On success the
+        design values move to the optimum; a failed solve leaves them.
+        """
+        problem = self.problem_for(self.mount_model)
+        fixed = self.fixed()
+        base = dict(zip(problem.names, problem.p0))
+        fixed = {k: v for k, v in fixed.items() if v != base[k]} or None
+        with IpoptProgress(progress) as tail:
+            opts = {**(options or {}), **tail.options}
+            result = solve(problem, x0=dict(self.values), fixed=fixed, options=opts,
+                           quiet=True, **kw)
+        self.last_result = result
+        if result.success:
+            for k, v in result.x.items():
+                c = self.controls[k]
+                self.values[k] = float(np.clip(v, c.lower, c.upper))
+        return result
+
+    def save(self, path: str | Path) -> Path:
+        """Write the current design as a vehicle TOML file; returns the path."""
+        path = Path(path)
+        save_vehicle(self.vehicle(), path)
+        return path
+
+    def flat_design(self) -> dict[str, float]:
+        """The current vehicle's flat parameters by name (for tables)."""
+        names, vec = flatten(self.vehicle())
+        return dict(zip(names, vec.tolist()))

@@ -1,0 +1,164 @@
+"""Mount-system modes: the rigid-body modes of the powertrain on its mounts, frame held.
+
+These are the modes a powertrain-mount engineer tabulates (the usual
+"mount-system modes" of an engine on its mounts, here the planar three:
+fore-aft, bounce and pitch of the powertrain) and the modes that
+:class:`~mountopt.design.constraints.MountSystemModeBounds` keeps inside a
+window. They are not modes of the whole vehicle: the frame (sprung mass) is
+held, the unsprung masses, the tyres, the suspensions and the swing arm are
+left out, the mounts are massless axial springs A·E/h and damping is ignored
+(the static model of :mod:`mountopt.physics.statics`). The modes that
+:func:`mountopt.modes.solver.modes` reports are those of the full vehicle,
+mount internal DOFs and damping included; its labels ``"powertrain x"``,
+``"powertrain y"``, ``"powertrain pitch"`` mark the full-vehicle modes whose
+kinetic energy sits mostly in the powertrain, and their frequencies differ
+from the held-frame ones (the frame and the swing arm move with them).
+
+With ``modulus="storage"`` each mode is consistent with its own frequency,
+f_j = eig_j(K(Re E(2π f_j)), M), as in :func:`mountopt.physics.statics.mode_frequencies`,
+which gives the frequencies: the table and the constraint read one function.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+
+from mountopt.errors import ParameterError
+from mountopt.physics.model import PlanarModel
+from mountopt.physics.statics import mode_frequencies, powertrain_mass, powertrain_stiffness
+from mountopt.physics.topology import POWERTRAIN_DOFS
+from mountopt.vehicle.params import NumericParameters, Vehicle, flatten
+
+__all__ = ["MOUNT_SYSTEM_LABELS", "MountSystemMode", "MountSystemModes", "mount_system_modes"]
+
+MOUNT_SYSTEM_LABELS = {"x_p": "powertrain fore-aft", "y_p": "powertrain bounce",
+                       "gamma": "powertrain pitch"}
+"""Label of the held-frame mode dominated by each powertrain DOF."""
+
+
+@dataclass(frozen=True)
+class MountSystemMode:
+    """One undamped rigid-body mode of the powertrain on its mounts, frame held.
+
+    Attributes
+    ----------
+    frequency : float
+        Natural frequency [Hz].
+    label : str
+        The powertrain DOF with the largest kinetic-energy share
+        (:data:`MOUNT_SYSTEM_LABELS`).
+    energy : dict of str to float
+        Kinetic-energy share M_ii·φ_i²/φᵀMφ of x_p, y_p and γ, summing to 1.
+    shape : numpy.ndarray
+        (x_p [m], y_p [m], γ [rad]), scaled so the DOF with the largest
+        kinetic energy is 1.
+    """
+
+    frequency: float
+    label: str
+    energy: dict[str, float]
+    shape: np.ndarray
+
+
+@dataclass(frozen=True)
+class MountSystemModes:
+    """The three held-frame powertrain modes, by increasing frequency.
+
+    Attributes
+    ----------
+    modes : tuple of MountSystemMode
+    modulus : {"storage", "static"}
+        Mount modulus: Re E at each mode's own frequency, or E0.
+    """
+
+    modes: tuple[MountSystemMode, ...]
+    modulus: str
+
+    def __len__(self) -> int:
+        return len(self.modes)
+
+    def __iter__(self) -> Iterator[MountSystemMode]:
+        return iter(self.modes)
+
+    def __getitem__(self, i: int) -> MountSystemMode:
+        return self.modes[i]
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """Natural frequencies [Hz], ascending."""
+        return np.array([m.frequency for m in self.modes])
+
+    @property
+    def labels(self) -> list[str]:
+        return [m.label for m in self.modes]
+
+    def table(self) -> str:
+        """Plain-text table: frequency, label and kinetic-energy shares."""
+        E = "Re E(own frequency)" if self.modulus == "storage" else "E0"
+        lines = [f"Mount-system modes (powertrain on its mounts, frame held; E = {E})",
+                 f"{'#':>3} {'f [Hz]':>10}  {'label':<20}  KE share x_p / y_p / gamma"]
+        for k, m in enumerate(self.modes, 1):
+            shares = " / ".join(f"{100 * m.energy[d]:.0f} %" for d in POWERTRAIN_DOFS)
+            lines.append(f"{k:>3} {m.frequency:>10.4g}  {m.label:<20}  {shares}")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.table()
+
+
+def mount_system_modes(vehicle_or_model: Vehicle | PlanarModel, modulus: str = "storage",
+                       p: Any = None) -> MountSystemModes:
+    """The rigid-body modes of the powertrain on its mounts with the frame held.
+
+    Parameters
+    ----------
+    vehicle_or_model : Vehicle or PlanarModel
+        The vehicle (a model gives its parameter names and, by default, ``p0``).
+    modulus : {"storage", "static"}
+        Re E at each mode's own frequency (the default of
+        :class:`~mountopt.design.constraints.MountSystemModeBounds`), or E0.
+    p : array_like, optional
+        A flat parameter vector (with a model) instead of its ``p0``.
+
+    Returns
+    -------
+    MountSystemModes
+    """
+    if modulus not in ("storage", "static"):
+        raise ParameterError(f"modulus must be 'storage' or 'static'; got {modulus!r}.")
+    if isinstance(vehicle_or_model, PlanarModel):
+        names = vehicle_or_model.parameter_names
+        vec = vehicle_or_model.p0 if p is None else p
+    elif isinstance(vehicle_or_model, Vehicle):
+        if p is not None:
+            raise ParameterError("mount_system_modes: p= needs a PlanarModel (for its "
+                                 "parameter names); got a Vehicle.")
+        names, vec = flatten(vehicle_or_model)
+    else:
+        raise ParameterError(f"expected a Vehicle or a PlanarModel; got {vehicle_or_model!r}.")
+    freqs = mode_frequencies(names, vec, modulus)
+    P = NumericParameters(names, vec)
+    M = np.array(powertrain_mass(P), dtype=float)
+    out = []
+    for j, f in enumerate(freqs):
+        K = np.array(powertrain_stiffness(P, P.mount_names, modulus,
+                                          float(f) if modulus == "storage" else None),
+                     dtype=float)
+        _, vecs = scipy.linalg.eigh(K, np.diag(M))
+        phi = vecs[:, j]
+        ke = M * phi**2
+        energy = {d: float(e) for d, e in zip(POWERTRAIN_DOFS, ke / ke.sum(), strict=True)}
+        top = int(np.argmax(ke))
+        out.append(MountSystemMode(frequency=float(f),
+                                   label=MOUNT_SYSTEM_LABELS[POWERTRAIN_DOFS[top]],
+                                   energy=energy, shape=phi / phi[top]))
+    if not all(math.isfinite(m.frequency) for m in out):
+        raise ParameterError("mount_system_modes: a mode frequency is not finite (is every "
+                             "mount stiffness > 0?).")
+    return MountSystemModes(modes=tuple(out), modulus=modulus)

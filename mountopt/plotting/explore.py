@@ -1,0 +1,217 @@
+"""The explorer's figure: |F_T| of three mount models, comfort, sag, modes, Campbell.
+
+:class:`ExplorerFigure` draws a snapshot of the explorer (any object with the
+attributes of :class:`mountopt.explore.state.Snapshot`) into one matplotlib
+figure on the Agg canvas and returns PNG bytes. Moving a slider only moves
+lines: the axes, ticks and static shading are drawn once and restored from a
+saved background (blitting), and the moving artists are drawn on top. When a
+curve leaves its axis range the figure rescales with a full draw.
+
+matplotlib is imported when a figure is created.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["ExplorerFigure", "COMFORT_BANDS"]
+
+COMFORT_BANDS = ((0.315, "#d8f0d8"), (0.63, "#eef6d0"), (1.0, "#fbf3c8"), (1.6, "#fde3c0"),
+                 (2.5, "#f9cfc0"), (math.inf, "#f2b8b8"))
+"""Upper limits [m/s²] and colours of the ISO 2631-1 Annex C comfort ranges."""
+_COLORS = {"spring": "#1f77b4", "chain": "#d62728", "rod": "#2ca02c", "problem": "#9467bd"}
+_OK, _BAD = "#2a7f2a", "#c0392b"
+
+
+class ExplorerFigure:
+    """One figure of the explorer's views, redrawn by blitting.
+
+    Parameters
+    ----------
+    mount_models : sequence of str
+        The |F_T| curves (one line each).
+    size : (float, float)
+        Figure size [inch].
+    dpi : float
+    """
+
+    def __init__(self, mount_models: Any, size: tuple[float, float] = (10.0, 6.4),
+                 dpi: float = 80.0) -> None:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+        self.fig = Figure(figsize=size, dpi=dpi)
+        self.canvas = FigureCanvasAgg(self.fig)
+        gs = self.fig.add_gridspec(3, 2, height_ratios=(3.2, 1.0, 1.0), hspace=0.9, wspace=0.25,
+                                   left=0.08, right=0.98, top=0.95, bottom=0.08)
+        self.ax_force = self.fig.add_subplot(gs[0, 0])
+        self.ax_campbell = self.fig.add_subplot(gs[0, 1])
+        self.ax_comfort = self.fig.add_subplot(gs[1, 0])
+        self.ax_sag = self.fig.add_subplot(gs[1, 1])
+        self.ax_modes = self.fig.add_subplot(gs[2, :])
+        self.mount_models = list(mount_models)
+        self.lines = {m: self.ax_force.plot([], [], color=_COLORS.get(m, "k"), label=m,
+                                            animated=True)[0] for m in self.mount_models}
+        self.ax_force.set_yscale("log")
+        self.ax_force.set_xlabel("f [Hz]")
+        self.ax_force.legend(loc="lower right", fontsize=8)
+        self.comfort_marker = self.ax_comfort.axvline(0.0, color="k", lw=3, animated=True)
+        self.sag_bar = self.ax_sag.barh([0], [0.0], height=0.6, color=_OK, animated=True)[0]
+        self.mode_lines = [self.ax_modes.axvline(0.0, color="k", lw=2, animated=True)
+                           for _ in range(3)]
+        self.campbell_artists: list[Any] = []
+        self._key: Any = None
+        self._background: Any = None
+        self.full_draws = 0
+
+    # ------------------------------------------------------------------ layout
+    def _layout(self, snap: Any) -> None:
+        """Axis ranges and static content for ``snap`` (a full draw follows)."""
+        f = np.asarray(snap.frequency)
+        ys = [np.asarray(v) for v in snap.force.values()]
+        lo = min(float(np.min(y)) for y in ys)
+        hi = max(float(np.max(y)) for y in ys)
+        ax = self.ax_force
+        ax.set_xlim(float(f[0]), float(f[-1]))
+        ax.set_ylim(lo / 10.0, hi * 10.0)            # room to move before a rescale
+        ax.set_ylabel(f"|F_T| [{snap.force_unit}]")
+        ax.set_title("transmitted force to the frame", fontsize=10)
+        for m, line in self.lines.items():
+            line.set_linewidth(2.2 if m == snap.mount_model else 1.0)
+        self._layout_comfort(max(3.0, 2.0 * float(snap.comfort)))
+        limit = snap.sag_limit
+        top = max(2.5 * float(snap.sag), 1.6 * (limit or 0.0)) * 1e3
+        a = self.ax_sag
+        a.clear()
+        a.set_xlim(0.0, top)
+        a.set_ylim(-0.6, 0.6)
+        a.set_yticks([])
+        a.set_xlabel("static sag [mm]")
+        a.set_title("static sag against its limit", fontsize=10)
+        if limit is not None:
+            a.axvline(limit * 1e3, color=_BAD, ls="--")
+        a.add_patch(self.sag_bar)
+        am = self.ax_modes
+        am.clear()
+        lo_w, hi_w = snap.mode_window
+        fm = np.asarray(snap.modes)
+        fmax = max(float(np.max(fm)) * 2.0, (hi_w or 0.0) * 2.0, 1.0)
+        am.set_xlim(0.0, fmax)
+        am.set_yticks([])
+        am.set_xlabel("f [Hz]")
+        am.set_title("powertrain rigid-body modes on the mounts (window of the problem)",
+                     fontsize=10)
+        am.axvspan(lo_w or 0.0, hi_w or fmax, color="#d8f0d8")
+        for line in self.mode_lines:
+            am.add_line(line)
+        self._layout_campbell(snap)
+        self._key = self._range_key(snap)
+
+    def _layout_comfort(self, top: float) -> None:
+        a = self.ax_comfort
+        a.clear()
+        left = 0.0
+        for hi, color in COMFORT_BANDS:
+            a.axvspan(left, min(hi, top), color=color)
+            left = hi
+            if hi >= top:
+                break
+        a.set_xlim(0.0, top)
+        a.set_yticks([])
+        a.set_xlabel("a_w [m/s²] (ISO 2631-1 Wk)")
+        a.set_title("ride comfort", fontsize=10)
+        a.add_line(self.comfort_marker)
+
+    def _layout_campbell(self, snap: Any) -> None:
+        a = self.ax_campbell
+        a.clear()
+        self.campbell_artists = []
+        cv = snap.campbell
+        if cv is None:
+            a.set_xticks([])
+            a.set_yticks([])
+            a.text(0.5, 0.5, "Campbell diagram:\nthe vehicle has no motor orders",
+                   ha="center", va="center", transform=a.transAxes, color="0.4")
+            return
+        V = np.asarray(cv["speed"])
+        for k, fk in cv["orders"].items():
+            a.plot(V, fk, color="0.5", lw=0.8)
+            a.annotate(f"{k:g}", (V[-1], fk[-1]), fontsize=7, color="0.3")
+        a.set_xlim(float(V[0]), float(V[-1]))
+        a.set_ylim(*cv["ylim"])
+        a.set_xlabel("speed [m/s]")
+        a.set_ylabel("f [Hz]")
+        a.set_title("Campbell diagram", fontsize=10)
+        self.campbell_artists = [a.axvline(snap.speed, color="k", lw=1.5, animated=True)]
+        self.campbell_artists += [a.axhline(f, color=_COLORS["chain"], lw=1.0, ls=":",
+                                            animated=True) for f in np.asarray(snap.modes)]
+
+    @staticmethod
+    def _range_key(snap: Any) -> Any:
+        return (snap.mount_model, snap.campbell is None, snap.sag_limit, tuple(snap.mode_window))
+
+    def _needs_layout(self, snap: Any) -> bool:
+        if self._background is None or self._key != self._range_key(snap):
+            return True
+        lo, hi = self.ax_force.get_ylim()
+        ys = [np.asarray(v) for v in snap.force.values()]
+        if min(float(np.min(y)) for y in ys) < lo or max(float(np.max(y)) for y in ys) > hi:
+            return True
+        if float(snap.comfort) > self.ax_comfort.get_xlim()[1]:
+            return True
+        if max(float(snap.sag), 0.0) * 1e3 > self.ax_sag.get_xlim()[1]:
+            return True
+        return float(np.max(snap.modes)) > self.ax_modes.get_xlim()[1]
+
+    # ------------------------------------------------------------------ drawing
+    def _update_artists(self, snap: Any) -> None:
+        f = np.asarray(snap.frequency)
+        for m, line in self.lines.items():
+            y = snap.force.get(m)
+            line.set_data(f, np.asarray(y) if y is not None else np.full(f.shape, np.nan))
+        self.comfort_marker.set_xdata([snap.comfort, snap.comfort])
+        ok = snap.sag_limit is None or snap.sag <= snap.sag_limit
+        self.sag_bar.set_width(max(float(snap.sag), 0.0) * 1e3)
+        self.sag_bar.set_color(_OK if ok else _BAD)
+        lo_w, hi_w = snap.mode_window
+        for line, fm in zip(self.mode_lines, np.asarray(snap.modes)):
+            inside = (lo_w is None or fm >= lo_w) and (hi_w is None or fm <= hi_w)
+            line.set_xdata([fm, fm])
+            line.set_color(_OK if inside else _BAD)
+        if self.campbell_artists:
+            self.campbell_artists[0].set_xdata([snap.speed, snap.speed])
+            for line, fm in zip(self.campbell_artists[1:], np.asarray(snap.modes)):
+                line.set_ydata([fm, fm])
+
+    def _animated(self) -> list[tuple[Any, Any]]:
+        out = [(self.ax_force, line) for line in self.lines.values()]
+        out += [(self.ax_comfort, self.comfort_marker), (self.ax_sag, self.sag_bar)]
+        out += [(self.ax_modes, line) for line in self.mode_lines]
+        out += [(self.ax_campbell, a) for a in self.campbell_artists]
+        return out
+
+    def draw(self, snap: Any) -> bytes:
+        """Draw ``snap`` and return the figure as PNG bytes."""
+        if self._needs_layout(snap):
+            self._layout(snap)
+            self.canvas.draw()                       # animated artists are left out
+            self._background = self.canvas.copy_from_bbox(self.fig.bbox)
+            self.full_draws += 1
+        else:
+            self.canvas.restore_region(self._background)
+        self._update_artists(snap)
+        for ax, artist in self._animated():
+            ax.draw_artist(artist)
+        return self.png()
+
+    def png(self) -> bytes:
+        """The canvas as PNG (fast zlib level: the image changes on every move)."""
+        from PIL import Image
+        w, h = self.canvas.get_width_height()
+        im = Image.frombuffer("RGBA", (w, h), self.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+        buf = io.BytesIO()
+        im.convert("RGB").save(buf, format="PNG", compress_level=1)
+        return buf.getvalue()

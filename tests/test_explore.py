@@ -1,0 +1,174 @@
+"""The explorer's logic without a browser: controls -> vehicle -> the numbers shown.
+
+References: the vehicle's fields as the design variable defines them (ties, shifts), a
+model built afresh from the explored vehicle (not the explorer's own models), the metrics'
+own numeric paths, :func:`solve` from the same start, and the vehicle file reader.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mountopt.design import DesignProblem, DesignVariable, at_most, solve
+from mountopt.errors import ParameterError
+from mountopt.explore.progress import IpoptProgress, parse_iterations
+from mountopt.explore.state import ExplorerState
+from mountopt.io.vehicle_file import load_vehicle
+from mountopt.metrics import PeakForce, RideComfort, StaticSag
+from mountopt.physics.model import PlanarModel
+from mountopt.physics.statics import mode_frequencies
+from mountopt.vehicle.params import flatten
+
+pytest.importorskip("ipywidgets")
+
+
+@pytest.fixture(scope="module")
+def state():
+    return ExplorerState()
+
+
+def _flat(vehicle):
+    names, vec = flatten(vehicle)
+    return dict(zip(names, vec))
+
+
+def test_a_slider_drives_the_fields_its_variable_names(state):
+    before = _flat(state.vehicle())
+    state.set("D_vertical", 0.052)
+    state.set("front_vertical.x", 0.31)
+    after = _flat(state.vehicle())
+    try:
+        # a tie: front and rear vertical mounts share D; nothing else moves
+        assert after["mounts.front_vertical.D"] == 0.052
+        assert after["mounts.rear_vertical.D"] == 0.052
+        # a position: the powertrain point is the variable, the frame point shifts with it
+        shift = 0.31 - before["mounts.front_vertical.on_powertrain.x"]
+        assert after["mounts.front_vertical.on_powertrain.x"] == 0.31
+        assert after["mounts.front_vertical.on_frame.x"] == pytest.approx(
+            before["mounts.front_vertical.on_frame.x"] + shift, abs=1e-15)
+        moved = {k for k in after if after[k] != before[k]}
+        assert moved == {"mounts.front_vertical.D", "mounts.rear_vertical.D",
+                         "mounts.front_vertical.on_powertrain.x",
+                         "mounts.front_vertical.on_frame.x"}
+    finally:
+        state.set("D_vertical", 0.04)
+        state.set("front_vertical.x", before["mounts.front_vertical.on_powertrain.x"])
+
+
+def test_the_numbers_shown_are_those_of_a_model_of_the_explored_vehicle(state):
+    state.set("E0", 8e6)
+    state.set("speed", 27.0)
+    try:
+        snap = state.snapshot()
+        vehicle = state.vehicle()
+        f = PeakForce().grid
+        for mm in ("spring", "chain", "rod"):
+            fresh = PlanarModel(vehicle, mount_model=mm, n_elements=80)   # built anew
+            ft = fresh.frequency_response(f, 27.0, "powertrain_fy").transmitted_force_norm
+            np.testing.assert_allclose(snap.force[mm], ft, rtol=1e-10)
+        chain = PlanarModel(vehicle, mount_model="chain", n_elements=80)
+        assert snap.objective == pytest.approx(PeakForce().numeric(chain, chain.p0), rel=1e-10)
+        assert snap.comfort == pytest.approx(
+            RideComfort(road="average", speeds=27.0).numeric(chain, chain.p0), rel=1e-10)
+        assert snap.sag == pytest.approx(StaticSag().numeric(chain, chain.p0), rel=1e-12)
+        np.testing.assert_allclose(snap.modes, mode_frequencies(chain, chain.p0, "storage"),
+                                   rtol=1e-10)
+    finally:
+        state.set("E0", 5.5e6)
+        state.set("speed", 20.0)
+
+
+def test_the_page_shows_those_numbers(state):
+    from mountopt.explore.app import format_value, numbers_html
+    snap = state.snapshot()
+    page = numbers_html(snap)
+    assert f"data-name='static_sag'>{format_value(snap.sag * 1e3)}</span>" in page
+    assert f"data-name='comfort'>{format_value(snap.comfort)}</span>" in page
+    assert snap.comfort_label in page
+
+
+def test_a_violated_constraint_is_shown_as_such(state):
+    from mountopt.explore.app import numbers_html
+    assert state.snapshot().violated == []            # the preset meets hf_force's limits
+    state.set("D_vertical", 0.062)                    # stiffer: the highest mode leaves 14 Hz
+    try:
+        snap = state.snapshot()
+        names = [c.name for c in snap.violated]
+        assert names == ["powertrain_modes.highest"]
+        assert snap.modes[-1] > 14.0
+        assert "VIOLATED" in numbers_html(snap)
+    finally:
+        state.set("D_vertical", 0.04)
+
+
+def test_bad_control_values_are_refused(state):
+    with pytest.raises(ParameterError, match=r"D_vertical must be within \[0.02, 0.08\]"):
+        state.set("D_vertical", 0.2)
+    with pytest.raises(ParameterError, match="no control 'nonexistent'"):
+        state.set("nonexistent", 1.0)
+    with pytest.raises(ParameterError, match="mount_model must be one of"):
+        state.set("mount_model", "beam")
+
+
+def _small_problem(preset):
+    return DesignProblem(
+        preset, [DesignVariable("mounts.*.material.E0", 2e6, 15e6, name="E0"),
+                 DesignVariable("mounts.front_vertical.h", 0.015, 0.08,
+                                ties=("mounts.rear_vertical.h",), name="h_vertical")],
+        PeakForce(n_frequencies=24), [at_most(StaticSag(), 5e-3)], n_elements=8,
+        name="small")
+
+
+def test_optimise_from_here_is_solve_from_here(preset):
+    state = ExplorerState(problem=_small_problem(preset))
+    state.set("E0", 9e6)
+    state.set("h_vertical", 0.03)
+    start = dict(state.values)
+    seen = []
+    result = state.optimise(progress=lambda it, obj: seen.append((it, obj)))
+    reference = solve(_small_problem(preset), x0=start, quiet=True)
+    assert result.success and reference.success
+    for k in start:
+        assert result.x[k] == pytest.approx(reference.x[k], rel=1e-9)
+        assert state.values[k] == pytest.approx(reference.x[k], rel=1e-9)   # sliders moved
+    assert result.fun == pytest.approx(reference.fun, rel=1e-9)
+    assert seen and all(it >= 0 for it, _ in seen)        # progress came from IPOPT's log
+
+
+def test_the_app_moves_its_sliders_to_the_optimum(preset):
+    from mountopt.explore.app import ExplorerApp
+    app = ExplorerApp(ExplorerState(problem=_small_problem(preset)))
+    app.sliders["E0"].value = 9.0                         # MPa, as shown
+    assert app.state.values["E0"] == pytest.approx(9e6)
+    result = app.optimise()
+    assert result.success
+    assert app.sliders["E0"].value == pytest.approx(result.x["E0"] / 1e6)
+    assert app.snapshot.objective == pytest.approx(result.objective_after, rel=1e-6)
+    assert "optimum" in app.status.value
+
+
+def test_save_design_round_trips(state, tmp_path):
+    state.set("h_horizontal", 0.033)
+    try:
+        path = state.save(tmp_path / "explored.toml")
+        np.testing.assert_array_equal(flatten(load_vehicle(path))[1],
+                                      flatten(state.vehicle())[1])
+    finally:
+        state.set("h_horizontal", 0.04)
+
+
+def test_ipopt_log_lines_are_read():
+    log = ("iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls\n"
+           "   0  1.0000000e+00 0.00e+00 1.00e+00  -1.0 0.00e+00    -  0.00e+00 0.00e+00   0\n"
+           "  17r 8.2500000e-01 1.10e-03 2.00e-01  -2.5 3.10e-01    -  1.00e+00 5.00e-01f  2\n"
+           "Number of Iterations....: 17\n")
+    assert parse_iterations(log) == [(0, 1.0), (17, 0.825)]
+    assert IpoptProgress(None).options == {}
+
+
+def test_cli_explore_refuses_a_missing_vehicle_file(tmp_path, capsys):
+    from mountopt.cli.main import main
+    assert main(["explore", "--vehicle", str(tmp_path / "none.toml")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "none.toml" in err[0]
