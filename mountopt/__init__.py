@@ -40,7 +40,7 @@ from mountopt.version import __version__
 _SUBPACKAGES = ("vehicle", "physics", "modes", "metrics", "design", "analysis", "io",
                 "studies", "plotting", "cli", "errors")
 _MODULES = {"comfort": "mountopt.metrics.comfort", "road": "mountopt.metrics.road",
-            "elements": "mountopt.physics.elements", "material": "mountopt.physics.material",
+            "elements": "mountopt.physics.elements", "material": "mountopt.analysis.material",
             "statics": "mountopt.physics.statics", "sensitivity": "mountopt.analysis.sensitivity",
             "units": "mountopt.vehicle.units", "presets": "mountopt.vehicle.presets"}
 _NAMES = {

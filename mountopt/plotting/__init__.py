@@ -8,6 +8,7 @@ This layer imports nothing of mountopt at run time but :mod:`mountopt.errors`.
 
 from mountopt.plotting.convergence import plot_convergence, plot_order
 from mountopt.plotting.design import plot_before_after
+from mountopt.plotting.material import plot_material_fit, plot_modulus_curves
 from mountopt.plotting.modes import plot_modes
 from mountopt.plotting.response import plot_frf, plot_transmitted_force
 from mountopt.plotting.sensitivity import plot_frequency_sensitivity, plot_tornado
@@ -15,4 +16,4 @@ from mountopt.plotting.studies import plot_pareto, plot_sweep
 
 __all__ = ["plot_frf", "plot_transmitted_force", "plot_sweep", "plot_pareto", "plot_convergence",
            "plot_order", "plot_modes", "plot_tornado", "plot_frequency_sensitivity",
-           "plot_before_after"]
+           "plot_before_after", "plot_material_fit", "plot_modulus_curves"]

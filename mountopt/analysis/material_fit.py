@@ -1,0 +1,389 @@
+"""Fit a modulus law and its WLF shift to measured DMA data (MODEL.md sections 3 and 11).
+
+The data are storage and loss moduli E′, E″ [Pa] measured at frequencies f
+[Hz] and temperatures T (a DMA sweep), one row per measurement. The model of
+a row is E_law(a_T·2πf) with the WLF shift a_T of
+:func:`mountopt.physics.material.wlf_shift`. The fit is nonlinear least squares
+on the logarithms,
+
+    min ½ Σ_rows (ln E′_model − ln E′)² + (ln E″_model − ln E″)²,
+
+(relative errors: a DMA's error is about proportional to the modulus), solved
+by IPOPT through CasADi with exact derivatives, from a few starts, the best
+kept. The unknowns are bounded to the passive region of MODEL.md sections 3
+and 11 (moduli > 0, 0 < α, β <= 1, E_inf > E0) and the WLF constants to
+C1 >= 0 and C2 > T_ref − T_min (every measured temperature above the pole).
+
+Standard errors and correlations come from the Jacobian J of the residuals
+with respect to the physical parameters at the optimum:
+cov = s²·(JᵀJ)⁻¹, s² = RSS/(n − p), n = 2 × rows.
+
+The two-fractional law is over-parameterised: (E_alpha, E_beta, tau) and
+(E_alpha·c^(−α), E_beta·c^(−β), c·tau) give the same E(ω) for every c > 0, so
+its ``tau`` is held (``tau=``, default 1e-9 s as in the preset) and the other
+five fitted. The Zener law fits E0, E_inf, tau, alpha.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+
+from mountopt.errors import ParameterError
+from mountopt.physics.material import law_modulus, wlf_shift
+from mountopt.vehicle.params import LAW_FIELDS, LAWS, PRESET_WLF, Material
+
+__all__ = ["COLUMNS", "MaterialFit", "fit", "read_dma", "SYNTHETIC_DMA"]
+
+COLUMNS = ("frequency_hz", "temperature_c", "storage_pa", "loss_pa")
+"""The columns of a DMA table: frequency [Hz], temperature [°C], E′ and E″ [Pa]."""
+SYNTHETIC_DMA = Path(__file__).resolve().parents[1] / "vehicle" / "data" / "synthetic_dma.csv"
+"""The shipped SYNTHETIC data set: not a measurement (its header and
+scripts/make_synthetic_dma.py state its parameters and noise)."""
+_K0 = 273.15
+_UNITS = {"E0": "Pa", "E_alpha": "Pa", "E_beta": "Pa", "E_inf": "Pa", "tau": "s",
+          "alpha": "-", "beta": "-", "C1": "-", "C2": "K"}
+_SHIFTS = ("wlf", "none")
+
+
+def read_dma(data: Any) -> pd.DataFrame:
+    """The DMA table of ``data`` (a DataFrame or a CSV path), checked row by row.
+
+    Lines of a CSV file starting with ``#`` are comments. Raises
+    ParameterError naming the column and the row (0-based, as in the table) of
+    the first bad value: a missing column, a non-number, NaN, a frequency or a
+    modulus <= 0, a temperature <= −273.15 °C.
+    """
+    if isinstance(data, (str, Path)):
+        path = Path(data)
+        if not path.is_file():
+            raise ParameterError(f"DMA data: no file {str(path)!r}.")
+        try:
+            data = pd.read_csv(path, comment="#")
+        except (ValueError, pd.errors.ParserError) as err:
+            raise ParameterError(f"DMA data: cannot read {str(path)!r} as CSV: {err}") from None
+    if not isinstance(data, pd.DataFrame):
+        raise ParameterError(f"DMA data must be a pandas DataFrame or a CSV path; got "
+                             f"{type(data).__name__}.")
+    missing = [c for c in COLUMNS if c not in data.columns]
+    if missing:
+        raise ParameterError(f"DMA data: missing column(s) {missing}; the columns must be "
+                             f"{list(COLUMNS)} (one row per measurement); got "
+                             f"{list(data.columns)}.")
+    if len(data) == 0:
+        raise ParameterError("DMA data: no rows.")
+    out = {}
+    for c in COLUMNS:
+        col = pd.to_numeric(data[c], errors="coerce").to_numpy(dtype=float)
+        lo = -_K0 if c == "temperature_c" else 0.0
+        bad = ~np.isfinite(col) | (col <= lo)
+        if bad.any():
+            i = int(np.argmax(bad))
+            unit = {"frequency_hz": "Hz", "temperature_c": "°C"}.get(c, "Pa")
+            raise ParameterError(f"DMA data: column {c!r}, row {data.index[i]!r}: must be a "
+                                 f"finite number > {lo:g} {unit}; got {_plain(data[c].iloc[i])!r}.")
+        out[c] = col
+    return pd.DataFrame(out, index=data.index)
+
+
+def _plain(v: Any) -> Any:
+    return v.item() if isinstance(v, np.generic) else v
+
+
+@dataclass(frozen=True, kw_only=True)
+class MaterialFit:
+    """The result of :func:`fit`.
+
+    Attributes
+    ----------
+    material : Material
+        The fitted material (its law, WLF constants and T_ref; ``rho`` as given).
+    values, std_errors : dict of str to float
+        Fitted parameters and their standard errors (0 for held ones) [SI].
+    held : tuple of str
+        Parameters held at their given value.
+    correlation : pandas.DataFrame
+        Correlation matrix of the fitted parameters.
+    data : pandas.DataFrame
+        The checked data.
+    residuals : pandas.DataFrame
+        Per row: ``log_storage`` and ``log_loss``, model minus data, in ln units.
+    rms : float
+        Root mean square of all log residuals (≈ the relative scatter).
+    success : bool
+    status : str
+        IPOPT's return status of the best start.
+    starts : int
+        Starts tried.
+    """
+
+    material: Material
+    values: dict[str, float]
+    std_errors: dict[str, float]
+    held: tuple[str, ...]
+    correlation: pd.DataFrame
+    data: pd.DataFrame
+    residuals: pd.DataFrame
+    rms: float
+    success: bool
+    status: str
+    starts: int
+    shift: str = "wlf"
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def shift_factor(self, temperature_c: Any) -> Any:
+        """a_T at ``temperature_c`` [°C] of the fitted WLF constants (1 without a shift)."""
+        m = self.material
+        T = np.asarray(temperature_c, dtype=float) + _K0
+        if self.shift == "none":
+            return np.ones_like(T)
+        return wlf_shift(T, m.T_ref, m.C1, m.C2)
+
+    def table(self) -> pd.DataFrame:
+        """Parameter, value, standard error, relative error, unit, held."""
+        rows = []
+        for k, v in self.values.items():
+            se = self.std_errors[k]
+            rows.append(dict(parameter=k, value=v, std_error=se,
+                             rel_error=se / abs(v) if v else math.nan, unit=_UNITS[k],
+                             held=k in self.held))
+        rows.append(dict(parameter="T_ref", value=self.material.T_ref, std_error=0.0,
+                         rel_error=0.0, unit="K", held=True))
+        return pd.DataFrame(rows).set_index("parameter")
+
+    def to_frame(self) -> pd.DataFrame:
+        """The data with a_T, reduced frequency a_T·f, the model's E′, E″ and the residuals."""
+        d = self.data.copy()
+        aT = self.shift_factor(d["temperature_c"].to_numpy())
+        d["shift_factor"] = aT
+        d["reduced_frequency_hz"] = aT * d["frequency_hz"].to_numpy()
+        re, im = law_modulus(self.material.law, self.values,
+                             2 * math.pi * d["reduced_frequency_hz"].to_numpy())
+        d["model_storage_pa"], d["model_loss_pa"] = re, im
+        d["residual_log_storage"] = self.residuals["log_storage"].to_numpy()
+        d["residual_log_loss"] = self.residuals["log_loss"].to_numpy()
+        return d
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Master curve and shift factors (:func:`mountopt.plotting.material.plot_material_fit`)."""
+        from mountopt.plotting.material import plot_material_fit
+        return plot_material_fit(self, ax=ax, **kwargs)
+
+
+def _free_names(law: str, hold_tau: bool, wlf: bool, hold_wlf: bool) -> list[str]:
+    names = [k for k in LAW_FIELDS[law] if not (k == "tau" and hold_tau)]
+    if wlf and not hold_wlf:
+        names += ["C1", "C2"]
+    return names
+
+
+def _starts(law: str, d: pd.DataFrame, fr: np.ndarray, n: int,
+            tau: float) -> list[dict[str, float]]:
+    """Start values from the data: the lowest storage modulus, the loss level at the
+    mean reduced frequency, a spread of orders (and of tau for the Zener law)."""
+    Ep, Epp = d["storage_pa"].to_numpy(), d["loss_pa"].to_numpy()
+    lo, hi = float(np.min(Ep)), float(np.max(Ep))
+    w_mid = 2 * math.pi * float(np.exp(np.mean(np.log(fr))))
+    loss = float(np.median(Epp))
+    out = []
+    orders = [(0.1, 0.4), (0.3, 0.6), (0.2, 0.8), (0.05, 0.3), (0.4, 0.9), (0.15, 0.5)]
+    for k in range(n):
+        a, b = orders[k % len(orders)]
+        if law == "fractional_zener":
+            out.append(dict(E0=0.8 * lo, E_inf=max(1.5 * hi, 2 * lo), alpha=(a + b) / 2,
+                            tau=10.0 ** (k - n / 2) / w_mid))
+        else:
+            # each element carries half the loss at the mean reduced frequency
+            def level(q: float) -> float:
+                return 0.5 * loss / ((w_mid * tau) ** q * math.sin(q * math.pi / 2))
+            out.append(dict(E0=0.8 * lo, E_alpha=level(a), E_beta=level(b), alpha=a, beta=b))
+    return out
+
+
+def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float | None = None,
+        *, C1: float | None = None, C2: float | None = None, tau: float = 1e-9,
+        rho: float = 1100.0, starts: int = 4, tol: float = 1e-12,
+        max_iter: int = 200) -> MaterialFit:
+    """Fit ``law`` (and the WLF shift) to DMA data by least squares on ln E′, ln E″.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame or path
+        Columns ``frequency_hz``, ``temperature_c``, ``storage_pa``, ``loss_pa``
+        (:func:`read_dma`).
+    law : {"two_fractional", "fractional_zener"}
+    shift : {"wlf", "none"}
+        ``"wlf"``: fit (or hold) C1, C2 on data at two or more temperatures;
+        ``"none"``: no temperature shift, data at one temperature.
+    T_ref : float, optional
+        Reference temperature [K]; default the measured temperature nearest
+        23 °C. Held (it only fixes where a_T = 1).
+    C1, C2 : float, optional
+        Hold the WLF constants at these values ([-], [K]); both or neither.
+    tau : float
+        The held relaxation time of the two-fractional law [s] (see the module notes).
+    rho : float
+        Density of the returned Material [kg/m³] (not measured by a DMA).
+    starts : int
+        Number of starts (>= 1); the best optimum is kept.
+    tol : float
+        IPOPT's tolerance.
+    max_iter : int
+        IPOPT's iteration limit per start (a start that reaches it is kept
+        only if it is still the best; then ``success`` is False).
+
+    Returns
+    -------
+    MaterialFit
+    """
+    if law not in LAWS:
+        raise ParameterError(f"fit: law must be one of {LAWS}; got {law!r}.")
+    if shift not in _SHIFTS:
+        raise ParameterError(f"fit: shift must be one of {_SHIFTS}; got {shift!r}.")
+    if (C1 is None) != (C2 is None):
+        raise ParameterError("fit: give both C1 and C2 to hold the WLF constants, or neither "
+                             f"to fit them; got C1={C1!r}, C2={C2!r}.")
+    if not (isinstance(starts, int) and starts >= 1):
+        raise ParameterError(f"fit: starts must be an integer >= 1; got {starts!r}.")
+    d = read_dma(data)
+    temps = np.unique(d["temperature_c"].to_numpy())
+    wlf = shift == "wlf"
+    hold_wlf = C1 is not None
+    if wlf and temps.size < 2 and not hold_wlf:
+        raise ParameterError(f"fit: shift='wlf' needs data at two or more temperatures to fit "
+                             f"C1, C2; column 'temperature_c' holds only {temps.tolist()} °C "
+                             "(use shift='none', or hold C1= and C2=).")
+    if not wlf and temps.size > 1:
+        raise ParameterError(f"fit: shift='none' needs data at one temperature; column "
+                             f"'temperature_c' holds {temps.tolist()} °C (use shift='wlf').")
+    if T_ref is None:
+        T_ref = float(temps[np.argmin(np.abs(temps - 23.0))]) + _K0
+    T_ref = float(T_ref)
+    T = d["temperature_c"].to_numpy() + _K0
+    if hold_wlf:
+        Material(E0=1.0, E_alpha=0.0, E_beta=0.0, tau=1.0, alpha=0.5, beta=0.5, rho=rho,
+                 T_ref=T_ref, C1=C1, C2=C2)                    # validates C1, C2, T_ref
+        if np.any(T <= T_ref - C2):
+            raise ParameterError(f"fit: with the held C2 = {C2:g} K, the temperatures below "
+                                 f"T_ref − C2 = {T_ref - C2 - _K0:g} °C cannot be shifted; "
+                                 f"column 'temperature_c' has {float(np.min(T) - _K0):g} °C.")
+    hold_tau = law == "two_fractional"
+    names = _free_names(law, hold_tau, wlf, hold_wlf)
+    fixed = dict(T_ref=T_ref, C1=C1 if hold_wlf else 0.0, C2=C2 if hold_wlf else 1.0)
+    if hold_tau:
+        fixed["tau"] = float(tau)
+    # unknowns z: log of positive quantities, orders as they are, C2 as log(C2 − C2_min)
+    c2_min = T_ref - float(np.min(T)) + 1.0
+    z = ca.SX.sym("z", len(names))
+    theta: dict[str, Any] = {}
+    lbz, ubz = [], []
+    for i, k in enumerate(names):
+        if k in ("alpha", "beta"):
+            theta[k] = z[i]
+            lbz.append(1e-3)
+            ubz.append(1.0)
+        elif k == "E_inf":
+            theta[k] = theta["E0"] + ca.exp(z[i])               # E_inf > E0
+            lbz.append(-ca.inf)
+            ubz.append(ca.inf)
+        elif k == "C1":
+            theta[k] = z[i]
+            lbz.append(0.0)
+            ubz.append(100.0)
+        elif k == "C2":
+            theta[k] = c2_min + ca.exp(z[i])
+            lbz.append(-ca.inf)
+            ubz.append(math.log(1000.0))
+        else:
+            theta[k] = ca.exp(z[i])
+            lbz.append(-ca.inf)
+            ubz.append(ca.inf)
+    allp = {**fixed, **theta}
+    th = ca.vertcat(*[theta[k] for k in names])
+    f_hz = d["frequency_hz"].to_numpy()
+    omega = ca.DM(2 * math.pi * f_hz)
+    if wlf:
+        shift_expr = wlf_shift(ca.DM(T), T_ref, allp["C1"], allp["C2"])
+        w_red = shift_expr * omega
+    else:
+        w_red = omega
+    re, im = law_modulus(law, allp, w_red)
+    ln_data = np.concatenate([np.log(d["storage_pa"]), np.log(d["loss_pa"])])
+    r = ca.vertcat(ca.log(re), ca.log(im)) - ca.DM(ln_data)
+    nlp = {"x": z, "f": 0.5 * ca.dot(r, r)}
+    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": tol,
+            "ipopt.max_iter": max_iter, "ipopt.mu_strategy": "adaptive", "ipopt.sb": "yes"}
+    solver = ca.nlpsol("dma_fit", "ipopt", nlp, opts)
+    # the residuals as a function of the physical parameters (for J at the optimum)
+    phys = ca.SX.sym("theta", len(names))
+    sub = dict(zip(names, ca.vertsplit(phys)))
+    allp2 = {**fixed, **sub}
+    if wlf:
+        w2 = wlf_shift(ca.DM(T), T_ref, allp2["C1"], allp2["C2"]) * omega
+    else:
+        w2 = omega
+    re2, im2 = law_modulus(law, allp2, w2)
+    r2 = ca.vertcat(ca.log(re2), ca.log(im2)) - ca.DM(ln_data)
+    res_fun = ca.Function("r", [phys], [r2, ca.jacobian(r2, phys)])
+    to_theta = ca.Function("theta", [z], [th])
+
+    fr_guess = f_hz * (np.asarray(wlf_shift(T, T_ref, PRESET_WLF["C1"], PRESET_WLF["C2"]))
+                       if wlf and np.all(T > T_ref - PRESET_WLF["C2"]) else 1.0)
+    best = None
+    for s0 in _starts(law, d, fr_guess, starts, float(tau)):
+        z0 = []
+        for k in names:
+            if k in ("alpha", "beta"):
+                z0.append(s0[k])
+            elif k == "E_inf":
+                z0.append(math.log(s0["E_inf"] - s0["E0"]))
+            elif k == "C1":
+                z0.append(PRESET_WLF["C1"])
+            elif k == "C2":
+                z0.append(math.log(max(PRESET_WLF["C2"] - c2_min, 1.0)))
+            else:
+                z0.append(math.log(s0[k]))
+        sol = solver(x0=z0, lbx=lbz, ubx=ubz)
+        stats = solver.stats()
+        obj = float(sol["f"])
+        if math.isfinite(obj) and (best is None or obj < best[0]):
+            best = (obj, np.asarray(sol["x"]).ravel(), stats["return_status"],
+                    bool(stats["success"]))
+    if best is None:
+        raise ParameterError("fit: every start gave a non-finite objective; check the data.")
+    obj, zopt, status, success = best
+    tvals = np.asarray(to_theta(zopt)).ravel()
+    values_free = dict(zip(names, tvals.tolist()))
+    rv, J = res_fun(tvals)
+    rv, J = np.asarray(rv).ravel(), np.asarray(J)
+    n, p = rv.size, len(names)
+    s2 = float(rv @ rv) / max(n - p, 1)
+    try:
+        cov = s2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        cov = np.full((p, p), np.inf)
+    se = np.sqrt(np.abs(np.diag(cov)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(se, se)
+    values = {k: float(allp[k]) if k in fixed else values_free[k]
+              for k in (*LAW_FIELDS[law], *(("C1", "C2") if wlf else ()))}
+    values.update(values_free)
+    held = tuple(k for k in values if k not in names)
+    std = {k: (float(se[names.index(k)]) if k in names else 0.0) for k in values}
+    wlf_vals = ({"C1": values["C1"], "C2": values["C2"]} if wlf
+                else {"C1": 0.0, "C2": PRESET_WLF["C2"]})
+    material = Material(law=law, rho=rho, T_ref=T_ref, **wlf_vals,
+                        **{k: values[k] for k in LAW_FIELDS[law]})
+    half = n // 2
+    residuals = pd.DataFrame({"log_storage": rv[:half], "log_loss": rv[half:]}, index=d.index)
+    return MaterialFit(material=material, values=values, std_errors=std, held=held,
+                       correlation=pd.DataFrame(corr, index=names, columns=names), data=d,
+                       residuals=residuals, rms=float(np.sqrt(np.mean(rv**2))),
+                       success=success, status=str(status), starts=starts, shift=shift,
+                       extra={"objective": obj})
