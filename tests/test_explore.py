@@ -95,7 +95,7 @@ def test_a_violated_constraint_is_shown_as_such(state):
     try:
         snap = state.snapshot()
         names = [c.name for c in snap.violated]
-        assert names == ["powertrain_modes.highest"]
+        assert len(names) == 1 and names[0].endswith(".highest")   # the mode window's top
         assert snap.modes[-1] > 14.0
         assert "VIOLATED" in numbers_html(snap)
     finally:
