@@ -172,3 +172,38 @@ def test_cli_explore_refuses_a_missing_vehicle_file(tmp_path, capsys):
     assert main(["explore", "--vehicle", str(tmp_path / "none.toml")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "none.toml" in err[0]
+
+
+def test_the_temperature_slider_heats_every_mount(state):
+    if state.temperature_control is None:
+        pytest.skip("this vehicle has no temperature parameter")
+    t0 = state.temperature
+    cold = state.snapshot()
+    state.set("temperature", 313.15)                      # 40 °C
+    try:
+        flat = _flat(state.vehicle())
+        temps = {k: v for k, v in flat.items() if k.endswith(".temperature")}
+        assert temps and set(temps.values()) == {313.15}
+        snap = state.snapshot()
+        fresh = PlanarModel(state.vehicle(), mount_model="chain", n_elements=80)
+        np.testing.assert_allclose(snap.modes, mode_frequencies(fresh, fresh.p0, "storage"),
+                                   rtol=1e-10)
+        assert snap.objective == pytest.approx(PeakForce().numeric(fresh, fresh.p0), rel=1e-10)
+        # a warmer elastomer is softer at the same frequency: the modes come down
+        assert np.all(snap.modes < cold.modes)
+        assert state.fixed() == {k: 313.15 for k in temps}   # what optimise passes as fixed=
+    finally:
+        state.set("temperature", t0)
+
+
+def test_optimise_at_a_temperature_is_solve_with_it_fixed(preset):
+    state = ExplorerState(problem=_small_problem(preset))
+    if state.temperature_control is None:
+        pytest.skip("this vehicle has no temperature parameter")
+    state.set("temperature", 303.15)
+    start = dict(state.values)
+    result = state.optimise()
+    reference = solve(_small_problem(preset), x0=start, fixed=state.fixed(), quiet=True)
+    assert result.success and reference.success
+    for k in start:
+        assert result.x[k] == pytest.approx(reference.x[k], rel=1e-9)
