@@ -50,10 +50,12 @@ def metric_types() -> dict[str, type]:
     """Metric classes a problem file can name by class name: every imported dataclass
     subclass of :class:`~mountopt.metrics.base.Metric` that has no callable field."""
     from mountopt.metrics.force import PeakForce
+    from mountopt.metrics.orders import OrderForce
     from mountopt.metrics.parameters import MountMass, ParameterCombination, StaticSag
     from mountopt.metrics.ride import RideComfort
     out: dict[str, type] = {c.__name__: c for c in (PeakForce, RideComfort, StaticSag,
-                                                    MountMass, ParameterCombination)}
+                                                    MountMass, ParameterCombination,
+                                                    OrderForce)}
     for c in _subclasses(Metric):
         if (dataclasses.is_dataclass(c) and not c.__name__.startswith("_")
                 and c.__name__ not in _ABSTRACT

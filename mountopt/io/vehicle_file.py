@@ -59,6 +59,7 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
 from mountopt.errors import ConfigError
+from mountopt.vehicle.motor import Motor, MotorOrder
 from mountopt.vehicle.params import Material, Mount, ParameterError, Point, Vehicle
 from mountopt.vehicle.presets import PRESET_DIR
 
@@ -88,6 +89,14 @@ MATERIAL_UNITS: dict[str, tuple[str, str]] = {
     "tau": ("s", "s"), "alpha": ("", ""), "beta": ("", ""), "rho": ("kg/m^3", "kg/m^3"),
 }
 _MOUNT_KEYS = ("name", "angle", "on_powertrain", "on_frame", "D", "h", "material")
+MOTOR_UNITS: dict[str, tuple[str, str]] = {
+    "T_max": ("N*m", "N*m"), "P_max": ("W", "kW"), "n_max": ("rpm", "rpm"),
+    "reduction": ("", ""), "rolling_radius": ("m", "m"),
+}
+ORDER_UNITS: dict[str, tuple[str, str]] = {
+    "order": ("", ""), "ratio": ("", ""), "unbalance": ("kg*m", "kg*m"), "phase": ("rad", "deg"),
+}
+_MOTOR_COUNTS = ("pole_pairs", "slots")
 
 
 @functools.lru_cache(maxsize=1)
@@ -154,14 +163,38 @@ class TableReader:
                 raise self.error(k, "unknown table; did you mean 'vehicle'?")
         if "vehicle" not in doc:
             raise self.error("vehicle", "missing [vehicle] table.")
-        veh = self.table(doc["vehicle"], "vehicle", [*VEHICLE_UNITS, "mounts"])
+        veh, motor = doc["vehicle"], None
+        if isinstance(veh, dict) and "motor" in veh:      # the optional [vehicle.motor]
+            veh = dict(veh)
+            motor = self.motor(veh.pop("motor"), "vehicle.motor")
+        veh = self.table(veh, "vehicle", [*VEHICLE_UNITS, "mounts"])
         raw = veh["mounts"]
         if not isinstance(raw, list):
             raise self.error("vehicle.mounts", "must be an array of tables "
                              "([[vehicle.mounts]]).")
         mounts = tuple(self.mount(m, f"vehicle.mounts[{i}]") for i, m in enumerate(raw))
-        return self.validated("vehicle", Vehicle, mounts=mounts,
+        return self.validated("vehicle", Vehicle, mounts=mounts, motor=motor,
                               **self.scalars(veh, VEHICLE_UNITS, "vehicle"))
+
+    def motor(self, raw: Any, key: str) -> Motor:
+        """The ``[vehicle.motor]`` table and its ``[[vehicle.motor.orders]]``."""
+        mt = self.table(raw, key, [*_MOTOR_COUNTS, *MOTOR_UNITS, "orders"])
+        if not isinstance(mt["orders"], list) or not mt["orders"]:
+            raise self.error(f"{key}.orders", "must be a non-empty array of tables "
+                             "([[vehicle.motor.orders]]).")
+        orders = []
+        for i, od in enumerate(mt["orders"]):
+            k = f"{key}.orders[{i}]"
+            self.known_keys(od, k, [*ORDER_UNITS, "channel"])
+            if "order" not in od:
+                raise self.error(f"{k}.order", "missing field (e.g. order = 24).")
+            vals = {f: self.quantity(od, f, k, si) for f, (si, _) in ORDER_UNITS.items()
+                    if f in od}
+            orders.append(self.validated(k, MotorOrder, channel=od.get("channel", "moment"),
+                                         **vals))
+        counts = {c: mt[c] for c in _MOTOR_COUNTS}
+        return self.validated(key, Motor, orders=tuple(orders), **counts,
+                              **self.scalars(mt, MOTOR_UNITS, key))
 
     def mount(self, raw: Any, key: str) -> Mount:
         mt = self.table(raw, key, _MOUNT_KEYS)
@@ -216,22 +249,25 @@ def to_si(value: Any, si: str) -> float:
 def _example_value(si: str) -> str:
     return {"m": "40 mm", "kg": "200 kg", "kg*m^2": "38 kg*m^2", "N/m": "15 kN/m",
             "N*s/m": "1.0 kN*s/m", "rad": "10 deg", "Pa": "5.5 MPa", "s": "1e-9 s",
-            "kg/m^3": "1100 kg/m^3", "": "0.1"}.get(si, f"1 {si}")
+            "kg/m^3": "1100 kg/m^3", "": "0.1", "N*m": "110 N*m", "W": "40 kW",
+            "rpm": "6000 rpm", "kg*m": "4e-5 kg*m"}.get(si, f"1 {si}")
 
 
 def _example(field: str) -> str:
-    for units in (VEHICLE_UNITS, MOUNT_UNITS, POINT_UNITS, MATERIAL_UNITS):
+    for units in (VEHICLE_UNITS, MOUNT_UNITS, POINT_UNITS, MATERIAL_UNITS, MOTOR_UNITS):
         if field in units:
             si = units[field][0]
             return f"e.g. {field} = {_example_value(si)!r}, in [{si or 'dimensionless'}]"
     return {"name": 'e.g. name = "front_vertical"',
             "mounts": "one [[vehicle.mounts]] table per mount",
+            "orders": "one [[vehicle.motor.orders]] table per order",
+            "pole_pairs": "e.g. pole_pairs = 4", "slots": "e.g. slots = 48",
             "on_powertrain": 'e.g. on_powertrain = { x = "325 mm", y = "20 mm" }',
             "on_frame": 'e.g. on_frame = { x = "325 mm", y = "0 mm" }',
             "material": "a [vehicle.mounts.material] table after the mount"}.get(field, "")
 
 
-_OWNER = re.compile(r"^(?:Vehicle|Material|Point|Mount(?: '[^']*')?): (\w+)\b")
+_OWNER = re.compile(r"^(?:Vehicle|Material|Point|Motor|MotorOrder|Mount(?: '[^']*')?): (\w+)\b")
 
 
 def _blame(key: str, message: str, fields: dict) -> str:
@@ -376,6 +412,13 @@ def dump_vehicle(vehicle: Vehicle) -> str:
                 f"D = {quantity_str(mt.D, *MOUNT_UNITS['D'])}",
                 f"h = {quantity_str(mt.h, *MOUNT_UNITS['h'])}",
                 "", "[vehicle.mounts.material]", *_lines(mt.material, MATERIAL_UNITS)]
+    if vehicle.motor is not None:
+        mo = vehicle.motor
+        out += ["", "[vehicle.motor]", *(f"{c} = {getattr(mo, c)}" for c in _MOTOR_COUNTS),
+                *_lines(mo, MOTOR_UNITS)]
+        for od in mo.orders:
+            out += ["", "[[vehicle.motor.orders]]", f'channel = "{od.channel}"',
+                    *_lines(od, ORDER_UNITS)]
     return "\n".join(out) + "\n"
 
 

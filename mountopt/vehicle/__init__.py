@@ -3,6 +3,7 @@
 The lowest layer: it imports nothing else of mountopt but :mod:`mountopt.errors`.
 """
 
+from mountopt.vehicle.motor import Motor, MotorOrder, paper_motor
 from mountopt.vehicle.params import (
     Material,
     Mount,
@@ -15,4 +16,4 @@ from mountopt.vehicle.params import (
 from mountopt.vehicle.presets import PRESET_DIR, paper_2025, paper_material
 
 __all__ = ["Material", "Mount", "Point", "Vehicle", "flatten", "unflatten", "parameter_names",
-           "paper_2025", "paper_material", "PRESET_DIR"]
+           "paper_2025", "paper_material", "PRESET_DIR", "Motor", "MotorOrder", "paper_motor"]

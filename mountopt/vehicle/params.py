@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import ParameterError
+from mountopt.vehicle.motor import Motor
 from mountopt.vehicle.validation import check_field, check_parameter, check_parameters
 
 __all__ = [
@@ -312,6 +313,10 @@ class Vehicle:
         Axial stiffness of the pin-jointed swing arm [N/m].
     mounts : tuple of Mount
         The engine mounts, any number, unique names.
+    motor : Motor, optional
+        The traction motor whose orders excite the powertrain (MODEL.md section
+        10); None for none. Not part of the flat parameter vector: it scales the
+        excitation at the edge of the graph, not the dynamics.
     """
 
     p: float
@@ -335,6 +340,7 @@ class Vehicle:
     phi: float
     k_sa: float
     mounts: tuple[Mount, ...] = field(default=())
+    motor: Motor | None = None
 
     def __post_init__(self) -> None:
         for name in _VEHICLE_SCALARS:
@@ -351,6 +357,8 @@ class Vehicle:
         if dup:
             raise ParameterError(f"Vehicle: mount names must be unique; duplicated: {dup}.")
         object.__setattr__(self, "mounts", mounts)
+        if self.motor is not None and not isinstance(self.motor, Motor):
+            raise ParameterError(f"Vehicle: motor must be a Motor or None; got {self.motor!r}.")
         self._check_load_path()
 
     def _check_load_path(self) -> None:

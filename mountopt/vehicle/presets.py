@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from mountopt.vehicle.motor import paper_motor
 from mountopt.vehicle.params import Material, Mount, Point, Vehicle
 from mountopt.vehicle.units import MPa, deg, kN_per_m, mm
 
@@ -50,7 +51,9 @@ def paper_2025() -> Vehicle:
       stiffness k_sa = 1e8 N/m (an aluminium swing arm);
     - mount layout: front mounts at P = (325, 20) mm, rear at (−320, −55) mm
       on the powertrain; their frame points S at the same x and y = 0 on the
-      sprung mass, so the horizontal mounts put no pitch moment on it.
+      sprung mass, so the horizontal mounts put no pitch moment on it;
+    - the motor :func:`mountopt.vehicle.motor.paper_motor` (MODEL.md section 10;
+      the paper has no motor data).
 
     The number of chain elements (the paper's N = 80) is a model option,
     ``PlanarModel(..., n_elements=80)``, not a vehicle field.
@@ -72,4 +75,5 @@ def paper_2025() -> Vehicle:
     return Vehicle(p=1.4, b=0.7, m=200.0, I=38.0, m_f=15.0, m_r=18.0, m_p=125.0, I_p=8.0,
                    k_f=15 * kN_per_m, k_r=24 * kN_per_m, c_f=1.0e3, c_r=1.4e3,
                    k_pf=180 * kN_per_m, k_pr=180 * kN_per_m, c_pf=100.0, c_pr=100.0,
-                   x_sa=270 * mm, y_sa=30 * mm, phi=10 * deg, k_sa=1e8, mounts=mounts)
+                   x_sa=270 * mm, y_sa=30 * mm, phi=10 * deg, k_sa=1e8, mounts=mounts,
+                   motor=paper_motor())

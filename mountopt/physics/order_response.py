@@ -1,0 +1,188 @@
+"""OrderResponse: the numbers of one motor run-up, complex at the edge (MODEL.md section 10)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mountopt.errors import ParameterError
+
+__all__ = ["OrderResponse", "QUANTITIES", "ORDER_BAND"]
+
+QUANTITIES = ("mount", "net", "moment")
+"""Order outputs: the largest mount force |F_S,i|, the net force |F_T|, the net moment |M_T|."""
+ORDER_BAND = (1000.0, 5000.0)
+"""The band where the mounts resonate [Hz] (the default of the order metric and the plots)."""
+
+
+@dataclass(frozen=True)
+class OrderResponse:
+    """Per order and motor speed: complex responses, mount forces, F_T and M_T.
+
+    Arrays are indexed [order, speed] (shape (K, n)); amplitudes are complex
+    (amplitude-equivalent: divide by √2 for RMS), SI units.
+
+    Attributes
+    ----------
+    rpm : numpy.ndarray
+        Motor speeds [rpm], shape (n,).
+    orders : numpy.ndarray
+        Order numbers, shape (K,).
+    load : float
+        Load fraction λ of the traction curve.
+    motor : Motor
+    frequency : numpy.ndarray
+        f_k = k·n/60 [Hz], shape (K, n).
+    road_speed : numpy.ndarray
+        V = Ω·r_w/i [m/s], shape (n,).
+    torque : numpy.ndarray
+        Mean torque λ·T(n) [N m], shape (n,).
+    responses : dict
+        Complex displacement of each rigid DOF [m or rad], (K, n) each.
+    mount_forces : dict
+        Complex force of each mount on the frame along e_i, F_S,i [N], (K, n) each.
+    net_force : numpy.ndarray
+        F_T = Σ F_S,i·e_i [N], shape (K, n, 2) (x, y).
+    net_moment : numpy.ndarray
+        M_T = Σ (S_i × e_i)·F_S,i about the sprung centre of mass [N m], (K, n).
+    resonances : dict
+        Clamped-clamped internal resonances of each mount [Hz].
+    """
+
+    rpm: np.ndarray
+    orders: np.ndarray
+    load: float
+    motor: Any
+    frequency: np.ndarray
+    road_speed: np.ndarray
+    torque: np.ndarray
+    responses: dict[str, np.ndarray]
+    mount_forces: dict[str, np.ndarray]
+    net_force: np.ndarray
+    net_moment: np.ndarray
+    resonances: dict[str, tuple[float, ...]] = field(default_factory=dict)
+
+    # ---------------------------------------------------------------- levels
+    @property
+    def net_force_norm(self) -> np.ndarray:
+        """|F_T| = sqrt(|F_Tx|² + |F_Ty|²) per order and speed [N]."""
+        return np.sqrt(np.sum(np.abs(self.net_force) ** 2, axis=-1))
+
+    def _index(self, order: float) -> int:
+        hit = np.flatnonzero(self.orders == float(order))
+        if hit.size == 0:
+            raise ParameterError(f"OrderResponse: no order {order!r}; orders are "
+                                 f"{self.orders.tolist()}.")
+        return int(hit[0])
+
+    def level(self, quantity: str = "mount") -> np.ndarray:
+        """|quantity| per order and speed, shape (K, n).
+
+        ``"mount"``: the largest |F_S,i| over the mounts [N]; ``"net"``: |F_T| [N];
+        ``"moment"``: |M_T| [N m]; a mount name: that mount's |F_S,i| [N].
+        """
+        if quantity == "mount":
+            return np.max(np.abs(np.stack(list(self.mount_forces.values()))), axis=0)
+        if quantity == "net":
+            return self.net_force_norm
+        if quantity == "moment":
+            return np.abs(self.net_moment)
+        if quantity in self.mount_forces:
+            return np.abs(self.mount_forces[quantity])
+        raise ParameterError(f"OrderResponse: quantity must be one of {QUANTITIES} or a mount "
+                             f"name {list(self.mount_forces)}; got {quantity!r}.")
+
+    def overall_level(self, quantity: str = "mount") -> np.ndarray:
+        """The power sum over orders sqrt(Σ_k |Y_k|²) per speed, shape (n,).
+
+        For ``"mount"`` each mount's power sum first, then the largest over the
+        mounts (the overall level of the worst transfer path).
+        """
+        if quantity == "mount":
+            return np.max([np.sqrt(np.sum(np.abs(z) ** 2, axis=0))
+                           for z in self.mount_forces.values()], axis=0)
+        return np.sqrt(np.sum(self.level(quantity) ** 2, axis=0))
+
+    def order_cut(self, order: float, quantity: str = "mount", ax: Any = None,
+                  **kwargs: Any) -> Any:
+        """Plot |quantity| of one order against rpm (road speed on a second axis)."""
+        from mountopt.plotting.orders import plot_order_cut
+        return plot_order_cut(self, [order] if np.isscalar(order) else order, quantity, ax,
+                              **kwargs)
+
+    def overall(self, quantity: str = "mount", ax: Any = None, **kwargs: Any) -> Any:
+        """Plot the overall level (power sum over the orders) against rpm."""
+        from mountopt.plotting.orders import plot_overall
+        return plot_overall(self, quantity, ax, **kwargs)
+
+    def campbell(self, quantity: str = "mount", ax: Any = None, band: Any = ORDER_BAND,
+                 **kwargs: Any) -> Any:
+        """Campbell diagram: frequency against motor speed, colour |quantity| in dB re 1 N."""
+        from mountopt.plotting.orders import plot_campbell
+        return plot_campbell(self, quantity, ax, band, **kwargs)
+
+    # ---------------------------------------------------------------- tables
+    def worst_crossings(self, quantity: str = "mount", band: Any = ORDER_BAND,
+                        n: int | None = None) -> list[dict[str, Any]]:
+        """The local maxima along each order inside ``band`` [Hz], largest first.
+
+        Each row: order, rpm, frequency [Hz], road speed [m/s], level, level in
+        dB re 1 (N or N m) and, for ``"mount"``, the mount that carries it.
+        """
+        lo, hi = (float(b) for b in band)
+        L = self.level(quantity)
+        names = list(self.mount_forces)
+        which = (np.argmax(np.abs(np.stack([self.mount_forces[m] for m in names])), axis=0)
+                 if quantity == "mount" else None)
+        rows = []
+        for i, k in enumerate(self.orders):
+            y = L[i]
+            inside = (self.frequency[i] >= lo) & (self.frequency[i] <= hi)
+            for j in np.flatnonzero(inside):
+                left = j == 0 or not inside[j - 1] or y[j] >= y[j - 1]
+                right = j == y.size - 1 or not inside[j + 1] or y[j] >= y[j + 1]
+                if left and right:
+                    row = {"order": float(k), "rpm": float(self.rpm[j]),
+                           "frequency_hz": float(self.frequency[i, j]),
+                           "road_speed": float(self.road_speed[j]), "level": float(y[j]),
+                           "level_db": float(20 * np.log10(max(y[j], 1e-300)))}
+                    if which is not None:
+                        row["mount"] = names[int(which[i, j])]
+                    rows.append(row)
+        rows.sort(key=lambda r: -r["level"])
+        return rows[:n] if n else rows
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Long-format columns, one row per (order, speed): the map of :meth:`campbell`."""
+        K, n = self.frequency.shape
+        cols: dict[str, np.ndarray] = {
+            "order": np.repeat(self.orders, n), "rpm": np.tile(self.rpm, K),
+            "frequency_hz": self.frequency.ravel(), "road_speed": np.tile(self.road_speed, K),
+            "torque": np.tile(self.torque, K)}
+        for m, z in self.mount_forces.items():
+            cols[f"F_S_{m}_abs"] = np.abs(z).ravel()
+        cols["F_S_max"] = self.level("mount").ravel()
+        cols["F_S_max_db"] = 20 * np.log10(np.maximum(cols["F_S_max"], 1e-300))
+        cols["F_T_norm"] = self.net_force_norm.ravel()
+        cols["M_T_abs"] = np.abs(self.net_moment).ravel()
+        for m, z in self.mount_forces.items():
+            cols[f"F_S_{m}_re"] = z.real.ravel()
+            cols[f"F_S_{m}_im"] = z.imag.ravel()
+        return cols
+
+    def to_frame(self) -> Any:
+        """A pandas DataFrame of :meth:`columns`. Needs pandas."""
+        try:
+            import pandas as pd
+        except ImportError as err:  # pragma: no cover - depends on the environment
+            raise ImportError("OrderResponse.to_frame needs pandas: pip install pandas") \
+                from err
+        return pd.DataFrame(self.columns())
+
+    def to_csv(self, path: Any) -> None:
+        """Write :meth:`columns` as CSV (no pandas needed)."""
+        cols = self.columns()
+        np.savetxt(path, np.column_stack(list(cols.values())), delimiter=",",
+                   header=",".join(cols), comments="")
