@@ -7,7 +7,6 @@ read are in :mod:`mountopt.physics.statics`.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -17,6 +16,7 @@ import numpy as np
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
 from mountopt.physics.statics import GRAVITY, static_deflection
+from mountopt.physics.topology import mount_data
 from mountopt.vehicle.params import NumericParameters
 from mountopt.vehicle.validation import GRAVITY_RANGE, check_field, check_range
 
@@ -99,8 +99,7 @@ class MountMass(ParameterMetric):
             raise ParameterError(f"MountMass: mounts {unknown} are not mounts of the vehicle; "
                                  f"its mounts are {list(P.mount_names)}.")
         for m in (self.mounts or P.mount_names):
-            pre = f"mounts.{m}."
-            total = total + P[pre + "material.rho"] * math.pi / 4 * P[pre + "D"] ** 2 * P[pre + "h"]
+            total = total + mount_data(P, m).mass          # ρ·A·h of physics.topology
         return total
 
 

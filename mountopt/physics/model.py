@@ -29,9 +29,8 @@ from mountopt.errors import NonFiniteError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.linsolve import solve_symmetric
-from mountopt.physics.material import mount_modulus
 from mountopt.physics.response import FrequencyResponse
-from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses
+from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses, mount_data
 from mountopt.vehicle.params import (
     ParameterError,
     ParameterView,
@@ -68,14 +67,6 @@ def _add_element(K: list[list[cc.C]], g1: dict[int, Any], g2: dict[int, Any],
         for i, ci in ga.items():
             for j, cj in gb.items():
                 K[i][j] = cc.add(K[i][j], cc.scale(ci * cj, D))
-
-
-def _mount_block(P: ParameterView, name: str, model: str, N: int,
-                 omega: Any) -> tuple[cc.C, cc.C, cc.C]:
-    pre = f"mounts.{name}."
-    E = mount_modulus(P, name, omega)           # the mount's law, WLF-shifted to its temperature
-    D, h, rho = P[pre + "D"], P[pre + "h"], P[pre + "material.rho"]
-    return mount_2x2(model, math.pi / 4 * D * D, h, rho, E, omega, N)
 
 
 def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any, V: Any,
@@ -148,8 +139,9 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
         if el.kind == "mount":
             # Condensed to its 2×2 block; under t both ends move by e_y along e, which
             # loads them with their own inertia, Dsum = D11 + D12.
-            m = el.mount
-            D11, D12, Dsum = _mount_block(P, el.name, *mounts[el.name], omega)
+            m = el.mount                 # its law, WLF-shifted to its temperature: m.modulus
+            D11, D12, Dsum = mount_2x2(mounts[el.name][0], m.A, m.h, m.rho, m.modulus(omega),
+                                       omega, mounts[el.name][1])
             _add_element(K, el.g1, el.g2, D11, D12, D11)
             load = cc.scale(-ua * m.ey, Dsum)
             for g in (el.g1, el.g2):
@@ -299,21 +291,6 @@ class PlanarModel:
             self._mapped[n] = self.frf_1.map("frf", "serial", n, [0, 2, 3], [])
         return self._mapped[n]
 
-    def order_response(self, motor: Any = None, rpm: Any = None, load: float = 1.0,
-                       orders: Any = None, params: Any = None) -> Any:
-        """The motor's orders over a run-up (MODEL.md section 10), all in one call.
-
-        Delegates to :func:`mountopt.physics.orders.order_response`: ``motor``
-        (default the vehicle's), ``rpm`` (default 1000 to n_max in 500 rpm steps),
-        load fraction ``load``; returns an
-        :class:`~mountopt.physics.order_response.OrderResponse`.
-        """
-        from mountopt.physics.orders import order_response
-        if rpm is None:
-            top = (motor or self.vehicle.motor).n_max if (motor or self.vehicle.motor) else 6e3
-            rpm = np.arange(1000.0, top + 1e-9, 500.0)
-        return order_response(self, motor, rpm, load, orders, params)
-
     # ------------------------------------------------------------------ numbers
     def parameters(self, params: Any = None) -> np.ndarray:
         """The parameter vector: ``p0`` updated by a dict ``{name: value}``, or a full vector."""
@@ -425,13 +402,10 @@ class PlanarModel:
         k = list(self.mounts).index(mount)
         qP = o["qP_re"][k] + 1j * o["qP_im"][k]
         qS = o["qS_re"][k] + 1j * o["qS_im"][k]
-        pv = ParameterView(self.parameter_names, self.parameters(params))
-        pre = f"mounts.{mount}."
+        m = mount_data(ParameterView(self.parameter_names, self.parameters(params)), mount)
         omega = 2 * np.pi * f
-        E = mount_modulus(pv, mount, omega)
-        D, h, rho = pv[pre + "D"], pv[pre + "h"], pv[pre + "material.rho"]
-        A = np.pi / 4 * D * D
-        z = [chain_profile(A, h, rho, E, omega, N, (qP.real, qP.imag), (qS.real, qS.imag), j)
+        E = m.modulus(omega)
+        z = [chain_profile(m.A, m.h, m.rho, E, omega, N, (qP.real, qP.imag), (qS.real, qS.imag), j)
              for j in range(1, N + 1)]
         inner = np.stack([cc.to_complex(zj) for zj in z], axis=1)
         return np.column_stack([qP, inner, qS])
