@@ -291,6 +291,21 @@ class PlanarModel:
             self._mapped[n] = self.frf_1.map("frf", "serial", n, [0, 2, 3], [])
         return self._mapped[n]
 
+    def order_response(self, motor: Any = None, rpm: Any = None, load: float = 1.0,
+                       orders: Any = None, params: Any = None) -> Any:
+        """The motor's orders over a run-up (MODEL.md section 10), all in one call.
+
+        Delegates to :func:`mountopt.physics.orders.order_response`: ``motor``
+        (default the vehicle's), ``rpm`` (default 1000 to n_max in 500 rpm steps),
+        load fraction ``load``; returns an
+        :class:`~mountopt.physics.order_response.OrderResponse`.
+        """
+        from mountopt.physics.orders import order_response
+        if rpm is None:
+            top = (motor or self.vehicle.motor).n_max if (motor or self.vehicle.motor) else 6e3
+            rpm = np.arange(1000.0, top + 1e-9, 500.0)
+        return order_response(self, motor, rpm, load, orders, params)
+
     # ------------------------------------------------------------------ numbers
     def parameters(self, params: Any = None) -> np.ndarray:
         """The parameter vector: ``p0`` updated by a dict ``{name: value}``, or a full vector."""
