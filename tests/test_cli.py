@@ -20,9 +20,7 @@ COMMANDS = ["reproduce", "frf", "converge", "modes", "optimize", "sensitivity", 
 
 @pytest.mark.parametrize("command", COMMANDS)
 def test_every_command_has_help_with_vehicle_and_out(command, capsys):
-    with pytest.raises(SystemExit) as exc:
-        main([command, "--help"])
-    assert exc.value.code == 0
+    assert main([command, "--help"]) == 0          # main returns argparse's exit status
     text = capsys.readouterr().out
     assert "--vehicle" in text and "--out" in text
 

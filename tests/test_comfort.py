@@ -291,7 +291,7 @@ def test_quarter_car_wk_weighted_rms_against_lyapunov():
     # the ISO band 0.5 ... 80 Hz drops a little of the weighted power, not much
     iso = comfort.weighted_rms_acceleration(acc, f, g)
     assert 0.99 * reference < iso < reference
-    assert comfort.comfort_label(iso) in {label for _, label in comfort.COMFORT_SCALE}
+    assert "uncomfortable" in comfort.comfort_label(iso)
 
 
 # ---------------------------------------------------------------- CasADi path
@@ -328,15 +328,32 @@ def test_symbolic_speed_and_frf_match_numeric(sym):
 # ---------------------------------------------------------------- comfort label
 
 
+# ISO 2631-1:1997, Annex C, C.2.3, as the standard prints it (m/s^2):
+#   less than 0.315 not uncomfortable; 0.315 to 0.63 a little uncomfortable;
+#   0.5 to 1 fairly uncomfortable; 0.8 to 1.6 uncomfortable;
+#   1.25 to 2.5 very uncomfortable; greater than 2 extremely uncomfortable.
+ANNEX_C = [(0.0, 0.315, "not"), (0.315, 0.63, "a little"), (0.5, 1.0, "fairly"),
+           (0.8, 1.6, ""), (1.25, 2.5, "very"), (2.0, math.inf, "extremely")]
+
+
+@pytest.mark.parametrize("a_w", [0.0, 0.2, 0.3149, 0.315, 0.4, 0.5, 0.55, 0.63, 0.7, 0.8,
+                                 0.9, 0.99, 1.0, 1.2, 1.25, 1.4, 1.6, 1.9, 2.0, 2.2, 2.49,
+                                 2.5, 3.0, 40.0])
+def test_comfort_label_names_every_annex_c_range_that_holds_it(a_w):
+    label = comfort.comfort_label(a_w)
+    holding = [adv for lo, hi, adv in ANNEX_C if lo <= a_w < hi]
+    assert holding, a_w
+    parts = [p.removesuffix("uncomfortable").strip() for p in label.split(" or ")]
+    assert parts == holding, (a_w, label)
+
+
 @pytest.mark.parametrize("a_w, label", [
-    (0.0, "not uncomfortable"), (0.3149, "not uncomfortable"),
-    (0.315, "a little uncomfortable"), (0.55, "a little uncomfortable"),
-    (0.63, "fairly uncomfortable"), (0.99, "fairly uncomfortable"),
-    (1.0, "uncomfortable"), (1.5, "uncomfortable"),
-    (1.6, "very uncomfortable"), (2.2, "very uncomfortable"),
-    (2.5, "extremely uncomfortable"), (40.0, "extremely uncomfortable"),
+    (0.2, "not uncomfortable"), (0.55, "a little or fairly uncomfortable"),
+    (0.9, "fairly uncomfortable or uncomfortable"), (1.0, "uncomfortable"),
+    (1.4, "uncomfortable or very uncomfortable"), (2.2, "very or extremely uncomfortable"),
+    (3.0, "extremely uncomfortable"),
 ])
-def test_comfort_label(a_w, label):
+def test_comfort_label_text(a_w, label):
     assert comfort.comfort_label(a_w) == label
 
 

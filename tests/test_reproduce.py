@@ -75,4 +75,4 @@ def test_cli(tmp_path, capsys):
     assert (tmp_path / "frf_road.csv").exists()
     assert "|F_T|" in capsys.readouterr().out
     assert main(["frf", "--speed", "-3"]) == 2
-    assert "speed must be finite and > 0 m/s" in capsys.readouterr().err
+    assert "argument --speed: must be > 0 m/s" in capsys.readouterr().err

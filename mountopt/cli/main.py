@@ -9,7 +9,27 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mountopt.errors import MountoptError
+from mountopt.studies.arguments import (
+    ArgumentParser,
+    flag_error,
+    in_range,
+    integer,
+    real,
+    real_list,
+)
+from mountopt.vehicle.validation import FIELD_RANGES, SPEED_RANGE
+
 __all__ = ["main"]
+
+_HZ = real(0.0, 1e6, "Hz")                   # a frequency: > 0, at most 1 MHz
+_N_ELEMENTS = integer(0, 5000)
+_SPEED = in_range(SPEED_RANGE)
+
+
+def _band(lo_flag: str, hi_flag: str, lo: float, hi: float) -> None:
+    if not lo < hi:
+        raise flag_error(lo_flag, f"must be below {hi_flag} = {hi:g} Hz; got {lo:g} Hz")
 
 
 def _vehicle(args: argparse.Namespace):
@@ -33,6 +53,7 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from mountopt.physics.model import DOFS, PlanarModel
+    _band("--f-min", "--f-max", args.f_min, args.f_max)
     model = PlanarModel(_vehicle(args), args.mount_model, args.n_elements, jit=bool(args.jit))
     f = np.logspace(np.log10(args.f_min), np.log10(args.f_max), args.n_freq)
     fr = model.frequency_response(f, speed=args.speed, excitation=args.excitation)
@@ -54,6 +75,7 @@ def _cmd_converge(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from mountopt.analysis.convergence import convergence
+    _band("--f-min", "--f-max", args.f_min, args.f_max)
     res = convergence(_vehicle(args), criterion=args.criterion, band=(args.f_min, args.f_max),
                       excitation=args.excitation, speed=args.speed, n_start=args.n_start,
                       growth=args.growth, n_max=args.n_max, metric=args.metric,
@@ -257,6 +279,8 @@ def _metrics(names: Sequence[str], args: argparse.Namespace) -> dict:
     bad = [n for n in names if n not in make]
     if bad:
         raise ValueError(f"--metric {bad}: choose from {sorted(make)}")
+    if "peak_force" in names:
+        _band("--f-min", "--f-max", args.f_min, args.f_max)
     return {n: make[n]() for n in names}
 
 
@@ -264,7 +288,7 @@ def _cmd_pareto(args: argparse.Namespace) -> int:
     from mountopt.studies.pareto import pareto_front
     problem, kw = _problem(args)
     kw = _solve_options(args, kw)
-    levels = None if args.levels is None else [float(v) for v in args.levels.split(",")]
+    levels = None if args.levels is None else real_list("--levels", args.levels)
     front = pareto_front(problem, constraint=args.constraint, levels=levels,
                          n_points=args.n_points, executor=_executor(args.executor),
                          progress=not args.no_progress, **kw)
@@ -284,7 +308,7 @@ def _cmd_explore(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog="mountopt",
         description="Planar dynamics of an electric motorcycle with discretized engine "
                     "mounts, and mount design optimisation (CasADi + IPOPT).")
@@ -302,29 +326,29 @@ def build_parser() -> argparse.ArgumentParser:
         """The fields of the metrics of ``_metrics`` (sensitivity and sweep alike)."""
         p.add_argument("--excitation", default="powertrain_fy",
                        choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-        p.add_argument("--f-min", type=float, default=1000.0, help="peak_force band start [Hz]")
-        p.add_argument("--f-max", type=float, default=5000.0, help="peak_force band end [Hz]")
+        p.add_argument("--f-min", type=_HZ, default=1000.0, help="peak_force band start [Hz]")
+        p.add_argument("--f-max", type=_HZ, default=5000.0, help="peak_force band end [Hz]")
         p.add_argument("--road", default="C", help="ride_comfort: ISO 8608 class (C)")
-        p.add_argument("--speed", type=float, default=20.0, help="forward speed [m/s]")
-        p.add_argument("--seat-x", type=float, default=0.0,
+        p.add_argument("--speed", type=_SPEED, default=20.0, help="forward speed [m/s]")
+        p.add_argument("--seat-x", type=in_range(FIELD_RANGES["Point.x"]), default=0.0,
                        help="ride_comfort: seat position from the sprung centre of mass [m]")
 
     p = sub.add_parser("reproduce", help="the paper's figures 3-7 as PNG + CSV, and a summary")
     common(p, "reproduce_out")
-    p.add_argument("--n-elements", type=int, default=80, help="N of chain mounts (80)")
+    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80, help="N of chain mounts (80)")
     p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("frf", help="print a frequency response table")
     common(p)
     p.add_argument("--excitation", default="road",
                    choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-    p.add_argument("--speed", type=float, default=30.0, help="forward speed [m/s]")
+    p.add_argument("--speed", type=_SPEED, default=30.0, help="forward speed [m/s]")
     p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=int, default=80)
-    p.add_argument("--f-min", type=float, default=0.1, help="[Hz]")
-    p.add_argument("--f-max", type=float, default=5000.0, help="[Hz]")
-    p.add_argument("--n-freq", type=int, default=1000)
-    p.add_argument("--rows", type=int, default=25, help="rows printed")
+    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
+    p.add_argument("--f-min", type=_HZ, default=0.1, help="[Hz]")
+    p.add_argument("--f-max", type=_HZ, default=5000.0, help="[Hz]")
+    p.add_argument("--n-freq", type=integer(2, 10**6), default=1000)
+    p.add_argument("--rows", type=integer(1), default=25, help="rows printed")
     p.add_argument("--dof", nargs="+", default=["y", "y_f", "y_r", "y_p"],
                    help="DOFs to print, or 'all'")
     p.set_defaults(func=_cmd_frf)
@@ -332,24 +356,24 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("converge", help="the paper's convergence study in N, with the rod's "
                                         "verdict on it")
     common(p)
-    p.add_argument("--criterion", type=float, default=0.05, help="relative change (0.05)")
+    p.add_argument("--criterion", type=real(0.0, 1.0), default=0.05, help="relative change (0.05)")
     p.add_argument("--excitation", default="road",
                    choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-    p.add_argument("--speed", type=float, default=30.0, help="[m/s]")
-    p.add_argument("--f-min", type=float, default=0.1, help="band start [Hz]")
-    p.add_argument("--f-max", type=float, default=5000.0, help="band end [Hz]")
+    p.add_argument("--speed", type=_SPEED, default=30.0, help="[m/s]")
+    p.add_argument("--f-min", type=_HZ, default=0.1, help="band start [Hz]")
+    p.add_argument("--f-max", type=_HZ, default=5000.0, help="band end [Hz]")
     p.add_argument("--metric", default="pointwise", choices=["pointwise", "peak"])
-    p.add_argument("--n-start", type=int, default=5)
-    p.add_argument("--growth", type=float, default=2.0)
-    p.add_argument("--n-max", type=int, default=640)
+    p.add_argument("--n-start", type=integer(1, 5000), default=5)
+    p.add_argument("--growth", type=real(1.0, 100.0), default=2.0)
+    p.add_argument("--n-max", type=integer(1, 5000), default=640)
     p.add_argument("--all", action="store_true", help="run the whole N sequence")
     p.set_defaults(func=_cmd_converge)
 
     p = sub.add_parser("modes", help="natural modes with the mounts' internal DOFs")
     common(p)
     p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=int, default=80)
-    p.add_argument("--f-max", type=float, default=2000.0, help="highest mode [Hz]")
+    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
+    p.add_argument("--f-max", type=_HZ, default=2000.0, help="highest mode [Hz]")
     p.set_defaults(func=_cmd_modes)
 
     p = sub.add_parser("optimize", help="run a mount design problem with IPOPT: a name of "
@@ -368,32 +392,32 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--metric", default="peak_force",
                    choices=["peak_force", "ride_comfort", "static_sag", "mount_mass"])
     p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=int, default=80)
+    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
     metric_options(p)
     p.add_argument("--params", nargs="+", default=None, help="parameters (default all)")
-    p.add_argument("--rows", type=int, default=15, help="rows printed")
+    p.add_argument("--rows", type=integer(1), default=15, help="rows printed")
     p.add_argument("--fd-check", action="store_true",
                    help="check against central differences (with --problem: re-solves)")
     p.add_argument("--problem", default=None,
                    help="instead: solve this problem (name or FILE.toml) and give the "
                         "optimum's sensitivity to the fixed parameters and constraint limits")
-    p.add_argument("--n-frequencies", type=int, default=500,
+    p.add_argument("--n-frequencies", type=integer(2, 10**6), default=500,
                    help="peak_force grid points (with --problem: of the problem's band)")
     p.add_argument("--no-jit", dest="jit", action="store_false", default=None,
                    help="--problem: interpreted CasADi (default: compiled if gcc exists)")
-    p.add_argument("--max-iter", type=int, default=None, help="--problem: IPOPT max_iter")
+    p.add_argument("--max-iter", type=integer(0), default=None, help="--problem: IPOPT max_iter")
     p.set_defaults(func=_cmd_sensitivity)
 
     def study(p: argparse.ArgumentParser) -> None:
         p.add_argument("--executor", default="process",
                        help="serial, process (default: a pool, one worker per core) or a "
                             "worker count")
-        p.add_argument("--n-elements", type=int, default=80)
-        p.add_argument("--n-frequencies", type=int, default=500,
+        p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
+        p.add_argument("--n-frequencies", type=integer(2, 10**6), default=500,
                        help="grid points of the 1-5 kHz band (problems of problems/)")
         p.add_argument("--no-jit", dest="jit", action="store_false", default=None,
                        help="interpreted CasADi (default: compiled if gcc exists)")
-        p.add_argument("--max-iter", type=int, default=None, help="IPOPT max_iter")
+        p.add_argument("--max-iter", type=integer(0), default=None, help="IPOPT max_iter")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     p = sub.add_parser("sweep", help="sweep one or two parameters (or the speed) of metrics or "
@@ -421,7 +445,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--constraint", default=None, help="label of the ε-constraint")
     p.add_argument("--levels", default=None,
                    help="comma-separated limits (default: between the two anchor optima)")
-    p.add_argument("--n-points", type=int, default=6)
+    p.add_argument("--n-points", type=integer(2, 1000), default=6)
     study(p)
     p.set_defaults(func=_cmd_pareto)
 
@@ -438,11 +462,22 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:                # a bad flag: one line already on stderr
+        return exc.code if isinstance(exc.code, int) else 2
     try:
         return int(args.func(args) or 0)
-    except (ValueError, KeyError, OSError, RuntimeError) as err:   # ParameterError is a ValueError
-        print(f"mountopt {args.command}: error: {err}", file=sys.stderr)
+    except SystemExit as exc:                # a problem script's own parser (one line, too)
+        return exc.code if isinstance(exc.code, int) else 2
+    except KeyboardInterrupt:
+        print(f"mountopt {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except (MountoptError, ValueError, KeyError, OSError, RuntimeError, ArithmeticError,
+            TypeError, ImportError) as err:      # bad input: one line, no traceback
+        text = err.args[0] if isinstance(err, KeyError) and err.args else str(err)
+        line = " ".join(str(text).split()) or type(err).__name__
+        print(f"mountopt {args.command}: error: {line}", file=sys.stderr)
         return 2
 
 

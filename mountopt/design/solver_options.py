@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import difflib
 import io
+import math
 import os
 import re
 import tempfile
@@ -23,11 +24,12 @@ from collections.abc import Mapping
 from typing import Any
 
 import casadi as ca
+import numpy as np
 
 from mountopt.errors import OptionError
 
 __all__ = ["DEFAULT_IPOPT_OPTIONS", "SUCCESS_STATUSES", "OptionError", "ipopt_option_names",
-           "ipopt_options"]
+           "ipopt_options", "check_option_value"]
 
 DEFAULT_IPOPT_OPTIONS: dict[str, Any] = {
     "hessian_approximation": "limited-memory",
@@ -47,6 +49,8 @@ SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
 _IPOPT_NAMES: list[str] | None = None
+_IPOPT_SPECS: dict[str, tuple[str, float, bool, float, bool]] = {}
+_NUMERIC_SPEC = re.compile(r"^([a-z][a-z0-9_]+) {2,}(\S+) (<=?) +\( *(\S+)\) (<=?) +(\S+)", re.M)
 
 
 def ipopt_option_names() -> list[str]:
@@ -65,7 +69,39 @@ def ipopt_option_names() -> list[str]:
         text = _capture_output(lambda: ca.nlpsol("doc", "ipopt", {"x": x, "f": x**2},
                                                  opts)(x0=1.0))
         _IPOPT_NAMES = sorted(set(re.findall(r"^([a-z][a-z0-9_]+) {2,}", text, re.M)))
+        for name, lo, lo_op, default, hi_op, hi in _NUMERIC_SPEC.findall(text):
+            kind = "integer" if re.fullmatch(r"-?\d+", default) else "number"
+            _IPOPT_SPECS[name] = (kind, float(lo), lo_op == "<", float(hi), hi_op == "<")
     return list(_IPOPT_NAMES)
+
+
+def check_option_value(name: str, value: Any) -> None:
+    """Check an IPOPT option value against the type and range IPOPT documents for it.
+
+    Raises
+    ------
+    OptionError
+        Naming the option, the value, the expected type and the range.
+    """
+    ipopt_option_names()
+    spec = _IPOPT_SPECS.get(name)
+    if spec is None:                         # a string option (or the list was not read)
+        if name in (_IPOPT_NAMES or []) and not isinstance(value, str) and name != "sb":
+            raise OptionError(f"IPOPT option {name!r} takes a string; got {value!r}.")
+        return
+    kind, lo, lo_open, hi, hi_open = spec
+    ok_type = (not isinstance(value, bool) and isinstance(value, (int, float, np.integer,
+                                                                  np.floating))
+               and (kind == "number" or float(value).is_integer()))
+    rng = (f"{lo:g} {'<' if lo_open else '<='} {name} {'<' if hi_open else '<='} {hi:g}")
+    if not ok_type:
+        want = "an integer" if kind == "integer" else "a number"
+        raise OptionError(f"IPOPT option {name!r} takes {want} with {rng}; got {value!r} "
+                          f"({type(value).__name__}).")
+    v = float(value)
+    if (not math.isfinite(v) or (v <= lo if lo_open else v < lo)
+            or (v >= hi if hi_open else v > hi)):
+        raise OptionError(f"IPOPT option {name!r} must satisfy {rng}; got {value!r}.")
 
 
 def _capture_output(fn: Any) -> str:
@@ -128,4 +164,6 @@ def ipopt_options(options: Mapping[str, Any] | None, quiet: bool) -> dict[str, A
                 "unknown IPOPT option(s): " + "; ".join(
                     f"{u!r}" + (f" (did you mean {h}?)" if h else "") for u, h in hints.items())
                 + ". See https://coin-or.github.io/Ipopt/OPTIONS.html.")
+        for name in sorted(user):
+            check_option_value(name, merged[name])
     return merged

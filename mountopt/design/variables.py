@@ -19,8 +19,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from mountopt.errors import DesignError
+from mountopt.errors import DesignError, ParameterError
 from mountopt.vehicle.params import match_paths
+from mountopt.vehicle.validation import check_parameter, check_real
 
 __all__ = ["DesignError", "DesignVariable", "match_paths"]
 
@@ -64,7 +65,17 @@ class DesignVariable:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "ties", tuple(self.ties))
-        lo, hi = float(self.lower), float(self.upper)
+        try:
+            si = "SI unit of the field"
+            lo = check_real(f"DesignVariable {self.path!r}: lower", self.lower, si)
+            hi = check_real(f"DesignVariable {self.path!r}: upper", self.upper, si)
+            if self.initial is not None:
+                object.__setattr__(self, "initial", check_real(
+                    f"DesignVariable {self.path!r}: initial", self.initial, si))
+        except ParameterError as err:
+            raise DesignError(str(err)) from None
+        object.__setattr__(self, "lower", lo)
+        object.__setattr__(self, "upper", hi)
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise DesignError(f"DesignVariable {self.path!r}: bounds must be finite with "
                               f"lower < upper; got [{self.lower!r}, {self.upper!r}].")
@@ -176,5 +187,14 @@ def resolve_path(var: DesignVariable, names: list[str], p0: np.ndarray) -> Bound
         off, coef = np.zeros(len(idx)), base / ref
     init = ref if var.initial is None else float(var.initial)
     var._check_initial(init)
+    for j, name in zip(range(len(idx)), paths):     # every bound a valid value of every field
+        for side, v in (("lower", var.lower), ("upper", var.upper)):
+            try:
+                check_parameter(name, off[j] + coef[j] * v)
+            except ParameterError as err:
+                raise DesignError(f"DesignVariable {var.label!r}: the {side} bound {v!r} "
+                                  f"gives an invalid {name}: {err}") from None
+            except KeyError:
+                pass                              # a field without a range entry
     return Bound(var, idx, tuple(off.tolist()), tuple(coef.tolist()), init, ref)
 

@@ -36,7 +36,8 @@ import numpy as np
 
 from mountopt.design.constraints import ReportEntry
 from mountopt.design.result import Active
-from mountopt.errors import MissingDependencyError
+from mountopt.errors import ConfigError, MissingDependencyError
+from mountopt.io.files import read_json
 from mountopt.metrics.base import PeakCheck
 from mountopt.vehicle.params import Vehicle, flatten, unflatten
 
@@ -129,7 +130,7 @@ def save_json(obj: Any, path: str | Path, kind: str = "mountopt.data", **metadat
 
 def load_json(path: str | Path) -> dict[str, Any]:
     """The document :func:`save_json` (or :func:`save_result`) wrote, as plain data."""
-    return json.loads(Path(path).read_text(encoding="utf-8"))
+    return read_json(path, "JSON file")
 
 
 # --------------------------------------------------------------------------- results
@@ -352,11 +353,16 @@ def _vehicle(doc: Mapping[str, Any] | None, template: Vehicle | None) -> Vehicle
 def result_from_dict(doc: Mapping[str, Any]) -> SavedResult:
     """A :class:`SavedResult` from the document of :func:`result_to_dict`."""
     if doc.get("format") != _RESULT_FORMAT:
-        raise ValueError(f"not a mountopt result archive: format {doc.get('format')!r}, "
-                         f"expected {_RESULT_FORMAT!r}.")
-    if int(doc.get("format_version", 0)) > FORMAT_VERSION:
-        raise ValueError(f"result archive format_version {doc['format_version']} is newer "
-                         f"than this mountopt reads ({FORMAT_VERSION}); upgrade mountopt.")
+        raise ConfigError(f"not a mountopt result archive: format {doc.get('format')!r}, "
+                          f"expected {_RESULT_FORMAT!r}.", key="format")
+    ver = doc.get("format_version")
+    if isinstance(ver, bool) or not isinstance(ver, int):
+        raise ConfigError(f"format_version must be an integer; got {ver!r}.",
+                          key="format_version")
+    if ver != FORMAT_VERSION:
+        hint = "upgrade mountopt" if ver > FORMAT_VERSION else "re-run the study to rewrite it"
+        raise ConfigError(f"the archive is of format version {ver}; this mountopt "
+                          f"reads version {FORMAT_VERSION} only ({hint}).", key="format_version")
     before = _vehicle(doc["vehicle_before"], None)
     problem, reason = None, doc.get("problem_reason")
     if doc.get("problem") is not None:
@@ -393,8 +399,28 @@ def result_from_dict(doc: Mapping[str, Any]) -> SavedResult:
 
 
 def load_result(path: str | Path) -> SavedResult:
-    """Read a result archive written by :func:`save_result`."""
-    return result_from_dict(load_json(path))
+    """Read a result archive written by :func:`save_result`.
+
+    Raises
+    ------
+    ConfigError
+        Naming the file (and the key or line) for a file that is empty,
+        truncated, not JSON, of another format or format version, or incomplete.
+    """
+    doc = read_json(path, "result archive")
+    if not isinstance(doc, dict):
+        raise ConfigError(f"not a mountopt result archive (the document is a "
+                          f"{type(doc).__name__}, not an object).", path=str(path))
+    try:
+        return result_from_dict(doc)
+    except ConfigError as err:
+        raise ConfigError(err.reason, key=err.key, path=str(path)) from None
+    except KeyError as err:
+        key = str(err.args[0]) if err.args else "?"
+        raise ConfigError("missing entry: the archive is incomplete or not written by "
+                          "save_result.", key=key, path=str(path)) from None
+    except (ValueError, TypeError, AttributeError) as err:
+        raise ConfigError(f"unreadable entry: {err}", path=str(path)) from None
 
 
 # --------------------------------------------------------------------------- tables
@@ -479,13 +505,19 @@ def load_table(path: str | Path) -> Any:
     if fmt == "parquet":
         _require("pyarrow", "parquet")
         import pyarrow.parquet as pq
-        table = pq.read_table(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"no table file {str(path)!r}")
+        try:
+            table = pq.read_table(path)
+        except (ValueError, OSError) as err:          # pyarrow's ArrowInvalid is a ValueError
+            raise ConfigError(f"not a readable Parquet table: {err}", path=str(path)) from None
         df = table.to_pandas()
         raw = (table.schema.metadata or {}).get(b"mountopt")
         df.attrs["mountopt"] = json.loads(raw) if raw else {}
         return df
-    side = json.loads(_sidecar(path).read_text(encoding="utf-8")) \
-        if _sidecar(path).is_file() else {}
+    side = read_json(_sidecar(path), "table sidecar") if _sidecar(path).is_file() else {}
+    if not isinstance(side, dict):
+        raise ConfigError("the table sidecar is not a JSON object.", path=str(_sidecar(path)))
     kw: dict[str, Any] = {}
     if int(pd.__version__.split(".")[0]) < 3:      # exact floats (pandas 3: the default)
         kw["float_precision"] = "round_trip"
@@ -493,7 +525,11 @@ def load_table(path: str | Path) -> Any:
     if strings:
         kw["dtype"] = {c: str for c in strings}
     index = side.get("index")
-    df = pd.read_csv(path, **kw)
+    try:
+        df = pd.read_csv(path, **kw)
+    except (ValueError, UnicodeDecodeError) as err:   # pandas' EmptyDataError, ParserError
+        raise ConfigError(f"not a readable CSV table: {' '.join(str(err).split())}",
+                          path=str(path)) from None
     if index:
         df = df.set_index(index)
     df.attrs["mountopt"] = side.get("metadata", {})

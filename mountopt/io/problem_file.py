@@ -87,6 +87,7 @@ from pathlib import Path
 from typing import Any
 
 from mountopt.design.problem import DesignProblem
+from mountopt.io.files import read_text
 from mountopt.io.problem_reader import ProblemReader
 from mountopt.io.problem_schema import METRIC_FIELD_UNITS, metric_types
 from mountopt.io.problem_writer import NotRepresentable, dump_problem, save_problem_file
@@ -155,7 +156,7 @@ def load_problem_file(path: str | Path) -> ProblemSpec:
     """Read a problem file (see :func:`loads_problem`): a path, or the bare name of a
     file shipped in ``mountopt.problems`` (``"hf_force.toml"``)."""
     path = Path(find_problem_file(str(path)))
-    return loads_problem(path.read_text(encoding="utf-8"), path)
+    return loads_problem(read_text(path, "problem file"), path)
 
 
 def shipped_problem_files() -> dict[str, Path]:

@@ -59,6 +59,7 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
 from mountopt.errors import ConfigError
+from mountopt.io.files import read_text
 from mountopt.vehicle.motor import Motor, MotorOrder
 from mountopt.vehicle.params import Material, Mount, ParameterError, Point, Vehicle
 from mountopt.vehicle.presets import PRESET_DIR
@@ -343,7 +344,7 @@ def parse_toml(text: str, path: str | None = None) -> dict[str, Any]:
 def load_vehicle(path: str | Path) -> Vehicle:
     """Read a vehicle from a TOML file (see :func:`loads_vehicle`)."""
     path = Path(path)
-    return loads_vehicle(path.read_text(encoding="utf-8"), path=str(path))
+    return loads_vehicle(read_text(path, "vehicle file"), path=str(path))
 
 
 def preset_path(name: str) -> Path:

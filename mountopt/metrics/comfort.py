@@ -72,15 +72,15 @@ WEIGHTINGS: dict[str, dict[str, float | None]] = {
 }
 """ISO 2631-1 (ISO 8041) filter parameters: Wk vertical, Wd horizontal (seated)."""
 
-COMFORT_SCALE: tuple[tuple[float, str], ...] = (
-    (0.315, "not uncomfortable"),
-    (0.63, "a little uncomfortable"),
-    (1.0, "fairly uncomfortable"),
-    (1.6, "uncomfortable"),
-    (2.5, "very uncomfortable"),
-    (math.inf, "extremely uncomfortable"),
+COMFORT_SCALE: tuple[tuple[float, float, str], ...] = (
+    (0.0, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, math.inf, "extremely uncomfortable"),
 )
-"""ISO 2631-1 Annex C labels with the upper limit of each range [m/s^2]."""
+"""ISO 2631-1:1997 Annex C (C.2.3): (lower, upper, label) of each range [m/s^2]; they overlap."""
 
 _METHODS = ("quadratic", "linear")
 _MIN_BAND_POINTS = 8
@@ -502,23 +502,25 @@ def comfort_label(a_w: float) -> str:
     Returns
     -------
     str
-        The first label of :data:`COMFORT_SCALE` whose upper limit exceeds
-        ``a_w``: < 0.315 "not uncomfortable", < 0.63 "a little uncomfortable",
-        < 1.0 "fairly uncomfortable", < 1.6 "uncomfortable", < 2.5 "very
-        uncomfortable", otherwise "extremely uncomfortable".
+        Every label of :data:`COMFORT_SCALE` whose range holds ``a_w``,
+        joined by "or" where the ranges of Annex C overlap: 0.2 m/s² is "not
+        uncomfortable", 0.55 "a little or fairly uncomfortable", 0.9 "fairly
+        uncomfortable or uncomfortable", 1.4 "uncomfortable or very
+        uncomfortable", 2.2 "very or extremely uncomfortable".
 
     Notes
     -----
-    The ranges of Annex C overlap (0.5-1, 0.8-1.6, 1.25-2.5, > 2 m/s^2); the
-    rule above uses each range's upper limit, so e.g. 0.55 m/s^2 is "a little
-    uncomfortable" and 2.2 m/s^2 "very uncomfortable".
+    Annex C gives approximate, overlapping ranges (< 0.315, 0.315-0.63,
+    0.5-1, 0.8-1.6, 1.25-2.5, > 2 m/s²) and no rule to pick one label where
+    two apply; so both are named. Each range is taken as lower <= a_w < upper.
     """
     if isinstance(a_w, bool) or not isinstance(a_w, (int, float, np.integer, np.floating)):
         raise ParameterError(f"a_w must be a real number >= 0 [m/s^2]; got {a_w!r}.")
     v = float(a_w)
     if not (math.isfinite(v) and v >= 0.0):
         raise ParameterError(f"a_w must be finite and >= 0 [m/s^2]; got {v!r}.")
-    for upper, label in COMFORT_SCALE:
-        if v < upper:
-            return label
-    return COMFORT_SCALE[-1][1]
+    labels = [label for lo, hi, label in COMFORT_SCALE if lo <= v < hi]
+    adverbs = [label.removesuffix("uncomfortable").strip() for label in labels]
+    if all(adverbs):                          # "very or extremely uncomfortable"
+        return " or ".join(adverbs) + " uncomfortable"
+    return " or ".join(labels)                # "uncomfortable or very uncomfortable"

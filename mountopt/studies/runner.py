@@ -18,6 +18,7 @@ from mountopt.design.compiled import default_jit
 from mountopt.design.kkt import KKTReport, kkt_check
 from mountopt.design.result import OptimizationResult
 from mountopt.io.problem_file import find_problem_file, is_problem_file
+from mountopt.studies.arguments import ArgumentParser, integer
 
 __all__ = ["load_problem", "available_problems", "run_problem", "run_problem_file",
            "is_problem_file", "find_problem_file", "problem_arguments", "vehicle_argument",
@@ -83,11 +84,9 @@ def run_problem_file(path: str, argv: Sequence[str] | None = None) -> int:
     and the plots there. Returns 0 on success, 1 if the solve failed; a
     malformed file raises :class:`~mountopt.io.vehicle_file.ConfigError` (a ValueError).
     """
-    import argparse
-
     from mountopt.io.archive import save_result
     from mountopt.io.problem_file import load_problem_file
-    ap = argparse.ArgumentParser(prog=f"mountopt optimize {path}",
+    ap = ArgumentParser(prog=f"mountopt optimize {path}",
                                  description="Solve a mount design problem file.")
     _solver_arguments(ap, out="directory for result.json and the plots",
                       jit="compile the NLP with gcc (default: the file's solver.jit)",
@@ -118,14 +117,13 @@ def run_problem_file(path: str, argv: Sequence[str] | None = None) -> int:
 
 def problem_arguments(description: str) -> Any:
     """The common argparse parser of the problem scripts."""
-    import argparse
-    ap = argparse.ArgumentParser(description=description)
+    ap = ArgumentParser(description=description)
     _solver_arguments(ap, out="directory for the before/after plots",
                       jit="compile the NLP with gcc (cached on disk; default if gcc exists)",
                       vehicle="vehicle file (default: the paper_2025 preset)")
-    ap.add_argument("--n-elements", type=int, default=80,
+    ap.add_argument("--n-elements", type=integer(0, 5000), default=80,
                     help="chain elements N per mount (default 80)")
-    ap.add_argument("--n-frequencies", type=int, default=500,
+    ap.add_argument("--n-frequencies", type=integer(2, 10**6), default=500,
                     help="grid points of the 1-5 kHz band (default 500)")
     return ap
 
@@ -136,7 +134,7 @@ def _solver_arguments(ap: Any, *, out: str, jit: str, vehicle: str) -> None:
     ap.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
     ap.add_argument("--jit", dest="jit", action="store_true", default=None, help=jit)
     ap.add_argument("--no-jit", dest="jit", action="store_false", help="interpreted CasADi")
-    ap.add_argument("--max-iter", type=int, default=None, help="IPOPT max_iter")
+    ap.add_argument("--max-iter", type=integer(0), default=None, help="IPOPT max_iter")
     ap.add_argument("--vehicle", default=None, metavar="FILE.toml", help=vehicle)
 
 

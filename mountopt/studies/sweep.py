@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import SweepError
+from mountopt.io.files import read_text
 from mountopt.metrics.base import Metric
 from mountopt.studies.executors import chunks, run_tasks
 from mountopt.vehicle.params import ParameterError, Vehicle, flatten, unflatten
@@ -433,18 +434,37 @@ def _jsonable(v: Any) -> Any:
     return v
 
 
-def _read_store(path: Path, signature: str) -> dict[int, dict]:
-    done: dict[int, dict] = {}
-    with path.open() as fh:
-        lines = fh.read().splitlines()
-    if not lines:
-        return done
+def _journal_head(path: Path, lines: list[str]) -> dict:
+    """The header (line 1) of a sweep journal; SweepError naming the file otherwise."""
     try:
         head = json.loads(lines[0])
-    except json.JSONDecodeError:
-        raise SweepError(f"store {str(path)!r} is not a mountopt sweep journal.") from None
-    if head.get("kind") != "mountopt-sweep":
-        raise SweepError(f"store {str(path)!r} is not a mountopt sweep journal.")
+    except json.JSONDecodeError as err:
+        raise SweepError(f"{str(path)}:1: not a mountopt sweep journal (the header is not "
+                         f"JSON: {err.msg}; truncated or another file).") from None
+    if not isinstance(head, dict) or head.get("kind") != "mountopt-sweep" \
+            or "signature" not in head or not isinstance(head.get("axes"), dict):
+        raise SweepError(f"{str(path)}:1: not a mountopt sweep journal (no mountopt-sweep "
+                         "header with signature and axes).")
+    return head
+
+
+def _end_broken_line(path: Path) -> None:
+    """Terminate a last line cut off by an interruption, so the next record starts afresh."""
+    with path.open("rb+") as fh:
+        fh.seek(0, 2)
+        if fh.tell() == 0:
+            return
+        fh.seek(-1, 2)
+        if fh.read(1) != b"\n":
+            fh.write(b"\n")
+
+
+def _read_store(path: Path, signature: str) -> dict[int, dict]:
+    done: dict[int, dict] = {}
+    lines = read_text(path, "sweep journal").splitlines()
+    if not lines:
+        return done
+    head = _journal_head(path, lines)
     if head.get("signature") != signature:
         raise SweepError(f"store {str(path)!r} holds another sweep (signature "
                          f"{head.get('signature')} != {signature}); give a new path, or "
@@ -454,6 +474,8 @@ def _read_store(path: Path, signature: str) -> dict[int, dict]:
             rec = json.loads(line)
         except json.JSONDecodeError:       # a line cut by an interruption
             continue
+        if not isinstance(rec, dict) or not isinstance(rec.get("index"), int):
+            continue                       # not a record of this journal: recomputed
         rec = {k: (math.nan if v is None else v) for k, v in rec.items()}
         done[int(rec["index"])] = rec
     return done
@@ -532,6 +554,7 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
     if path is not None:
         if resume and path.exists():
             done = _read_store(path, signature)
+            _end_broken_line(path)
         if not (resume and path.exists() and path.stat().st_size > 0):
             path.parent.mkdir(parents=True, exist_ok=True)
             head = {"kind": "mountopt-sweep", "signature": signature,
@@ -599,12 +622,10 @@ def _optimise_cold(problem: Any, points: list[dict], solve_kwargs: dict,
 def load_sweep(path: str | Path) -> SweepResult:
     """A sweep's journal read back as a SweepResult (without its target)."""
     path = Path(path)
-    lines = path.read_text().splitlines()
+    lines = read_text(path, "sweep journal").splitlines()
     if not lines:
         raise SweepError(f"store {str(path)!r} is empty.")
-    head = json.loads(lines[0])
-    if head.get("kind") != "mountopt-sweep":
-        raise SweepError(f"{str(path)!r} is not a mountopt sweep journal.")
+    head = _journal_head(path, lines)
     done = _read_store(path, head["signature"])
     grid = {k: np.asarray(v, dtype=float) for k, v in head["axes"].items()}
     points = _points(grid)
