@@ -408,7 +408,8 @@ def _ci(problem: DesignProblem, con: Any) -> int:
 
 
 def _active_modes(problem: DesignProblem, con: MountSystemModeBounds, x: np.ndarray,
-                  lam: np.ndarray, lam_scale: float, inst: NLPInstance, rtol: float = 1e-5) -> list[Active]:
+                  lam: np.ndarray, lam_scale: float, inst: NLPInstance,
+                  rtol: float = 1e-5) -> list[Active]:
     """Active mode bounds; sensitivity d fun/d f_bound = λᵀ ∂g/∂f_bound (central difference)."""
     import dataclasses
     nlp = problem.nlp()
