@@ -322,7 +322,32 @@ def response_psd(H: ArrayLike, G: ArrayLike) -> np.ndarray:
     numpy.ndarray
         Response PSD (e.g. [(m/s^2)^2/Hz]).
     """
-    return np.abs(np.asarray(H)) ** 2 * _nonnegative("G", G)
+    h = _finite("H", H, complex_ok=True)
+    g = _nonnegative("G", G)
+    _same_size("H", h, "G", g)
+    return np.abs(h) ** 2 * g
+
+
+def _finite(name: str, x: Any, complex_ok: bool = False) -> np.ndarray:
+    """``x`` as a numeric array; ParameterError naming it if it is not, or holds NaN/inf."""
+    try:
+        arr = np.asarray(x, dtype=complex if complex_ok else float)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a numeric array; got {type(x).__name__}.") \
+            from None
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        i = int(np.argmax(bad.ravel()))
+        raise ParameterError(f"{name} must be finite; got {arr.ravel()[i].item()} at index "
+                             f"{i}.")
+    return arr
+
+
+def _same_size(name: str, a: np.ndarray, other: str, b: np.ndarray) -> None:
+    """``b`` must be one value or one per value of ``a`` (no silent broadcasting)."""
+    if b.size != 1 and b.size != a.size:
+        raise ParameterError(f"{other} must have one value per value of {name} ({a.size}); "
+                             f"got {b.size}.")
 
 
 def _nonnegative(name: str, x: Any) -> np.ndarray:
@@ -367,8 +392,11 @@ def response_psd_pair(re: Any, im: Any, G: Any) -> Any:
         n = int(re.numel()) if _is_symbolic(re) else int(np.size(re))
         re, im, G = (_column(k, x, n) for k, x in (("re", re), ("im", im), ("G", G)))
         return (re * re + im * im) * G
-    re, im = np.asarray(re, dtype=float), np.asarray(im, dtype=float)
-    return (re ** 2 + im ** 2) * _nonnegative("G", G)
+    re, im = _finite("re", re), _finite("im", im)
+    g = _nonnegative("G", G)
+    _same_size("re", re, "im", im)
+    _same_size("re", re, "G", g)
+    return (re ** 2 + im ** 2) * g
 
 
 def rms(S: Any, f_hz: ArrayLike, band: tuple[float, float] | None = None,
@@ -462,8 +490,12 @@ def weighted_rms_acceleration(acc_frf: ArrayLike, f_hz: ArrayLike, G: ArrayLike,
     float
         a_w [m/s^2].
     """
-    h = np.asarray(acc_frf)
-    return rms_from_pair(h.real, h.imag, G, weighted_rms_weights(f_hz, weighting, band, method))
+    h = _finite("acc_frf", acc_frf, complex_ok=True)
+    w = weighted_rms_weights(f_hz, weighting, band, method)
+    if h.size != w.size:
+        raise ParameterError(f"acc_frf must have one value per frequency of f_hz ({w.size}); "
+                             f"got {h.size}.")
+    return rms_from_pair(h.real, h.imag, G, w)
 
 
 def weighted_rms_from_pair(re: Any, im: Any, f_hz: ArrayLike, G: Any,

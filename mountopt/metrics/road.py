@@ -204,6 +204,10 @@ def psd(f_hz: ArrayLike, speed: float | ArrayLike | Symbolic, road: str | float 
     w = _positive_scalar("waviness", waviness, "-")
     f = _positive_array("f_hz", f_hz, "Hz")
     v = _speed(speed)
+    if (not _is_symbolic(v) and np.ndim(v) > 0 and np.size(v) > 1 and f.ndim > 0
+            and np.shape(v) != f.shape):
+        raise ParameterError(f"speed must be one speed or one per frequency ({f.size}) [m/s]; "
+                             f"got {np.size(v)} speeds.")
     coef = gd0 * n0 ** w * f ** (-w)
     vfac = v if w == 2.0 else v ** (w - 1.0)
     if _is_symbolic(v):
