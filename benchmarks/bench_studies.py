@@ -9,11 +9,20 @@ Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_studies.py [--quick]``
    force, 10 design variables, N = 80, compiled when gcc exists) on a coarser
    band grid: warm-started chains against cold starts (IPOPT iterations,
    time), and the pool against the serial run with the same chains.
+3. A sweep of the ``tradeoff`` optimisation over the forward speed: the speed
+   is an NLP parameter (``solve(..., fixed={"speed": V})``), so the sweep builds
+   and compiles the NLP once (counted: NLP builds, C compiles into a fresh
+   cache, IPOPT solver objects), against a rebuilt problem per speed
+   (``with_speed(problem, V)``), which builds every time and, since the graph
+   holds no speed, still compiles once.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
+import shutil
+import tempfile
 import time
 
 import numpy as np
@@ -21,10 +30,14 @@ from mountopt.problems import tradeoff
 
 import mountopt as mo
 from mountopt.design import default_jit
+from mountopt.design.solve import solve
 from mountopt.metrics import PeakForce, RideComfort
 from mountopt.studies import Evaluate, pareto_front, sweep
+from mountopt.studies.sweep import with_speed
 
 E0 = "mounts.front_vertical.material.E0"
+nlp_module = importlib.import_module("mountopt.design.nlp")
+solve_module = importlib.import_module("mountopt.design.solve")    # not the function
 
 
 def bench_sweep(n0: int, n1: int) -> None:
@@ -85,16 +98,86 @@ def bench_pareto(n_points: int, n_freq: int) -> None:
     print(f"pool run identical to the serial run with the same chains: {same}")
 
 
+class _Counter:
+    """Counts NLP builds, C compiles and IPOPT solver objects (serial runs, this process)."""
+
+    def __init__(self) -> None:
+        self.builds = self.compiles = self.solvers = 0
+        self._saved = (nlp_module._build, solve_module.compiled_nlp, solve_module._new_solver)
+
+    def __enter__(self) -> _Counter:
+        build, compiled, new_solver = self._saved
+
+        def counted_build(problem):
+            self.builds += 1
+            return build(problem)
+
+        def counted_compile(*a, **k):
+            fun, info = compiled(*a, **k)
+            self.compiles += 0 if info["cached"] else 1
+            return fun, info
+
+        def counted_solver(*a, **k):
+            self.solvers += 1
+            return new_solver(*a, **k)
+
+        nlp_module._build = counted_build
+        solve_module.compiled_nlp = counted_compile
+        solve_module._new_solver = counted_solver
+        return self
+
+    def __exit__(self, *exc) -> None:
+        nlp_module._build, solve_module.compiled_nlp, solve_module._new_solver = self._saved
+
+
+def bench_speed_sweep(speeds: list[float], n_freq: int) -> None:
+    jit = default_jit(None)
+    rows = []
+    for label in ("speed as NLP parameter (sweep)", "problem rebuilt per speed"):
+        cache = tempfile.mkdtemp(prefix="mountopt-bench-")      # the one compile is counted
+        problem = tradeoff.make_problem(n_frequencies=n_freq)
+        t = time.perf_counter()
+        with _Counter() as c:
+            if label.startswith("speed"):
+                res = sweep(problem, {"speed": speeds}, executor="serial", progress=False,
+                            jit=jit, cache_dir=cache)
+                objective, ok = list(res.values("objective")), int(res.success.sum())
+            else:
+                rs = [solve(with_speed(problem, V), quiet=True, jit=jit, cache_dir=cache)
+                      for V in speeds]
+                objective, ok = [r.objective_after for r in rs], sum(r.success for r in rs)
+        rows.append((label, c.builds, c.compiles, c.solvers, time.perf_counter() - t, ok,
+                     objective))
+        shutil.rmtree(cache, ignore_errors=True)
+    print(f"\nspeed sweep of the problems/tradeoff optimisation, V = "
+          f"{', '.join(f'{v:g}' for v in speeds)} m/s, N = 80, {n_freq} band frequencies, "
+          f"{'compiled (fresh cache)' if jit else 'interpreted'}")
+    print(f"{'run':<32}{'NLP builds':>11}{'compiles':>10}{'solvers':>9}{'wall [s]':>10}"
+          f"{'solved':>8}")
+    for label, b, cm, sv, wall, ok, _ in rows:
+        print(f"{label:<32}{b:>11d}{cm:>10d}{sv:>9d}{wall:>10.2f}{ok:>6d}/{len(speeds)}")
+    print("solvers: IPOPT solver objects, one per option set (the sweep's warm starts add "
+          "WARM_START_OPTIONS); each wraps the one compiled library")
+    for label, *_, objective in rows:
+        print(f"a_w at the optimum [m/s^2], {label}: "
+              + ", ".join(f"{v:.6f}" for v in objective))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="smaller studies")
+    ap.add_argument("--speed-only", action="store_true", help="only the speed sweep (3.)")
     args = ap.parse_args()
-    if args.quick:
+    if args.speed_only:
+        bench_speed_sweep([10.0, 15.0, 20.0, 25.0, 30.0], 100 if args.quick else 200)
+    elif args.quick:
         bench_sweep(4, 2)
         bench_pareto(4, 100)
+        bench_speed_sweep([10.0, 20.0, 30.0], 100)
     else:
         bench_sweep(8, 4)
         bench_pareto(8, 200)
+        bench_speed_sweep([10.0, 15.0, 20.0, 25.0, 30.0], 200)
 
 
 if __name__ == "__main__":

@@ -21,6 +21,8 @@ from mountopt.design import (
     not_worse_than,
     solve,
 )
+from mountopt.design.nlp import build_nlp
+from mountopt.design.nlp_instance import numeric_nlp
 from mountopt.errors import DesignError, NonFiniteError, OptionError
 from mountopt.metrics import (
     BandPeak,
@@ -119,7 +121,7 @@ def test_nlp_gradients_agree_with_finite_differences_of_the_numeric_twin(preset)
          not_worse_than(PeakForce(band=(1e3, 2e3), n_frequencies=10,
                                   excitation="powertrain_moment"), 0.1)],
         n_elements=16)
-    nlp = prob.nlp()
+    nlp = build_nlp(prob)
     rng = np.random.default_rng(3)
     x = nlp.x0 + 0.05 * rng.standard_normal(nlp.x0.size)
     P = nlp.param_vector()
@@ -132,14 +134,14 @@ def test_nlp_gradients_agree_with_finite_differences_of_the_numeric_twin(preset)
     for k in range(x.size):
         e = np.zeros(x.size)
         e[k] = h
-        (Jp, gp), (Jm, gm) = prob.numeric_nlp(x + e), prob.numeric_nlp(x - e)
+        (Jp, gp), (Jm, gm) = numeric_nlp(prob, x + e), numeric_nlp(prob, x - e)
         fd_grad[k] = (Jp - Jm) / (2 * h)
         fd_jac[:, k] = (gp - gm) / (2 * h)
     assert grad == pytest.approx(fd_grad, rel=1e-6, abs=1e-8)
     scale = np.maximum(np.abs(jac).max(axis=1, keepdims=True), 1e-12)
     assert np.max(np.abs(jac - fd_jac) / scale) < 1e-6
     # and the values themselves
-    J0, g0 = prob.numeric_nlp(x)
+    J0, g0 = numeric_nlp(prob, x)
     fv, gv = nlp.fun(x, P)
     assert float(fv) == pytest.approx(J0, rel=1e-12)
     assert np.array(gv).ravel() == pytest.approx(g0, rel=1e-10, abs=1e-14)

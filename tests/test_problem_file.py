@@ -22,6 +22,7 @@ from mountopt.design import (
     not_worse_than,
     solve,
 )
+from mountopt.design.nlp import build_nlp
 from mountopt.errors import ConfigError, NotRepresentable
 from mountopt.io import (
     dump_problem,
@@ -106,7 +107,7 @@ def small_python_problem() -> DesignProblem:
 
 def assert_same_nlp(a: DesignProblem, b: DesignProblem) -> None:
     """Same NLP: dimensions, bounds, names and the objective and constraints at x0."""
-    na, nb = a.nlp(), b.nlp()
+    na, nb = build_nlp(a), build_nlp(b)
     assert na.x_names == nb.x_names and na.g_names == nb.g_names
     for k in ("x0", "lbx", "ubx", "lbg", "ubg"):
         np.testing.assert_array_equal(getattr(na, k), getattr(nb, k), err_msg=k)
@@ -137,7 +138,7 @@ def test_shipped_file_is_the_python_problem(module):
         assert b_file.index == b_ref.index and b_file.coef == b_ref.coef
     assert_same_nlp(spec.problem, ref)
     n_t = 1 if stem == "hf_force" else 0                  # the epigraph variable of the peak
-    assert spec.problem.nlp().x0.size == 10 + n_t + 12    # z, t, two 3x3 mode factors
+    assert build_nlp(spec.problem).x0.size == 10 + n_t + 12    # z, t, two 3x3 mode factors
     assert set(spec.solve_options) == {"jit", "refine"}
 
 

@@ -1,9 +1,11 @@
 """Design problems and their solution with IPOPT on the model's own graph.
 
 Variables and constraints (:mod:`~mountopt.design.variables`,
-:mod:`~mountopt.design.constraints`), the problem and its NLP
-(:mod:`~mountopt.design.problem`, :mod:`~mountopt.design.nlp_instance`), the
-solve (:mod:`~mountopt.design.solve`) with its options, compiled NLPs, results,
+:mod:`~mountopt.design.constraints`, :mod:`~mountopt.design.limits`), the problem
+(:mod:`~mountopt.design.problem`), its NLP built once (:mod:`~mountopt.design.nlp`)
+and the numbers of one solve (:mod:`~mountopt.design.nlp_instance`), the solve
+(:mod:`~mountopt.design.solve`: build, start point, IPOPT, verify peaks, report
+(:mod:`~mountopt.design.report`)) with its options, compiled NLPs, results,
 KKT check and the sensitivity of an optimum.
 """
 

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mountopt.design.nlp import build_nlp
+from mountopt.design.nlp_instance import numeric_nlp
 from mountopt.design.result import OptimizationResult
 
 __all__ = ["KKTReport", "kkt_check"]
@@ -51,7 +53,7 @@ def kkt_check(result: OptimizationResult, step: float = 1e-5, tol: float = 1e-5)
     """Check the KKT conditions at ``result`` with central finite differences.
 
     The NLP is re-evaluated through its numeric twin
-    (:meth:`DesignProblem.numeric_nlp`, i.e. ``PlanarModel.frequency_response``
+    (:func:`~mountopt.design.nlp_instance.numeric_nlp`, i.e. ``PlanarModel.frequency_response``
     and numpy), on the final grids, not through the graph IPOPT used.
 
     Parameters
@@ -64,19 +66,19 @@ def kkt_check(result: OptimizationResult, step: float = 1e-5, tol: float = 1e-5)
         termination need a looser one).
     """
     problem = result.problem
-    nlp = problem.nlp()
+    nlp = build_nlp(problem)
     inst = result.instance()           # the fixed= / limits= of the solve
     x = result.solution["x"]
     lam_x, lam_g = result.solution["lam_x"], result.solution["lam_g"]
-    J0, g0 = problem.numeric_nlp(x, result.grids, inst)
+    J0, g0 = numeric_nlp(problem, x, result.grids, inst)
     n = x.size
     dJ = np.zeros(n)
     Jg = np.zeros((g0.size, n))
     for k in range(n):
         e = np.zeros(n)
         e[k] = step
-        Jp, gp = problem.numeric_nlp(x + e, result.grids, inst)
-        Jm, gm = problem.numeric_nlp(x - e, result.grids, inst)
+        Jp, gp = numeric_nlp(problem, x + e, result.grids, inst)
+        Jm, gm = numeric_nlp(problem, x - e, result.grids, inst)
         dJ[k] = (Jp - Jm) / (2 * step)
         Jg[:, k] = (gp - gm) / (2 * step)
     r = dJ + Jg.T @ lam_g + lam_x

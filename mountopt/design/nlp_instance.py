@@ -1,48 +1,40 @@
-"""Run-time variants of one built NLP: :class:`NLPInstance` and the limit helpers.
+"""The numbers of one solve of a built NLP: :class:`NLPInstance`, run-time overrides.
 
-Run-time variants without a rebuild: the non-design entries of the parameter
-vector are the NLP parameter ``"fixed"`` (the whole flat vector; the
-entries a design variable drives are masked out), and the objective scales
-are the NLP parameter ``"objective_scale"``. :func:`instance`
-(:meth:`DesignProblem.instance <mountopt.design.problem.DesignProblem.instance>`)
-turns overrides ``fixed={name: value}`` and ``limits={label: value}`` into
-the numbers of one solve (:class:`NLPInstance`: the parameter values, lbg /
-ubg, the start point), recomputing at the overridden vehicle everything that
-a rebuilt problem would compute from its baseline (relative-constraint
-baselines, objective scales, start values of t and of the auxiliary
-variables) and the constraint row scales (NLP parameter
-``"constraint_scale"``). The NLP of a solve with overrides is then the very
-NLP of the rebuilt problem, number for number, and the graph holds no number
-of the vehicle but the tie offsets of the design variables: its hash (the
-compiled-NLP cache key) does not depend on ``fixed`` values.
-
-The functions take the :class:`~mountopt.design.problem.DesignProblem` as their first
-argument; its methods of the same names delegate here and carry the full
-documentation.
+The graph of :func:`mountopt.design.nlp.build_nlp` holds no number that can
+change between solves. :func:`instance` turns overrides ``fixed={name: value}``
+(non-design vehicle fields, and ``"speed"``: the forward speed of every metric)
+and ``limits={label: value}`` into the numbers of one solve: the NLP parameter
+values, lbg / ubg and the start point, recomputing at the overridden vehicle and
+speed everything that a rebuilt problem would compute from its baseline
+(relative-constraint baselines, objective scales, row scales, start values of t
+and of the auxiliary variables). The NLP of a solve with overrides is then the
+very NLP of the rebuilt problem, number for number, without a rebuild or a
+recompile. :func:`numeric_nlp` is the numeric twin of the NLP (no MX graph),
+the independent route of the KKT check.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import difflib
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
-from mountopt.design.variables import DesignError, match_paths
-from mountopt.metrics.base import BandPeak
+from mountopt.design.limits import limit_keys, limit_map, limit_value, parameter_index
+from mountopt.design.nlp import NLP, build_nlp, constraint_scope
+from mountopt.design.problem import DesignProblem
+from mountopt.errors import DesignError
+from mountopt.metrics.base import BandPeak, Metric
 from mountopt.vehicle.params import ParameterError, Vehicle, unflatten
 
-if TYPE_CHECKING:
-    from mountopt.design.problem import NLP, DesignProblem
+__all__ = ["NLPInstance", "SPEED", "instance", "start_point", "numeric_nlp", "grid_key"]
 
-__all__ = ["NLPInstance", "assemble_instance", "fixed_vector", "instance", "start_point"]
-
-RUNTIME_PARAMETERS = ("fixed", "objective_scale", "constraint_scale")
-"""NLP parameters set per solve from an :class:`NLPInstance` (the others are grids)."""
+SPEED = "speed"
+"""The ``fixed=`` key of the forward speed [m/s] of every metric (a run-time NLP parameter)."""
 
 
 @dataclass
@@ -77,6 +69,11 @@ class NLPInstance:
         Row bounds.
     x0 : numpy.ndarray
         Default start point (variables' initial values; t, aux at that design).
+    metrics : tuple of Metric
+        The objective terms' metrics at the run-time speed (same order as the terms).
+    speeds : dict
+        Values of the speed NLP parameters (``"speed.<scope>"``) set by ``fixed["speed"]``
+        (empty: the metrics' own speeds).
     """
 
     fixed: dict[str, float]
@@ -91,53 +88,60 @@ class NLPInstance:
     lbg: np.ndarray
     ubg: np.ndarray
     x0: np.ndarray
+    metrics: tuple[Metric, ...] = ()
+    speeds: dict[str, np.ndarray] = field(default_factory=dict)
 
     def parameter_values(self) -> dict[str, np.ndarray]:
-        """Values of the NLP parameters ``"fixed"``, ``"objective_scale"`` and
-        ``"constraint_scale"``."""
+        """Values of the NLP parameters ``"fixed"``, ``"objective_scale"``,
+        ``"constraint_scale"`` and of the overridden speeds."""
         return {"fixed": self.p0, "objective_scale": self.term_scales,
-                "constraint_scale": self.row_scales}
-
-
-def fixed_vector(problem: DesignProblem, fixed: Mapping[str, float] | None
-                 ) -> tuple[dict[str, float], np.ndarray]:
-    """(expanded overrides, full parameter vector); see
-    :meth:`~mountopt.design.problem.DesignProblem.fixed_vector`."""
-    out: dict[str, float] = {}
-    p = problem.p0.copy()
-    if not fixed:
-        return out, p
-    driven = {problem.names[i]: b.var.label for b in problem.bound for i in b.index}
-    for pat, val in fixed.items():
-        hit = match_paths(str(pat), problem.names)
-        if not hit:
-            close = difflib.get_close_matches(str(pat), problem.names, n=3, cutoff=0.6)
-            hint = f" Did you mean {close}?" if close else ""
-            raise DesignError(f"fixed: {pat!r} matches no parameter of the vehicle.{hint} "
-                              "Names are those of mountopt.vehicle.parameter_names(vehicle).")
-        for n in hit:
-            if n in driven:
-                raise DesignError(f"fixed: {n!r} is driven by the design variable "
-                                  f"{driven[n]!r}; fixed= overrides only non-design "
-                                  "parameters (change the variable's bounds instead).")
-            try:
-                fv = float(val)
-            except (TypeError, ValueError):
-                raise DesignError(f"fixed: the value of {pat!r} must be a real number [SI]; "
-                                  f"got {val!r}.") from None
-            out[n] = fv
-            p[problem.names.index(n)] = fv
-    return out, p
+                "constraint_scale": self.row_scales, **self.speeds}
 
 
 def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
              limits: Mapping[str, float] | None = None) -> NLPInstance:
-    """The numbers of one solve with run-time overrides; see
-    :meth:`~mountopt.design.problem.DesignProblem.instance`."""
-    nlp = problem.nlp()
-    if not fixed and not limits and nlp.default is not None:
+    """The numbers of one solve of ``problem``'s NLP with run-time overrides (no rebuild).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    fixed : dict, optional
+        ``{parameter name: value}`` [SI] of non-design parameters
+        (:meth:`DesignProblem.fixed_names`; ``*`` wildcards allowed), and
+        ``"speed"``: the forward speed [m/s] of every metric that has one
+        (:meth:`Metric.at_speed`; an NLP parameter, so a speed sweep builds and
+        compiles once).
+    limits : dict, optional
+        ``{constraint label: value}``: the number given to the constraint,
+        i.e. the upper bound of :func:`~mountopt.design.constraints.at_most`, the
+        lower bound of ``at_least`` [metric unit]: the constraint's own
+        ``upper`` / ``lower`` field. For a relative constraint that is the
+        multiple r of the baseline, bound = r·baseline
+        (``not_worse_than(m, 0.05)`` has r = 1.05). A two-sided constraint
+        takes ``"label.lower"`` / ``"label.upper"`` (accepted for any
+        constraint). :class:`~mountopt.design.constraints.MountSystemModeBounds` frequencies
+        are compiled into the graph: rebuild the problem to change them.
+
+    Raises
+    ------
+    DesignError
+        Unknown or design-driven parameter, a speed that is not > 0 m/s, an
+        unknown limit label, or a limit the constraint cannot take.
+    ParameterError
+        The overridden vehicle is invalid.
+    """
+    nlp = build_nlp(problem)
+    if not fixed and not limits:
+        if nlp.default is None:
+            nlp.default = _assemble(problem, nlp, {}, {}, problem.p0, problem.vehicle,
+                                    list(problem.constraints),
+                                    [nlp.baselines[id(c)] for c in problem.constraints],
+                                    np.array([t["scale"] for t in nlp.terms]),
+                                    [m for _, m in problem.terms], None)
         return nlp.default
-    fx, p0 = fixed_vector(problem, fixed)
+    fixed = dict(fixed or {})
+    speed = _speed(fixed.pop(SPEED)) if SPEED in fixed else None
+    fx, p0 = problem.fixed_vector(fixed)
     vehicle = unflatten(problem.vehicle, p0) if fx else problem.vehicle
     if fx:
         for b in problem.bound:
@@ -147,10 +151,42 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
                 except ParameterError as err:
                     raise DesignError(f"fixed: with {fx} the vehicle is invalid at the "
                                       f"bound {val!r} of {b.var.label!r}: {err}") from None
-    cons = list(problem.constraints)
+    metrics = [m if speed is None else m.at_speed(speed) for _, m in problem.terms]
+    cons = [dataclasses.replace(c, metric=c.metric.at_speed(speed))
+            if speed is not None and isinstance(c, Constraint) else c
+            for c in problem.constraints]
+    given = _given_limits(problem, cons, limits or {})
+    model = problem.model
+    changed = bool(fx) or speed is not None
+    bases = [c.baseline(model, p0) if changed else nlp.baselines[id(c0)]
+             for c, c0 in zip(cons, problem.constraints)]
+    scales = np.array([t["scale"] for t in nlp.terms])
+    if changed:
+        for k, m in enumerate(metrics):
+            base = float(m.numeric(model, p0))
+            scales[k] = abs(base) if base != 0 else 1.0
+    if speed is not None:
+        fx[SPEED] = speed
+    return _assemble(problem, nlp, fx, given, p0, vehicle, cons, bases, scales, metrics, speed)
+
+
+def _speed(value: Any) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if not (math.isfinite(v) and v > 0):
+        raise DesignError(f"fixed: 'speed' (the forward speed of every metric) must be a "
+                          f"finite number > 0 m/s; got {value!r}.")
+    return v
+
+
+def _given_limits(problem: DesignProblem, cons: list[Any],
+                  limits: Mapping[str, float]) -> dict[tuple[int, str], float]:
+    """Run-time limits by (constraint index, side), validated and applied to ``cons``."""
     lmap = limit_map(problem.constraints)
     given: dict[tuple[int, str], float] = {}
-    for key, val in (limits or {}).items():
+    for key, val in limits.items():
         if key not in lmap:
             mb = [c.label for c in problem.constraints if isinstance(c, MountSystemModeBounds)]
             extra = (f" MountSystemModeBounds {mb} take no run-time limits (their frequencies are "
@@ -169,8 +205,8 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
             raise DesignError(f"limits: the value of {key!r} must be a real number; got "
                               f"{val!r}.") from None
         con = cons[ci]
-        given[(ci, side)] = val
         if val == limit_value(con, side):
+            given[(ci, side)] = val
             continue
         if isinstance(con.metric, BandPeak) and val <= 0:
             raise DesignError(f"limits: {key!r} bounds a band peak (>= 0); its upper bound "
@@ -181,21 +217,14 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
         except ParameterError as err:
             raise DesignError(f"limits: {key!r} = {val!r} is not a valid bound: "
                               f"{err}") from None
-    model = problem.model
-    bases = [c.baseline(model, p0) if fx else nlp.baselines[id(c0)]
-             for c, c0 in zip(cons, problem.constraints)]
-    scales = np.array([t["scale"] for t in nlp.terms])
-    if fx:
-        for k, t in enumerate(nlp.terms):
-            base = float(t["metric"].numeric(model, p0))
-            scales[k] = abs(base) if base != 0 else 1.0
-    return assemble_instance(problem, nlp, fx, given, p0, vehicle, cons, bases, scales)
+        given[(ci, side)] = val
+    return given
 
 
-def assemble_instance(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
-                      given: Mapping[tuple[int, str], float],
-                      p0: np.ndarray, vehicle: Vehicle, cons: list[Any], bases: list[float],
-                      scales: np.ndarray) -> NLPInstance:
+def _assemble(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
+              given: Mapping[tuple[int, str], float], p0: np.ndarray, vehicle: Vehicle,
+              cons: list[Any], bases: list[float], scales: np.ndarray,
+              metrics: list[Metric], speed: float | None) -> NLPInstance:
     """The :class:`NLPInstance` of ``nlp`` for the effective vehicle and constraints.
 
     Parameters
@@ -217,6 +246,10 @@ def assemble_instance(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
         Each constraint's metric at ``vehicle``.
     scales : numpy.ndarray
         Objective term scales at ``vehicle``.
+    metrics : list of Metric
+        The objective terms' metrics at the run-time speed.
+    speed : float or None
+        The run-time speed of every metric (None: their own).
     """
     lbg, ubg = nlp.lbg.copy(), nlp.ubg.copy()
     row_scales = np.ones(len(cons))
@@ -244,7 +277,11 @@ def assemble_instance(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
                        fun_scale=(float(scales[0]) / nlp.terms[0]["weight"]
                                   if len(nlp.terms) == 1 and nlp.terms[0]["weight"] != 0
                                   else 1.0),
-                       lbg=lbg, ubg=ubg, x0=np.zeros(len(nlp.x_names)))
+                       lbg=lbg, ubg=ubg, x0=np.zeros(len(nlp.x_names)),
+                       metrics=tuple(metrics),
+                       speeds={} if speed is None else
+                       {k: np.full(np.size(v), speed) for k, v in nlp.param_values.items()
+                        if k.startswith(SPEED + ".")})
     inst.x0[:nz] = z0
     inst.x0 = start_point(problem, inst, inst.x0, margin=1.001)
     return inst
@@ -253,62 +290,59 @@ def assemble_instance(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
 def start_point(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,
                 margin: float = 1.001, grids: Mapping[str, np.ndarray] | None = None,
                 aux: bool = True) -> np.ndarray:
-    """x with t and the auxiliary variables at their start values; see
-    :meth:`~mountopt.design.problem.DesignProblem.start_point`."""
-    nlp = problem.nlp()
+    """x with the epigraph variables t set to ``margin``·(grid peak)/scale at its
+    design (feasible), and (``aux``) the auxiliary variables to their start values."""
+    nlp = build_nlp(problem)
     x = np.array(x, dtype=float)
     nz = len(problem.bound)
     p = problem.parameters(problem.design_values(x[:nz]), inst.p0)
     for k, term in enumerate(nlp.terms):
         if "t_index" in term:
             grid = None if grids is None else grids.get(term["grid_key"])
-            x[term["t_index"]] = margin * term["metric"].numeric(
+            x[term["t_index"]] = margin * inst.metrics[k].numeric(
                 problem.model, p, grid) / inst.term_scales[k]
     if aux:
-        for con in problem.constraints:
+        for con, eff in zip(problem.constraints, inst.constraints):
             if id(con) in nlp.aux_slices:
-                x[nlp.aux_slices[id(con)]] = con.aux_start(problem.model, p)
+                x[nlp.aux_slices[id(con)]] = eff.aux_start(problem.model, p)
     return x
 
 
-def parameter_index(items: Sequence[Any], obj: Any) -> int:
-    """Position of ``obj`` in ``items`` by identity (equal constraints may repeat)."""
-    for i, c in enumerate(items):
-        if c is obj:
-            return i
-    raise ValueError(f"{obj!r} is not one of the problem's constraints")
+def numeric_nlp(problem: DesignProblem, x: np.ndarray,
+                grids: dict[str, np.ndarray] | None = None,
+                inst: NLPInstance | None = None) -> tuple[float, np.ndarray]:
+    """(J, g) of the NLP at x through PlanarModel.frequency_response (no MX graph).
+
+    The independent route of the KKT check and of the verification; ``inst``
+    gives the run-time overrides (default: none).
+    """
+    nlp = build_nlp(problem)
+    inst = instance(problem) if inst is None else inst
+    vals = dict(nlp.param_values)
+    vals.update(grids or {})
+    x = np.asarray(x, dtype=float).ravel()
+    nz = len(problem.bound)
+    p = problem.parameters(problem.design_values(x[:nz], clip=False), inst.p0)
+    model = problem.model
+    J = 0.0
+    g = np.zeros(len(nlp.g_names))
+    for k, term in enumerate(nlp.terms):
+        m, w, s = inst.metrics[k], term["weight"], inst.term_scales[k]
+        J += w * (x[term["t_index"]] if isinstance(m, BandPeak) else m.numeric(model, p) / s)
+    for owner, sl in nlp.blocks:
+        if isinstance(owner, tuple):
+            term = nlp.terms[owner[1]]
+            m, s = inst.metrics[owner[1]], inst.term_scales[owner[1]]
+            samples = m.numeric_samples(model, p, vals[term["grid_key"]])
+            g[sl] = samples / s**2 - x[term["t_index"]] ** 2
+        else:
+            ci = parameter_index(problem.constraints, owner)
+            aux = x[nlp.aux_slices[id(owner)]] if id(owner) in nlp.aux_slices else None
+            g[sl] = inst.constraints[ci].numeric_rows(model, p, inst.baselines[ci],
+                                                      vals.get(grid_key(problem, ci)), aux)
+    return float(J), g
 
 
-def constraint_sides(con: Any) -> list[str]:
-    """The sides (``"lower"``, ``"upper"``) on which ``con`` has a bound."""
-    return [s for s in ("lower", "upper") if getattr(con, s) is not None]
-
-
-def limit_keys(cons: Sequence[Any]) -> list[str]:
-    """The keys of the effective limits: ``label`` (one-sided) or ``label.lower/upper``."""
-    out = []
-    for c in cons:
-        if isinstance(c, Constraint):
-            sides = constraint_sides(c)
-            out += [c.label] if len(sides) == 1 else [f"{c.label}.{s}" for s in sides]
-    return out
-
-
-def limit_map(cons: Sequence[Any]) -> dict[str, tuple[int, str]]:
-    """Accepted limit keys -> (constraint index or -1 if ambiguous, side)."""
-    out: dict[str, tuple[int, str]] = {}
-    for ci, c in enumerate(cons):
-        if not isinstance(c, Constraint):
-            continue
-        sides = constraint_sides(c)
-        keys = [(f"{c.label}.{s}", s) for s in sides]
-        if len(sides) == 1:
-            keys.insert(0, (c.label, sides[0]))
-        for k, side in keys:
-            out[k] = (-1, side) if k in out else (ci, side)
-    return out
-
-
-def limit_value(con: Constraint, side: str) -> float:
-    """The constraint's own bound ``side`` (a multiple of the baseline if relative)."""
-    return float(getattr(con, side))
+def grid_key(problem: DesignProblem, ci: int) -> str:
+    """The NLP parameter name of the grid of constraint ``ci`` (if a band peak)."""
+    return f"grid.{constraint_scope(ci, problem.constraints[ci])}"

@@ -44,10 +44,14 @@ import casadi as ca
 import numpy as np
 
 from mountopt.design.constraints import MountSystemModeBounds
-from mountopt.design.problem import DesignError, DesignProblem, limit_keys, limit_map, match_paths
+from mountopt.design.limits import limit_keys, limit_map
+from mountopt.design.nlp import build_nlp
+from mountopt.design.problem import DesignProblem
 from mountopt.design.result import OptimizationResult
+from mountopt.errors import DesignError
 from mountopt.metrics.base import BandPeak, GraphContext
 from mountopt.plotting.sensitivity import plot_tornado
+from mountopt.vehicle.params import match_paths
 
 __all__ = ["OptimumSensitivity", "ResolveCheck", "optimum_sensitivity"]
 
@@ -333,7 +337,7 @@ def optimum_sensitivity(result: OptimizationResult,
         raise DesignError("optimum_sensitivity: the result has no parameter multipliers "
                           "(lam_p); re-solve with this version of mountopt.")
     problem = result.problem
-    nlp = problem.nlp()
+    nlp = build_nlp(problem)
     inst = result.instance()
     sol = result.solution
     lam_g = sol["lam_g"]
@@ -384,11 +388,10 @@ def optimum_sensitivity(result: OptimizationResult,
     # ---- objective scales of a weighted sum (one term: cancels exactly)
     if len(nlp.terms) > 1:
         d_s = dP[nlp.param_slices["objective_scale"]]
-        for k, t in enumerate(nlp.terms):
-            base = float(t["metric"].numeric(problem.model, inst.p0))
+        for k, m in enumerate(inst.metrics):          # at the run-time speed
+            base = float(m.numeric(problem.model, inst.p0))
             if base != 0 and d_s[k] != 0:
-                chain += fs * d_s[k] * np.sign(base) * _metric_gradient(problem, t["metric"],
-                                                                        inst.p0)
+                chain += fs * d_s[k] * np.sign(base) * _metric_gradient(problem, m, inst.p0)
     total = d_fixed + chain
     idx = {n: i for i, n in enumerate(problem.names)}
     for n in _select(problem, parameters):
@@ -420,7 +423,7 @@ def optimum_sensitivity(result: OptimizationResult,
 def _mode_bound_sensitivity(problem: DesignProblem, inst: Any, ci: int, x: np.ndarray,
                             lam: np.ndarray) -> list[tuple[str, float, float, float]]:
     """(key, d f_NLP/d f_bound, f_bound, max |λ|) per side: λᵀ ∂g/∂f (central difference)."""
-    nlp = problem.nlp()
+    nlp = build_nlp(problem)
     con = inst.constraints[ci]
     owner = problem.constraints[ci]
     p = problem.parameters(problem.design_values(x[:len(problem.bound)]), inst.p0)

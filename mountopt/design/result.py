@@ -9,7 +9,9 @@ from typing import Any
 import numpy as np
 
 from mountopt.design.constraints import Constraint, ReportEntry
-from mountopt.design.problem import DesignProblem, NLPInstance
+from mountopt.design.nlp import build_nlp
+from mountopt.design.nlp_instance import NLPInstance, instance
+from mountopt.design.problem import DesignProblem
 from mountopt.metrics.base import PeakCheck
 from mountopt.vehicle.params import Vehicle, flatten
 
@@ -145,11 +147,11 @@ class OptimizationResult:
 
     # ---------------------------------------------------------------- run-time variant
     def instance(self) -> NLPInstance:
-        """The NLP numbers of this solve (:meth:`DesignProblem.instance` of
-        :attr:`fixed` and :attr:`limits`), computed once and cached (not pickled)."""
+        """The NLP numbers of this solve (:func:`~mountopt.design.nlp_instance.instance`
+        of :attr:`fixed` and :attr:`limits`), computed once and cached (not pickled)."""
         inst = self.__dict__.get("_instance")
         if inst is None:
-            inst = self.problem.instance(self.fixed, self.limits)
+            inst = instance(self.problem, self.fixed, self.limits)
             self.__dict__["_instance"] = inst
         return inst
 
@@ -163,7 +165,7 @@ class OptimizationResult:
         """A before/after table of the objective, the design and the constraints."""
         return before_after_table(
             self, self.problem.name,
-            [(t["metric"].name, t["metric"].unit) for t in self.problem.nlp().terms],
+            [(t["metric"].name, t["metric"].unit) for t in build_nlp(self.problem).terms],
             [(b.var.label, b.var.lower, b.var.upper) for b in self.problem.bound],
             self.epigraph_active())
 
@@ -174,7 +176,7 @@ class OptimizationResult:
         """Frequencies [Hz] where each epigraph constraint |F(f_i)|² <= t² is active
         (multiplier above ``rtol`` times the largest of its block)."""
         out: dict[str, list[float]] = {}
-        nlp = self.problem.nlp()
+        nlp = build_nlp(self.problem)
         lam = self.solution["lam_g"]
         for owner, sl in nlp.blocks:
             if not isinstance(owner, tuple):
@@ -194,8 +196,9 @@ class OptimizationResult:
         as fine as the optimisation grids) and drawn by
         :func:`mountopt.plotting.design.plot_before_after`.
         """
-        metrics = [m for _, m in self.problem.terms] + [
-            c.metric for c in self.problem.constraints if isinstance(c, Constraint)]
+        inst = self.instance()                 # the metrics at the run-time speed
+        metrics = list(inst.metrics) + [c.metric for c in inst.constraints
+                                        if isinstance(c, Constraint)]
         p_before = flatten(self.vehicle_before)[1]
         p_after = self.problem.parameters(self.x if self.x else self.last_iterate, p_before)
         model = self.problem.model

@@ -4,62 +4,62 @@
 >>> result = solve(hf_force.make_problem())            # doctest: +SKIP
 >>> result.success, result.fun, result.objective_before  # doctest: +SKIP
 
-:func:`solve` builds the NLP of a :class:`~mountopt.design.problem.DesignProblem`
-(``model.frf(n)`` called with an MX parameter vector), solves it with
-``nlpsol("ipopt")`` (``hessian_approximation="limited-memory"`` by default,
-MUMPS), reads ``stats()["success"]`` and ``["return_status"]``, verifies every
-band peak on a grid twice as fine plus a local search around its maxima, moves
-grid points onto any peak the grid missed and re-solves (warm start, same
-compiled functions: the grid is an NLP parameter), and returns an
-:class:`OptimizationResult`. A failed solve has ``success=False``, a message
-that says why, and ``vehicle=None``: it never hands back a design as if it
-were optimal. :func:`kkt_check` verifies a returned optimum with its own
+:func:`solve` reads as its steps:
+
+1. :func:`_build`: the NLP of the problem (:func:`~mountopt.design.nlp.build_nlp`,
+   once per problem), the numbers of this solve
+   (:func:`~mountopt.design.nlp_instance.instance`: ``fixed=`` including the
+   speed, ``limits=``) and the IPOPT solver (``nlpsol("ipopt")``, compiled with
+   ``jit``; kept per problem and options);
+2. :func:`_start`: the start point (the variables' initial values, ``x0=``, or
+   a warm start's x, multipliers and grids);
+3. :func:`_ipopt`: one IPOPT run (``stats()["success"]`` and
+   ``["return_status"]`` read);
+4. :func:`_verify_peaks`: every band peak checked on a grid twice as fine plus a
+   local search around its maxima; a missed peak moves grid points onto it and
+   step 3 runs again (warm start, same compiled functions: the grid is an NLP
+   parameter);
+5. :func:`~mountopt.design.report.report`: the
+   :class:`~mountopt.design.result.OptimizationResult`, every number
+   re-evaluated. A failed solve has ``success=False``, a message that says why,
+   and ``vehicle=None``: it never hands back a design as if it were optimal.
+
+:func:`~mountopt.design.kkt.kkt_check` verifies a returned optimum with its own
 central finite differences of the numeric twin of the NLP
-(:meth:`DesignProblem.numeric_nlp`, through
-:meth:`PlanarModel.frequency_response`).
+(:func:`~mountopt.design.nlp_instance.numeric_nlp`).
 """
 
 from __future__ import annotations
 
-import math
 import os
 import re
 import time
 from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from mountopt.design.compiled import compiled_nlp
-from mountopt.design.constraints import Constraint, MountSystemModeBounds, ReportEntry
-from mountopt.design.problem import (
-    RUNTIME_PARAMETERS,
-    DesignError,
-    DesignProblem,
-    NLPInstance,
-)
-from mountopt.design.result import Active, OptimizationResult
+from mountopt.design.nlp import NLP, build_nlp
+from mountopt.design.nlp_instance import NLPInstance, instance, start_point
+from mountopt.design.problem import DesignProblem
+from mountopt.design.report import check_peaks, failure_message, report
+from mountopt.design.result import OptimizationResult
 from mountopt.design.solver_options import (
     DEFAULT_IPOPT_OPTIONS,
     SUCCESS_STATUSES,
     OptionError,
     ipopt_options,
 )
-from mountopt.errors import NonFiniteError
-from mountopt.metrics.base import BandPeak, PeakCheck
-from mountopt.physics.statics import mode_frequencies
-from mountopt.vehicle.params import ParameterError
+from mountopt.errors import DesignError
 
 __all__ = [
     "DEFAULT_IPOPT_OPTIONS",
     "WARM_START_OPTIONS",
     "solve",
 ]
-
-
-FEASIBILITY_RTOL = 1e-6
-"""A returned design must meet every constraint, re-evaluated, to this relative tolerance."""
 
 
 WARM_START_OPTIONS: dict[str, Any] = {
@@ -78,58 +78,6 @@ at m_p +2 % / +10 % & k_f −10 % / +30 % took 5 / 9 / 10 iterations; pushes of
 1e-9 took 4 / 12 / 26, of 1e-3 6 / 8 / 9; ``mu_init`` (1e-6 ... 0.1) made no
 difference with the adaptive barrier strategy of the defaults."""
 
-
-def _solver(problem: DesignProblem, opts: dict[str, Any], jit: bool, cache_dir: Any,
-            quiet: bool) -> tuple[ca.Function, dict[str, Any]]:
-    """The nlpsol Function, cached on the problem by (options, jit, cache_dir)."""
-    key = (repr(sorted(opts.items())), bool(jit), str(cache_dir), bool(quiet))
-    cache = problem.__dict__.setdefault("_solvers", {})
-    if key in cache:
-        solver, info = cache[key]
-        return solver, (dict(info, cached=True) if info else info)
-    if len(cache) >= 8:
-        cache.pop(next(iter(cache)))
-    cache[key] = _new_solver(problem, opts, jit, cache_dir, quiet)
-    return cache[key]
-
-
-def _new_solver(problem: DesignProblem, opts: dict[str, Any], jit: bool, cache_dir: Any,
-                quiet: bool) -> tuple[ca.Function, dict[str, Any]]:
-    nlp = problem.nlp()
-    info: dict[str, Any] = {}
-    fun = nlp.fun
-    if jit:
-        fun, info = compiled_nlp(nlp.fun, str(opts.get("hessian_approximation", "exact")),
-                                 cache_dir=cache_dir, verbose=not quiet)
-    sopts = {"ipopt." + k: v for k, v in opts.items()}
-    sopts["print_time"] = not quiet
-    name = "mountopt_" + "_".join(w for w in re.split(r"[^A-Za-z0-9]+", problem.name) if w)
-    try:
-        return ca.nlpsol(name, "ipopt", fun, sopts), info
-    except RuntimeError as err:
-        msg = str(err)
-        m = re.search(r"No such IPOPT option: (\S+)", msg)
-        if m:
-            raise OptionError(f"unknown IPOPT option {m.group(1)!r}.") from None
-        if "option" in msg.lower():
-            raise OptionError(f"IPOPT rejected the options {opts}: "
-                              f"{msg.strip().splitlines()[-1]}") from None
-        raise
-
-
-def _move_grid(grid: np.ndarray, targets: np.ndarray, fixed: set[int]) -> np.ndarray:
-    """Move the nearest free grid point onto each target frequency (grid stays sorted)."""
-    g = grid.copy()
-    for t in targets:
-        order = np.argsort(np.abs(g - t))
-        for i in order:
-            if i in fixed or i in (0, g.size - 1):
-                continue
-            g[i] = t
-            fixed.add(int(i))
-            break
-        g = np.sort(g)
-    return g
 
 
 def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
@@ -155,7 +103,9 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
         fields>, ...)``: relative-constraint baselines, objective scales and
         start values are recomputed at the overridden vehicle, which is the
         result's ``vehicle_before``. Unknown or design-driven names raise
-        DesignError; an invalid vehicle raises ParameterError.
+        DesignError; an invalid vehicle raises ParameterError. ``"speed"``
+        sets the forward speed [m/s] of every metric (an NLP parameter: no
+        rebuild, no recompile).
     limits : dict, optional
         Run-time limits of constraints ``{label: value}``: the number given to
         the constraint (upper of ``at_most``, lower of ``at_least`` [metric
@@ -163,7 +113,7 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
         constraint the *multiple* r of the baseline, bound = r·baseline, e.g.
         1.05 for ``not_worse_than(m, 0.05)``);
         ``"label.lower"`` / ``"label.upper"`` for either side. See
-        :meth:`DesignProblem.instance`.
+        :func:`mountopt.design.nlp_instance.instance`.
     warm_start : OptimizationResult, optional
         Start from a previous result of a problem with the same NLP structure
         (same variable and row names, else DesignError): its x (design,
@@ -202,104 +152,105 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
     OptimizationResult
     """
     t_start = time.perf_counter()
-    nlp = problem.nlp()
-    inst = problem.instance(fixed, limits)
+    run = _build(problem, fixed, limits, warm_start, x0, options, quiet, jit, cache_dir)
+    start = _start(problem, run, warm_start, x0)
+    refinements, nit, solve_time = 0, 0, 0.0
+    while True:
+        step = _ipopt(run, start)
+        nit, solve_time = nit + step.nit, solve_time + step.time
+        if not step.ok:
+            message = failure_message(step.status, step.stats)
+            break
+        message = _verify_peaks(problem, run, start, step, refinements,
+                                refine and refinements < max_refinements, peak_rtol,
+                                verify_factor)
+        if message is not None:
+            break
+        refinements += 1
+        if not quiet:
+            print(f"mountopt: band peak missed by the grid ({', '.join(start.missed)}); moved "
+                  f"grid points onto it, re-solving (refinement {refinements}).")
+    message = _verified_message(step, message, start, refinements, peak_rtol, verify_factor)
+    return report(problem, run.inst, step.sol, step.ok, step.status, message, nit, start.grids,
+                  refinements, run.build_time, solve_time, time.perf_counter() - t_start,
+                  verify_factor, jit, run.cinfo, run.opts)
+
+
+# --------------------------------------------------------------------------- 1. build
+
+@dataclass
+class _Run:
+    """What a solve runs: the built NLP, the numbers of this solve and the solver."""
+
+    nlp: NLP
+    inst: NLPInstance
+    solver: ca.Function
+    opts: dict[str, Any]
+    cinfo: dict[str, Any]
+    build_time: float
+
+
+def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0: Any,
+           options: Any, quiet: bool, jit: bool, cache_dir: Any) -> _Run:
+    t0 = time.perf_counter()
+    nlp = build_nlp(problem)
+    inst = instance(problem, fixed, limits)
     if warm_start is not None:
-        _check_warm_start(problem, nlp, warm_start, x0)
+        _check_warm_start(nlp, warm_start, x0)
     opts = ipopt_options(options, quiet)
     if warm_start is not None:
         user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
         opts.update({k: v for k, v in WARM_START_OPTIONS.items() if k not in user})
-    solver, cinfo = _solver(problem, opts, jit, cache_dir, quiet)
-    build_time = time.perf_counter() - t_start
-    x_init = inst.x0.copy()
-    if x0:
-        unknown = set(x0) - set(problem.variable_names)
-        if unknown:
-            raise DesignError(f"solve: x0 names unknown variables {sorted(unknown)}; variables "
-                              f"are {problem.variable_names}.")
-        for k, b in enumerate(problem.bound):
-            if b.var.label in x0:
-                b.var._check_initial(float(x0[b.var.label]))
-                x_init[k] = float(b.var.to_scaled(float(x0[b.var.label])))
-        x_init = problem.start_point(inst, x_init)
-    grids = {k: v.copy() for k, v in nlp.param_values.items() if k.startswith("grid.")}
-    lam_x0 = lam_g0 = None
-    if warm_start is not None:
-        grids.update({k: np.array(v, dtype=float) for k, v in warm_start.grids.items()
-                      if k in grids and np.size(v) == np.size(grids[k])})
-        x_init = np.clip(np.array(warm_start.solution["x"], dtype=float), nlp.lbx, nlp.ubx)
-        # the epigraph t on the grid peak of the start design: feasible under the new
-        # fixed / limits (the multipliers are kept)
-        x_init = problem.start_point(inst, x_init, margin=1.0, grids=grids, aux=False)
-        lam_x0 = np.array(warm_start.solution["lam_x"], dtype=float)
-        lam_g0 = np.array(warm_start.solution["lam_g"], dtype=float)
-    moved: dict[str, set[int]] = {k: set() for k in grids}
-    peaks = _band_peaks(problem)
-    nit, refinements, solve_time = 0, 0, 0.0
-    message = ""
-    pvals = inst.parameter_values()
-    while True:
-        t0 = time.perf_counter()
-        args = dict(x0=x_init, lbx=nlp.lbx, ubx=nlp.ubx, lbg=inst.lbg, ubg=inst.ubg,
-                    p=nlp.param_vector({**grids, **pvals}))
-        if lam_x0 is not None:
-            args.update(lam_x0=lam_x0, lam_g0=lam_g0)
-        sol = solver(**args)
-        solve_time += time.perf_counter() - t0
-        stats = solver.stats()
-        nit += int(stats.get("iter_count", 0))
-        status = str(stats.get("return_status", "unknown"))
-        ok = bool(stats.get("success", False)) and status in SUCCESS_STATUSES
-        x_sol = np.array(sol["x"]).ravel()
-        if not ok:
-            message = _failure_message(status, stats)
-            break
-        checks = _check_peaks(problem, peaks, x_sol, grids, verify_factor, inst)
-        missed = {k: c for k, c in checks.items() if c.excess > peak_rtol}
-        if not missed:
-            message = (f"IPOPT: {status}." + (f" Band peaks verified on grids {verify_factor}x "
-                                              f"as fine within {peak_rtol:.1e}"
-                                              f" after {refinements} grid refinement(s)."
-                                              if peaks else ""))
-            break
-        if not refine or refinements >= max_refinements:
-            ok = False
-            worst = max(missed.items(), key=lambda kv: kv[1].excess)
-            status = status + " (peak not resolved)"
-            message = (f"IPOPT converged ({stats['return_status']}), but the band peak "
-                       f"{worst[0]!r} between grid points exceeds the grid maximum by "
-                       f"{100 * worst[1].excess:.3f} % (> {100 * peak_rtol:.3f} %) after "
-                       f"{refinements} refinement(s): the design is not verified. Increase "
-                       "n_frequencies or max_refinements.")
-            break
-        for k, c in missed.items():
-            grids[k] = _move_grid(grids[k], c.peak_frequencies[:8], moved[k])
-        refinements += 1
-        x_init = x_sol.copy()
-        for ti, term in enumerate(nlp.terms):   # keep the epigraph feasible on the new grid
-            if "t_index" in term and term["grid_key"] in missed:
-                x_init[term["t_index"]] = max(x_init[term["t_index"]],
-                                              1.001 * missed[term["grid_key"]].refined_peak
-                                              / inst.term_scales[ti])
-        lam_x0, lam_g0 = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
-        if not quiet:
-            print(f"mountopt: band peak missed by the grid ({', '.join(missed)}); moved grid "
-                  f"points onto it, re-solving (refinement {refinements}).")
-    return _result(problem, nlp, inst, sol, ok, status, message, nit, grids, refinements,
-                   build_time, solve_time, time.perf_counter() - t_start, verify_factor, jit,
-                   cinfo, opts)
+    solver, cinfo = _solver(problem, nlp, opts, jit, cache_dir, quiet)
+    return _Run(nlp, inst, solver, opts, cinfo, time.perf_counter() - t0)
 
 
-def _check_warm_start(problem: DesignProblem, nlp: Any, prev: Any, x0: Any) -> None:
+def _solver(problem: DesignProblem, nlp: NLP, opts: dict[str, Any], jit: bool,
+            cache_dir: Any, quiet: bool) -> tuple[ca.Function, dict[str, Any]]:
+    """The nlpsol Function, kept in ``problem.cache`` by (options, jit, cache_dir)."""
+    key = (repr(sorted(opts.items())), bool(jit), str(cache_dir), bool(quiet))
+    cache = problem.cache.setdefault("solvers", {})
+    if key in cache:
+        solver, info = cache[key]
+        return solver, (dict(info, cached=True) if info else info)
+    if len(cache) >= 8:
+        cache.pop(next(iter(cache)))
+    cache[key] = _new_solver(problem, nlp, opts, jit, cache_dir, quiet)
+    return cache[key]
+
+
+def _new_solver(problem: DesignProblem, nlp: NLP, opts: dict[str, Any], jit: bool,
+                cache_dir: Any, quiet: bool) -> tuple[ca.Function, dict[str, Any]]:
+    info: dict[str, Any] = {}
+    fun = nlp.fun
+    if jit:
+        fun, info = compiled_nlp(nlp.fun, str(opts.get("hessian_approximation", "exact")),
+                                 cache_dir=cache_dir, verbose=not quiet)
+    sopts = {"ipopt." + k: v for k, v in opts.items()}
+    sopts["print_time"] = not quiet
+    name = "mountopt_" + "_".join(w for w in re.split(r"[^A-Za-z0-9]+", problem.name) if w)
+    try:
+        return ca.nlpsol(name, "ipopt", fun, sopts), info
+    except RuntimeError as err:
+        msg = str(err)
+        m = re.search(r"No such IPOPT option: (\S+)", msg)
+        if m:
+            raise OptionError(f"unknown IPOPT option {m.group(1)!r}.") from None
+        if "option" in msg.lower():
+            raise OptionError(f"IPOPT rejected the options {opts}: "
+                              f"{msg.strip().splitlines()[-1]}") from None
+        raise
+
+
+def _check_warm_start(nlp: NLP, prev: Any, x0: Any) -> None:
     if not isinstance(prev, OptimizationResult):
         raise DesignError(f"solve: warm_start must be an OptimizationResult; got "
                           f"{type(prev).__name__}.")
     if x0:
         raise DesignError("solve: give x0 or warm_start, not both (a warm start starts from "
                           "the previous result's x).")
-    xn = prev.x_names or prev.problem.nlp().x_names
-    gn = prev.g_names or prev.problem.nlp().g_names
+    xn = prev.x_names or build_nlp(prev.problem).x_names
+    gn = prev.g_names or build_nlp(prev.problem).g_names
     if list(xn) != list(nlp.x_names) or list(gn) != list(nlp.g_names):
         diff = [a for a in (set(xn) ^ set(nlp.x_names))][:5]
         raise DesignError(f"solve: warm_start comes from a problem of another structure "
@@ -313,233 +264,131 @@ def _check_warm_start(problem: DesignProblem, nlp: Any, prev: Any, x0: Any) -> N
         raise DesignError("solve: warm_start has no finite solution vector to start from.")
 
 
-def _band_peaks(problem: DesignProblem) -> dict[str, BandPeak]:
-    nlp = problem.nlp()
-    out = {}
-    for term in nlp.terms:
-        if "grid_key" in term:
-            out[term["grid_key"]] = term["metric"]
-    for ci, con in enumerate(problem.constraints):
-        if isinstance(con, Constraint) and isinstance(con.metric, BandPeak):
-            out[f"grid.constraint{ci}.{con.label}"] = con.metric
-    return out
+# --------------------------------------------------------------------------- 2. start point
+
+@dataclass
+class _Start:
+    """The point IPOPT starts from, updated by every refinement."""
+
+    x: np.ndarray
+    grids: dict[str, np.ndarray]
+    lam_x: np.ndarray | None = None
+    lam_g: np.ndarray | None = None
+    moved: dict[str, set[int]] = field(default_factory=dict)
+    missed: dict[str, Any] = field(default_factory=dict)
 
 
-def _check_peaks(problem: DesignProblem, peaks: dict[str, BandPeak], x: np.ndarray,
-                 grids: dict[str, np.ndarray], factor: int,
-                 inst: NLPInstance | None = None) -> dict[str, PeakCheck]:
-    base = None if inst is None else inst.p0
-    p = problem.parameters(problem.design_values(x[:len(problem.bound)]), base)
-    return {k: m.check(problem.model, p, grids[k], factor) for k, m in peaks.items()}
+def _start(problem: DesignProblem, run: _Run, warm_start: Any, x0: Any) -> _Start:
+    nlp, inst = run.nlp, run.inst
+    x_init = inst.x0.copy()
+    if x0:
+        unknown = set(x0) - set(problem.variable_names)
+        if unknown:
+            raise DesignError(f"solve: x0 names unknown variables {sorted(unknown)}; variables "
+                              f"are {problem.variable_names}.")
+        for k, b in enumerate(problem.bound):
+            if b.var.label in x0:
+                b.var._check_initial(float(x0[b.var.label]))
+                x_init[k] = float(b.var.to_scaled(float(x0[b.var.label])))
+        x_init = start_point(problem, inst, x_init)
+    grids = {k: v.copy() for k, v in nlp.param_values.items() if k.startswith("grid.")}
+    start = _Start(x=x_init, grids=grids, moved={k: set() for k in grids})
+    if warm_start is not None:
+        grids.update({k: np.array(v, dtype=float) for k, v in warm_start.grids.items()
+                      if k in grids and np.size(v) == np.size(grids[k])})
+        x_ws = np.clip(np.array(warm_start.solution["x"], dtype=float), nlp.lbx, nlp.ubx)
+        # the epigraph t on the grid peak of the start design: feasible under the new
+        # fixed / limits (the multipliers are kept)
+        start.x = start_point(problem, inst, x_ws, margin=1.0, grids=grids, aux=False)
+        start.lam_x = np.array(warm_start.solution["lam_x"], dtype=float)
+        start.lam_g = np.array(warm_start.solution["lam_g"], dtype=float)
+    return start
 
 
-_STATUS_TEXT = {
-    "Infeasible_Problem_Detected": "IPOPT detected that the constraints cannot be satisfied "
-                                   "within the bounds (locally infeasible problem).",
-    "Maximum_Iterations_Exceeded": "IPOPT stopped at the iteration limit (max_iter) before "
-                                   "converging.",
-    "Invalid_Number_Detected": "IPOPT met a NaN or Inf in the objective, the constraints or "
-                               "their derivatives.",
-    "Restoration_Failed": "IPOPT's feasibility restoration failed.",
-    "Maximum_CpuTime_Exceeded": "IPOPT stopped at the CPU time limit.",
-    "Maximum_WallTime_Exceeded": "IPOPT stopped at the wall time limit.",
-    "Search_Direction_Becomes_Too_Small": "IPOPT's search direction became too small.",
-    "Diverging_Iterates": "IPOPT's iterates diverged.",
-    "Error_In_Step_Computation": "IPOPT failed to compute a step.",
-    "User_Requested_Stop": "The solve was stopped.",
-    "NonIpopt_Exception_Thrown": "An evaluation raised an error (non-finite value?).",
-}
+# --------------------------------------------------------------------------- 3. IPOPT
+
+@dataclass
+class _Step:
+    """One IPOPT run."""
+
+    sol: dict[str, Any]
+    stats: dict[str, Any]
+    status: str
+    ok: bool
+    nit: int
+    time: float
 
 
-def _failure_message(status: str, stats: dict[str, Any]) -> str:
-    text = _STATUS_TEXT.get(status, "IPOPT did not converge.")
-    extra = ""
-    if status == "Invalid_Number_Detected" or "nan" in str(stats.get("unified_return_status",
-                                                                        "")).lower():
-        extra = (" Check the start point: every metric must be finite there (a NaN-producing "
-                 "start cannot be solved).")
-    return (f"FAILED: {status}. {text}{extra} No optimised design is returned "
-            "(result.vehicle is None); result.last_iterate holds IPOPT's last point.")
+def _ipopt(run: _Run, start: _Start) -> _Step:
+    t0 = time.perf_counter()
+    args = dict(x0=start.x, lbx=run.nlp.lbx, ubx=run.nlp.ubx, lbg=run.inst.lbg,
+                ubg=run.inst.ubg,
+                p=run.nlp.param_vector({**start.grids, **run.inst.parameter_values()}))
+    if start.lam_x is not None:
+        args.update(lam_x0=start.lam_x, lam_g0=start.lam_g)
+    sol = run.solver(**args)
+    stats = run.solver.stats()
+    status = str(stats.get("return_status", "unknown"))
+    ok = bool(stats.get("success", False)) and status in SUCCESS_STATUSES
+    return _Step(sol, stats, status, ok, int(stats.get("iter_count", 0)),
+                 time.perf_counter() - t0)
 
 
-def _active(problem: DesignProblem, nlp: Any, inst: NLPInstance, x: np.ndarray, g: np.ndarray,
-            lam_x: np.ndarray, lam_g: np.ndarray, tol: float = 1e-6
-            ) -> tuple[list[Active], list[Active]]:
-    bounds, cons = [], []
-    lam_scale = inst.fun_scale
-    lbg, ubg = inst.lbg, inst.ubg
-    for k, b in enumerate(problem.bound):
-        for side, zb, vb in (("lower", nlp.lbx[k], b.var.lower), ("upper", nlp.ubx[k],
-                                                                   b.var.upper)):
-            if abs(x[k] - zb) <= tol * max(1.0, abs(zb)) and abs(lam_x[k]) > 1e-9:
-                sens = -lam_x[k] / b.var.dv_dz(vb) * lam_scale
-                bounds.append(Active(b.var.label, side, float(b.var.from_scaled(x[k])),
-                                     float(vb), float(lam_x[k]), float(sens)))
-    for owner, sl in nlp.blocks:
-        if isinstance(owner, tuple):
-            continue
-        if isinstance(owner, MountSystemModeBounds):
-            cons += _active_modes(problem, owner, x, lam_g[sl], lam_scale, inst)
-            continue
-        for i in range(sl.start, sl.stop):
-            for side, gb in (("lower", lbg[i]), ("upper", ubg[i])):
-                if not math.isfinite(gb) or abs(g[i] - gb) > tol * max(1.0, abs(gb)):
-                    continue
-                if abs(lam_g[i]) <= 1e-9:
-                    continue
-                name = nlp.g_names[i]
-                if isinstance(owner, Constraint) and not isinstance(owner.metric, BandPeak):
-                    s = inst.row_scales[_ci(problem, owner)]
-                    value, bound = g[i] * s, gb * s
-                    sens = -lam_g[i] / s * lam_scale
-                elif isinstance(owner, Constraint):
-                    s = inst.row_scales[_ci(problem, owner)]
-                    value, bound = math.sqrt(max(g[i], 0)) * s, math.sqrt(gb) * s
-                    sens = -lam_g[i] * 2 * bound / s**2 * lam_scale
-                else:
-                    value, bound, sens = g[i], gb, math.nan
-                cons.append(Active(name, side, float(value), float(bound), float(lam_g[i]),
-                                   float(sens)))
-    return bounds, cons
+# --------------------------------------------------------------------------- 4. verify peaks
+
+def _verify_peaks(problem: DesignProblem, run: _Run, start: _Start, step: _Step,
+                  refinements: int, may_refine: bool, peak_rtol: float,
+                  factor: int) -> str | None:
+    """None after moving grid points onto missed peaks (re-solve); else the verdict:
+    ``""`` (every peak resolved) or a failure message (``step`` marked failed)."""
+    x_sol = np.array(step.sol["x"]).ravel()
+    checks = check_peaks(problem, run.inst, x_sol, start.grids, factor)
+    start.missed = {k: c for k, c in checks.items() if c.excess > peak_rtol}
+    if not start.missed:
+        return ""
+    if not may_refine:
+        worst = max(start.missed.items(), key=lambda kv: kv[1].excess)
+        step.ok = False
+        step.status += " (peak not resolved)"
+        return (f"IPOPT converged ({step.stats['return_status']}), but the band peak "
+                f"{worst[0]!r} between grid points exceeds the grid maximum by "
+                f"{100 * worst[1].excess:.3f} % (> {100 * peak_rtol:.3f} %) after "
+                f"{refinements} refinement(s): the design is not verified. Increase "
+                "n_frequencies or max_refinements.")
+    for k, c in start.missed.items():
+        start.grids[k] = _move_grid(start.grids[k], c.peak_frequencies[:8], start.moved[k])
+    start.x = x_sol.copy()
+    for ti, term in enumerate(run.nlp.terms):   # keep the epigraph feasible on the new grid
+        if "t_index" in term and term["grid_key"] in start.missed:
+            start.x[term["t_index"]] = max(start.x[term["t_index"]],
+                                           1.001 * start.missed[term["grid_key"]].refined_peak
+                                           / run.inst.term_scales[ti])
+    start.lam_x = np.array(step.sol["lam_x"]).ravel()
+    start.lam_g = np.array(step.sol["lam_g"]).ravel()
+    return None
 
 
-def _ci(problem: DesignProblem, con: Any) -> int:
-    return next(i for i, c in enumerate(problem.constraints) if c is con)
+def _verified_message(step: _Step, message: str, start: _Start, refinements: int,
+                      peak_rtol: float, factor: int) -> str:
+    if not step.ok or message:
+        return message
+    return (f"IPOPT: {step.status}." + (f" Band peaks verified on grids {factor}x as fine "
+                                        f"within {peak_rtol:.1e} after {refinements} grid "
+                                        "refinement(s)." if start.grids else ""))
 
 
-def _active_modes(problem: DesignProblem, con: MountSystemModeBounds, x: np.ndarray,
-                  lam: np.ndarray, lam_scale: float, inst: NLPInstance,
-                  rtol: float = 1e-5) -> list[Active]:
-    """Active mode bounds; sensitivity d fun/d f_bound = λᵀ ∂g/∂f_bound (central difference)."""
-    import dataclasses
-    nlp = problem.nlp()
-    p = problem.parameters(problem.design_values(x[:len(problem.bound)]), inst.p0)
-    aux = x[nlp.aux_slices[id(con)]]
-    f = mode_frequencies(problem.model, p, con.modulus)
-    out = []
-    sides = [s for s, b in (("min", con.f_min), ("max", con.f_max)) if b is not None]
-    for k, side in enumerate(sides):
-        bound = con.f_min if side == "min" else con.f_max
-        value = f[0] if side == "min" else f[-1]
-        if abs(value - bound) > rtol * bound:
-            continue
-        rows = slice(6 * k, 6 * k + 6)
-        h = 1e-6 * bound
-
-        def g(fb: float, side: str = side, rows: slice = rows) -> np.ndarray:
-            c = dataclasses.replace(con, **({"f_min": fb} if side == "min" else {"f_max": fb}))
-            return c.numeric_rows(problem.model, p, 0.0, None, aux)[rows]
-
-        dg = (g(bound + h) - g(bound - h)) / (2 * h)
-        out.append(Active(f"{con.name}.{'lowest' if side == 'min' else 'highest'}",
-                          "lower" if side == "min" else "upper", float(value), float(bound),
-                          float(np.max(np.abs(lam[rows]))),
-                          float(lam[rows] @ dg * lam_scale)))
-    return out
+def _move_grid(grid: np.ndarray, targets: np.ndarray, fixed: set[int]) -> np.ndarray:
+    """Move the nearest free grid point onto each target frequency (grid stays sorted)."""
+    g = grid.copy()
+    for t in targets:
+        order = np.argsort(np.abs(g - t))
+        for i in order:
+            if i in fixed or i in (0, g.size - 1):
+                continue
+            g[i] = t
+            fixed.add(int(i))
+            break
+        g = np.sort(g)
+    return g
 
 
-def _reports(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray],
-             inst: NLPInstance) -> list[ReportEntry]:
-    out = []
-    for ci, con in enumerate(problem.constraints):
-        grid = grids.get(f"grid.constraint{ci}.{con.label}")
-        out += inst.constraints[ci].report(problem.model, p, inst.baselines[ci], grid)
-    return out
-
-
-def _metrics(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray],
-             fine: bool = False, factor: int = 2) -> dict[str, float]:
-    out: dict[str, float] = {}
-    nlp = problem.nlp()
-    items = [(t["metric"], t.get("grid_key")) for t in nlp.terms]
-    for ci, con in enumerate(problem.constraints):
-        if isinstance(con, Constraint):
-            items.append((con.metric, f"grid.constraint{ci}.{con.label}"))
-    for m, key in items:
-        if m.name in out:
-            continue
-        if fine:
-            out[m.name] = m.fine(problem.model, p, factor)
-        elif isinstance(m, BandPeak):
-            out[m.name] = m.numeric(problem.model, p, grids.get(key))
-        else:
-            out[m.name] = m.numeric(problem.model, p)
-    return out
-
-
-def _objective(problem: DesignProblem, values: dict[str, float], inst: NLPInstance) -> float:
-    nlp = problem.nlp()
-    if len(nlp.terms) == 1:
-        return values[nlp.terms[0]["metric"].name]
-    return float(sum(t["weight"] * values[t["metric"].name] / s
-                     for t, s in zip(nlp.terms, inst.term_scales)))
-
-
-def _result(problem: DesignProblem, nlp: Any, inst: NLPInstance, sol: dict[str, Any], ok: bool,
-            status: str, message: str, nit: int, grids: dict[str, np.ndarray],
-            refinements: int, build_time: float, solve_time: float, wall: float, factor: int,
-            jit: bool, cinfo: dict[str, Any], opts: dict[str, Any]) -> OptimizationResult:
-    x = np.array(sol["x"]).ravel()
-    g = np.array(sol["g"]).ravel()
-    lam_x, lam_g = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
-    lam_p = np.array(sol["lam_p"]).ravel()
-    nz = len(problem.bound)
-    finite = bool(np.all(np.isfinite(x)))
-    last = problem.design_values(x[:nz]) if finite else {}
-    vehicle = None
-    if ok:
-        try:
-            vehicle = problem.vehicle_at(last, inst.p0)
-        except ParameterError as err:  # pragma: no cover - bounds are checked up front
-            ok, message = False, f"FAILED: the optimum is not a valid vehicle: {err}"
-    p_after = problem.parameters(last, inst.p0) if finite else inst.p0
-    if finite:
-        try:                      # a last iterate that re-evaluates to NaN has no tables
-            _metrics(problem, p_after, grids)
-        except NonFiniteError as err:
-            finite, ok, vehicle = False, False, None
-            message = f"{message} The last iterate does not re-evaluate to finite numbers: {err}"
-    reports = _reports(problem, p_after, grids, inst) if finite else []
-    if ok:                        # re-evaluated, every constraint must hold
-        worst = max(reports, default=None,
-                    key=lambda c: c.violation / max(abs(b) for b in (c.lower, c.upper)
-                                                    if b is not None))
-        if worst is not None:
-            bound = max(abs(b) for b in (worst.lower, worst.upper) if b is not None)
-            if worst.violation > FEASIBILITY_RTOL * bound:
-                ok, vehicle = False, None
-                status += " (constraint violated)"
-                message = (f"FAILED: IPOPT reported {status.split(' (')[0]}, but re-evaluated "
-                           f"through PlanarModel.frequency_response the constraint "
-                           f"{worst.name!r} = {worst.value:.6g} {worst.unit} violates its bound "
-                           f"by {worst.violation:.3g} (> {FEASIBILITY_RTOL:g} relative). No "
-                           "optimised design is returned.")
-    default_grids = {k: v for k, v in nlp.param_values.items() if k in grids}
-    before = _metrics(problem, inst.p0, default_grids)
-    after = _metrics(problem, p_after, grids) if finite else {}
-    fine = _metrics(problem, p_after, grids, fine=True, factor=factor) if finite else {}
-    peak_checks = _check_peaks(problem, _band_peaks(problem), x, grids, factor, inst) \
-        if finite else {}
-    for key, pc in peak_checks.items():       # the continuous maximum, not the fine grid's
-        m = _band_peaks(problem)[key]
-        fine[m.name] = max(fine.get(m.name, 0.0), pc.refined_peak)
-    ab, ac = _active(problem, nlp, inst, x, g, lam_x, lam_g) if finite else ([], [])
-    fun = float(sol["f"]) * inst.fun_scale
-    if cinfo:
-        message += (f" Compiled NLP {'loaded from the cache' if cinfo.get('cached') else 'built'}"
-                    f" ({cinfo['path']}).")
-    return OptimizationResult(
-        x=last if ok else {}, x_before={b.var.label: b.baseline for b in problem.bound},
-        fun=fun, objective_before=_objective(problem, before, inst),
-        objective_after=_objective(problem, after, inst) if after else math.nan,
-        objective_fine=_objective(problem, fine, inst) if fine else math.nan,
-        success=ok, status=status, message=message, nit=nit, wall_time=wall,
-        build_time=build_time, solve_time=solve_time,
-        constraints=reports,
-        constraints_before=_reports(problem, inst.p0, default_grids, inst),
-        active_bounds=ab, active_constraints=ac, vehicle=vehicle,
-        vehicle_before=inst.vehicle, last_iterate=last, peak_checks=peak_checks,
-        refinements=refinements, metrics_before=before, metrics_after=after, problem=problem,
-        solution={"x": x, "g": g, "lam_x": lam_x, "lam_g": lam_g, "lam_p": lam_p},
-        grids=grids, jit=jit, options=dict(opts), fixed=dict(inst.fixed),
-        limits=dict(inst.limits), x_names=list(nlp.x_names), g_names=list(nlp.g_names))

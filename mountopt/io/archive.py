@@ -248,9 +248,8 @@ def result_to_dict(result: Any) -> dict[str, Any]:
     """The JSON document of an OptimizationResult (see :func:`save_result`)."""
     problem = getattr(result, "problem", None)
     toml, reason = _problem_doc(problem)
-    if problem is not None and hasattr(problem, "nlp"):
-        terms = [{"metric": t["metric"].name, "unit": t["metric"].unit, "weight": t["weight"]}
-                 for t in problem.nlp().terms]
+    if problem is not None and hasattr(problem, "terms"):
+        terms = [{"metric": m.name, "unit": m.unit, "weight": w} for w, m in problem.terms]
         variables = [{"name": b.var.label, "lower": b.var.lower, "upper": b.var.upper}
                      for b in problem.bound]
         epigraph = result.epigraph_active()

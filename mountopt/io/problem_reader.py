@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
-from mountopt.design.problem import DesignProblem, DesignVariable, match_paths
+from mountopt.design.problem import DesignProblem
+from mountopt.design.variables import DesignVariable
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
 from mountopt.io.vehicle_file import (
     ConfigError,
@@ -30,7 +31,7 @@ from mountopt.io.vehicle_file import (
     to_si,
 )
 from mountopt.metrics.base import Metric
-from mountopt.vehicle.params import ParameterError, Vehicle, parameter_names
+from mountopt.vehicle.params import ParameterError, Vehicle, match_paths, parameter_names
 
 __all__ = ["ProblemReader"]
 
@@ -449,7 +450,7 @@ class ProblemReader(TableReader):
         return out
 
     def limits(self, raw: Any, problem: DesignProblem) -> dict[str, float]:
-        from mountopt.design.problem import limit_map
+        from mountopt.design.limits import limit_map
         lmap = limit_map(problem.constraints)
         out = {}
         for name, v in self.dotted(raw, "solver.limits"):

@@ -17,12 +17,13 @@ from pathlib import Path
 from typing import Any
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
-from mountopt.design.problem import DesignProblem, DesignVariable, match_paths
+from mountopt.design.problem import DesignProblem
+from mountopt.design.variables import DesignVariable
 from mountopt.errors import NotRepresentable
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
 from mountopt.io.vehicle_file import ConfigError, dump_vehicle, load_vehicle, quantity_str
 from mountopt.metrics.base import Metric
-from mountopt.vehicle.params import Vehicle
+from mountopt.vehicle.params import Vehicle, match_paths
 from mountopt.vehicle.presets import PRESET_DIR
 
 __all__ = ["NotRepresentable", "dump_problem", "save_problem_file"]
@@ -194,7 +195,7 @@ def _entry_unit(problem: DesignProblem, table: str, name: str) -> tuple[str, str
     if table == "fixed":
         hit = match_paths(name, problem.names)
         return name_unit(hit[0]) if hit else ("", "")
-    from mountopt.design.problem import limit_map
+    from mountopt.design.limits import limit_map
     ci = limit_map(problem.constraints).get(name, (-1, ""))[0]
     con = problem.constraints[ci] if ci >= 0 else None
     si = "" if con is None or con.relative else str(con.metric.unit)

@@ -106,10 +106,12 @@ def _model(vehicle: Vehicle, mount_model: Any, n_elements: Any) -> Any:
 
 
 def with_speed(obj: Any, speed: float) -> Any:
-    """A copy of a metric, constraint or problem with every metric's speed set.
+    """A copy of a metric, constraint or problem with every metric's speed set
+    (:meth:`~mountopt.metrics.base.Metric.at_speed`); metrics without a speed are
+    returned unchanged.
 
-    ``PeakForce.speed`` and ``RideComfort.speeds`` are replaced; metrics
-    without a speed are returned unchanged.
+    An optimisation sweep does not need it: the speed is an NLP parameter, set by
+    ``solve(problem, fixed={"speed": V})`` without a rebuild.
     """
     from mountopt.design.constraints import Constraint
     from mountopt.design.problem import DesignProblem
@@ -121,13 +123,9 @@ def with_speed(obj: Any, speed: float) -> Any:
                              mount_model=obj.mount_model, n_elements=obj.n_elements,
                              name=f"{obj.name}@{speed:g}m/s")
     if isinstance(obj, Constraint):
-        return dataclasses.replace(obj, metric=with_speed(obj.metric, speed))
-    if dataclasses.is_dataclass(obj):
-        names = {f.name for f in dataclasses.fields(obj)}
-        if "speeds" in names:
-            return dataclasses.replace(obj, speeds=float(speed), weights=None)
-        if "speed" in names:
-            return dataclasses.replace(obj, speed=float(speed))
+        return dataclasses.replace(obj, metric=obj.metric.at_speed(speed))
+    if isinstance(obj, Metric):
+        return obj.at_speed(speed)
     return obj
 
 
@@ -160,31 +158,26 @@ def _evaluate_chain(target: Evaluate, points: list[dict]) -> list[dict]:
 
 def _optimise_chain(problem: Any, points: list[dict], solve_kwargs: dict,
                     x_start: dict | None) -> list[dict]:
-    """Worker: solve at each point of a chain, each warm-started from the previous."""
+    """Worker: solve at each point of a chain, each warm-started from the previous.
+
+    The swept fields and the speed are run-time values of the one built NLP
+    (``fixed=``, the speed as ``fixed["speed"]``): no point rebuilds or recompiles.
+    """
     from mountopt.design.solve import solve
     out = []
     prev = None
-    by_speed: dict[float, Any] = {}
     solve_kwargs = dict(solve_kwargs)
     base_fixed = dict(solve_kwargs.pop("fixed", None) or {})    # the study's own overrides
+    prob = problem
     for pt in points:
-        values = pt["values"]
-        fixed = {**base_fixed, **{k: v for k, v in values.items() if k != SPEED}}
-        prob = problem
-        if SPEED in values:
-            V = float(values[SPEED])
-            if V not in by_speed:
-                by_speed[V] = with_speed(problem, V)
-            prob = by_speed[V]
+        fixed = {**base_fixed, **pt["values"]}
         rec: dict[str, Any] = {"index": pt["index"]}
         t0 = time.perf_counter()
         try:
             kw = dict(solve_kwargs)
-            if prev is not None and prev.success and prev.problem.name == prob.name:
+            if prev is not None and prev.success:
                 kw["warm_start"] = prev
                 kw.pop("x0", None)
-            elif prev is not None and prev.success:
-                kw["x0"] = prev.x
             elif x_start:
                 kw["x0"] = x_start
             r = solve(prob, fixed=fixed or None, **kw)

@@ -1,0 +1,200 @@
+"""The NLP of a design problem, built once on the model's CasADi graph.
+
+:func:`build_nlp` turns a :class:`~mountopt.design.problem.DesignProblem` into
+
+    min_x  J(x)   s.t.  lbg <= g(x) <= ubg,  lbx <= x <= ubx,
+
+with x = (scaled design variables z, epigraph variables t, auxiliary
+variables). The model is called as ``model.frf(n)`` with the MX parameter
+vector p = c + S·v(z) (the non-design entries an NLP parameter ``"fixed"``, the
+design entries the unscaled variables v), the very Function that gives the
+numbers of :meth:`PlanarModel.frequency_response`. Objective terms are divided
+by their baseline value, constraint rows by the baseline value of their metric,
+both NLP parameters.
+
+Every number that can change between solves is an NLP parameter, so the graph
+(and the compiled-NLP cache key) holds none of them: the non-design vehicle
+fields, the objective and row scales, the band-peak grids (``"grid.<scope>"``),
+the speeds (``"speed.<scope>"``) and the excitation weights
+(``"excitation.<scope>"``) of every metric, one scope per objective term
+(``objective<k>.<name>``) and constraint (``constraint<i>.<label>``). The
+numbers of one solve are an :class:`~mountopt.design.nlp_instance.NLPInstance`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from mountopt.design.constraints import Constraint
+from mountopt.design.problem import DesignProblem
+from mountopt.metrics.base import BandPeak, GraphContext
+
+__all__ = ["NLP", "RUNTIME_PARAMETERS", "build_nlp", "objective_scope", "constraint_scope"]
+
+RUNTIME_PARAMETERS = ("fixed", "objective_scale", "constraint_scale")
+"""NLP parameters set per solve from an NLPInstance (besides the metrics' speeds)."""
+
+
+def objective_scope(k: int, metric: Any) -> str:
+    """Scope of the run-time parameters of objective term ``k``."""
+    return f"objective{k}.{metric.name}"
+
+
+def constraint_scope(ci: int, con: Any) -> str:
+    """Scope of the run-time parameters of constraint ``ci``."""
+    return f"constraint{ci}.{con.label}"
+
+
+@dataclass
+class NLP:
+    """The NLP of a design problem (numbers and the CasADi Function ``fun``)."""
+
+    fun: ca.Function
+    x0: np.ndarray
+    lbx: np.ndarray
+    ubx: np.ndarray
+    lbg: np.ndarray
+    ubg: np.ndarray
+    x_names: list[str]
+    g_names: list[str]
+    blocks: list[tuple[Any, slice]]         # (constraint or ("epigraph", k), rows)
+    param_slices: dict[str, slice]
+    param_values: dict[str, np.ndarray]
+    terms: list[dict[str, Any]]             # objective terms
+    fun_scale: float
+    baselines: dict[int, float]             # by id of constraint (build vehicle)
+    aux_slices: dict[int, slice]            # auxiliary variables of a constraint, by id
+    row_scales: dict[int, float] = field(default_factory=dict)   # by id of constraint
+    default: Any = None                     # the NLPInstance without overrides (lazily)
+
+    def param_vector(self, values: dict[str, np.ndarray] | None = None) -> np.ndarray:
+        vals = dict(self.param_values)
+        vals.update(values or {})
+        if not self.param_slices:
+            return np.zeros(0)
+        return np.concatenate([np.asarray(vals[k], dtype=float).ravel()
+                               for k in self.param_slices])
+
+
+def build_nlp(problem: DesignProblem) -> NLP:
+    """The NLP of ``problem``, built on first use and kept in ``problem.cache``."""
+    if "nlp" not in problem.cache:
+        problem.cache["nlp"] = _build(problem)
+    return problem.cache["nlp"]
+
+
+def _build(problem: DesignProblem) -> NLP:
+    model = problem.model
+    nz = len(problem.bound)
+    n_p = len(problem.names)
+    z = ca.MX.sym("z", nz)
+    off = np.zeros(n_p)
+    free = np.ones(n_p)
+    rows_, cols_, vals_ = [], [], []
+    for k, b in enumerate(problem.bound):
+        for i, o, co in zip(b.index, b.offset, b.coef):
+            off[i], free[i] = o, 0.0
+            rows_.append(i)
+            cols_.append(k)
+            vals_.append(co)
+    S = ca.DM(ca.Sparsity.triplet(n_p, nz, rows_, cols_), vals_)
+    v = ca.vertcat(*[b.var.from_scaled(z[k]) for k, b in enumerate(problem.bound)])
+    P_fixed = ca.MX.sym("fixed", n_p)
+    s_obj = ca.MX.sym("objective_scale", len(problem.terms))
+    s_con = ca.MX.sym("constraint_scale", len(problem.constraints))
+    # p = offsets + (non-design entries of "fixed") + S·v: no vehicle number in the graph
+    p = ca.DM(off) + ca.DM(free) * P_fixed + ca.mtimes(S, v)
+    ctx = GraphContext(model, p)
+    x_names = list(problem.variable_names)
+    lbz = np.array([float(b.var.to_scaled(b.var.lower)) for b in problem.bound])
+    ubz = np.array([float(b.var.to_scaled(b.var.upper)) for b in problem.bound])
+    # objective
+    t_syms, J, terms = [], 0.0, []
+    g_expr, lbg, ubg, g_names, blocks = [], [], [], [], []
+    for k, (w, m) in enumerate(problem.terms):
+        base = float(m.numeric(model, problem.p0))
+        sc = abs(base) if base != 0 else 1.0
+        term = {"weight": w, "metric": m, "scale": sc, "baseline": base}
+        with ctx.scope(objective_scope(k, m)):
+            if isinstance(m, BandPeak):
+                key = f"grid.{objective_scope(k, m)}"
+                t = ca.MX.sym(f"t{k}")
+                f = m.grid_parameter(ctx, key)
+                e = m.samples(ctx, f) / s_obj[k] ** 2 - t**2
+                n = m.n_frequencies
+                start = sum(int(ca.MX(x).numel()) for x in g_expr)
+                g_expr.append(e)
+                lbg.append(np.full(n, -np.inf))
+                ubg.append(np.zeros(n))
+                g_names += [f"{m.name}.epigraph[{i}]" for i in range(n)]
+                blocks.append((("epigraph", k), slice(start, start + n)))
+                term.update(t_index=nz + len(t_syms), grid_key=key)
+                t_syms.append(t)
+                x_names.append(f"t[{m.name}]")
+                J = J + w * t
+            else:
+                J = J + w * m.symbolic(ctx) / s_obj[k]
+        terms.append(term)
+    baselines, aux_syms, aux_slices, row_scales = {}, [], {}, {}
+    n_x = nz + len(t_syms)
+    for ci, con in enumerate(problem.constraints):
+        base = con.baseline(model, problem.p0)
+        baselines[id(con)] = base
+        if isinstance(con, Constraint):
+            row_scales[id(con)] = con.scale(base)
+        key = f"grid.{constraint_scope(ci, con)}"
+        aux = None
+        if con.n_aux:
+            aux = ca.MX.sym(f"aux{ci}", con.n_aux)
+            aux_syms.append(aux)
+            aux_slices[id(con)] = slice(n_x, n_x + con.n_aux)
+            n_x += con.n_aux
+            x_names += con.aux_names()
+        with ctx.scope(constraint_scope(ci, con)):
+            e, lo, hi, names = con.rows(ctx, base, key, aux)
+            if isinstance(con, Constraint):
+                # the raw metric rows (a baseline of 1 gives scale 1), divided by the row
+                # scale as an NLP parameter: the graph holds no vehicle number
+                e = con.rows(ctx, 1.0, key, aux)[0]
+        if isinstance(con, Constraint):
+            e = e / s_con[ci] ** 2 if isinstance(con.metric, BandPeak) else e / s_con[ci]
+        start = sum(int(ca.MX(x).numel()) for x in g_expr)
+        g_expr.append(e)
+        lbg.append(lo)
+        ubg.append(hi)
+        g_names += names
+        blocks.append((con, slice(start, start + len(names))))
+    x = ca.vertcat(z, *t_syms, *aux_syms)
+    pkeys = list(ctx.nlp_parameters)
+    psyms = [ctx.nlp_parameters[k][0] for k in pkeys] + [P_fixed, s_obj, s_con]
+    pvals = {k: ctx.nlp_parameters[k][1] for k in pkeys}
+    pkeys += list(RUNTIME_PARAMETERS)
+    pvals["fixed"] = problem.p0.copy()
+    pvals["objective_scale"] = np.array([t["scale"] for t in terms])
+    pvals["constraint_scale"] = np.array([row_scales.get(id(c), 1.0)
+                                          for c in problem.constraints])
+    offs, param_slices = 0, {}
+    for k, sym in zip(pkeys, psyms):
+        param_slices[k] = slice(offs, offs + int(sym.numel()))
+        offs += int(sym.numel())
+    P = ca.vertcat(*psyms)
+    g = ca.vertcat(*g_expr) if g_expr else ca.MX(0, 1)
+    fun = ca.Function("nlp", [x, P], [J, g], ["x", "p"], ["f", "g"])
+    n_t = len(t_syms)
+    fun_scale = (terms[0]["scale"] / terms[0]["weight"]
+                 if len(terms) == 1 and terms[0]["weight"] != 0 else 1.0)
+    n_aux = n_x - nz - n_t
+    nlp = NLP(fun=fun, x0=np.zeros(n_x),
+              lbx=np.r_[lbz, np.zeros(n_t), np.full(n_aux, -np.inf)],
+              ubx=np.r_[ubz, np.full(n_t, np.inf), np.full(n_aux, np.inf)],
+              lbg=np.concatenate(lbg) if lbg else np.zeros(0),
+              ubg=np.concatenate(ubg) if ubg else np.zeros(0),
+              x_names=x_names, g_names=g_names, blocks=blocks,
+              param_slices=param_slices, param_values=pvals, terms=terms,
+              fun_scale=fun_scale, baselines=baselines, aux_slices=aux_slices,
+              row_scales=row_scales)
+    return nlp
