@@ -189,3 +189,75 @@ def test_zener_flat_vector_holds_only_its_fields():
     assert [n.rsplit(".", 1)[1] for n in fv] == ["E0", "E_inf", "tau", "alpha", "rho",
                                                  "T_ref", "C1", "C2"]
     assert unflatten(veh, x) == veh
+
+
+# --------------------------------------------------------------------------- studies
+
+def test_metrics_sag_and_modes_respond_as_the_shifted_modulus_predicts():
+    from mountopt.metrics import PeakForce, RideComfort, StaticSag
+    from mountopt.modes.mount_system import mount_system_modes
+    from mountopt.modes.solver import modes
+
+    base = paper_2025()
+    T = 253.15
+    aT = wlf_shift(T, T_REF, C1, C2)
+    cold = with_materials(base, temperature=T)
+    shifted = with_materials(base, tau_factor=aT)
+    m_cold, m_shift = PlanarModel(cold, "chain", 8), PlanarModel(shifted, "chain", 8)
+    for metric in (PeakForce(band=(1000.0, 5000.0), n_frequencies=300),
+                   RideComfort(road="C", speeds=20.0), StaticSag()):
+        a = metric.numeric(m_cold, m_cold.p0)
+        assert a == pytest.approx(metric.numeric(m_shift, m_shift.p0), rel=1e-10)
+    # static sag: E at ω → 0 is E0 whatever the temperature
+    assert StaticSag().numeric(m_cold, m_cold.p0) == StaticSag().numeric(
+        PlanarModel(base, "spring"), PlanarModel(base, "spring").p0)
+    f1 = mount_system_modes(m_cold, "storage").frequencies
+    assert np.allclose(f1, mount_system_modes(m_shift, "storage").frequencies, rtol=1e-10)
+    assert np.all(f1 > mount_system_modes(base, "storage").frequencies)   # cold is stiffer
+    r_cold, r_shift = modes(m_cold, f_max=3000.0), modes(m_shift, f_max=3000.0)
+    assert np.allclose(r_cold.frequencies, r_shift.frequencies, rtol=1e-8)
+    assert np.allclose(r_cold.damping_ratios, r_shift.damping_ratios, rtol=1e-6, atol=1e-12)
+
+
+def test_temperature_axis_of_a_sweep_and_the_table():
+    from mountopt.metrics import StaticSag
+    from mountopt.metrics.force import PeakForce
+    from mountopt.studies.sweep import Evaluate, sweep
+    from mountopt.studies.temperature import first_internal_resonance
+
+    base = paper_2025()
+    peak = PeakForce(band=(1000.0, 5000.0), n_frequencies=200)
+    temps = [253.15, 296.15, 333.15]
+    res = sweep(Evaluate(base, {"peak": peak, "sag": StaticSag()}, "chain", 6),
+                {"mounts.*.temperature": temps}, executor="serial", progress=False)
+    model = PlanarModel(base, "chain", 6)
+    tab = res.frame
+    for T, v in zip(temps, tab["peak"]):
+        p = model.parameters({"mounts.*.temperature": T})
+        assert v == pytest.approx(peak.numeric(model, p), rel=1e-12)
+    assert np.ptp(tab["sag"]) == 0.0
+    assert res.vehicle(0).mounts[2].temperature == 253.15
+    # first internal resonance: clamped rod, f = sqrt(Re E(f)/ρ)/(2h), by hand at 23 °C
+    f = first_internal_resonance(base)
+    mt = base.mounts[0]
+    re, _ = material_modulus(mt.material, 2 * np.pi * f)
+    assert f == pytest.approx(math.sqrt(re / mt.material.rho) / (2 * mt.h), rel=1e-9)
+    assert 1.3e3 < f < 1.5e3                                     # MODEL.md: ≈ 1.4 kHz
+
+
+def test_vehicle_file_round_trip_with_zener_and_celsius():
+    from mountopt import ConfigError
+    from mountopt.io.vehicle_file import dump_vehicle, load_vehicle, loads_vehicle, preset_path
+
+    assert load_vehicle(preset_path("paper_2025")) == paper_2025()    # T_ref = "23 degC"
+    base = paper_2025()
+    mt0 = dataclasses.replace(base.mounts[0], material=zener(C1=8.0), temperature=253.15)
+    veh = dataclasses.replace(base, mounts=(mt0, *base.mounts[1:]))
+    text = dump_vehicle(veh)
+    assert loads_vehicle(text) == veh
+    cold = text.replace('temperature = "253.15 K"', 'temperature = "-20 degC"', 1)
+    assert loads_vehicle(cold).mounts[0].temperature == 253.15          # exactly
+    with pytest.raises(ConfigError, match=r"mounts\[0\].temperature: .*T_ref − C2 = 151.15 K"):
+        loads_vehicle(text.replace('temperature = "253.15 K"', 'temperature = "-150 degC"', 1))
+    with pytest.raises(ConfigError, match=r"mounts\[0\].material.E_inf: missing field"):
+        loads_vehicle(text.replace('E_inf = "400 MPa"\n', "", 1))

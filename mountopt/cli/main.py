@@ -1,5 +1,5 @@
 """The ``mountopt`` command: ``reproduce | frf | converge | modes | optimize | sensitivity |
-sweep | pareto | explore``."""
+sweep | pareto | explore | fit-material``."""
 
 from __future__ import annotations
 
@@ -307,6 +307,39 @@ def _cmd_explore(args: argparse.Namespace) -> int:
     return serve(args.vehicle, port=args.port, save_path=args.save)
 
 
+def _cmd_fit_material(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from mountopt.analysis.material_fit import fit
+    from mountopt.io.vehicle_file import dump_material
+    T_ref = None if args.t_ref is None else args.t_ref + 273.15
+    held = {} if args.c1 is None and args.c2 is None else {"C1": args.c1, "C2": args.c2}
+    res = fit(args.data, law=args.law, shift=args.shift, T_ref=T_ref, starts=args.starts,
+              rho=args.rho, **held)
+    print(res.table().to_string(float_format=lambda x: f"{x:.6g}"))
+    print(f"rms of the log residuals {res.rms:.4g}; IPOPT: {res.status}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    name = Path(args.data).stem
+    note = (f"fitted by mountopt fit-material to {Path(args.data).name}: law {args.law}, "
+            f"shift {args.shift}, rms of the log residuals {res.rms:.3g}, IPOPT "
+            f"{res.status}\nrho is not measured by a DMA: set it.")
+    (out / f"{name}_material.toml").write_text(dump_material(res.material, note),
+                                               encoding="utf-8")
+    res.table().to_csv(out / f"{name}_fit_table.csv")
+    res.to_frame().to_csv(out / f"{name}_fit_points.csv", index=False)
+    print(f"wrote {out / (name + '_material.toml')} and the fit tables")
+    if not args.no_plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        axs = res.plot()
+        axs[0].figure.tight_layout()
+        axs[0].figure.savefig(out / f"{name}_fit.png", dpi=120)
+        plt.close(axs[0].figure)
+    return 0 if res.success else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = ArgumentParser(
         prog="mountopt",
@@ -456,6 +489,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--save", default="explored_vehicle.toml",
                    help="file the page's 'save design' writes (explored_vehicle.toml)")
     p.set_defaults(func=_cmd_explore)
+
+    p = sub.add_parser("fit-material", help="fit a modulus law and its WLF shift to DMA data "
+                       "(CSV: frequency_hz, temperature_c, storage_pa, loss_pa)")
+    p.add_argument("data", metavar="DATA.csv")
+    p.add_argument("--law", default="two_fractional", choices=["two_fractional",
+                                                               "fractional_zener"])
+    p.add_argument("--shift", default="wlf", choices=["wlf", "none"])
+    p.add_argument("--t-ref", type=real(-273.15, 700.0, "°C"), default=None,
+                   help="reference temperature [°C] (default: the measured one nearest 23)")
+    p.add_argument("--c1", type=in_range(FIELD_RANGES["Material.C1"]), default=None,
+                   help="hold C1 [-] (with --c2)")
+    p.add_argument("--c2", type=in_range(FIELD_RANGES["Material.C2"]), default=None,
+                   help="hold C2 [K] (with --c1)")
+    p.add_argument("--starts", type=integer(1, 50), default=4, help="starts of IPOPT (4)")
+    p.add_argument("--rho", type=in_range(FIELD_RANGES["Material.rho"]), default=1100.0,
+                   help="density of the written material [kg/m^3] (1100)")
+    p.add_argument("--out", default="fit_material_out", metavar="DIR", help="output directory")
+    p.add_argument("--no-plot", action="store_true", help="skip the PNG")
+    p.set_defaults(func=_cmd_fit_material)
     return parser
 
 

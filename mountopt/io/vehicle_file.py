@@ -61,11 +61,20 @@ except ModuleNotFoundError:  # Python 3.10
 from mountopt.errors import ConfigError
 from mountopt.io.files import read_text
 from mountopt.vehicle.motor import Motor, MotorOrder
-from mountopt.vehicle.params import Material, Mount, ParameterError, Point, Vehicle
+from mountopt.vehicle.params import (
+    LAWS,
+    PRESET_WLF,
+    Material,
+    Mount,
+    ParameterError,
+    Point,
+    Vehicle,
+    material_fields,
+)
 from mountopt.vehicle.presets import PRESET_DIR
 
 __all__ = ["ConfigError", "load_vehicle", "loads_vehicle", "dump_vehicle", "save_vehicle",
-           "preset_path"]
+           "preset_path", "dump_material", "temperature_to_si"]
 
 # field -> (SI unit, unit written by dump_vehicle); "" means dimensionless (plain number).
 VEHICLE_UNITS: dict[str, tuple[str, str]] = {
@@ -88,7 +97,11 @@ POINT_UNITS: dict[str, tuple[str, str]] = {"x": ("m", "mm"), "y": ("m", "mm")}
 MATERIAL_UNITS: dict[str, tuple[str, str]] = {
     "E0": ("Pa", "MPa"), "E_alpha": ("Pa", "MPa"), "E_beta": ("Pa", "MPa"),
     "tau": ("s", "s"), "alpha": ("", ""), "beta": ("", ""), "rho": ("kg/m^3", "kg/m^3"),
+    "E_inf": ("Pa", "MPa"), "T_ref": ("K", "K"), "C1": ("", ""), "C2": ("K", "K"),
 }
+ABSOLUTE_TEMPERATURES = ("T_ref", "temperature")
+"""Fields that are absolute temperatures: "23 degC" / "-20 °C" / "253.15 K" all read
+(C2 is a temperature *difference*: K or delta_degC)."""
 _MOUNT_KEYS = ("name", "angle", "on_powertrain", "on_frame", "D", "h", "material")
 MOTOR_UNITS: dict[str, tuple[str, str]] = {
     "T_max": ("N*m", "N*m"), "P_max": ("W", "kW"), "n_max": ("rpm", "rpm"),
@@ -145,6 +158,8 @@ class TableReader:
     def quantity(self, table: dict, name: str, key: str, si: str) -> float:
         key = f"{key}.{name}"
         try:
+            if name in ABSOLUTE_TEMPERATURES:
+                return temperature_to_si(table[name])
             return to_si(table[name], si)
         except QuantityError as err:
             raise self.error(key, str(err)) from None
@@ -198,17 +213,33 @@ class TableReader:
                               **self.scalars(mt, MOTOR_UNITS, key))
 
     def mount(self, raw: Any, key: str) -> Mount:
-        mt = self.table(raw, key, _MOUNT_KEYS)
+        self.known_keys(raw, key, [*_MOUNT_KEYS, "temperature"])
+        mt = self.table({k: v for k, v in raw.items() if k != "temperature"}, key, _MOUNT_KEYS)
         points = {}
         for side in ("on_powertrain", "on_frame"):
             pt = self.table(mt[side], f"{key}.{side}", list(POINT_UNITS))
             points[side] = self.validated(f"{key}.{side}", Point,
                                           **self.scalars(pt, POINT_UNITS, f"{key}.{side}"))
-        mat = self.table(mt["material"], f"{key}.material", list(MATERIAL_UNITS))
-        material = self.validated(f"{key}.material", Material,
-                                  **self.scalars(mat, MATERIAL_UNITS, f"{key}.material"))
+        material = self.material(mt["material"], f"{key}.material")
+        extra = {}
+        if "temperature" in raw:                       # optional; default the material's T_ref
+            extra["temperature"] = self.quantity(raw, "temperature", key, "K")
         return self.validated(key, Mount, name=mt["name"], material=material, **points,
-                              **self.scalars(mt, MOUNT_UNITS, key))
+                              **self.scalars(mt, MOUNT_UNITS, key), **extra)
+
+    def material(self, raw: Any, key: str) -> Material:
+        """A ``[vehicle.mounts.material]`` table: the fields of its ``law``; T_ref, C1, C2
+        optional (default the assumed :data:`~mountopt.vehicle.params.PRESET_WLF`)."""
+        law = raw.get("law", "two_fractional") if isinstance(raw, dict) else None
+        if law not in LAWS:
+            raise self.error(f"{key}.law", f"must be one of {list(LAWS)}; got {law!r}.")
+        fields = material_fields(law)
+        self.known_keys(raw, key, ["law", *fields])
+        for f in fields:
+            if f not in raw and f not in PRESET_WLF:
+                raise self.error(f"{key}.{f}", f"missing field of law {law!r} ({_example(f)}).")
+        vals = {f: self.quantity(raw, f, key, MATERIAL_UNITS[f][0]) for f in fields if f in raw}
+        return self.validated(key, Material, law=law, **vals)
 
 
 class QuantityError(Exception):
@@ -245,6 +276,33 @@ def to_si(value: Any, si: str) -> float:
         return float(mag)
     except (TypeError, ValueError):
         raise QuantityError(f"{value!r} is not a real number.") from None
+
+
+_NUMBER_UNIT = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(\S.*?)\s*$")
+
+
+def temperature_to_si(value: Any) -> float:
+    """An absolute temperature (``"-20 degC"``, ``"23 °C"``, ``"253.15 K"``, or K) in K.
+
+    Offset units (°C, °F) cannot be multiplied in pint, so ``"<number> <unit>"``
+    is read as ``Quantity(number, unit)``. Their conversion is rounded to 12
+    significant digits, so ``"-20 degC"`` gives 253.15 K, not 253.14999999999998.
+    """
+    if isinstance(value, str):
+        m = _NUMBER_UNIT.match(value.replace("\u2212", "-"))
+        if m:
+            ureg = unit_registry()
+            try:
+                q = ureg.Quantity(float(m.group(1)), m.group(2))
+                offset = ureg.Quantity(0.0, m.group(2)).to("K").magnitude != 0.0
+                mag = float(q.to("K").magnitude)
+            except Exception:  # undefined unit, wrong dimension: say so below
+                pass
+            else:
+                return float(f"{mag:.12g}") if offset else mag
+            raise QuantityError(f"{value!r} is not an absolute temperature; write e.g. "
+                                "'-20 degC', '23 °C' or '253.15 K'.")
+    return to_si(value, "K")
 
 
 def _example_value(si: str) -> str:
@@ -395,6 +453,18 @@ def _point(pt: Point) -> str:
     return "{ " + ", ".join(_lines(pt, POINT_UNITS)) + " }"
 
 
+def _material_lines(material: Material) -> list[str]:
+    return [f'law = "{material.law}"',
+            *_lines(material, {f: MATERIAL_UNITS[f] for f in material.fields})]
+
+
+def dump_material(material: Material, comment: str = "") -> str:
+    """TOML text of ``material`` as a ``[vehicle.mounts.material]`` table (a snippet to
+    paste after a ``[[vehicle.mounts]]`` of a vehicle file); ``comment`` lines go first."""
+    head = [f"# {ln}" if ln else "#" for ln in comment.splitlines()]
+    return "\n".join([*head, "[vehicle.mounts.material]", *_material_lines(material)]) + "\n"
+
+
 def dump_vehicle(vehicle: Vehicle) -> str:
     """TOML text of ``vehicle``, with units, such that ``loads_vehicle(text) == vehicle``.
 
@@ -412,7 +482,8 @@ def dump_vehicle(vehicle: Vehicle) -> str:
                 f"on_frame = {_point(mt.on_frame)}",
                 f"D = {quantity_str(mt.D, *MOUNT_UNITS['D'])}",
                 f"h = {quantity_str(mt.h, *MOUNT_UNITS['h'])}",
-                "", "[vehicle.mounts.material]", *_lines(mt.material, MATERIAL_UNITS)]
+                f"temperature = {quantity_str(mt.temperature, 'K', 'K')}",
+                "", "[vehicle.mounts.material]", *_material_lines(mt.material)]
     if vehicle.motor is not None:
         mo = vehicle.motor
         out += ["", "[vehicle.motor]", *(f"{c} = {getattr(mo, c)}" for c in _MOTOR_COUNTS),

@@ -308,7 +308,11 @@ class PlanarModel:
 
     # ------------------------------------------------------------------ numbers
     def parameters(self, params: Any = None) -> np.ndarray:
-        """The parameter vector: ``p0`` updated by a dict ``{name: value}``, or a full vector."""
+        """The parameter vector: ``p0`` updated by a dict ``{name: value}``, or a full vector.
+
+        Names of the dict may hold ``*`` wildcards, one name segment each:
+        ``{"mounts.*.temperature": 253.15}`` sets every mount's temperature [K].
+        """
         if params is None:
             return self.p0.copy()
         if isinstance(params, Vehicle):

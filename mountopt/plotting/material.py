@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["plot_material_fit", "plot_modulus_curves"]
+__all__ = ["plot_material_fit", "plot_modulus_curves", "plot_force_by_temperature"]
 
 
 def plot_material_fit(fit: Any, ax: Any = None, quantity: str = "moduli") -> Any:
@@ -90,6 +90,36 @@ def plot_modulus_curves(f_hz: Any, curves: dict[str, Any], ax: Any = None,
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel({"storage": "E′ [Pa]", "loss": "E″ [Pa]", "magnitude": "|E| [Pa]",
                    "loss_factor": "loss factor [-]"}[what])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_force_by_temperature(f_hz: Any, curves: dict[float, Any], ax: Any = None,
+                              unit: str = "N/N") -> Any:
+    """|F_T|(f) at several temperatures, cold in blue to hot in red.
+
+    Parameters
+    ----------
+    f_hz : array
+        Frequencies [Hz].
+    curves : dict of float to array
+        |F_T| per temperature [°C].
+    unit : str
+        Unit of |F_T| for the axis label (per unit input).
+    """
+    import matplotlib.pyplot as plt
+
+    from mountopt.plotting.axes import axes
+
+    ax = axes(ax)
+    temps = sorted(curves)
+    colours = plt.cm.coolwarm(np.linspace(0, 1, len(temps)))
+    for T, c in zip(temps, colours):
+        ax.semilogy(f_hz, curves[T], color=c, label=f"{T:g} °C")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"|F_T| [{unit}]")
+    ax.set_title("Transmitted force above 1 kHz at mount temperatures")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     return ax

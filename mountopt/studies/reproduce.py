@@ -47,6 +47,7 @@ class ReproduceResult:
     modes: Any = None
     modes_time: float = 0.0
     claims: list = field(default_factory=list)
+    temperature: Any = None
     title: str = ""
 
     def summary(self) -> str:
@@ -72,6 +73,9 @@ class ReproduceResult:
         if self.modes is not None:
             lines += ["", f"Natural modes up to 2 kHz (chain mounts; each mode solved at its own "
                       f"frequency, {self.modes_time:.1f} s)", "-" * 72, self.modes.table()]
+        if self.temperature is not None:
+            from mountopt.studies.temperature import format_temperature_table
+            lines += ["", format_temperature_table(self.temperature)]
         if self.claims:
             from mountopt.studies.claims import claims_table
             lines += ["", claims_table(self.claims)]
@@ -191,12 +195,30 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
         (out / "modes.txt").write_text(str(res.modes) + "\n")
         res.files.append(out / "modes.txt")
         res.modes_time = time.perf_counter() - t_m
+    res.temperature = _temperature(chain, out, res, plt)
     res.elapsed = time.perf_counter() - t0
     (out / "summary.txt").write_text(res.summary() + "\n")
     res.files.append(out / "summary.txt")
     if verbose:
         print(res.summary())
     return res
+
+
+def _temperature(chain: PlanarModel, out: Path, res: ReproduceResult, plt: Any) -> Any:
+    """The preset at −20 … 60 °C (:mod:`mountopt.studies.temperature`): table and figure."""
+    from mountopt.plotting.material import plot_force_by_temperature
+    from mountopt.studies.temperature import force_by_temperature, temperature_table
+
+    table = temperature_table(model=chain)
+    table.to_csv(out / "temperature_table.csv", index=False)
+    res.files.append(out / "temperature_table.csv")
+    f = np.linspace(HF_BAND[0], HF_BAND[1], 2000)
+    curves = force_by_temperature(chain, table["temperature_c"], f)
+    fig_, ax = plt.subplots(figsize=(7, 4.5))
+    plot_force_by_temperature(f, curves, ax=ax)
+    cols = {"frequency_hz": f, **{f"F_T_per_N_{T:g}C": v for T, v in curves.items()}}
+    res.files += _finish(fig_, ax, out / "fig_temperature_transmitted_force", cols, plt)
+    return table
 
 
 def _finish(fig: Any, ax: Any, stem: Path, columns: dict[str, np.ndarray],

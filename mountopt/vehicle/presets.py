@@ -25,6 +25,11 @@ def paper_material() -> Material:
     Assumed (the paper's parameter list is cut off): τ = 1e-9 s, α = 0.1,
     β = 0.3 (|E| rises about 2x from 1 Hz to 1 kHz, loss factor 0.08 to 0.3,
     typical of filled rubber); ρ = 1100 kg/m³ (rubber).
+
+    Assumed WLF constants (MODEL.md section 11), the Material defaults
+    :data:`~mountopt.vehicle.params.PRESET_WLF`:
+    T_ref = 296.15 K (23 °C, the mounts' operating temperature by default),
+    C1 = 6.2, C2 = 145 K; then a_T ≈ 411 at −20 °C and ≈ 0.055 at 60 °C.
     """
     return Material(E0=5.5 * MPa, E_alpha=0.23 * MPa, E_beta=331 * MPa,
                     tau=1e-9, alpha=0.1, beta=0.3, rho=1100.0)
