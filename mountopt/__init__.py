@@ -45,7 +45,7 @@ _MODULES = {"comfort": "mountopt.metrics.comfort", "road": "mountopt.metrics.roa
             "units": "mountopt.vehicle.units", "presets": "mountopt.vehicle.presets"}
 _NAMES = {
     "mountopt.vehicle": ("Material", "Mount", "Point", "Vehicle", "flatten", "unflatten",
-                         "parameter_names", "paper_2025"),
+                         "parameter_names", "paper_2025", "paper_2025_calibrated"),
     "mountopt.physics": ("PlanarModel", "DOFS", "EXCITATIONS", "FrequencyResponse",
                          "complex_modulus", "static_deflection", "mode_frequencies", "GRAVITY"),
     "mountopt.modes": ("modes", "ModalResult"),

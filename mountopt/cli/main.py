@@ -45,7 +45,15 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     import matplotlib
     matplotlib.use("Agg")
     from mountopt.studies.reproduce import reproduce
-    reproduce(args.out, vehicle=_vehicle(args), n_elements=args.n_elements, jit=bool(args.jit))
+    if args.preset == "calibrated":
+        if getattr(args, "vehicle", None):
+            raise flag_error("--preset", "calibrated cannot be combined with --vehicle")
+        from mountopt.vehicle.presets import paper_2025_calibrated
+        vehicle, label = paper_2025_calibrated(), "Preset: paper_2025_calibrated"
+    else:
+        vehicle, label = _vehicle(args), ""
+    reproduce(args.out, vehicle=vehicle, n_elements=args.n_elements, jit=bool(args.jit),
+              label=label)
     return 0
 
 
@@ -369,6 +377,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="the paper's figures 3-7 as PNG + CSV, and a summary")
     common(p, "reproduce_out")
     p.add_argument("--n-elements", type=_N_ELEMENTS, default=80, help="N of chain mounts (80)")
+    p.add_argument("--preset", choices=("paper", "calibrated"), default="paper",
+                   help="paper_2025 (default) or paper_2025_calibrated (assumed values moved "
+                        "until every testable claim of the paper holds)")
     p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("frf", help="print a frequency response table")

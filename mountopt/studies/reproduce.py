@@ -92,7 +92,7 @@ def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
 def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
               n_elements: int = 80, n_freq: int = 1200, jit: bool = False,
               verbose: bool = True, x_seat: float = 0.0,
-              with_modes: bool = True) -> ReproduceResult:
+              with_modes: bool = True, label: str = "") -> ReproduceResult:
     """Compute and write the paper's Figures 3–7 for ``vehicle`` (default: the preset).
 
     Parameters
@@ -114,6 +114,8 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
         the paper gives no seat position), for the ISO 2631-1 comfort table.
     with_modes : bool
         Also compute the natural modes up to 2 kHz (:func:`mountopt.modes.solver.modes`).
+    label : str
+        First line of the summary (e.g. which preset).
 
     Returns
     -------
@@ -127,7 +129,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     vehicle = vehicle or paper_2025()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    res = ReproduceResult()
+    res = ReproduceResult(title=label)
     chain = PlanarModel(vehicle, "chain", n_elements, jit=jit)
 
     # Figures 3-5: displacement transmissibility, road input, three speeds.

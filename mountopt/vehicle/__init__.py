@@ -13,7 +13,8 @@ from mountopt.vehicle.params import (
     parameter_names,
     unflatten,
 )
-from mountopt.vehicle.presets import PRESET_DIR, paper_2025, paper_material
+from mountopt.vehicle.presets import PRESET_DIR, paper_2025, paper_2025_calibrated, paper_material
 
 __all__ = ["Material", "Mount", "Point", "Vehicle", "flatten", "unflatten", "parameter_names",
-           "paper_2025", "paper_material", "PRESET_DIR", "Motor", "MotorOrder", "paper_motor"]
+           "paper_2025", "paper_2025_calibrated", "paper_material", "PRESET_DIR", "Motor",
+           "MotorOrder", "paper_motor"]

@@ -9,7 +9,8 @@ from mountopt.vehicle.motor import paper_motor
 from mountopt.vehicle.params import Material, Mount, Point, Vehicle
 from mountopt.vehicle.units import MPa, deg, kN_per_m, mm
 
-__all__ = ["paper_2025", "paper_material", "PRESET_DIR"]
+__all__ = ["paper_2025", "paper_2025_calibrated", "CALIBRATED_CHANGES", "paper_material",
+           "PRESET_DIR"]
 
 PRESET_DIR = Path(__file__).parent / "data"
 """The folder of the vehicle files shipped with the package (``paper_2025.toml``, ...)."""
@@ -82,3 +83,53 @@ def paper_2025() -> Vehicle:
                    k_pf=180 * kN_per_m, k_pr=180 * kN_per_m, c_pf=100.0, c_pr=100.0,
                    x_sa=270 * mm, y_sa=30 * mm, phi=10 * deg, k_sa=1e8, mounts=mounts,
                    motor=paper_motor())
+
+
+CALIBRATED_CHANGES: dict[str, tuple[float, float, str]] = {
+    "c_f": (1.0e3, 800.0, "front suspension damping ratio 0.35 -> 0.28: a sharper front hop "
+            "peak, highest at 10 m/s (claim y_f_highest_at_10)"),
+    "mounts.*.material.beta": (0.3, 0.372, "stronger fractional element: loss factor of the "
+                               "mounts about 0.1 -> 0.4 at 15 Hz, damping the powertrain modes "
+                               "that beat with the rear hop (y_r_highest_at_10, "
+                               "rear_psd_peak_20hz)"),
+    "mounts.front_vertical.D": (0.040, 0.048, "stiffer front vertical mount (173 -> 272 kN/m) "
+                                "moves the powertrain bounce above the hop band"),
+    "mounts.front_vertical.h": (0.040, 0.0365, "with D, the front vertical mount's stiffness"),
+    "mounts.rear_vertical.D": (0.040, 0.0497, "stiffer rear vertical mount (173 -> 297 kN/m), "
+                               "idem: a rear hop PSD peak of its own (rear_psd_peak_20hz)"),
+    "mounts.rear_vertical.h": (0.040, 0.0359, "with D, the rear vertical mount's stiffness"),
+}
+"""The values :func:`paper_2025_calibrated` changes: path -> (assumed, calibrated [SI], why)."""
+
+
+def paper_2025_calibrated() -> Vehicle:
+    """:func:`paper_2025` with six *assumed* values moved so that every testable claim holds.
+
+    Found by ``python -m mountopt.studies.calibration`` (the design solver, least
+    squares on ln(v/v0) over the assumed values within plausible ranges,
+    :data:`mountopt.studies.calibration.RANGES`), rounded to three figures; the
+    values the paper gives are untouched. Changed (:data:`CALIBRATED_CHANGES`):
+
+    - c_f = 800 N s/m (assumed 1.0 kN s/m): front hop peak highest at 10 m/s;
+    - β = 0.372 for all four mounts (assumed 0.3): more damping of the
+      powertrain modes near the hop band;
+    - front vertical mount D = 48.0 mm, h = 36.5 mm (assumed 40, 40): static
+      stiffness 272 kN/m;
+    - rear vertical mount D = 49.7 mm, h = 35.9 mm (assumed 40, 40): 297 kN/m.
+
+    With these, the rear hop transmissibility and the front one are highest at
+    10 m/s, and the rear hop PSD at 10 m/s has a peak at 14.6 Hz (inside the
+    half octave around 20 Hz that "near 20 Hz" is read as; the rear hop
+    itself cannot move higher without k_r, k_pr or m_r, which the paper gives).
+    """
+    import dataclasses
+
+    base = paper_2025()
+    beta = CALIBRATED_CHANGES["mounts.*.material.beta"][1]
+    mounts = []
+    for mnt in base.mounts:
+        D = CALIBRATED_CHANGES.get(f"mounts.{mnt.name}.D", (0.0, mnt.D))[1]
+        h = CALIBRATED_CHANGES.get(f"mounts.{mnt.name}.h", (0.0, mnt.h))[1]
+        mounts.append(dataclasses.replace(mnt, D=D, h=h,
+                                          material=dataclasses.replace(mnt.material, beta=beta)))
+    return dataclasses.replace(base, c_f=CALIBRATED_CHANGES["c_f"][1], mounts=tuple(mounts))
