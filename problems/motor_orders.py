@@ -32,14 +32,14 @@ from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle, paper_2025
 
 
-def objective(n_speeds: int = 41) -> OrderForce:
+def objective(n_speeds: int = 81) -> OrderForce:
     """The worst mount force along the vehicle's motor orders, 1-5 kHz, 1000-6000 rpm."""
     return OrderForce(rpm=(1000.0, 6000.0), band=(1000.0, 5000.0), quantity="mount",
                       aggregate="peak", n_speeds=n_speeds)
 
 
 def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 41) -> DesignProblem:
+                 n_frequencies: int = 81) -> DesignProblem:
     """The motor-order problem on ``vehicle`` (default the paper preset with its motor).
 
     ``n_frequencies`` is the number of motor speeds per (order, mount) segment.

@@ -15,7 +15,7 @@ from mountopt.io.vehicle_file import dump_vehicle, loads_vehicle
 from mountopt.metrics.base import GraphContext
 from mountopt.metrics.orders import OrderForce
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle import Motor, MotorOrder, paper_motor, unflatten
+from mountopt.vehicle import Motor, MotorOrder, paper_2025, paper_motor, unflatten
 from mountopt.vehicle.motor import channel_weights
 
 N_SMALL = 8
@@ -274,3 +274,30 @@ def test_motor_orders_file_is_the_python_problem():
     assert spec.problem.terms[0][1] == ref.terms[0][1]
     again = loads_problem(dump_problem(spec.problem)).problem     # the writer knows OrderForce
     assert again.terms[0][1] == ref.terms[0][1]
+
+
+def test_campbell_command_writes_the_map_and_the_worst_crossings(tmp_path, capsys):
+    from mountopt.cli import main
+    out = tmp_path / "camp"
+    assert main(["campbell", "--out", str(out), "--rpm", "1000:6000:250",
+                 "--n-elements", str(N_SMALL)]) == 0
+    text = capsys.readouterr().out
+    for name in ("campbell.png", "campbell.csv", "order_cuts.png", "order_cuts.csv",
+                 "overall.png", "crossings.csv"):
+        assert (out / name).stat().st_size > 100
+    data = np.genfromtxt(out / "campbell.csv", delimiter=",", names=True)
+    assert data.size == 4 * 21                          # 4 orders x 21 speeds
+    res = PlanarModel(paper_2025(), n_elements=N_SMALL).order_response(
+        rpm=np.arange(1000.0, 6001.0, 250.0))
+    worst = res.worst_crossings()[0]
+    assert f"{worst['order']:g}" in text and f"{worst['level']:.4e}" in text
+    assert np.max(data["F_S_max"][(data["frequency_hz"] >= 1e3)
+                                  & (data["frequency_hz"] <= 5e3)]) == pytest.approx(
+        worst["level"], rel=1e-12)
+    crossings = (out / "crossings.csv").read_text().splitlines()
+    assert crossings[0].startswith("order,rpm,frequency_hz")
+    for bad in (["--rpm", "1000:9000:500"], ["--rpm", "6000:1000:500"], ["--load", "1.5"],
+                ["--quantity", "torque"], ["--vehicle", str(tmp_path / "none.toml")]):
+        assert main(["campbell", "--out", str(out), *bad]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "Traceback" not in err

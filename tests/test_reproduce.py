@@ -76,3 +76,12 @@ def test_cli(tmp_path, capsys):
     assert "|F_T|" in capsys.readouterr().out
     assert main(["frf", "--speed", "-3"]) == 2
     assert "argument --speed: must be > 0 m/s" in capsys.readouterr().err
+
+
+def test_campbell_of_the_preset_motor(result):
+    res, out = result
+    for name in ("campbell.png", "campbell.csv", "crossings.csv"):
+        assert (out / "campbell" / name).stat().st_size > 1000 or name == "crossings.csv"
+    rows = (out / "campbell" / "crossings.csv").read_text().splitlines()[1:]
+    assert rows and {ln.split(",")[0] for ln in rows} <= {"24.0", "48.0", "96.0"}
+    assert "Worst motor-order crossings" in (out / "summary.txt").read_text()

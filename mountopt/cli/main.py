@@ -382,6 +382,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "until every testable claim of the paper holds)")
     p.set_defaults(func=_cmd_reproduce)
 
+    from mountopt.cli.campbell import add_campbell_parser
+    add_campbell_parser(sub, common)
+
     p = sub.add_parser("frf", help="print a frequency response table")
     common(p)
     p.add_argument("--excitation", default="road",

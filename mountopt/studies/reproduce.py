@@ -49,6 +49,7 @@ class ReproduceResult:
     claims: list = field(default_factory=list)
     temperature: Any = None
     title: str = ""
+    campbell: str = ""
 
     def summary(self) -> str:
         """The printed table: peaks of each curve, and chain/rod against spring above 1 kHz."""
@@ -79,6 +80,9 @@ class ReproduceResult:
         if self.claims:
             from mountopt.studies.claims import claims_table
             lines += ["", claims_table(self.claims)]
+        if self.campbell:
+            lines += ["", "Worst motor-order crossings in 1-5 kHz (largest mount force on the "
+                      "frame, full load; campbell/)", "-" * 72, self.campbell]
         lines.append(f"\n{len(self.files)} files written in {self.elapsed:.1f} s")
         return "\n".join(lines)
 
@@ -198,6 +202,10 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
         res.files.append(out / "modes.txt")
         res.modes_time = time.perf_counter() - t_m
     res.temperature = _temperature(chain, out, res, plt)
+    if vehicle.motor is not None:             # the motor's run-up (MODEL.md section 10)
+        from mountopt.studies.campbell import campbell_report
+        _, res.campbell = campbell_report(vehicle, out / "campbell", model=chain)
+        res.files += sorted((out / "campbell").iterdir())
     res.elapsed = time.perf_counter() - t0
     (out / "summary.txt").write_text(res.summary() + "\n")
     res.files.append(out / "summary.txt")
