@@ -90,14 +90,15 @@ class RodRemainder:
 
     def __init__(self, sys: ModalSystem, omega: float) -> None:
         self.rods: list[dict[str, Any]] = []
-        for name, mt in sys.rods.items():
+        for name, mt in sys.rods.items():           # MountData of physics.topology
             tP, tS = sys.ends[name]
-            E = mount_modulus(mt.material, omega, mt.temperature)
+            re, im = mt.modulus(omega)
+            E = complex(float(re), float(im))
             nk = sys.mounts[name][1]
             npi2 = (math.pi * np.arange(1, nk + 1)) ** 2
             sign = np.where(np.arange(1, nk + 1) % 2 == 1, 1.0, -1.0)
             self.rods.append(dict(
-                me=mt.mass, k0=mt.area * E / mt.h, E=E, A=mt.area, h=mt.h, rho=mt.material.rho,
+                me=mt.mass, k0=mt.A * E / mt.h, E=E, A=mt.A, h=mt.h, rho=mt.rho,
                 npi2=npi2, w0=mt.mass**2 / npi2, ws=sign * mt.mass**2 / npi2,
                 tP=tP[:8], tS=tS[:8]))
 

@@ -64,8 +64,9 @@ class ModalSystem:
         clamped-mode amplitudes η_n (``"<mount>.eta<n>"``), none for a spring.
     mounts : dict of str to (str, int)
         Per mount, its representation and N (for a rod, its number of η).
-    rods : dict of str to Mount
-        The rod mounts, whose exact remainder :meth:`rod_remainder` adds.
+    rods : dict of str to MountData
+        The rod mounts (:class:`mountopt.physics.topology.MountData`), whose
+        exact remainder :meth:`rod_remainder` adds.
     ends : dict of str to (numpy.ndarray, numpy.ndarray)
         Per mount, the projection rows t_P, t_S of its ends on its axis.
     """
@@ -253,7 +254,7 @@ def assemble_system(vehicle_or_model: Vehicle | PlanarModel, mount_model: Any = 
             gb.link(tP, tS, m.A / m.h)
         if rep == "rod":
             add_rod_ritz(Mb, gb, tP, tS, idx, m)
-            rods[el.name] = vehicle.mount(el.name)
+            rods[el.name] = m
         G[el.name] = gb.matrix(n)
         materials[el.name] = vehicle.mount(el.name).material
         ends[el.name] = (_dense(tP, n), _dense(tS, n))
