@@ -434,8 +434,8 @@ def _require(module: str, extra: str) -> None:
 def _table_format(path: Path) -> str:
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".parquet"):
-        raise ValueError(f"table file {str(path)!r}: the suffix must be .csv or .parquet; got "
-                         f"{suffix or 'none'!r}.")
+        raise ConfigError(f"table file {str(path)!r}: the suffix must be .csv or .parquet; got "
+                          f"{suffix or 'none'!r}.")
     return suffix[1:]
 
 
