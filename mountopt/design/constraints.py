@@ -258,8 +258,14 @@ class MountSystemModeBounds:
         return out
 
 
-def at_most(metric: Metric, upper: float, name: str | None = None) -> Constraint:
-    """metric <= upper [metric unit]."""
+def at_most(metric: Metric, upper: float | None = None, name: str | None = None) -> Constraint:
+    """metric <= upper [metric unit]; without ``upper``, the metric's own ``clearance``
+    (e.g. :class:`~mountopt.metrics.transient.Excursion`)."""
+    if upper is None:
+        upper = getattr(metric, "clearance", None)
+        if upper is None:
+            raise ParameterError(f"at_most({getattr(metric, 'name', metric)!r}): give an upper "
+                                 "bound (the metric has no clearance).")
     return Constraint(metric, upper=upper, name=name)
 
 

@@ -6,7 +6,9 @@ sensitivity target or sweep column, with the same defaults everywhere.
 - :mod:`~mountopt.metrics.ride`: ISO 2631-1 ride comfort on an ISO 8608 road
   (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.metrics.road`);
 - :mod:`~mountopt.metrics.parameters`: static sag, mount mass, parameter combinations;
-- :mod:`~mountopt.metrics.response`: |X| of a DOF or |F_T| at one frequency.
+- :mod:`~mountopt.metrics.response`: |X| of a DOF or |F_T| at one frequency;
+- :mod:`~mountopt.metrics.transient`: a mount's excursion and the shock VDV through a
+  road event.
 """
 
 from mountopt.metrics import comfort, road
@@ -28,8 +30,9 @@ from mountopt.metrics.parameters import (
 )
 from mountopt.metrics.response import ResponseMagnitude
 from mountopt.metrics.ride import RideComfort
+from mountopt.metrics.transient import Excursion, ShockVDV
 
 __all__ = ["Metric", "BandPeak", "GraphContext", "NumericParameters", "PeakCheck",
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
            "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",
-           "comfort", "road"]
+           "Excursion", "ShockVDV", "comfort", "road"]

@@ -29,7 +29,8 @@ Weighting
 ---------
 ISO 2631-1 weightings are the exact rational filters of MODEL.md section 6
 (and ISO 2631-1:1997 Annex A / ISO 8041 Table): W = H_h H_l H_t H_s with
-band limiting included.
+band limiting included; they are defined in :mod:`mountopt.physics.iso2631`
+(a transient response applies them too) and re-exported here.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
+from mountopt.physics.iso2631 import WEIGHTINGS, positive_frequencies, weighting
 from mountopt.vehicle.params import ParameterError
 
 __all__ = [
@@ -62,16 +64,6 @@ __all__ = [
 Symbolic = ca.SX | ca.MX
 """A CasADi symbolic expression."""
 
-WEIGHTINGS: dict[str, dict[str, float | None]] = {
-    # band limiting f1 (high pass), f2 (low pass); a-v transition f3, f4, Q4;
-    # upward step f5, Q5, f6, Q6 (None: no upward step). Frequencies in Hz.
-    "Wk": dict(f1=0.4, f2=100.0, f3=12.5, f4=12.5, Q4=0.63,
-               f5=2.37, Q5=0.91, f6=3.35, Q6=0.91),
-    "Wd": dict(f1=0.4, f2=100.0, f3=2.0, f4=2.0, Q4=0.63,
-               f5=None, Q5=None, f6=None, Q6=None),
-}
-"""ISO 2631-1 (ISO 8041) filter parameters: Wk vertical, Wd horizontal (seated)."""
-
 COMFORT_SCALE: tuple[tuple[float, float, str], ...] = (
     (0.0, 0.315, "not uncomfortable"),
     (0.315, 0.63, "a little uncomfortable"),
@@ -90,27 +82,7 @@ def _is_symbolic(x: Any) -> bool:
     return isinstance(x, (ca.SX, ca.MX))
 
 
-def _weighting_key(name: str) -> str:
-    if isinstance(name, str):
-        for key in WEIGHTINGS:
-            if key.lower() == name.strip().lower():
-                return key
-    raise ParameterError(f"weighting name must be one of {sorted(WEIGHTINGS)}; got {name!r}.")
-
-
-def _frequencies(f_hz: Any, name: str = "f_hz") -> np.ndarray:
-    if _is_symbolic(f_hz) or isinstance(f_hz, bool):
-        raise ParameterError(f"{name} must be numeric [Hz]; got {type(f_hz).__name__}.")
-    try:
-        f = np.asarray(f_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a real number or an array of them [Hz]; "
-                             f"got {f_hz!r}.") from None
-    bad = ~(np.isfinite(f) & (f > 0.0))
-    if f.size == 0 or np.any(bad):
-        got = "an empty array" if f.size == 0 else repr(float(f.flat[int(np.argmax(bad))]))
-        raise ParameterError(f"{name} must be finite and > 0 [Hz]; got {got}.")
-    return f
+_frequencies = positive_frequencies
 
 
 def _grid(f_hz: Any) -> np.ndarray:
@@ -124,43 +96,6 @@ def _grid(f_hz: Any) -> np.ndarray:
         raise ParameterError(f"f_hz must be strictly increasing [Hz]; got f_hz[{i}] = "
                              f"{f[i]!r} >= f_hz[{i + 1}] = {f[i + 1]!r}.")
     return f
-
-
-def weighting(name: str, f_hz: ArrayLike) -> Any:
-    """Complex ISO 2631-1 frequency weighting W(i 2 pi f), band limiting included.
-
-    Parameters
-    ----------
-    name : {"Wk", "Wd"}
-        ``"Wk"``: vertical (z) seat acceleration; ``"Wd"``: horizontal (x, y).
-        Case-insensitive.
-    f_hz : float or array_like
-        Frequency [Hz], > 0.
-
-    Returns
-    -------
-    complex or numpy.ndarray of complex
-        W = H_h H_l H_t H_s [-], same shape as ``f_hz``; with p = i 2 pi f,
-        H_h = 1/(1 + sqrt2 w1/p + (w1/p)^2), H_l = 1/(1 + sqrt2 p/w2 + (p/w2)^2),
-        H_t = (1 + p/w3)/(1 + p/(Q4 w4) + (p/w4)^2),
-        H_s = (1 + p/(Q5 w5) + (p/w5)^2)/(1 + p/(Q6 w6) + (p/w6)^2) (w5/w6)^2
-        (H_s = 1 for Wd), parameters in :data:`WEIGHTINGS`.
-    """
-    prm = WEIGHTINGS[_weighting_key(name)]
-    f = _frequencies(f_hz)
-    p = 2j * np.pi * f
-    w1, w2, w3, w4 = (2.0 * np.pi * prm[k] for k in ("f1", "f2", "f3", "f4"))
-    q4 = prm["Q4"]
-    h_h = 1.0 / (1.0 + math.sqrt(2.0) * w1 / p + (w1 / p) ** 2)
-    h_l = 1.0 / (1.0 + math.sqrt(2.0) * p / w2 + (p / w2) ** 2)
-    h_t = (1.0 + p / w3) / (1.0 + p / (q4 * w4) + (p / w4) ** 2)
-    out = h_h * h_l * h_t
-    if prm["f5"] is not None:
-        w5, w6 = 2.0 * np.pi * prm["f5"], 2.0 * np.pi * prm["f6"]
-        q5, q6 = prm["Q5"], prm["Q6"]
-        out = out * ((1.0 + p / (q5 * w5) + (p / w5) ** 2)
-                     / (1.0 + p / (q6 * w6) + (p / w6) ** 2) * (w5 / w6) ** 2)
-    return complex(out) if out.ndim == 0 else out
 
 
 _weighting = weighting  # arguments named ``weighting`` shadow the function below

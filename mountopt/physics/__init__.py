@@ -15,6 +15,7 @@ from mountopt.physics.elements import (
 from mountopt.physics.material import complex_modulus, loss_factor
 from mountopt.physics.model import DOFS, EXCITATIONS, PlanarModel, assemble
 from mountopt.physics.response import FrequencyResponse
+from mountopt.physics.road_events import Bump, MeasuredProfile, Pothole, Ramp, RoadEvent, road_event
 from mountopt.physics.statics import (
     GRAVITY,
     mode_frequencies,
@@ -22,8 +23,11 @@ from mountopt.physics.statics import (
     powertrain_stiffness,
     static_deflection,
 )
+from mountopt.physics.time_response import TimeResponse
+from mountopt.physics.transient import Record
 
 __all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble", "FrequencyResponse",
            "complex_modulus", "loss_factor", "MOUNT_MODELS", "spring_2x2", "chain_2x2",
            "rod_2x2", "mount_2x2", "chain_profile", "GRAVITY", "powertrain_stiffness",
-           "static_deflection", "mode_frequencies", "mode_invariants"]
+           "static_deflection", "mode_frequencies", "mode_invariants", "RoadEvent", "Bump",
+           "Pothole", "Ramp", "MeasuredProfile", "road_event", "TimeResponse", "Record"]

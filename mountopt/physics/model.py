@@ -364,6 +364,48 @@ class PlanarModel:
                                      f"{self.describe_changes(p)}.")
         return res
 
+    def outputs(self, f_hz: Any, speed: float = 30.0, excitation: str = "road",
+                params: Any = None) -> dict[str, np.ndarray]:
+        """The raw outputs of ``frf_1`` (``X_re`` … ``qS_im``, rows × n_f) at ``f_hz`` [Hz]."""
+        return self._evaluate(f_hz, speed, excitation, params)
+
+    def transient(self, event: Any, speed: float, duration: float | None = None,
+                  dt: float | None = None, *, params: Any = None, seat_x: float = 0.0,
+                  tol: float = 1e-4, check: bool = True) -> Any:
+        """Transient response to a road event (MODEL.md section 12).
+
+        The inverse Fourier transform of this model's road response times the
+        event's spectrum, exact for profiles that end at another height
+        (:mod:`mountopt.physics.transient`).
+
+        Parameters
+        ----------
+        event : RoadEvent
+            :class:`~mountopt.physics.road_events.Bump`, ``Pothole``, ``Ramp``
+            or ``MeasuredProfile``.
+        speed : float
+            V [m/s], > 0.
+        duration, dt : float, optional
+            Record length and step [s]; by default chosen from the model
+            (slowest decay, highest frequency that matters) for ``tol``.
+        params : dict, array or Vehicle, optional
+            Parameter values other than the model's vehicle.
+        seat_x : float
+            Seat position forward of the sprung centre of mass [m].
+        tol : float
+            Target relative change under doubling of record and bandwidth.
+        check : bool
+            Recompute with both doubled and report the change (``.tolerance``).
+
+        Returns
+        -------
+        TimeResponse
+        """
+        from mountopt.physics.transient import transient_response
+        return transient_response(self, event, _check_speed(speed), duration=duration, dt=dt,
+                                  params=params, seat_x=seat_x, tol=tol, check=check,
+                                  dofs=DOFS, translation=tuple(_I[d] for d in _TRANSLATION))
+
     def describe_changes(self, p: np.ndarray) -> str:
         """The parameters of ``p`` that differ from the model's vehicle, as text."""
         diff = [f"{n} = {v:g}" for n, v, v0 in zip(self.parameter_names, p, self.p0) if v != v0]

@@ -1,0 +1,316 @@
+"""Transient metrics on the model's graph: the powertrain's excursion and the shock VDV.
+
+A transient is a linear map of the road response's frequency samples
+(:func:`mountopt.physics.transient.time_samples`), so it lives on the same
+CasADi graph as every other metric: the model Function ``frf(K)`` at the
+record's frequencies f_k = k/T, times the event's spectrum, times a
+cos/sin matrix of the time grid.
+
+- :class:`Excursion`: max over time of |δ_i(t)|, δ_i = q_P − q_S of one
+  mount (the snubber clearance quantity), a :class:`~mountopt.metrics.base.BandPeak`
+  whose "band" is the time window [0, T) and whose grid is a time grid [s]:
+  the optimiser takes it in epigraph form (objective) or as one row per time
+  sample (constraint), verifies it on a grid twice as fine plus a local
+  search around every maximum, and moves grid points onto missed peaks, just
+  as for a frequency band peak.
+- :class:`ShockVDV`: the ISO 2631-1 vibration dose value of the Wk-weighted
+  seat acceleration, a smooth function of the design.
+
+The speed belongs to the event: it fixes the event's spectrum and the
+record, so it is a constant of the graph (not a run-time NLP parameter like
+the speed of a frequency-domain metric). The record (length T, bandwidth
+f_max) is fixed when the metric first meets a model: given, or chosen by
+:func:`mountopt.physics.transient.choose_record` from the model's own vehicle
+for the metric's tolerance (the NLP's structure cannot change during a
+solve). :meth:`Excursion.record_change` reports how much the value moves
+when both are doubled at another design.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from mountopt.errors import ParameterError
+from mountopt.metrics.base import BandPeak, GraphContext, Metric, PeakCheck, refined_grid
+from mountopt.physics import iso2631
+from mountopt.physics.iso2631 import weighting
+from mountopt.physics.model import PlanarModel
+from mountopt.physics.road_events import RoadEvent
+from mountopt.physics.transient import (
+    Record,
+    check_record,
+    choose_record,
+    time_samples,
+    wheelbase,
+)
+
+__all__ = ["Excursion", "ShockVDV"]
+
+
+def _check_common(owner: str, event: Any, speed: Any, tol: Any) -> float:
+    if not isinstance(event, RoadEvent):
+        raise ParameterError(f"{owner}: event must be a RoadEvent (Bump, Pothole, Ramp, "
+                             f"MeasuredProfile); got {event!r}.")
+    try:
+        V = float(speed)
+    except (TypeError, ValueError):
+        V = math.nan
+    if not (math.isfinite(V) and V > 0):
+        raise ParameterError(f"{owner}: speed must be finite and > 0 m/s; got {speed!r}.")
+    if not (isinstance(tol, (int, float)) and 0 < tol < 1):
+        raise ParameterError(f"{owner}: tol must be a relative tolerance in (0, 1); "
+                             f"got {tol!r}.")
+    return V
+
+
+class _RecordMixin:
+    """Resolve (once per model) and cache the record of a transient metric."""
+
+    event: RoadEvent
+    speed: float
+    tol: float
+    record: Record | None
+    _records: dict
+
+    _channels: tuple[str, ...] = ("delta",)
+
+    def record_for(self, model: PlanarModel) -> Record:
+        """The metric's record on ``model`` (given, or chosen at the model's own vehicle)."""
+        key = (model.p0.tobytes(), repr(sorted(model.mounts.items())))
+        if key not in self._records:
+            rec = self.record or choose_record(model, self.event, self.speed, None, self.tol,
+                                               channels=self._channels)
+            check_record(self.event, self.speed, rec, wheelbase(model))
+            self._records[key] = rec
+        self._records["last"] = self._records[key]
+        return self._records[key]
+
+    def _last(self) -> Record:
+        if "last" not in self._records:
+            raise ParameterError(f"{type(self).__name__}: the record is chosen from a model; "
+                                 "evaluate the metric on a model first (or give record=).")
+        return self._records["last"]
+
+
+@dataclass(frozen=True)
+class Excursion(_RecordMixin, BandPeak):
+    """Peak powertrain excursion max_t |δ_i(t)| at one mount through a road event [m].
+
+    Parameters
+    ----------
+    event : RoadEvent
+        The road event (e.g. ``Pothole(depth=0.05, length=0.5)``).
+    speed : float
+        V [m/s].
+    mount : str
+        The mount's name (δ_i = q_P − q_S along its axis).
+    clearance : float, optional
+        The allowed excursion [m] (the snubber clearance): the bound of
+        ``at_most(excursion)`` when no upper bound is given.
+    n_times : int
+        Points of the time grid over the record (the epigraph's rows).
+    tol : float
+        Relative tolerance of the automatic record.
+    record : Record, optional
+        A fixed record (default: chosen from the model).
+    name : str, optional
+        Default ``"excursion.<mount>"``.
+    """
+
+    event: RoadEvent = None  # type: ignore[assignment]
+    speed: float = 15.0
+    mount: str = ""
+    clearance: float | None = None
+    n_times: int = 200
+    tol: float = 1e-3
+    record: Record | None = None
+    name: str = ""
+    unit: str = "m"
+    spacing: str = "linear"
+    _records: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speed", _check_common("Excursion", self.event, self.speed,
+                                                        self.tol))
+        if not isinstance(self.mount, str) or not self.mount:
+            raise ParameterError(f"Excursion: mount must be a mount name; got {self.mount!r}.")
+        if self.clearance is not None and not (math.isfinite(self.clearance)
+                                               and self.clearance > 0):
+            raise ParameterError(f"Excursion: clearance must be finite and > 0 m; got "
+                                 f"{self.clearance!r}.")
+        if isinstance(self.n_times, bool) or int(self.n_times) != self.n_times \
+                or self.n_times < 8:
+            raise ParameterError(f"Excursion: n_times must be an integer >= 8; got "
+                                 f"{self.n_times!r}.")
+        if self.record is not None and not isinstance(self.record, Record):
+            raise ParameterError(f"Excursion: record must be a Record; got {self.record!r}.")
+        if not self.name:
+            object.__setattr__(self, "name", f"excursion.{self.mount}")
+
+    # the BandPeak interface, in time: the "band" is the record [0, T), the grid in s
+    @property
+    def n_frequencies(self) -> int:  # type: ignore[override]
+        return int(self.n_times)
+
+    @property
+    def band(self) -> tuple[float, float]:  # type: ignore[override]
+        rec = self._last()
+        return (0.0, rec.duration * (1.0 - 1.0 / self.n_times))
+
+    def _index(self, model: PlanarModel) -> int:
+        names = list(model.mounts)
+        if self.mount not in names:
+            raise ParameterError(f"Excursion: mount {self.mount!r} is not a mount of the "
+                                 f"vehicle; mounts are {names}.")
+        return names.index(self.mount)
+
+    def samples(self, ctx: GraphContext, f: Any) -> ca.MX:
+        rec = self.record_for(ctx.model)
+        i = self._index(ctx.model)
+        fk = rec.frequencies
+        o = ctx.response(fk, ca.MX(self.speed), "road")     # the event's speed, fixed
+        dr = o["qP_re"][i, :] - o["qS_re"][i, :]
+        di = o["qP_im"][i, :] - o["qS_im"][i, :]
+        Z = self.event.spectrum(fk, self.speed)
+        zr, zi = ca.DM(Z.real[None, :]), ca.DM(Z.imag[None, :])
+        y = time_samples(f, fk, (zr * dr - zi * di).T, (zr * di + zi * dr).T, rec.duration)
+        return y * y
+
+    def _spectrum(self, model: PlanarModel, p: np.ndarray) -> np.ndarray:
+        key = (id(model), np.asarray(p, dtype=float).tobytes())
+        cache = self._records.setdefault("spectra", {})
+        if key not in cache:
+            rec = self.record_for(model)
+            fk = rec.frequencies
+            o = model.outputs(fk, self.speed, "road", p)
+            i = self._index(model)
+            d = (o["qP_re"][i] - o["qS_re"][i]) + 1j * (o["qP_im"][i] - o["qS_im"][i])
+            if len(cache) > 16:
+                cache.clear()
+            cache[key] = d * self.event.spectrum(fk, self.speed)
+        return cache[key]
+
+    def numeric_samples(self, model: PlanarModel, p: np.ndarray, f: np.ndarray) -> np.ndarray:
+        rec = self.record_for(model)
+        zh = self._spectrum(model, p)
+        y = time_samples(np.asarray(f, dtype=float), rec.frequencies, zh.real, zh.imag,
+                         rec.duration)
+        return y * y
+
+    def time_grid(self, model: PlanarModel) -> np.ndarray:
+        """The epigraph's time grid [s]: ``n_times`` points over the record."""
+        rec = self.record_for(model)
+        return np.arange(self.n_times) * (rec.duration / self.n_times)
+
+    def grid_parameter(self, ctx: GraphContext, key: str) -> ca.MX:
+        return ctx.parameter(key, self.time_grid(ctx.model))
+
+    def symbolic(self, ctx: GraphContext) -> Any:
+        return ca.sqrt(ca.mmax(self.samples(ctx, self.time_grid(ctx.model))))
+
+    def numeric(self, model: PlanarModel, p: np.ndarray, f: np.ndarray | None = None) -> float:
+        t = self.time_grid(model) if f is None else f
+        return float(math.sqrt(max(float(np.max(self.numeric_samples(model, p, t))), 0.0)))
+
+    def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
+        return self.numeric(model, p, refined_grid(self.time_grid(model), factor, False))
+
+    def check(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray | None = None,
+              factor: int = 2, xtol_hz: float = 1e-6) -> PeakCheck:
+        """As :meth:`BandPeak.check`, in time: ``xtol_hz`` is the time tolerance [s] here."""
+        g = self.time_grid(model) if grid is None else grid
+        return super().check(model, p, g, factor, xtol_hz)
+
+    def record_change(self, model: PlanarModel, p: np.ndarray) -> float:
+        """Relative change of the value on the fine grid when record and bandwidth double."""
+        rec = self.record_for(model)
+        twin = Excursion(event=self.event, speed=self.speed, mount=self.mount,
+                         n_times=2 * self.n_times, tol=self.tol, record=rec.doubled())
+        t = refined_grid(self.time_grid(model), 4, False)
+        a = self.numeric(model, p, t)
+        b = twin.numeric(model, p, t)
+        return abs(a - b) / b if b > 0 else 0.0
+
+    def curve(self, model: PlanarModel, p: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray, str, str]:
+        t = refined_grid(self.time_grid(model), 4, False)
+        return (t, 1e3 * np.sqrt(self.numeric_samples(model, p, t)),
+                f"|δ| at {self.mount} [mm] (x: time [s])", "linear")
+
+
+@dataclass(frozen=True)
+class ShockVDV(_RecordMixin, Metric):
+    """ISO 2631-1 VDV of the Wk-weighted seat acceleration through a road event [m/s^1.75].
+
+    VDV = (∫ a_w⁴ dt)^(1/4) by the trapezoid rule on the record's samples at
+    dt = 1/(5 f_max) (a_w⁴ has content up to 4 f_max: the sum of the periodic
+    record is then exact).
+
+    Parameters
+    ----------
+    event : RoadEvent
+    speed : float
+        V [m/s].
+    seat_x : float
+        Seat position forward of the sprung centre of mass [m].
+    tol : float
+        Relative tolerance of the automatic record.
+    record : Record, optional
+        A fixed record (its ``dt`` is replaced by 1/(5 f_max)).
+    """
+
+    event: RoadEvent = None  # type: ignore[assignment]
+    speed: float = 15.0
+    seat_x: float = 0.0
+    tol: float = 1e-3
+    record: Record | None = None
+    name: str = "shock_vdv"
+    unit: str = "m/s^1.75"
+    _records: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    _channels = ("acc_w",)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speed", _check_common("ShockVDV", self.event, self.speed,
+                                                        self.tol))
+        if not (isinstance(self.seat_x, (int, float)) and math.isfinite(self.seat_x)):
+            raise ParameterError(f"ShockVDV: seat_x must be a finite number [m]; got "
+                                 f"{self.seat_x!r}.")
+
+    def _grid(self, model: PlanarModel) -> tuple[Record, np.ndarray, np.ndarray]:
+        rec = self.record_for(model)
+        n = int(math.ceil(5 * rec.f_max * rec.duration))
+        t = np.arange(n) * (rec.duration / n)
+        w = np.full(n, rec.duration / n)
+        w[0] = w[-1] = 0.5 * rec.duration / n
+        return rec, t, w
+
+    def _weights(self, rec: Record) -> np.ndarray:
+        f = rec.frequencies
+        return -(2 * np.pi * f) ** 2 * weighting("Wk", f) * self.event.spectrum(f, self.speed)
+
+    def symbolic(self, ctx: GraphContext) -> Any:
+        rec, t, w = self._grid(ctx.model)
+        f = rec.frequencies
+        o = ctx.response(f, ca.MX(self.speed), "road")      # the event's speed, fixed
+        hr = o["X_re"][0, :] + self.seat_x * o["X_re"][1, :]
+        hi = o["X_im"][0, :] + self.seat_x * o["X_im"][1, :]
+        c = self._weights(rec)
+        cr, ci = ca.DM(c.real[None, :]), ca.DM(c.imag[None, :])
+        a = time_samples(t, f, (cr * hr - ci * hi).T, (cr * hi + ci * hr).T, rec.duration,
+                         from_rest=False)
+        return ca.dot(ca.DM(w), a**4) ** 0.25
+
+    def numeric(self, model: PlanarModel, p: np.ndarray) -> float:
+        rec, t, w = self._grid(model)
+        f = rec.frequencies
+        o = model.outputs(f, self.speed, "road", p)
+        h = (o["X_re"][0] + self.seat_x * o["X_re"][1]) + 1j * (o["X_im"][0]
+                                                               + self.seat_x * o["X_im"][1])
+        zh = self._weights(rec) * h
+        a = time_samples(t, f, zh.real, zh.imag, rec.duration, from_rest=False)
+        return iso2631.vdv(a, float(t[1] - t[0]))
