@@ -47,6 +47,10 @@ class ParameterMetric(Metric):
 class StaticSag(ParameterMetric):
     """Static sag of the powertrain on its mounts under its weight [m] (module docstring).
 
+    It uses E at ω → 0, which is E0 for both modulus laws and at every mount
+    temperature (the WLF shift moves E(ω) along the frequency axis only), so
+    the sag does not change with ``mounts.*.temperature``.
+
     Parameters
     ----------
     point : (float, float)

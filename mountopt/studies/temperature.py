@@ -13,6 +13,9 @@ evaluation, not a rebuild. The columns:
 - ``mode_1_hz`` … ``mode_3_hz``: the rigid-body modes of the powertrain on its
   mounts, frame held, with the storage modulus at each mode's own frequency
   (:func:`~mountopt.modes.mount_system.mount_system_modes`);
+- ``worst_order_N``: the worst motor-order crossing, the largest mount force on
+  the frame along the motor's orders in 1–5 kHz over the run-up at full load
+  (:class:`~mountopt.metrics.orders.OrderForce`; only for a vehicle with a motor);
 - ``internal_hz``: the first internal (standing-wave) resonance of a mount, the
   lowest over the mounts, clamped at both ends: f = sqrt(Re E(2πf, T)/ρ)/(2h),
   solved by fixed-point iteration (Re E grows slower than f², so it converges).
@@ -87,6 +90,10 @@ def temperature_table(vehicle: Vehicle | None = None,
     peak = PeakForce(band=(1000.0, 5000.0), n_frequencies=2000, excitation="powertrain_fy")
     ride = RideComfort(road="C", speeds=20.0)
     sag = StaticSag()
+    orders = None
+    if vehicle.motor is not None:
+        from mountopt.metrics.orders import OrderForce
+        orders = OrderForce()
     rows = []
     for Tc in temperatures_c:
         T = float(Tc) + _K0
@@ -99,6 +106,8 @@ def temperature_table(vehicle: Vehicle | None = None,
                "a_w_road_C_20ms": ride.numeric(model, p),
                "static_sag_mm": 1e3 * sag.numeric(model, p)}
         row.update({f"mode_{j + 1}_hz": float(f) for j, f in enumerate(freqs)})
+        if orders is not None:
+            row["worst_order_N"] = orders.numeric(model, p)
         row["internal_hz"] = first_internal_resonance(_at(vehicle, T))
         rows.append(row)
     return pd.DataFrame(rows)
@@ -123,15 +132,19 @@ def force_by_temperature(model: PlanarModel, temperatures_c: Any = TEMPERATURES_
 def format_temperature_table(table: Any) -> str:
     """The printed form of :func:`temperature_table` (the ``reproduce`` summary)."""
     head = (f"{'T [°C]':>7}{'a_T':>9}{'peak|F_T|/F':>13}{'a_w C@20':>10}{'sag [mm]':>10}"
-            f"{'powertrain modes [Hz]':>24}{'internal [Hz]':>15}")
+            f"{'powertrain modes [Hz]':>24}{'internal [Hz]':>15}"
+            + (f"{'order [N]':>11}" if "worst_order_N" in table else ""))
     lines = ["Mounts at temperature (WLF shift of each mount's material; a_T of the first): "
              "peak |F_T| per N of powertrain force in 1-5 kHz,",
              "a_w [m/s^2] on an ISO 8608 class C road at 20 m/s, static sag (E0: no change), "
-             "powertrain modes on the mounts, first mount-internal resonance",
+             "powertrain modes on the mounts, first mount-internal resonance,",
+             "worst motor-order crossing (largest mount force along the orders in 1-5 kHz, "
+             "full load)",
              "-" * 88, head]
     for _, r in table.iterrows():
         modes = ", ".join(f"{r[c]:.1f}" for c in table.columns if c.startswith("mode_"))
         lines.append(f"{r['temperature_c']:>7g}{r['shift_factor']:>9.3g}"
                      f"{r['peak_force_per_N']:>13.4g}{r['a_w_road_C_20ms']:>10.3f}"
-                     f"{r['static_sag_mm']:>10.3f}{modes:>24}{r['internal_hz']:>15.0f}")
+                     f"{r['static_sag_mm']:>10.3f}{modes:>24}{r['internal_hz']:>15.0f}"
+                     + (f"{r['worst_order_N']:>11.4g}" if "worst_order_N" in table else ""))
     return "\n".join(lines)
