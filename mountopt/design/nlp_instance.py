@@ -25,7 +25,7 @@ import numpy as np
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.limits import limit_keys, limit_map, limit_value, parameter_index
-from mountopt.design.nlp import NLP, build_nlp, constraint_scope
+from mountopt.design.nlp import NLP, build_nlp, constraint_scope, objective_scope
 from mountopt.design.problem import DesignProblem
 from mountopt.errors import DesignError
 from mountopt.metrics.base import BandPeak, Metric
@@ -279,12 +279,27 @@ def _assemble(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
                                   else 1.0),
                        lbg=lbg, ubg=ubg, x0=np.zeros(len(nlp.x_names)),
                        metrics=tuple(metrics),
-                       speeds={} if speed is None else
-                       {k: np.full(np.size(v), speed) for k, v in nlp.param_values.items()
-                        if k.startswith(SPEED + ".")})
+                       speeds=_speed_values(problem, nlp, metrics, cons, speed))
     inst.x0[:nz] = z0
     inst.x0 = start_point(problem, inst, inst.x0, margin=1.001)
     return inst
+
+
+def _speed_values(problem: DesignProblem, nlp: NLP, metrics: list[Metric], cons: list[Any],
+                  speed: float | None) -> dict[str, np.ndarray]:
+    """The values of the ``"speed.<scope>"`` NLP parameters at the run-time speed.
+
+    Only the scopes whose metric took the speed (:meth:`Metric.at_speed` returned a
+    new metric) are set; a metric that keeps its own speed keeps its parameter.
+    """
+    if speed is None:
+        return {}
+    scopes = [objective_scope(k, m) for k, (_, m) in enumerate(problem.terms)
+              if metrics[k] is not m]
+    scopes += [constraint_scope(ci, c) for ci, c in enumerate(problem.constraints)
+               if isinstance(c, Constraint) and cons[ci].metric is not c.metric]
+    return {f"{SPEED}.{sc}": np.full(np.size(nlp.param_values[f"{SPEED}.{sc}"]), speed)
+            for sc in scopes if f"{SPEED}.{sc}" in nlp.param_values}
 
 
 def start_point(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,

@@ -209,7 +209,12 @@ class Metric:
 
     def at_speed(self, speed: float) -> Metric:
         """This metric with every forward speed set to ``speed`` [m/s] (the same
-        number of speeds, so the same graph). Metrics without a speed: itself."""
+        number of speeds, so the same graph). Metrics without a speed: itself.
+
+        A metric that registers its speed with :meth:`GraphContext.speed` implements
+        it, so that ``solve(..., fixed={"speed": V})`` moves the graph (the NLP
+        parameter ``"speed.<scope>"``) and the numbers together; one that keeps its
+        own speed (returns itself) keeps its parameter too."""
         return self
 
     def label(self) -> str:
