@@ -21,6 +21,7 @@ from mountopt.metrics.base import (
     local_maxima,
 )
 from mountopt.metrics.force import PeakForce
+from mountopt.metrics.orders import OrderForce
 from mountopt.metrics.parameters import (
     MountMass,
     ParameterCombination,
@@ -35,4 +36,4 @@ from mountopt.metrics.transient import Excursion, ShockVDV
 __all__ = ["Metric", "BandPeak", "GraphContext", "NumericParameters", "PeakCheck",
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
            "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",
-           "Excursion", "ShockVDV", "comfort", "road"]
+           "Excursion", "ShockVDV", "comfort", "road", "OrderForce"]

@@ -249,6 +249,8 @@ class OrderForce(BandPeak):
         f, V, u, ri, ii = order_columns(self.motor_of(model), ks, n, self.load)
         out = dict(zip(model.frf_1.name_out(), points_function(model, f.shape[1])(p, f, V, u)))
         pr = combine(out, ri, ii)
+        if not isinstance(p, ca.MX):
+            pr = {k: (ca.DM(a), ca.DM(b)) for k, (a, b) in pr.items()}
         names = list(model.mounts)
         if self.quantity == "net":
             re, im = pr["FT"]

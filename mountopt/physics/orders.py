@@ -18,7 +18,6 @@ alike (the optimiser's speed grid is an NLP parameter);
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -61,16 +60,22 @@ def order_columns(motor: Motor, orders: Sequence[float], rpm: Any, load: float
 
     Returns
     -------
-    f, V, u : casadi DM or MX
+    f, V, u : numpy arrays, or casadi MX for a symbolic ``rpm``
         1×P, 1×P and 4×P (P >= number of points).
     re, im : lists of int
         Column of the real and of the imaginary part of each point (-1: none).
     """
     n_pts = len(orders)
-    if isinstance(rpm, ca.MX):
-        n_row = ca.reshape(rpm, 1, n_pts)
+    sym = isinstance(rpm, ca.MX)
+    n_row = ca.reshape(rpm, 1, n_pts) if sym else np.asarray(rpm, dtype=float).reshape(1, n_pts)
+    if sym:
+        def vcat(xs: list) -> Any:
+            return ca.vertcat(*xs)
+
+        def hcat(xs: list) -> Any:
+            return ca.horzcat(*xs)
     else:
-        n_row = ca.DM(np.asarray(rpm, dtype=float).reshape(1, n_pts))
+        vcat, hcat = np.vstack, np.hstack
     f_cols, V_cols, u_cols = [], [], []
     re_idx, im_idx = [-1] * n_pts, [-1] * n_pts
     col = 0
@@ -85,36 +90,42 @@ def order_columns(motor: Motor, orders: Sequence[float], rpm: Any, load: float
         parts = [wre] + ([wim] if any(t.needs_imaginary for t in motor.terms(k)) else [])
         for part_no, w in enumerate(parts):
             zero = 0 * n
-            u = ca.vertcat(zero, *[zero + c for c in w])
+            u_cols.append(vcat([zero, *[zero + c for c in w]]))
             f_cols.append(k * n / 60.0)
             V_cols.append(motor.road_speed(n))
-            u_cols.append(u)
             target = re_idx if part_no == 0 else im_idx
             target[j:e] = range(col, col + (e - j))
             col += e - j
         j = e
-    return (ca.horzcat(*f_cols), ca.horzcat(*V_cols), ca.horzcat(*u_cols), re_idx, im_idx)
+    return hcat(f_cols), hcat(V_cols), hcat(u_cols), re_idx, im_idx
 
 
 def combine(out: dict[str, Any], re_idx: list[int], im_idx: list[int]) -> dict[str, tuple]:
     """(re, im) of X, FT and FS per point from the outputs of :func:`points_function`.
 
     Y = Y(a_re) + i·Y(a_im): re = Y_re(a_re) − Y_im(a_im), im = Y_im(a_re) + Y_re(a_im).
+    Numeric outputs give numpy arrays, symbolic ones MX.
     """
     res = {}
     has_im = [i for i, c in enumerate(im_idx) if c >= 0]
+    cols = [im_idx[i] for i in has_im]
+    sym = isinstance(out["X_re"], ca.MX)
+    S = None
+    if sym and has_im:           # sparse selection: imaginary column i adds to point has_im[i]
+        S = ca.DM.triplet(list(range(len(has_im))), has_im, ca.DM.ones(len(has_im)),
+                          len(has_im), len(re_idx))
     for name in _OUTPUTS:
         yr, yi = out[name + "_re"], out[name + "_im"]
+        if not sym:
+            yr, yi = np.asarray(yr), np.asarray(yi)
         re, im = yr[:, re_idx], yi[:, re_idx]
-        if has_im:
-            rows = yr.shape[0]
-            cols = [im_idx[i] for i in has_im]
-            sel = np.zeros((len(re_idx), len(has_im)))
-            sel[has_im, range(len(has_im))] = 1.0
-            if rows:
-                S = ca.DM(sel.T)
+        if has_im and yr.shape[0]:
+            if sym:
                 re = re - ca.mtimes(yi[:, cols], S)
                 im = im + ca.mtimes(yr[:, cols], S)
+            else:
+                re[:, has_im] -= yi[:, cols]
+                im[:, has_im] += yr[:, cols]
         res[name] = (re, im)
     return res
 
@@ -189,7 +200,7 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
         torque=np.asarray(motor.torque(n, lam)),
         responses={d: X[i] for i, d in enumerate(dofs)},
         mount_forces={m: FS[i] for i, m in enumerate(names)},
-        net_force=np.moveaxis(FT, 0, -1), net_moment=np.tensordot(arms, FS, axes=1),
+        net_force=np.moveaxis(FT, 0, -1), net_moment=sum(a * z for a, z in zip(arms, FS)),
         resonances=internal_resonances(model, p))
 
 
@@ -215,11 +226,13 @@ def internal_resonances(model: Any, p: np.ndarray, f_max: float = 2e4,
 
     Solutions of Re(κ(ω))·h = jπ, κ = ω·sqrt(ρ/E(ω)) (the rod of MODEL.md
     section 4 with both ends held; a chain of N = 80 lies within a fraction of
-    a percent of it for the lowest modes). Massless ``spring`` mounts have none.
+    a percent of it for the lowest modes), located on a log grid of 2000
+    frequencies and interpolated linearly (relative error below 1e-5). Massless
+    ``spring`` mounts have none.
     """
-    from scipy.optimize import brentq
-
     P = NumericParameters(model.parameter_names, p)
+    f = np.geomspace(1.0, f_max, 2000)
+    w = 2 * np.pi * f
     out: dict[str, tuple[float, ...]] = {}
     for name, (rep, N) in model.mounts.items():
         if rep == "spring" or (rep == "chain" and N == 0):
@@ -227,16 +240,15 @@ def internal_resonances(model: Any, p: np.ndarray, f_max: float = 2e4,
             continue
         pre = f"mounts.{name}."
         h, rho = float(P[pre + "h"]), float(P[pre + "material.rho"])
-
-        def phase(f: float, j: int, name: str = name, h: float = h, rho: float = rho) -> float:
-            w = 2 * math.pi * f
-            re, im = mount_modulus(P, name, w)          # the mount's law at its temperature
-            return (w * h * np.sqrt(rho / complex(float(re), float(im)))).real - j * math.pi
-
+        re, im = mount_modulus(P, name, w)          # the mount's law at its temperature
+        phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real / np.pi
         found = []
         for j in range(1, n_modes + 1):
-            if phase(f_max, j) < 0:
+            k = np.flatnonzero((phase[:-1] < j) & (phase[1:] >= j))
+            if k.size == 0:
                 break
-            found.append(float(brentq(phase, 1e-3, f_max, args=(j,), xtol=1e-6)))
+            i = int(k[0])
+            t = (j - phase[i]) / (phase[i + 1] - phase[i])
+            found.append(float(f[i] * (f[i + 1] / f[i]) ** t))
         out[name] = tuple(found)
     return out
