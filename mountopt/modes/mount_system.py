@@ -22,7 +22,6 @@ which gives the frequencies: the table and the constraint read one function.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,6 +29,7 @@ import numpy as np
 import scipy.linalg
 
 from mountopt.errors import ParameterError
+from mountopt.modes.result import ModeTable
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import mode_frequencies, powertrain_mass, powertrain_stiffness
 from mountopt.physics.topology import POWERTRAIN_DOFS
@@ -67,7 +67,7 @@ class MountSystemMode:
 
 
 @dataclass(frozen=True)
-class MountSystemModes:
+class MountSystemModes(ModeTable):
     """The three held-frame powertrain modes, by increasing frequency.
 
     Attributes
@@ -79,24 +79,6 @@ class MountSystemModes:
 
     modes: tuple[MountSystemMode, ...]
     modulus: str
-
-    def __len__(self) -> int:
-        return len(self.modes)
-
-    def __iter__(self) -> Iterator[MountSystemMode]:
-        return iter(self.modes)
-
-    def __getitem__(self, i: int) -> MountSystemMode:
-        return self.modes[i]
-
-    @property
-    def frequencies(self) -> np.ndarray:
-        """Natural frequencies [Hz], ascending."""
-        return np.array([m.frequency for m in self.modes])
-
-    @property
-    def labels(self) -> list[str]:
-        return [m.label for m in self.modes]
 
     def table(self) -> str:
         """Plain-text table: frequency, label and kinetic-energy shares."""

@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from mountopt.modes.mount_system import MountSystemModes
     from mountopt.modes.system import ModalSystem
 
-__all__ = ["RIGID_LABELS", "Mode", "ModalResult"]
+__all__ = ["RIGID_LABELS", "Mode", "ModeTable", "ModalResult"]
 
 RIGID_LABELS = {"y": "sprung bounce", "theta": "sprung pitch", "y_f": "front hop",
                 "x_r": "swing-arm axial (x_r)", "y_r": "rear hop", "x_p": "powertrain x",
@@ -85,8 +85,33 @@ class Mode:
         return items[1] if len(items) > 1 else ("", 0.0)
 
 
+class ModeTable:
+    """A table of modes (its ``modes``, each with ``frequency`` and ``label``) as a sequence."""
+
+    modes: tuple[Any, ...]
+
+    def __len__(self) -> int:
+        return len(self.modes)
+
+    def __iter__(self) -> Iterator[Any]:
+        return iter(self.modes)
+
+    def __getitem__(self, i: int) -> Any:
+        return self.modes[i]
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """Natural frequencies [Hz]."""
+        return np.array([m.frequency for m in self.modes])
+
+    @property
+    def labels(self) -> list[str]:
+        """Mode labels."""
+        return [m.label for m in self.modes]
+
+
 @dataclass(frozen=True)
-class ModalResult:
+class ModalResult(ModeTable):
     """The modes of :func:`mountopt.modes.solver.modes`, by increasing natural frequency.
 
     Attributes
@@ -111,29 +136,10 @@ class ModalResult:
     f_max: float | None = None
     mount_system_modes: MountSystemModes | None = None
 
-    def __len__(self) -> int:
-        return len(self.modes)
-
-    def __iter__(self) -> Iterator[Mode]:
-        return iter(self.modes)
-
-    def __getitem__(self, i: int) -> Mode:
-        return self.modes[i]
-
-    @property
-    def frequencies(self) -> np.ndarray:
-        """Natural frequencies |λ|/2π [Hz]."""
-        return np.array([m.frequency for m in self.modes])
-
     @property
     def damping_ratios(self) -> np.ndarray:
         """Damping ratios ζ [-]."""
         return np.array([m.damping_ratio for m in self.modes])
-
-    @property
-    def labels(self) -> list[str]:
-        """Mode labels."""
-        return [m.label for m in self.modes]
 
     def to_frame(self) -> Any:
         """One row per mode: natural and damped frequency [Hz], damping ratio, label and
