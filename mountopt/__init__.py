@@ -12,6 +12,7 @@ The house, lowest layer first (each imports only layers above it in this list):
 - :mod:`mountopt.analysis`: sensitivities, convergence in N, peaks;
 - :mod:`mountopt.io`: vehicle and problem files, result archives, tables;
 - :mod:`mountopt.studies`: sweeps, Pareto fronts, multi-start, :func:`reproduce`;
+- :mod:`mountopt.explore`: the design explorer, :func:`explore` (notebook and browser);
 - :mod:`mountopt.cli`: the ``mountopt`` command.
 
 The names a user needs are attributes of this package (``mo.PlanarModel``,
@@ -65,6 +66,7 @@ _NAMES = {
                     "load_table"),
     "mountopt.studies": ("sweep", "Evaluate", "pareto_front", "multistart", "reproduce",
                          "load_sweep", "load_front", "load_problem"),
+    "mountopt.explore": ("explore", "ExplorerState"),
 }
 _WHERE = {name: mod for mod, names in _NAMES.items() for name in names}
 

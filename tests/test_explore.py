@@ -74,6 +74,17 @@ def test_the_numbers_shown_are_those_of_a_model_of_the_explored_vehicle(state):
         assert snap.sag == pytest.approx(StaticSag().numeric(chain, chain.p0), rel=1e-12)
         np.testing.assert_allclose(snap.modes, mode_frequencies(chain, chain.p0, "storage"),
                                    rtol=1e-10)
+        # every constraint row as the constraint itself reports it
+        base = [c.baseline(chain, state.problem.p0) for c in state.problem.constraints]
+        expected = [e for c, b in zip(state.problem.constraints, base)
+                    for e in c.report(chain, chain.p0, b)]
+        assert [e.name for e in snap.constraints] == [e.name for e in expected]
+        for got, want in zip(snap.constraints, expected):
+            assert got.unit == want.unit
+            for side in ("lower", "upper"):
+                g, w = getattr(got, side), getattr(want, side)
+                assert (g is None and w is None) or g == pytest.approx(w, rel=1e-12)
+            assert got.value == pytest.approx(want.value, rel=1e-10)
     finally:
         state.set("E0", 5.5e6)
         state.set("speed", 20.0)
@@ -207,3 +218,26 @@ def test_optimise_at_a_temperature_is_solve_with_it_fixed(preset):
     assert result.success and reference.success
     for k in start:
         assert result.x[k] == pytest.approx(reference.x[k], rel=1e-9)
+
+
+def test_the_campbell_view_is_the_order_response_of_the_explored_vehicle(state):
+    if getattr(state.problem.vehicle, "motor", None) is None or \
+            not hasattr(PlanarModel, "order_response"):
+        pytest.skip("this vehicle has no motor orders")
+    from mountopt.explore.app import format_value, numbers_html
+    state.set("h_vertical", 0.03)
+    try:
+        snap = state.snapshot()
+        cv = snap.campbell
+        fresh = PlanarModel(state.vehicle(), mount_model="chain", n_elements=80)
+        res = fresh.order_response(rpm=cv["rpm"])
+        np.testing.assert_allclose(cv["level"], res.level("mount"), rtol=1e-9)
+        np.testing.assert_allclose(cv["frequency"], res.frequency, rtol=1e-12)
+        lo, hi = cv["band"]
+        inside = (res.frequency >= lo) & (res.frequency <= hi)
+        assert cv["band_peak"] == pytest.approx(float(np.max(res.level("mount")[inside])),
+                                                rel=1e-9)
+        assert f"data-name='order_force'>{format_value(cv['band_peak'])}</span>" in \
+            numbers_html(snap)
+    finally:
+        state.set("h_vertical", 0.04)

@@ -208,6 +208,12 @@ def numbers_html(snap: Snapshot) -> str:
     rows = [_row("objective", f"objective {snap.objective_name}", snap.objective, "")]
     for m, v in snap.peak_force.items():
         rows.append(_row(f"peak_force.{m}", f"peak |F_T|, {m}", v, snap.force_unit))
+    cv = snap.campbell
+    if cv is not None:
+        lo, hi = cv["band"]
+        rows.append(_row("order_force", f"worst order mount force, {lo / 1e3:g}-{hi / 1e3:g} kHz",
+                         cv["band_peak"], "N", f"order {cv['band_peak_order']:g} at "
+                         f"{cv['band_peak_rpm']:.0f} rpm"))
     rows.append(_row("comfort", f"ride comfort a_w at {snap.speed:g} m/s", snap.comfort,
                      "m/s²", f"ISO 2631-1: {snap.comfort_label}"))
     over = snap.sag_limit is not None and snap.sag > snap.sag_limit

@@ -167,6 +167,17 @@ class Snapshot:
                 if c.violation > 1e-9 * max(1.0, abs(c.value))]
 
 
+def mode_window_report(c: Any, modes: np.ndarray) -> list[ReportEntry]:
+    """The report of a mode-window constraint ``c`` (f_min, f_max, name) from its modes
+    [Hz, ascending], as ``c.report`` gives it (tests/test_explore.py checks that)."""
+    out = []
+    if c.f_min is not None:
+        out.append(ReportEntry(f"{c.name}.lowest", float(modes[0]), c.f_min, None, "Hz"))
+    if c.f_max is not None:
+        out.append(ReportEntry(f"{c.name}.highest", float(modes[-1]), None, c.f_max, "Hz"))
+    return out
+
+
 def _default_problem(vehicle: Vehicle | None) -> DesignProblem:
     from mountopt.problems import hf_force
     return hf_force.make_problem(vehicle)
@@ -373,11 +384,14 @@ class ExplorerState:
             return memo[m]
 
         a_w = value(self.comfort_metric())
+        modes = mode_frequencies(model, p, "storage")
         reports = []
         for c, b in zip(self.problem.constraints, self.baselines()):
             if isinstance(c, Constraint):
                 reports.append(ReportEntry(c.label, value(c.metric), *c.bounds(b),
                                            c.metric.unit))
+            elif getattr(c, "modulus", None) == "storage" and hasattr(c, "f_min"):
+                reports += mode_window_report(c, modes)     # the modes of the view, once
             else:
                 reports += c.report(model, p, b)
         return Snapshot(
@@ -386,8 +400,8 @@ class ExplorerState:
             objective=objective, objective_name=obj.label(),
             comfort=a_w, comfort_label=comfort_label(a_w),
             sag=StaticSag().numeric(model, p), sag_limit=self.sag_limit(),
-            modes=mode_frequencies(model, p, "storage"), mode_window=self.mode_window(),
-            constraints=reports, campbell=campbell_view(model, p, self.speed))
+            modes=modes, mode_window=self.mode_window(),
+            constraints=reports, campbell=campbell_view(model, p, self.speed, pf.band))
 
     # ------------------------------------------------------------------ actions
     def optimise(self, progress: Callable[[int, float], None] | None = None,

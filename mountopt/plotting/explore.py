@@ -27,6 +27,11 @@ _COLORS = {"spring": "#1f77b4", "chain": "#d62728", "rod": "#2ca02c", "problem":
 _OK, _BAD = "#2a7f2a", "#c0392b"
 
 
+def _db(level: Any) -> np.ndarray:
+    """20·log10 of a level re 1 (floored at 1e-12)."""
+    return 20.0 * np.log10(np.maximum(np.asarray(level, dtype=float), 1e-12))
+
+
 class ExplorerFigure:
     """One figure of the explorer's views, redrawn by blitting.
 
@@ -63,6 +68,7 @@ class ExplorerFigure:
         self.mode_lines = [self.ax_modes.axvline(0.0, color="k", lw=2, animated=True)
                            for _ in range(3)]
         self.campbell_artists: list[Any] = []
+        self._colorbar: Any = None
         self._key: Any = None
         self._background: Any = None
         self.full_draws = 0
@@ -126,6 +132,8 @@ class ExplorerFigure:
         a.add_line(self.comfort_marker)
 
     def _layout_campbell(self, snap: Any) -> None:
+        """Order lines (colour: the largest mount force in dB re 1 N), the band, the
+        mounts' internal resonances and the explorer's speed."""
         a = self.ax_campbell
         a.clear()
         self.campbell_artists = []
@@ -136,22 +144,39 @@ class ExplorerFigure:
             a.text(0.5, 0.5, "Campbell diagram:\nthe vehicle has no motor orders",
                    ha="center", va="center", transform=a.transAxes, color="0.4")
             return
-        V = np.asarray(cv["speed"])
-        for k, fk in cv["orders"].items():
-            a.plot(V, fk, color="0.5", lw=0.8)
-            a.annotate(f"{k:g}", (V[-1], fk[-1]), fontsize=7, color="0.3")
-        a.set_xlim(float(V[0]), float(V[-1]))
-        a.set_ylim(*cv["ylim"])
-        a.set_xlabel("speed [m/s]")
-        a.set_ylabel("f [Hz]")
-        a.set_title("Campbell diagram", fontsize=10)
-        self.campbell_artists = [a.axvline(snap.speed, color="k", lw=1.5, animated=True)]
-        self.campbell_artists += [a.axhline(f, color=_COLORS["chain"], lw=1.0, ls=":",
-                                            animated=True) for f in np.asarray(snap.modes)]
+        f, V = np.asarray(cv["frequency"]), np.asarray(cv["road_speed"])
+        db = _db(cv["level"])
+        lo, hi = cv["band"]
+        a.axvspan(lo, hi, color="0.93", zorder=0)
+        top = hi * 1.25
+        for k, fk in zip(cv["orders"], f):
+            a.plot(fk, V, color="0.75", lw=0.6, zorder=1)
+            j = int(np.searchsorted(fk, top)) - 1
+            if 0 <= j < fk.size and fk[0] < top:
+                a.annotate(f"{k:g}", (fk[j], V[j]), fontsize=7, color="0.3",
+                           xytext=(2, -8), textcoords="offset points")
+        vmax = float(np.ceil(np.max(db) / 10.0) * 10.0 + 10.0)
+        sc = a.scatter(np.ravel(f), np.tile(V, f.shape[0]), c=np.ravel(db), s=14,
+                       cmap="viridis", vmin=vmax - 80.0, vmax=vmax, zorder=2, animated=True)
+        if self._colorbar is None:
+            self._colorbar = self.fig.colorbar(sc, ax=a, pad=0.01, fraction=0.05)
+            self._colorbar.set_label("max |F_S| [dB re 1 N]", fontsize=8)
+        else:
+            self._colorbar.update_normal(sc)
+        a.set_xlim(0.0, top)
+        a.set_ylim(0.0, float(V[-1]) * 1.02)
+        a.set_xlabel("f [Hz]")
+        a.set_ylabel("road speed [m/s]")
+        a.set_title("Campbell diagram: motor orders (mount resonances dashed)", fontsize=10)
+        self.campbell_artists = [sc, a.axhline(snap.speed, color="k", lw=1.2, animated=True)]
+        self.campbell_artists += [a.axvline(x, color=_BAD, lw=0.9, ls="--", animated=True)
+                                  for x in cv["resonances"]]
 
     @staticmethod
     def _range_key(snap: Any) -> Any:
-        return (snap.mount_model, snap.campbell is None, snap.sag_limit, tuple(snap.mode_window))
+        cv = snap.campbell
+        return (snap.mount_model, None if cv is None else len(cv["resonances"]),
+                snap.sag_limit, tuple(snap.mode_window))
 
     def _needs_layout(self, snap: Any) -> bool:
         if self._background is None or self._key != self._range_key(snap):
@@ -182,9 +207,11 @@ class ExplorerFigure:
             line.set_xdata([fm, fm])
             line.set_color(_OK if inside else _BAD)
         if self.campbell_artists:
-            self.campbell_artists[0].set_xdata([snap.speed, snap.speed])
-            for line, fm in zip(self.campbell_artists[1:], np.asarray(snap.modes)):
-                line.set_ydata([fm, fm])
+            cv = snap.campbell
+            self.campbell_artists[0].set_array(np.ravel(_db(cv["level"])))
+            self.campbell_artists[1].set_ydata([snap.speed, snap.speed])
+            for line, x in zip(self.campbell_artists[2:], cv["resonances"]):
+                line.set_xdata([x, x])
 
     def _animated(self) -> list[tuple[Any, Any]]:
         out = [(self.ax_force, line) for line in self.lines.values()]
