@@ -53,7 +53,7 @@ _NAMES = {
     "mountopt.vehicle.motor": ("Motor", "MotorOrder", "paper_motor"),
     "mountopt.physics.order_response": ("OrderResponse",),
     "mountopt.metrics.orders": ("OrderForce",),
-    "mountopt.modes": ("modes", "ModalResult"),
+    "mountopt.modes": ("modes", "ModalResult", "mount_system_modes"),
     "mountopt.metrics": ("Metric", "BandPeak", "PeakForce", "RideComfort", "StaticSag",
                          "MountMass", "ParameterCombination", "ParameterExpression",
                          "ResponseMagnitude", "Excursion", "ShockVDV"),
