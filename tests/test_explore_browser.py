@@ -73,10 +73,14 @@ def test_moving_a_slider_shows_the_models_number(served, tmp_path):
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
         try:
-            page = browser.new_page(viewport={"width": 1300, "height": 1000})
+            page = browser.new_page(viewport={"width": 1300, "height": 1400})
             page.goto(url)
             sag = page.locator(".mo-value[data-name='static_sag']")
-            sag.wait_for(timeout=180_000)
+            try:
+                sag.wait_for(timeout=180_000)
+            except Exception:                       # say what the page shows instead
+                pytest.fail("the explorer did not appear; the page says:\n"
+                            + page.inner_text("body")[-3000:])
             before = _number(page, "static_sag")
             slider = page.locator(".widget-slider", has_text="D_vertical")
             handle = slider.locator(".noUi-handle")
