@@ -18,7 +18,11 @@ the mass matrix M = diag(m_p, m_p, I_p).
 
 - Static sag: K d = (0, −m_p g, 0); the sag at a powertrain point (a, b) is
   −(d_y + a d_γ) [m], positive downward (the centre of mass by default).
-- Rigid-body modes of the powertrain on its mounts: K φ = ω² M φ.
+- Rigid-body modes of the powertrain on its mounts: K φ = ω² M φ, the
+  "mount-system modes" (frame held) that
+  :class:`~mountopt.design.constraints.MountSystemModeBounds` bounds and
+  :func:`mountopt.modes.mount_system.mount_system_modes` tabulates; not modes
+  of the whole vehicle.
 
 Mode bounds as smooth constraints
 ---------------------------------
@@ -203,7 +207,7 @@ def mode_invariants(P: Any, mounts: Sequence[str], f_bound: float, side: str,
 
 def mode_frequencies(model_or_names: Any, p: Any, modulus: str = "static",
                      iterations: int = 60, rtol: float = 1e-12) -> np.ndarray:
-    """Rigid-body mode frequencies [Hz] of the powertrain on its mounts, ascending.
+    """Mount-system mode frequencies [Hz] (powertrain on its mounts, frame held), ascending.
 
     Parameters
     ----------
