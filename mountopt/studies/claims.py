@@ -26,7 +26,8 @@ import numpy as np
 from mountopt.analysis.peaks import peaks
 
 __all__ = ["VERDICTS", "HALF_OCTAVE", "MIN_PROMINENCE_DB", "ClaimInputs", "ClaimResult",
-           "Claim", "CLAIMS", "evaluate_claims", "claims_table", "write_claims_csv",
+           "Claim", "CLAIMS", "claim_inputs", "model_dofs", "evaluate_claims", "claims_table",
+           "write_claims_csv",
            "near", "upper_edge", "peak_in_band", "band_prominence_db", "peak_order",
            "next_peak_above", "band_above"]
 
@@ -363,6 +364,44 @@ CLAIMS: tuple[Claim, ...] = (
           untestable("unsprung_like_literature", "no literature data in the paper")),
 )
 """Every claim of MODEL.md section 8 and the paper text it summarises, in figure order."""
+
+
+def claim_inputs(vehicle, n_elements: int = 80, n_freq: int = 1200) -> ClaimInputs:
+    """The responses of ``vehicle`` that the claims read, on the grids of ``reproduce``.
+
+    Chain mounts with ``n_elements`` masses (spring and rod beside them for the force
+    claims); road input at 10, 20, 30 m/s; PSD on ISO 8608 classes B and C at 10 m/s.
+    """
+    from mountopt.metrics.comfort import response_psd
+    from mountopt.metrics.road import psd as road_psd
+    from mountopt.physics.model import PlanarModel
+
+    models = {k: PlanarModel(vehicle, k, n_elements) for k in ("chain", "spring", "rod")}
+    f_low = np.logspace(-1, 2, n_freq)
+    frs = {V: models["chain"].frequency_response(f_low, V, "road") for V in SPEEDS}
+    f_psd = np.logspace(np.log10(0.3), 2, 1500)
+    fr10 = models["chain"].frequency_response(f_psd, 10.0, "road")
+    f_force = np.logspace(-1, np.log10(5000.0), 5 * n_freq)
+    f_hf = np.linspace(1000.0, 5000.0, 600)
+    return ClaimInputs(
+        f_low=f_low,
+        transmissibility={(d, V): np.abs(frs[V][d]) for d in ("y", "y_f", "y_r") for V in SPEEDS},
+        bounce_acceleration=np.abs(frs[30.0].acceleration("y")), f_psd=f_psd,
+        psd={(d, r): response_psd(fr10[d], road_psd(f_psd, 10.0, r))
+             for d in ("y_r", "y", "theta") for r in ("good", "average")},
+        f_force=f_force,
+        force={k: m.frequency_response(f_force, 30.0, "road").transmitted_force_norm
+               for k, m in models.items()},
+        f_hf=f_hf,
+        hf_force={k: m.frequency_response(f_hf, 30.0, "powertrain_fy").transmitted_force_norm
+                  for k, m in models.items()},
+        n_elements=n_elements,
+        n_dof=model_dofs(models["chain"]))
+
+
+def model_dofs(model) -> int:
+    """Degrees of freedom of a PlanarModel: the 8 rigid ones and the chains' interior masses."""
+    return 8 + sum(n for kind, n in model.mounts.values() if kind == "chain")
 
 
 def evaluate_claims(inputs: ClaimInputs, claims: Sequence[Claim] = CLAIMS

@@ -192,7 +192,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     res.curves.update({"f_low": f_low, "f_all": f_all, "transmitted_force": mags})
 
     _ride_comfort(chain, out, res, plt, x_seat=x_seat)
-    res.claims = _claims(chain, frs, acc, res, out, n_elements, jit)
+    res.claims = _claims(models, frs, acc, res, out, n_elements)
     res.files.append(out / "claims.csv")
     if with_modes:
         from mountopt.modes.solver import modes
@@ -285,16 +285,15 @@ def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
     res.files.append(out / "comfort_table.csv")
 
 
-def _claims(chain: PlanarModel, frs: dict, acc: np.ndarray, res: ReproduceResult, out: Path,
-            n_elements: int, jit: bool) -> list:
+def _claims(models: dict, frs: dict, acc: np.ndarray, res: ReproduceResult, out: Path,
+            n_elements: int) -> list:
     """The claims table (:mod:`mountopt.studies.claims`) from the computed curves; claims.csv."""
-    from mountopt.studies.claims import ClaimInputs, evaluate_claims, write_claims_csv
+    from mountopt.studies.claims import ClaimInputs, evaluate_claims, model_dofs, write_claims_csv
 
     f_hf = np.linspace(*HF_BAND, 600)
-    hf = {kind: PlanarModel(chain.vehicle, kind, jit=jit) for kind in ("spring", "rod")}
-    hf["chain"] = chain
-    hf = {k: m.frequency_response(f_hf, 30.0, "powertrain_fy").transmitted_force_norm
-          for k, m in hf.items()}
+    chain = models[f"chain N={n_elements}"]
+    hf = {k.split()[0]: m.frequency_response(f_hf, 30.0, "powertrain_fy").transmitted_force_norm
+          for k, m in models.items()}
     F = res.curves["transmitted_force"]
     inputs = ClaimInputs(
         f_low=res.curves["f_low"],
@@ -302,12 +301,8 @@ def _claims(chain: PlanarModel, frs: dict, acc: np.ndarray, res: ReproduceResult
         bounce_acceleration=acc, f_psd=res.curves["f_psd"], psd=res.curves["psd"],
         f_force=res.curves["f_all"],
         force={"spring": F["spring"], "chain": F[f"chain N={n_elements}"], "rod": F["rod"]},
-        f_hf=f_hf, hf_force=hf, n_elements=n_elements, n_dof=chain_dofs(chain))
+        f_hf=f_hf, hf_force=hf, n_elements=n_elements, n_dof=model_dofs(chain))
     rows = evaluate_claims(inputs)
     write_claims_csv(out / "claims.csv", rows)
     return rows
 
-
-def chain_dofs(model: PlanarModel) -> int:
-    """Degrees of freedom of ``model``: the 8 rigid ones and the chains' interior masses."""
-    return 8 + sum(n for kind, n in model.mounts.values() if kind == "chain")
