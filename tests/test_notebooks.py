@@ -26,6 +26,7 @@ NOTEBOOKS = [
     "02_mount_inertia_and_convergence",
     "03_optimise_hf_force",
     "04_sensitivity_and_pareto",
+    "05_motor_orders",
     "09_explore",
 ]
 CELL_TIMEOUT = 600
