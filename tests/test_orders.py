@@ -301,3 +301,40 @@ def test_campbell_command_writes_the_map_and_the_worst_crossings(tmp_path, capsy
         assert main(["campbell", "--out", str(out), *bad]) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_order_force_as_sensitivity_target_constraint_and_sweep_column(preset):
+    from mountopt.analysis.sensitivity import elasticities
+    from mountopt.design import DesignProblem, DesignVariable, at_most
+    from mountopt.design.solve import solve
+    from mountopt.studies import Evaluate, sweep
+    model = PlanarModel(preset, n_elements=N_SMALL)
+    of = OrderForce(orders=(24.0,), n_speeds=25, quantity="moment", name="order_moment")
+    name = "mounts.front_vertical.material.E0"
+    sens = elasticities(model, of, params=[name])
+    i = model.parameter_names.index(name)
+    v0, h = model.p0[i], 1e-6 * model.p0[i]
+
+    def at(v):
+        p = model.p0.copy()
+        p[i] = v
+        return of.numeric(model, p)
+
+    fd = (at(v0 + h) - at(v0 - h)) / (2 * h)
+    d = float(sens.derivative[list(sens.names).index(name)])
+    assert d == pytest.approx(fd, rel=1e-5)
+    # as a constraint: the optimum meets the bound on a grid twice as fine
+    cap = 0.8 * of.numeric(model, model.p0)
+    prob = DesignProblem(vehicle=preset, n_elements=N_SMALL, name="orders_constraint",
+                         variables=[DesignVariable("mounts.*.h", 0.02, 0.06, name="h")],
+                         objective=OrderForce(orders=(48.0,), n_speeds=41),
+                         constraints=[at_most(of, cap)])
+    r = solve(prob, quiet=True)
+    assert r.success, r.message
+    m1 = PlanarModel(r.vehicle, n_elements=N_SMALL)
+    assert of.fine(m1, m1.p0) <= cap * (1 + 2e-3)
+    # as a sweep column: each row is the metric of that vehicle
+    s = sweep(Evaluate(preset, {"order_force": of}, n_elements=N_SMALL),
+              {name: [4e6, 6e6]}, executor="serial", progress=False)
+    col = s.to_frame()["order_force"].to_numpy()
+    assert col == pytest.approx([at(4e6), at(6e6)], rel=1e-10)
