@@ -46,9 +46,6 @@ POWERTRAIN_DOFS = ("x_p", "y_p", "gamma")
 """The powertrain's rigid DOFs (the mount system of the statics)."""
 ELEMENT_KINDS = ("suspension", "tyre", "swing_arm", "mount")
 
-MATERIAL_LAW = ("E0", "E_alpha", "E_beta", "tau", "alpha", "beta")
-"""The material parameters of the complex modulus, in the order of its arguments."""
-
 _I = DOF_INDEX
 
 
