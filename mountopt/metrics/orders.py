@@ -321,6 +321,29 @@ class OrderForce(BandPeak):
         lay = self.layout(model)
         return self.numeric(model, p, self.fine_grid(lay, lay.grid, factor))
 
+    def _movable(self, lay: OrderLayout, grid: np.ndarray, targets: list) -> list[float]:
+        """The targets whose segment still has a grid point that was never moved.
+
+        The optimiser moves the nearest free grid point onto each target; a
+        segment whose points have all been moved would lend a point of its
+        neighbour and break the segment structure, so its targets are dropped
+        (the verification then fails honestly instead).
+        """
+        m = self.n_speeds
+        free = {}
+        for sg in range(lay.orders.size):
+            g = np.sort(grid[sg * m:(sg + 1) * m])
+            d = lay.grid[sg * m:(sg + 1) * m]
+            moved = ~np.isclose(g[:, None], d[None, :], rtol=0, atol=1e-9 * SEGMENT_OFFSET
+                                ).any(axis=1)
+            free[sg] = m - 2 - int(moved.sum())     # the ends may be the band's edges
+        out = []
+        for x, sg in targets:
+            if free[sg] > 0:
+                free[sg] -= 1
+                out.append(x)
+        return out
+
     def check(self, model: Any, p: np.ndarray, grid: np.ndarray | None = None,
               factor: int = 2, xtol_hz: float = 1e-3) -> PeakCheck:
         """Grid peak vs a grid ``factor`` times as fine and a local search in each segment.
@@ -359,6 +382,6 @@ class OrderForce(BandPeak):
         rp, xp, sp = found[0]
         rp = max(rp, fp)
         f_peak = lay.orders[sp] * (xp - sp * SEGMENT_OFFSET) / 60.0
-        over = np.array([x for v, x, _ in found if v > gp])
+        over = np.array(self._movable(lay, grid, [(x, sg) for v, x, sg in found if v > gp]))
         return PeakCheck(grid_peak=gp, fine_peak=fp, refined_peak=rp, f_peak=float(f_peak),
                          peak_frequencies=over)
