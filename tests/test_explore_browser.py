@@ -1,6 +1,6 @@
 """The explorer in a real browser: ``mountopt explore`` serves the page, headless Chromium
 (Debian's ``chromium``, driven by playwright) moves a slider, and the number on the page is
-the one the model gives for the slider's new value.
+the one the model gives for the slider's new value; "save design" then writes that design.
 
 Skipped only when no Chromium is installed (``.ci/run`` installs it). The screenshot is
 written to the test's temporary directory.
@@ -68,7 +68,9 @@ def test_moving_a_slider_shows_the_models_number(served, tmp_path):
     from playwright.sync_api import sync_playwright
 
     from mountopt.explore.state import ExplorerState
+    from mountopt.io.vehicle_file import load_vehicle
     from mountopt.metrics.parameters import StaticSag
+    from mountopt.vehicle.params import flatten
     url, _ = served
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
@@ -96,6 +98,10 @@ def test_moving_a_slider_shows_the_models_number(served, tmp_path):
                 arg=[".mo-value[data-name='static_sag']", before], timeout=60_000)
             shown_mm = float(slider.locator(".widget-readout").inner_text())
             after = _number(page, "static_sag")
+            page.locator("button", has_text="save design").click()
+            page.wait_for_function("() => { const e = document.querySelector('.mo-status');"
+                                   " return e && e.innerText.startsWith('saved'); }",
+                                   timeout=60_000)
             page.wait_for_timeout(300)
             page.screenshot(path=str(tmp_path / "explore.png"), full_page=True)
         finally:
@@ -106,4 +112,6 @@ def test_moving_a_slider_shows_the_models_number(served, tmp_path):
     expected = StaticSag().numeric(state.model(), state.parameters()) * 1e3
     assert after == pytest.approx(expected, rel=5e-4)             # 4 significant digits shown
     assert after < before                                         # stiffer mounts sag less
+    saved = dict(zip(*flatten(load_vehicle(tmp_path / "saved.toml"))))   # "save design"
+    assert saved["mounts.front_vertical.D"] == pytest.approx(shown_mm * 1e-3, rel=1e-9)
     print(f"screenshot: {tmp_path / 'explore.png'}")

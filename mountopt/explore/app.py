@@ -161,7 +161,8 @@ class ExplorerApp:
 
         def report(it: int, obj: float) -> None:
             self.progress.value = min(it, self.progress.max)
-            self._say(f"IPOPT iteration {it}, objective {format_value(obj)}")
+            self._say(f"IPOPT iteration {it}, objective {format_value(obj)} (scaled: 1 = the "
+                      "problem's baseline)")
 
         try:
             result = self.state.optimise(progress=report)
