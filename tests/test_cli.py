@@ -15,7 +15,7 @@ from mountopt.metrics import RideComfort, StaticSag
 from mountopt.physics import PlanarModel
 
 COMMANDS = ["reproduce", "frf", "converge", "modes", "optimize", "sensitivity", "sweep",
-            "pareto", "campbell"]
+            "pareto", "campbell", "transient"]
 
 
 @pytest.mark.parametrize("command", COMMANDS)

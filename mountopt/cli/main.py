@@ -1,5 +1,5 @@
 """The ``mountopt`` command: ``reproduce | frf | converge | modes | optimize | sensitivity |
-sweep | pareto | explore | fit-material``."""
+sweep | pareto | explore | fit-material | transient``."""
 
 from __future__ import annotations
 
@@ -384,6 +384,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     from mountopt.cli.campbell import add_campbell_parser
     add_campbell_parser(sub, common)
+
+    from mountopt.cli.transient import add_transient_parser
+    add_transient_parser(sub, common)
 
     p = sub.add_parser("frf", help="print a frequency response table")
     common(p)

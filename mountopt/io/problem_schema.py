@@ -28,6 +28,10 @@ METRIC_FIELD_UNITS: dict[str, dict[str, tuple[str, str]]] = {
                     "band": ("Hz", "Hz")},
     "StaticSag": {"point": ("m", "mm"), "gravity": ("m/s^2", "m/s^2")},
     "MountSystemModeBounds": {"f_min": ("Hz", "Hz"), "f_max": ("Hz", "Hz")},
+    "Excursion": {"speed": ("m/s", "m/s"), "clearance": ("m", "mm"), "height": ("m", "mm"),
+                  "length": ("m", "m"), "window": ("s", "s")},
+    "ShockVDV": {"speed": ("m/s", "m/s"), "seat_x": ("m", "mm"), "height": ("m", "mm"),
+                 "length": ("m", "m")},
 }
 """(SI unit, unit written by :func:`~mountopt.io.problem_file.dump_problem`) of the fields
 with a unit, by class name."""
@@ -53,9 +57,10 @@ def metric_types() -> dict[str, type]:
     from mountopt.metrics.orders import OrderForce
     from mountopt.metrics.parameters import MountMass, ParameterCombination, StaticSag
     from mountopt.metrics.ride import RideComfort
+    from mountopt.metrics.transient import Excursion, ShockVDV
     out: dict[str, type] = {c.__name__: c for c in (PeakForce, RideComfort, StaticSag,
                                                     MountMass, ParameterCombination,
-                                                    OrderForce)}
+                                                    OrderForce, Excursion, ShockVDV)}
     for c in _subclasses(Metric):
         if (dataclasses.is_dataclass(c) and not c.__name__.startswith("_")
                 and c.__name__ not in _ABSTRACT

@@ -40,7 +40,7 @@ from mountopt.metrics.base import BandPeak, GraphContext, Metric, PeakCheck, ref
 from mountopt.physics import iso2631
 from mountopt.physics.iso2631 import weighting
 from mountopt.physics.model import PlanarModel
-from mountopt.physics.road_events import RoadEvent
+from mountopt.physics.road_events import EVENT_KINDS, Bump, Pothole, Ramp, RoadEvent, road_event
 from mountopt.physics.transient import (
     Record,
     check_record,
@@ -52,10 +52,29 @@ from mountopt.physics.transient import (
 __all__ = ["Excursion", "ShockVDV"]
 
 
-def _check_common(owner: str, event: Any, speed: Any, tol: Any) -> float:
-    if not isinstance(event, RoadEvent):
+def _normalise_event(owner: str, m: Any) -> None:
+    """Accept ``event`` as a RoadEvent or as a kind with ``height`` and ``length`` [m] (the
+    form of a problem file); keep both forms (a measured profile only as the object)."""
+    ev = m.event
+    if isinstance(ev, str):
+        if m.height is None or m.length is None:
+            raise ParameterError(f"{owner}: event {ev!r} needs height= and length= [m] "
+                                 "(for a pothole, height is its depth).")
+        obj = road_event(ev, m.height, m.length)
+    elif isinstance(ev, RoadEvent):
+        obj = ev
+        kind = {Bump: "bump", Pothole: "pothole", Ramp: "ramp"}.get(type(ev))
+        if kind is not None:
+            object.__setattr__(m, "event", kind)
+            object.__setattr__(m, "height", ev.depth if kind == "pothole" else ev.height)
+            object.__setattr__(m, "length", ev.length)
+    else:
         raise ParameterError(f"{owner}: event must be a RoadEvent (Bump, Pothole, Ramp, "
-                             f"MeasuredProfile); got {event!r}.")
+                             f"MeasuredProfile) or one of {EVENT_KINDS}; got {ev!r}.")
+    object.__setattr__(m, "road_event", obj)
+
+
+def _check_common(owner: str, speed: Any, tol: Any) -> float:
     try:
         V = float(speed)
     except (TypeError, ValueError):
@@ -71,7 +90,7 @@ def _check_common(owner: str, event: Any, speed: Any, tol: Any) -> float:
 class _RecordMixin:
     """Resolve (once per model) and cache the record of a transient metric."""
 
-    event: RoadEvent
+    road_event: RoadEvent
     speed: float
     tol: float
     record: Record | None
@@ -83,9 +102,9 @@ class _RecordMixin:
         """The metric's record on ``model`` (given, or chosen at the model's own vehicle)."""
         key = (model.p0.tobytes(), repr(sorted(model.mounts.items())))
         if key not in self._records:
-            rec = self.record or choose_record(model, self.event, self.speed, None, self.tol,
-                                               channels=self._channels)
-            check_record(self.event, self.speed, rec, wheelbase(model))
+            rec = self.record or choose_record(model, self.road_event, self.speed, None,
+                                               self.tol, channels=self._channels)
+            check_record(self.road_event, self.speed, rec, wheelbase(model))
             self._records[key] = rec
         self._records["last"] = self._records[key]
         return self._records[key]
@@ -103,8 +122,9 @@ class Excursion(_RecordMixin, BandPeak):
 
     Parameters
     ----------
-    event : RoadEvent
-        The road event (e.g. ``Pothole(depth=0.05, length=0.5)``).
+    event : RoadEvent or str
+        The road event (e.g. ``Pothole(depth=0.05, length=0.5)``), or its kind
+        (``"bump"``, ``"pothole"``, ``"ramp"``) with ``height`` and ``length``.
     speed : float
         V [m/s].
     mount : str
@@ -113,30 +133,43 @@ class Excursion(_RecordMixin, BandPeak):
         The allowed excursion [m] (the snubber clearance): the bound of
         ``at_most(excursion)`` when no upper bound is given.
     n_times : int
-        Points of the time grid over the record (the epigraph's rows).
+        Points of the time grid (the epigraph's rows).
+    window : float, optional
+        The grid covers [0, window) [s] (default: the whole record). The peak
+        excursion through an event comes while the tyres are in it and in the
+        first cycles after; a window of a few tenths of a second puts the
+        rows where it is (:meth:`record_change` and :meth:`check` still see
+        only the window; :func:`full_record_peak` looks at the whole record).
     tol : float
         Relative tolerance of the automatic record.
     record : Record, optional
         A fixed record (default: chosen from the model).
     name : str, optional
         Default ``"excursion.<mount>"``.
+    height, length : float, optional
+        Height (a pothole's depth) and length [m] of an event given by its kind.
     """
 
-    event: RoadEvent = None  # type: ignore[assignment]
+    event: Any = "pothole"
     speed: float = 15.0
     mount: str = ""
     clearance: float | None = None
+    height: float | None = None
+    length: float | None = None
     n_times: int = 200
+    window: float | None = None
     tol: float = 1e-3
     record: Record | None = None
     name: str = ""
     unit: str = "m"
     spacing: str = "linear"
     _records: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    road_event: RoadEvent = field(default=None, init=False, repr=False,  # type: ignore
+                                  compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "speed", _check_common("Excursion", self.event, self.speed,
-                                                        self.tol))
+        _normalise_event("Excursion", self)
+        object.__setattr__(self, "speed", _check_common("Excursion", self.speed, self.tol))
         if not isinstance(self.mount, str) or not self.mount:
             raise ParameterError(f"Excursion: mount must be a mount name; got {self.mount!r}.")
         if self.clearance is not None and not (math.isfinite(self.clearance)
@@ -147,6 +180,9 @@ class Excursion(_RecordMixin, BandPeak):
                 or self.n_times < 8:
             raise ParameterError(f"Excursion: n_times must be an integer >= 8; got "
                                  f"{self.n_times!r}.")
+        if self.window is not None and not (math.isfinite(self.window) and self.window > 0):
+            raise ParameterError(f"Excursion: window must be finite and > 0 s; got "
+                                 f"{self.window!r}.")
         if self.record is not None and not isinstance(self.record, Record):
             raise ParameterError(f"Excursion: record must be a Record; got {self.record!r}.")
         if not self.name:
@@ -159,8 +195,11 @@ class Excursion(_RecordMixin, BandPeak):
 
     @property
     def band(self) -> tuple[float, float]:  # type: ignore[override]
-        rec = self._last()
-        return (0.0, rec.duration * (1.0 - 1.0 / self.n_times))
+        span = self._span(self._last())
+        return (0.0, span * (1.0 - 1.0 / self.n_times))
+
+    def _span(self, rec: Record) -> float:
+        return rec.duration if self.window is None else min(self.window, rec.duration)
 
     def _index(self, model: PlanarModel) -> int:
         names = list(model.mounts)
@@ -176,7 +215,7 @@ class Excursion(_RecordMixin, BandPeak):
         o = ctx.response(fk, ca.MX(self.speed), "road")     # the event's speed, fixed
         dr = o["qP_re"][i, :] - o["qS_re"][i, :]
         di = o["qP_im"][i, :] - o["qS_im"][i, :]
-        Z = self.event.spectrum(fk, self.speed)
+        Z = self.road_event.spectrum(fk, self.speed)
         zr, zi = ca.DM(Z.real[None, :]), ca.DM(Z.imag[None, :])
         y = time_samples(f, fk, (zr * dr - zi * di).T, (zr * di + zi * dr).T, rec.duration)
         return y * y
@@ -192,7 +231,7 @@ class Excursion(_RecordMixin, BandPeak):
             d = (o["qP_re"][i] - o["qS_re"][i]) + 1j * (o["qP_im"][i] - o["qS_im"][i])
             if len(cache) > 16:
                 cache.clear()
-            cache[key] = d * self.event.spectrum(fk, self.speed)
+            cache[key] = d * self.road_event.spectrum(fk, self.speed)
         return cache[key]
 
     def numeric_samples(self, model: PlanarModel, p: np.ndarray, f: np.ndarray) -> np.ndarray:
@@ -205,7 +244,15 @@ class Excursion(_RecordMixin, BandPeak):
     def time_grid(self, model: PlanarModel) -> np.ndarray:
         """The epigraph's time grid [s]: ``n_times`` points over the record."""
         rec = self.record_for(model)
-        return np.arange(self.n_times) * (rec.duration / self.n_times)
+        return np.arange(self.n_times) * (self._span(rec) / self.n_times)
+
+    def full_record_peak(self, model: PlanarModel, p: np.ndarray) -> tuple[float, float]:
+        """(max |δ| over the whole record at 20 samples per period of f_max [m], its time [s])."""
+        rec = self.record_for(model)
+        t = np.arange(int(20 * rec.f_max * rec.duration)) * (1.0 / (20 * rec.f_max))
+        s = self.numeric_samples(model, p, t)
+        i = int(np.argmax(s))
+        return math.sqrt(float(s[i])), float(t[i])
 
     def grid_parameter(self, ctx: GraphContext, key: str) -> ca.MX:
         return ctx.parameter(key, self.time_grid(ctx.model))
@@ -229,8 +276,9 @@ class Excursion(_RecordMixin, BandPeak):
     def record_change(self, model: PlanarModel, p: np.ndarray) -> float:
         """Relative change of the value on the fine grid when record and bandwidth double."""
         rec = self.record_for(model)
-        twin = Excursion(event=self.event, speed=self.speed, mount=self.mount,
-                         n_times=2 * self.n_times, tol=self.tol, record=rec.doubled())
+        twin = Excursion(event=self.road_event, speed=self.speed, mount=self.mount,
+                         n_times=2 * self.n_times, window=self._span(rec), tol=self.tol,
+                         record=rec.doubled())
         t = refined_grid(self.time_grid(model), 4, False)
         a = self.numeric(model, p, t)
         b = twin.numeric(model, p, t)
@@ -253,7 +301,8 @@ class ShockVDV(_RecordMixin, Metric):
 
     Parameters
     ----------
-    event : RoadEvent
+    event : RoadEvent or str
+        As for :class:`Excursion` (a kind needs ``height`` and ``length`` [m]).
     speed : float
         V [m/s].
     seat_x : float
@@ -264,19 +313,23 @@ class ShockVDV(_RecordMixin, Metric):
         A fixed record (its ``dt`` is replaced by 1/(5 f_max)).
     """
 
-    event: RoadEvent = None  # type: ignore[assignment]
+    event: Any = "bump"
     speed: float = 15.0
     seat_x: float = 0.0
+    height: float | None = None
+    length: float | None = None
     tol: float = 1e-3
     record: Record | None = None
     name: str = "shock_vdv"
     unit: str = "m/s^1.75"
     _records: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    road_event: RoadEvent = field(default=None, init=False, repr=False,  # type: ignore
+                                  compare=False)
     _channels = ("acc_w",)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "speed", _check_common("ShockVDV", self.event, self.speed,
-                                                        self.tol))
+        _normalise_event("ShockVDV", self)
+        object.__setattr__(self, "speed", _check_common("ShockVDV", self.speed, self.tol))
         if not (isinstance(self.seat_x, (int, float)) and math.isfinite(self.seat_x)):
             raise ParameterError(f"ShockVDV: seat_x must be a finite number [m]; got "
                                  f"{self.seat_x!r}.")
@@ -291,7 +344,8 @@ class ShockVDV(_RecordMixin, Metric):
 
     def _weights(self, rec: Record) -> np.ndarray:
         f = rec.frequencies
-        return -(2 * np.pi * f) ** 2 * weighting("Wk", f) * self.event.spectrum(f, self.speed)
+        return (-(2 * np.pi * f) ** 2 * weighting("Wk", f)
+                * self.road_event.spectrum(f, self.speed))
 
     def symbolic(self, ctx: GraphContext) -> Any:
         rec, t, w = self._grid(ctx.model)

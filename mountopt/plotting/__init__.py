@@ -13,7 +13,8 @@ from mountopt.plotting.modes import plot_modes
 from mountopt.plotting.response import plot_frf, plot_transmitted_force
 from mountopt.plotting.sensitivity import plot_frequency_sensitivity, plot_tornado
 from mountopt.plotting.studies import plot_pareto, plot_sweep
+from mountopt.plotting.transient import plot_time_response
 
 __all__ = ["plot_frf", "plot_transmitted_force", "plot_sweep", "plot_pareto", "plot_convergence",
            "plot_order", "plot_modes", "plot_tornado", "plot_frequency_sensitivity",
-           "plot_before_after", "plot_material_fit", "plot_modulus_curves"]
+           "plot_before_after", "plot_material_fit", "plot_modulus_curves", "plot_time_response"]
