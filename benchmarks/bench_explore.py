@@ -6,7 +6,9 @@ value, and times each move from the assignment to the new PNG and numbers. The s
 evaluation (``ExplorerState.snapshot``: |F_T| on 500 frequencies for each of the three
 models, ride comfort on 240, the powertrain modes, every constraint) and drawing
 (``ExplorerFigure.draw``: blitted lines, or a full draw when a curve leaves its axes, and
-the PNG). The budget of the issue is 150 ms per move.
+the PNG). The budget of the issue is 150 ms per move. The CPU column is this process's CPU
+time per move: on a machine whose cores are shared, wall time is larger by the contention
+(the 1-minute load average is printed).
 
 Run: ``python benchmarks/bench_explore.py [--moves 8]``.
 """
@@ -36,7 +38,7 @@ def main() -> int:
     print(f"load average (1 min) of this 2-core machine: {os.getloadavg()[0]:.1f}")
     print(f"app start (build 3 models, first evaluation, first full draw): "
           f"{time.perf_counter() - t0:.2f} s\n")
-    timings: dict[str, list[tuple[float, float, float, bool]]] = {}
+    timings: dict[str, list[tuple[float, float, float, bool, float]]] = {}
     snapshot, draw = app.state.snapshot, app.figure.draw
     split: dict[str, float] = {}
 
@@ -59,28 +61,33 @@ def main() -> int:
         values = np.linspace(s.min, s.max, args.moves + 2)[1:-1]
         rows = []
         for v in values:
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             s.value = float(v)
-            total = time.perf_counter() - t
-            rows.append((total, split["eval"], split["draw"], bool(split["full"])))
+            total, cpu = time.perf_counter() - t, time.process_time() - c
+            rows.append((total, split["eval"], split["draw"], bool(split["full"]), cpu))
         timings[name] = rows
     head = (f"{'slider':<20}{'moves':>6}{'eval med':>10}{'draw med':>10}{'total med':>11}"
-            f"{'total max':>11}{'full draws':>12}{'<= 150 ms':>11}")
+            f"{'total max':>11}{'CPU med':>10}{'full draws':>12}{'<= 150 ms':>11}")
     print(head)
     print("-" * len(head))
-    every = []
+    every, cpus = [], []
     for name, rows in timings.items():
         tot = [r[0] for r in rows]
         every += tot
+        cpus += [r[4] for r in rows]
         print(f"{name:<20}{len(rows):>6}{1e3 * statistics.median(r[1] for r in rows):>8.1f}ms"
               f"{1e3 * statistics.median(r[2] for r in rows):>8.1f}ms"
               f"{1e3 * statistics.median(tot):>9.1f}ms{1e3 * max(tot):>9.1f}ms"
+              f"{1e3 * statistics.median(r[4] for r in rows):>8.1f}ms"
               f"{sum(r[3] for r in rows):>12d}{sum(t <= BUDGET for t in tot):>8d}/{len(tot)}")
     print("-" * len(head))
     print(f"all {len(every)} moves: median {1e3 * statistics.median(every):.1f} ms, "
           f"95th percentile {1e3 * float(np.percentile(every, 95)):.1f} ms, max "
           f"{1e3 * max(every):.1f} ms; {sum(t <= BUDGET for t in every)}/{len(every)} within "
           f"{BUDGET * 1e3:.0f} ms")
+    print(f"CPU time of this process per move: median {1e3 * statistics.median(cpus):.1f} ms "
+          f"(wall time exceeds it when the machine's cores are shared; the models are "
+          f"{'compiled (gcc)' if app.state.jit else 'interpreted'})")
     return 0
 
 

@@ -8,8 +8,9 @@ the views show. Nothing here imports a widget library, so every number the
 app displays can be checked without a browser.
 
 One :class:`~mountopt.physics.model.PlanarModel` per mount model is built once
-(the problem's own model for its mount model) and evaluated with ``params=``:
-moving a control never rebuilds a graph.
+(compiled with gcc when it is there: a few seconds at start, about four times
+faster per move) and evaluated with ``params=``: moving a control never
+rebuilds a graph. "Optimise" solves the problem on its own (uncompiled) model.
 
 All values SI; :class:`Control` carries the display unit of a slider.
 """
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import shutil
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -201,12 +203,14 @@ class ExplorerState:
         Range of the speed control [m/s].
     temperature_range : (float, float)
         Range of the temperature control [K].
+    jit : bool or "auto"
+        Compile the view models with gcc ("auto": when gcc is on PATH).
     """
 
     def __init__(self, vehicle: Vehicle | None = None, problem: DesignProblem | None = None, *,
                  speed: float = 20.0, speed_range: tuple[float, float] = (5.0, 40.0),
-                 temperature_range: tuple[float, float] = (KELVIN - 20.0, KELVIN + 80.0)
-                 ) -> None:
+                 temperature_range: tuple[float, float] = (KELVIN - 20.0, KELVIN + 80.0),
+                 jit: bool | str = "auto") -> None:
         if vehicle is not None and not isinstance(vehicle, Vehicle):
             raise ParameterError(f"explore: vehicle must be a Vehicle; got {vehicle!r}.")
         if problem is None:
@@ -236,6 +240,8 @@ class ExplorerState:
         self.mount_model = (problem.mount_model if isinstance(problem.mount_model, str)
                             else "problem")
         self._problems: dict[str, DesignProblem] = {self.mount_model: problem}
+        self._models: dict[str, PlanarModel] = {}
+        self.jit = shutil.which("gcc") is not None if jit == "auto" else bool(jit)
         self._baselines: dict[Any, list[float]] = {}
         self.last_result: OptimizationResult | None = None
 
@@ -299,15 +305,21 @@ class ExplorerState:
         return unflatten(self.problem.vehicle, self.parameters())
 
     def problem_for(self, mount_model: str) -> DesignProblem:
-        """The problem with another mount model (built once; its model is the view's)."""
+        """The problem with another mount model (built once; "optimise" solves it)."""
         if mount_model not in self._problems:
             self._problems[mount_model] = dataclasses.replace(self.problem,
                                                               mount_model=mount_model)
         return self._problems[mount_model]
 
     def model(self, mount_model: str | None = None) -> PlanarModel:
-        """The built model of a mount model (default the selected one)."""
-        return self.problem_for(mount_model or self.mount_model).model
+        """The built view model of a mount model (default the selected one)."""
+        mm = mount_model or self.mount_model
+        if mm not in self._models:
+            self._models[mm] = PlanarModel(
+                self.problem.vehicle,
+                mount_model=self.problem.mount_model if mm == "problem" else mm,
+                n_elements=self.problem.n_elements, jit=self.jit)
+        return self._models[mm]
 
     # ------------------------------------------------------------------ numbers
     def _metric(self, kind: type) -> Metric | None:
