@@ -85,3 +85,22 @@ def test_campbell_of_the_preset_motor(result):
     rows = (out / "campbell" / "crossings.csv").read_text().splitlines()[1:]
     assert rows and {ln.split(",")[0] for ln in rows} <= {"24.0", "48.0", "96.0"}
     assert "Worst motor-order crossings" in (out / "summary.txt").read_text()
+
+def test_temperature_table_and_figure(result):
+    """The preset at -20..60 degC: the reproduce table agrees with the same built model
+    evaluated at each temperature, and the physics of a stiffening rubber holds."""
+    import pandas as pd
+    res, out = result
+    tab = pd.read_csv(out / "temperature_table.csv")
+    assert list(tab["temperature_c"]) == [-20.0, 0.0, 23.0, 40.0, 60.0]
+    assert "Mounts at temperature" in (out / "summary.txt").read_text()
+    assert np.ptp(tab["static_sag_mm"]) == 0.0               # E at w -> 0 is E0: no change
+    assert np.all(np.diff(tab["mode_1_hz"]) < 0)             # warmer: softer mounts
+    assert np.all(np.diff(tab["internal_hz"]) < 0)
+    assert tab.loc[2, "shift_factor"] == 1.0                 # 23 degC is T_ref
+    curves = np.genfromtxt(out / "fig_temperature_transmitted_force.csv", delimiter=",",
+                           names=True)
+    for T, name in zip(tab["temperature_c"], curves.dtype.names[1:]):
+        peak = tab.loc[tab["temperature_c"] == T, "peak_force_per_N"].item()
+        assert np.max(curves[name]) == pytest.approx(peak, rel=2e-3)   # 2000 points each
+

@@ -193,12 +193,13 @@ def test_zener_flat_vector_holds_only_its_fields():
 
 # --------------------------------------------------------------------------- studies
 
-def test_metrics_sag_and_modes_respond_as_the_shifted_modulus_predicts():
+@pytest.mark.parametrize("law", ["two_fractional", "fractional_zener"])
+def test_metrics_sag_and_modes_respond_as_the_shifted_modulus_predicts(law):
     from mountopt.metrics import PeakForce, RideComfort, StaticSag
     from mountopt.modes.mount_system import mount_system_modes
     from mountopt.modes.solver import modes
 
-    base = paper_2025()
+    base = paper_2025() if law == "two_fractional" else with_materials(paper_2025(), zener())
     T = 253.15
     aT = wlf_shift(T, T_REF, C1, C2)
     cold = with_materials(base, temperature=T)
