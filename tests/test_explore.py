@@ -241,3 +241,34 @@ def test_the_campbell_view_is_the_order_response_of_the_explored_vehicle(state):
             numbers_html(snap)
     finally:
         state.set("h_vertical", 0.04)
+
+
+def test_the_app_shows_the_temperature_in_celsius_and_sets_kelvin(state):
+    if state.temperature_control is None:
+        pytest.skip("this vehicle has no temperature parameter")
+    from mountopt.explore.app import ExplorerApp
+    app = ExplorerApp(state)
+    t0 = state.temperature
+    assert app.temperature.value == pytest.approx(t0 - 273.15)
+    app.temperature.value = 40.0                          # °C on the slider
+    try:
+        assert state.temperature == pytest.approx(313.15)
+        assert app.snapshot.temperature == pytest.approx(313.15)
+    finally:
+        state.set("temperature", t0)
+
+
+def test_an_invalid_design_is_said_not_drawn():
+    from mountopt.explore.app import numbers_html
+    from mountopt.explore.state import Snapshot
+    page = numbers_html(Snapshot(values={}, temperature=None, speed=20.0, mount_model="chain",
+                                 error="Vehicle: mounts: no vertical load path"))
+    assert "invalid design" in page and "no vertical load path" in page
+    assert "mo-value" not in page                         # no stale numbers
+
+
+def test_cli_explore_refuses_a_bad_port(capsys):
+    from mountopt.cli.main import main
+    assert main(["explore", "--port", "70000"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "70000" in err[0]
