@@ -37,21 +37,16 @@ CLEARANCE = 8 * mm
 """Allowed excursion at every mount [m] (the snubber clearance)."""
 
 
-WINDOW = 0.6
-"""Time window of the excursion rows [s]: the tyres leave the pothole at 0.13 s; the peak
-excursion comes within the next cycles of the powertrain modes (5-14 Hz). The whole
-record is checked after the solve (:meth:`Excursion.full_record_peak`)."""
-
-
-def excursion_constraints(vehicle: Vehicle, n_times: int = 120) -> list:
-    """``excursion.<mount> <= CLEARANCE`` for every mount of ``vehicle`` (rows every 5 ms)."""
+def excursion_constraints(vehicle: Vehicle, n_times: int = 200) -> list:
+    """``excursion.<mount> <= CLEARANCE`` for every mount of ``vehicle``: rows every 10 ms
+    over the whole record (2 s at the preset), moved onto the peaks by the verification."""
     return [at_most(Excursion(POTHOLE, SPEED, mount=m.name, clearance=CLEARANCE,
-                              n_times=n_times, window=WINDOW))
+                              n_times=n_times))
             for m in vehicle.mounts]
 
 
 def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 500, n_times: int = 120) -> DesignProblem:
+                 n_frequencies: int = 500, n_times: int = 200) -> DesignProblem:
     """:mod:`hf_force` on ``vehicle`` (default the paper preset) plus the pothole clearance."""
     vehicle = vehicle or paper_2025()
     return DesignProblem(

@@ -104,3 +104,13 @@ def test_temperature_table_and_figure(result):
         peak = tab.loc[tab["temperature_c"] == T, "peak_force_per_N"].item()
         assert np.max(curves[name]) == pytest.approx(peak, rel=2e-3)   # 2000 points each
 
+
+def test_bump_in_time(result):
+    """The preset through the 30 mm bump at 30 m/s in time: PNG, CSV, the metrics table."""
+    res, out = result
+    names = {p.name for p in res.files}
+    assert {"fig_bump_transient.png", "fig_bump_transient.csv", "bump_transient.txt"} <= names
+    data = np.genfromtxt(out / "fig_bump_transient.csv", delimiter=",", names=True)
+    assert data["time_s"][0] == 0.0 and abs(data["y"][0]) < 1e-12
+    assert np.max(data["road_front"]) == pytest.approx(0.03, rel=1e-3)
+    assert "VDV" in (out / "bump_transient.txt").read_text()

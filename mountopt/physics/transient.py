@@ -241,7 +241,8 @@ def choose_record(model: Any, event: RoadEvent, speed: float, params: Any = None
     A ``duration`` or ``dt`` of the user replaces the choice (``dt`` then caps
     ``f_max`` below its Nyquist frequency).
     """
-    f = np.geomspace(*_SCAN[:2], int(_SCAN[2]))
+    # the group delay needs the fine scan; the spectral tail alone a third of it
+    f = np.geomspace(*_SCAN[:2], int(_SCAN[2]) if duration is None else int(_SCAN[2]) // 3)
     ch = road_channels(model, f, speed, params, seat_x)
     Z = event.spectrum(f, speed)
     names = channels or ("X", "delta", "FS", "FT", "acc_w")

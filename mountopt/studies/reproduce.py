@@ -192,6 +192,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     res.curves.update({"f_low": f_low, "f_all": f_all, "transmitted_force": mags})
 
     _ride_comfort(chain, out, res, plt, x_seat=x_seat)
+    res.files += _bump_transient(chain, out, plt, verbose)
     res.claims = _claims(models, frs, acc, res, out, n_elements)
     res.files.append(out / "claims.csv")
     if with_modes:
@@ -212,6 +213,24 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     if verbose:
         print(res.summary())
     return res
+
+
+BUMP_LENGTH = 1.0
+"""Length of the paper's bump taken as one half-sine [m] (the paper gives only its 30 mm)."""
+
+
+def _bump_transient(chain: PlanarModel, out: Path, plt: Any, verbose: bool) -> list[Path]:
+    """The preset in time through the 30 mm bump at 30 m/s (MODEL.md section 12)."""
+    from mountopt.physics.road_events import Bump
+    tr = chain.transient(Bump(height=BUMP_AMPLITUDE, length=BUMP_LENGTH), 30.0, check=False)
+    axes = tr.plot()
+    path = out / "fig_bump_transient"
+    files = [_save(axes[0].figure, path.with_suffix(".png"), plt)]
+    tr.to_csv(path.with_suffix(".csv"))
+    (out / "bump_transient.txt").write_text(tr.table() + "\n", encoding="utf-8")
+    if verbose:
+        print(tr.table())
+    return files + [path.with_suffix(".csv"), out / "bump_transient.txt"]
 
 
 def _temperature(chain: PlanarModel, out: Path, res: ReproduceResult, plt: Any) -> Any:
