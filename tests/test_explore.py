@@ -145,6 +145,11 @@ def test_optimise_from_here_is_solve_from_here(preset):
         assert state.values[k] == pytest.approx(reference.x[k], rel=1e-9)   # sliders moved
     assert result.fun == pytest.approx(reference.fun, rel=1e-9)
     assert seen and all(it >= 0 for it, _ in seen)        # progress came from IPOPT's log
+    # again from elsewhere: the same log file (IPOPT appends), only the new lines are read
+    state.set("E0", 3e6)
+    again = []
+    second = state.optimise(progress=lambda it, obj: again.append((it, obj)))
+    assert second.success and again                       # the latest line of each read
 
 
 def test_the_app_moves_its_sliders_to_the_optimum(preset):

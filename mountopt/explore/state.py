@@ -20,6 +20,8 @@ from __future__ import annotations
 import dataclasses
 import math
 import shutil
+import tempfile
+import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -244,6 +246,9 @@ class ExplorerState:
         self.jit = shutil.which("gcc") is not None if jit == "auto" else bool(jit)
         self._baselines: dict[Any, list[float]] = {}
         self.last_result: OptimizationResult | None = None
+        log_dir = tempfile.TemporaryDirectory(prefix="mountopt-explore-")
+        weakref.finalize(self, log_dir.cleanup)
+        self._log_path = Path(log_dir.name) / "ipopt.log"   # one path: solve reuses its solver
 
     # ------------------------------------------------------------------ controls
     @staticmethod
@@ -430,7 +435,7 @@ class ExplorerState:
         fixed = self.fixed()
         base = dict(zip(problem.names, problem.p0))
         fixed = {k: v for k, v in fixed.items() if v != base[k]} or None
-        with IpoptProgress(progress) as tail:
+        with IpoptProgress(progress, path=self._log_path) as tail:
             opts = {**(options or {}), **tail.options}
             result = solve(problem, x0=dict(self.values), fixed=fixed, options=opts,
                            quiet=True, **kw)
