@@ -27,6 +27,7 @@ NOTEBOOKS = [
     "03_optimise_hf_force",
     "04_sensitivity_and_pareto",
     "05_motor_orders",
+    "06_temperature_and_materials",
     "08_transients",
     "09_explore",
 ]
