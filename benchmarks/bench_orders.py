@@ -10,9 +10,9 @@ response on as many frequencies as the map has points (4 x 500 = 2000),
 interpreted and JIT. Each time is the best of 3 after one warm-up call.
 Target: map / response <= 1.5.
 
-Table 2: the ``motor_orders`` problem (N = 80, 81 speeds per (order, mount)
-segment) solved with the compiled NLP, first (compile or cache lookup) and
-again (cached). Target: <= 10 s.
+Table 2: the ``motor_orders`` problem (N = 80, 81 speeds on the widest (order,
+mount) segment, the others in proportion) solved with the compiled NLP, first
+(compile or cache lookup) and again (cached). Target: <= 10 s.
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{mode:<12}{build:>10.2f}{n:>8d}{tm:>9.3f}{tf:>9.3f}{ratio:>9.2f}")
     if args.skip_optimisation:
         return 0
-    print("\nmotor_orders (N = 80, 10 variables, 81 speeds per (order, mount) segment)")
+    print("\nmotor_orders (N = 80, 10 variables, 81 speeds on the widest segment)")
     print(f"{'run':<13}{'build [s]':>10}{'iters':>7}{'refine':>7}{'solve [s]':>10}"
           f"{'total [s]':>10}  success  objective [N] (before)")
     for label, build, nit, nref, ts, tot, ok, fun, before in optimisation_rows():

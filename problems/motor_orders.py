@@ -42,7 +42,8 @@ def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
                  n_frequencies: int = 81) -> DesignProblem:
     """The motor-order problem on ``vehicle`` (default the paper preset with its motor).
 
-    ``n_frequencies`` is the number of motor speeds per (order, mount) segment.
+    ``n_frequencies`` is the number of motor speeds on the (order, mount) segment that
+    spans the widest frequency range (the others in proportion).
     """
     return DesignProblem(
         vehicle=vehicle or paper_2025(),

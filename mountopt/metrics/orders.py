@@ -61,6 +61,8 @@ class OrderLayout:
         Quadrature weights of the rms (empty for peak).
     n_samples : int
         Number of samples (epigraph rows).
+    counts : numpy.ndarray
+        Grid points of each segment (peak).
     """
 
     orders: np.ndarray
@@ -70,6 +72,7 @@ class OrderLayout:
     grid: np.ndarray
     weights: np.ndarray
     n_samples: int
+    counts: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -91,7 +94,9 @@ class OrderForce(BandPeak):
     aggregate : {"peak", "rms"}
         Maximum over the run-up, or its RMS over the rpm range.
     n_speeds : int
-        Grid points per segment (peak) or quadrature points per order (rms).
+        Grid points of the segment that spans the widest frequency range, the
+        other segments in proportion (at least 5), so the grid spacing in Hz
+        is about the same on every order (peak); quadrature points per order (rms).
     load : float
         Load fraction λ ∈ [0, 1] of the traction curve.
     """
@@ -187,9 +192,12 @@ class OrderForce(BandPeak):
             mounts = range(n_m) if self.quantity == "mount" else [-1]
             rows = [(k, i, a, b) for (k, a, b) in segs for i in mounts]
             m = self.n_speeds
+            span = np.array([k * (b - a) / 60.0 for (k, _, a, b) in rows])   # [Hz]
+            counts = np.maximum(np.minimum(5, m), np.round(m * span / span.max())).astype(int)
             if self.aggregate == "peak":
-                grid = np.concatenate([s * SEGMENT_OFFSET + np.linspace(a, b, m)
-                                       for s, (_, _, a, b) in enumerate(rows)])
+                grid = np.concatenate([s * SEGMENT_OFFSET + np.linspace(a, b, c)
+                                       for s, ((_, _, a, b), c) in enumerate(zip(rows,
+                                                                                 counts))])
                 w = np.zeros(0)
             else:                                  # quadrature nodes per order
                 grid = np.concatenate([np.linspace(a, b, m) for (_, a, b) in segs])
@@ -199,7 +207,7 @@ class OrderForce(BandPeak):
             cache[key] = OrderLayout(
                 orders=np.array([r[0] for r in rows]), mounts=np.array([r[1] for r in rows]),
                 lo=np.array([r[2] for r in rows]), hi=np.array([r[3] for r in rows]),
-                grid=grid, weights=w,
+                grid=grid, weights=w, counts=counts,
                 n_samples=grid.size if self.aggregate == "peak" else
                 (n_m if self.quantity == "mount" else 1))
         self.__dict__["_last"] = cache[key]
@@ -281,7 +289,7 @@ class OrderForce(BandPeak):
         if self.aggregate == "rms":
             return self._squares(ctx.model, ctx.p, self._rms_points(lay), lay.grid, [],
                                  lay.weights)
-        seg = np.repeat(np.arange(lay.orders.size), self.n_speeds)   # the grid's structure
+        seg = np.repeat(np.arange(lay.orders.size), lay.counts)   # the grid's structure
         x = f if isinstance(f, ca.MX) else ca.DM(np.asarray(f, dtype=float).reshape(-1, 1))
         n = ca.reshape(x, 1, seg.size) - ca.DM(seg[None, :] * SEGMENT_OFFSET)
         return self._squares(ctx.model, ctx.p, list(lay.orders[seg]), n,
@@ -329,14 +337,14 @@ class OrderForce(BandPeak):
         neighbour and break the segment structure, so its targets are dropped
         (the verification then fails honestly instead).
         """
-        m = self.n_speeds
+        ends = np.r_[0, np.cumsum(lay.counts)]
         free = {}
         for sg in range(lay.orders.size):
-            g = np.sort(grid[sg * m:(sg + 1) * m])
-            d = lay.grid[sg * m:(sg + 1) * m]
+            g = np.sort(grid[ends[sg]:ends[sg + 1]])
+            d = lay.grid[ends[sg]:ends[sg + 1]]
             moved = ~np.isclose(g[:, None], d[None, :], rtol=0, atol=1e-9 * SEGMENT_OFFSET
                                 ).any(axis=1)
-            free[sg] = m - 2 - int(moved.sum())     # the ends may be the band's edges
+            free[sg] = g.size - 2 - int(moved.sum())     # the ends may be the band's edges
         out = []
         for x, sg in targets:
             if free[sg] > 0:
