@@ -111,3 +111,13 @@ def test_shipped_synthetic_data_and_cli(tmp_path, capsys):
     assert main(["fit-material", str(bad), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "missing column(s) ['loss_pa']" in err[0]
+
+
+def test_identifiability_notes():
+    """Zener data: the Zener fit is well determined; a two-fractional fit merges its two
+    orders (one element), which the fit says instead of printing meaningless errors."""
+    z = mo.material.fit("synthetic_dma", law="fractional_zener")      # the shipped set by name
+    assert z.extra["notes"] == [] and z.extra["condition"] < 1e3
+    t = mo.material.fit("synthetic_dma", law="two_fractional")
+    assert t.rms > 2 * z.rms
+    assert any("alpha = beta" in n for n in t.extra["notes"])

@@ -55,13 +55,16 @@ _SHIFTS = ("wlf", "none")
 def read_dma(data: Any) -> pd.DataFrame:
     """The DMA table of ``data`` (a DataFrame or a CSV path), checked row by row.
 
-    Lines of a CSV file starting with ``#`` are comments. Raises
+    Lines of a CSV file starting with ``#`` are comments; the name
+    ``"synthetic_dma"`` (not an existing file) is the shipped :data:`SYNTHETIC_DMA`. Raises
     ParameterError naming the column and the row (0-based, as in the table) of
     the first bad value: a missing column, a non-number, NaN, a frequency or a
     modulus <= 0, a temperature <= −273.15 °C.
     """
     if isinstance(data, (str, Path)):
         path = Path(data)
+        if not path.is_file() and str(data) in ("synthetic_dma", "synthetic_dma.csv"):
+            path = SYNTHETIC_DMA                       # the shipped set, by its name
         if not path.is_file():
             raise ParameterError(f"DMA data: no file {str(path)!r}.")
         try:
@@ -121,6 +124,9 @@ class MaterialFit:
         IPOPT's return status of the best start.
     starts : int
         Starts tried.
+    extra : dict
+        ``objective`` (½ Σ r²), ``condition`` (of the column-scaled Jacobian) and
+        ``notes`` (identifiability warnings, e.g. coinciding orders).
     """
 
     material: Material
@@ -364,6 +370,16 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
     rv, J = np.asarray(rv).ravel(), np.asarray(J)
     n, p = rv.size, len(names)
     s2 = float(rv @ rv) / max(n - p, 1)
+    Jn = J / np.maximum(np.linalg.norm(J, axis=0), 1e-300)      # column-scaled
+    cond = float(np.linalg.cond(Jn))
+    notes = []
+    if law == "two_fractional" and abs(values_free["alpha"] - values_free["beta"]) < 1e-3:
+        notes.append("the two fractional orders coincide (alpha = beta): E_alpha and E_beta "
+                     "act as one element and their split is not determined by the data")
+    if not cond < 1e6:
+        notes.append(f"the Jacobian is nearly singular (condition {cond:.2g} after column "
+                     "scaling): some parameters are not determined by the data and their "
+                     "standard errors are not meaningful")
     try:
         cov = s2 * np.linalg.inv(J.T @ J)
     except np.linalg.LinAlgError:
@@ -386,4 +402,4 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
                        correlation=pd.DataFrame(corr, index=names, columns=names), data=d,
                        residuals=residuals, rms=float(np.sqrt(np.mean(rv**2))),
                        success=success, status=str(status), starts=starts, shift=shift,
-                       extra={"objective": obj})
+                       extra={"objective": obj, "condition": cond, "notes": notes})

@@ -326,6 +326,8 @@ def _cmd_fit_material(args: argparse.Namespace) -> int:
               rho=args.rho, **held)
     print(res.table().to_string(float_format=lambda x: f"{x:.6g}"))
     print(f"rms of the log residuals {res.rms:.4g}; IPOPT: {res.status}")
+    for note in res.extra.get("notes", []):
+        print(f"note: {note}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     name = Path(args.data).stem
