@@ -7,6 +7,8 @@ own numeric paths, :func:`solve` from the same start, and the vehicle file reade
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -277,3 +279,25 @@ def test_cli_explore_refuses_a_bad_port(capsys):
     assert main(["explore", "--port", "70000"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "70000" in err[0]
+
+
+def test_the_served_notebook_opens_the_app_on_the_vehicle_file(tmp_path):
+    import nbformat
+
+    from mountopt.explore.server import app_notebook, voila_command
+    from mountopt.io.vehicle_file import save_vehicle
+    from mountopt.vehicle.presets import paper_2025
+    v = paper_2025()
+    bike = dataclasses.replace(v, m_p=1.25 * v.m_p)        # a vehicle unlike the preset
+    save_vehicle(bike, tmp_path / "bike.toml")
+    nb = nbformat.read(app_notebook(tmp_path / "app.ipynb", tmp_path / "bike.toml",
+                                    tmp_path / "out.toml"), as_version=4)
+    (cell,) = nb.cells
+    scope: dict = {}
+    source = cell.source.replace("mountopt.explore(", "app = mountopt.explore(jit=False, ")
+    exec(compile(source, "app.ipynb", "exec"), scope)       # the served cell, run here
+    app = scope["app"]
+    np.testing.assert_array_equal(flatten(app.state.problem.vehicle)[1], flatten(bike)[1])
+    assert str(tmp_path / "out.toml") == app.save_path.value
+    assert voila_command(tmp_path / "app.ipynb", 8866)[-4:-1] == [
+        "--port=8866", "--no-browser", "--Voila.ip=127.0.0.1"]
