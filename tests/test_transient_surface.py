@@ -114,3 +114,36 @@ def test_excursion_as_sensitivity_target_and_sweep_column(preset):
         ref = peak.peak_deflections()["rear_vertical"][0]
         assert e.check(model, p).refined_peak == pytest.approx(ref, rel=1e-3)
         assert v <= e.check(model, p).refined_peak * (1 + 1e-12)
+
+
+def test_excursion_constraint_is_met_and_active_at_the_clearance(preset):
+    """Softer mounts isolate better and move more: minimising the force transmitted at
+    40-200 Hz over the modulus E0 of all mounts, the excursion limit decides the optimum.
+    The optimum's E0 is the root of "continuous peak excursion = clearance" found by
+    brentq on model.transient (the inverse-FFT route), independently of the NLP."""
+    from scipy.optimize import brentq
+
+    from mountopt.design import DesignProblem, DesignVariable, solve
+    from mountopt.metrics import PeakForce
+    clearance = 0.012
+    e = Excursion(POTHOLE, 15.0, mount="rear_vertical", clearance=clearance, n_times=100)
+    problem = DesignProblem(
+        vehicle=preset, variables=[DesignVariable("mounts.*.material.E0", 2e6, 15e6,
+                                                  name="E0")],
+        objective=PeakForce(band=(40.0, 200.0), n_frequencies=60, excitation="powertrain_fy"),
+        constraints=[at_most(e)], mount_model="spring", name="excursion_test")
+    res = solve(problem, quiet=True)
+    assert res.success, res.message
+    value = next(c.value for c in res.constraints if c.name == "excursion.rear_vertical")
+    assert value == pytest.approx(clearance, rel=1e-3)
+    model = PlanarModel(preset, mount_model="spring")
+    idx = [i for i, n in enumerate(model.parameter_names) if n.endswith("material.E0")]
+
+    def excess(E0):
+        p = model.p0.copy()
+        p[idx] = E0
+        tr = model.transient(POTHOLE, 15.0, params=p, check=False)
+        return tr.peak_deflections()["rear_vertical"][0] - clearance
+
+    E0 = brentq(excess, 2e6, 15e6, xtol=1e3)
+    assert res.x["E0"] == pytest.approx(E0, rel=5e-3)
