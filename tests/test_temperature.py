@@ -262,3 +262,23 @@ def test_vehicle_file_round_trip_with_zener_and_celsius():
         loads_vehicle(text.replace('temperature = "253.15 K"', 'temperature = "-150 degC"', 1))
     with pytest.raises(ConfigError, match=r"mounts\[0\].material.E_inf: missing field"):
         loads_vehicle(text.replace('E_inf = "400 MPa"\n', "", 1))
+
+
+def test_laws_per_mount_against_oracle():
+    """One Zener mount among two-fractional ones, each mount at its own temperature."""
+    base = paper_2025()
+    temps = (253.15, 296.15, 313.15, 333.15)
+    mounts = []
+    for i, (mt, T) in enumerate(zip(base.mounts, temps)):
+        mat = zener() if i == 1 else mt.material
+        mounts.append(dataclasses.replace(mt, material=mat, temperature=T))
+    veh = dataclasses.replace(base, mounts=tuple(mounts))
+    shifted = dataclasses.replace(base, mounts=tuple(
+        dataclasses.replace(mt, material=dataclasses.replace(
+            mt.material, tau=mt.material.tau * wlf_shift(mt.temperature, T_REF, C1, C2)),
+            temperature=None) for mt in mounts))
+    f = np.logspace(0, np.log10(5000.0), 13)
+    fr = PlanarModel(veh, "chain", 5).frequency_response(f, 20.0, "powertrain_fy")
+    o = oracle.response(shifted, f, 20.0, "powertrain_fy", "chain", 5)
+    ref = sum(np.abs(v) for v in o["mount_force"].values())
+    assert np.max(np.abs(fr.transmitted_force - o["F_T"]).max(axis=1) / ref) < 1e-9
