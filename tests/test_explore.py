@@ -299,5 +299,18 @@ def test_the_served_notebook_opens_the_app_on_the_vehicle_file(tmp_path):
     app = scope["app"]
     np.testing.assert_array_equal(flatten(app.state.problem.vehicle)[1], flatten(bike)[1])
     assert str(tmp_path / "out.toml") == app.save_path.value
-    assert voila_command(tmp_path / "app.ipynb", 8866)[-4:-1] == [
+    assert voila_command(tmp_path / "app.ipynb", 8866)[4:7] == [
         "--port=8866", "--no-browser", "--Voila.ip=127.0.0.1"]
+
+
+def test_cli_explore_refuses_a_port_in_use(capsys):
+    import socket
+
+    from mountopt.cli.main import main
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert main(["explore", "--port", str(port)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "in use" in err[0]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -45,7 +46,7 @@ def app_notebook(path: str | Path, vehicle_file: str | Path | None = None,
 def voila_command(notebook: str | Path, port: int) -> list[str]:
     """The command line that serves ``notebook`` on 127.0.0.1:``port``."""
     return [sys.executable, "-m", "voila", str(notebook), f"--port={int(port)}", "--no-browser",
-            "--Voila.ip=127.0.0.1", "--show_tracebacks=True"]
+            "--Voila.ip=127.0.0.1", "--show_tracebacks=True", "--Voila.port_retries=0"]
 
 
 def _check_voila() -> None:
@@ -79,6 +80,13 @@ def serve(vehicle_file: str | Path | None = None, port: int = 8866,
     _check_voila()
     if not 0 < int(port) < 65536:
         raise ConfigError(f"--port must be in 1...65535; got {port!r}.")
+    with socket.socket() as probe:          # Voilà would move to another port: refuse instead
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)   # as the server binds
+        try:
+            probe.bind(("127.0.0.1", int(port)))
+        except OSError:
+            raise ConfigError(f"--port {port}: the port is in use on localhost; give "
+                              "another one.") from None
     tmp = Path(tempfile.mkdtemp(prefix="mountopt-explore-"))
     try:
         nb = app_notebook(tmp / "explore.ipynb", vehicle_file, save_path)
