@@ -44,7 +44,7 @@ from mountopt.metrics.parameters import StaticSag
 from mountopt.metrics.ride import RideComfort
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import mode_frequencies
-from mountopt.vehicle.params import Vehicle, flatten, unflatten
+from mountopt.vehicle.params import Vehicle, unflatten
 
 __all__ = ["Control", "Snapshot", "ExplorerState", "MOUNT_MODELS", "display_unit",
            "KELVIN"]
@@ -204,7 +204,9 @@ class ExplorerState:
     speed_range : (float, float)
         Range of the speed control [m/s].
     temperature_range : (float, float)
-        Range of the temperature control [K].
+        Range of the temperature control [K]. The control sets every mount's
+        temperature that no design variable drives to one value (shown: the
+        first such mount's).
     jit : bool or "auto"
         Compile the view models with gcc ("auto": when gcc is on PATH).
     """
@@ -230,7 +232,9 @@ class ExplorerState:
         lo, hi = (float(v) for v in speed_range)
         self.speed_control = Control("speed", lo, hi, "m/s", 1.0)
         self.speed = self._checked(self.speed_control, speed)
-        self.temperature_paths = [n for n in self.names if n.endswith(".temperature")]
+        driven = {i for b in problem.bound for i in b.index}
+        self.temperature_paths = [n for i, n in enumerate(self.names)
+                                  if n.endswith(".temperature") and i not in driven]
         self.temperature: float | None = None
         self.temperature_control: Control | None = None
         if self.temperature_paths:
@@ -451,8 +455,3 @@ class ExplorerState:
         path = Path(path)
         save_vehicle(self.vehicle(), path)
         return path
-
-    def flat_design(self) -> dict[str, float]:
-        """The current vehicle's flat parameters by name (for tables)."""
-        names, vec = flatten(self.vehicle())
-        return dict(zip(names, vec.tolist()))
