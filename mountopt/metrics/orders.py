@@ -184,7 +184,7 @@ class OrderForce(BandPeak):
     def layout(self, model: Any) -> OrderLayout:
         """The segments and default grid on ``model`` (cached per model structure)."""
         motor = self.motor_of(model)
-        key = (id(motor), tuple(model.mounts))
+        key = (motor, tuple(model.mounts))     # a frozen Motor hashes by value
         cache = self.__dict__.setdefault("_layouts", {})
         if key not in cache:
             segs = self._segments(motor)

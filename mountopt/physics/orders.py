@@ -24,7 +24,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from mountopt.errors import ParameterError
+from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.material import mount_modulus
 from mountopt.physics.order_response import OrderResponse
 from mountopt.vehicle.motor import Motor, channel_weights, check_load
@@ -187,9 +187,11 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
         return z.reshape(z.shape[0], *shape)
 
     X, FT, FS = cplx("X"), cplx("FT"), cplx("FS")
-    if not (np.all(np.isfinite(X)) and np.all(np.isfinite(FS))):
-        raise ParameterError("order_response: the model gave a non-finite response; check "
-                             "the parameters.")
+    bad = ~(np.isfinite(X).all(axis=0) & np.isfinite(FS).all(axis=0))
+    if bad.any():
+        i, j = (int(a[0]) for a in np.nonzero(bad))
+        raise NonFiniteError(f"order_response: the response of order {ks[i]:g} at "
+                             f"{n[j]:g} rpm ({ks[i] * n[j] / 60:g} Hz) is not finite.")
     names = list(model.mounts)
     P = ParameterView(model.parameter_names, p)
     arms = np.array([float(a) for a in frame_moment_arms(P, names)])
