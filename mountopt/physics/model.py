@@ -395,7 +395,8 @@ class PlanarModel:
         tol : float
             Target relative change under doubling of record and bandwidth.
         check : bool
-            Recompute with both doubled and report the change (``.tolerance``).
+            Recompute with both doubled and report the change (``.tolerance``);
+            an automatic record that misses ``tol`` is doubled (at most twice).
 
         Returns
         -------

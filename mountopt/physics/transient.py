@@ -236,8 +236,13 @@ def choose_record(model: Any, event: RoadEvent, speed: float, params: Any = None
     which every channel's spectral content ∫|H·Z| df is below tol/4 of its
     whole (at least 4/τ of the event, at most :data:`F_CAP`); the decay time
     is the largest group delay 1/σ of the responses where they carry content
-    (a mode of decay rate σ = ζω has group delay 1/σ at resonance), and
-    T = (event + wheelbase)/V + ln(10/tol)/σ. ``dt`` defaults to 1/(10 f_max).
+    (a mode of decay rate σ = ζω has group delay 1/σ at resonance; the median
+    over the outputs, :func:`_slowest_decay`), and
+    T = (event + wheelbase)/V + ln(1/tol)/σ rounded up to 0.25 s
+    (:func:`transient_response` doubles an automatic record, at most
+    :data:`MAX_EXTENSIONS` times, while the doubling check exceeds ``tol``: a
+    mode that drives few outputs can hide from the median). ``dt`` defaults to
+    1/(10 f_max).
     A ``duration`` or ``dt`` of the user replaces the choice (``dt`` then caps
     ``f_max`` below its Nyquist frequency).
     """
@@ -309,6 +314,24 @@ def _signals(model: Any, event: RoadEvent, speed: float, record: Record, params:
     return out
 
 
+MAX_EXTENSIONS = 2
+"""Times an automatic record is doubled when the doubling check exceeds the tolerance."""
+
+
+def _changes(s: dict, ref: dict, n: int, dofs: tuple[str, ...],
+             mounts: list[str]) -> dict[str, float]:
+    """Relative change of each signal of ``s`` against ``ref`` (twice as long and fine)."""
+    def coarse(y: np.ndarray) -> np.ndarray:
+        return y[..., 0:2 * n:2]
+
+    out = {d: _change(s["X"][i], coarse(ref["X"][i])) for i, d in enumerate(dofs)}
+    out.update({f"delta.{m}": _change(s["delta"][i], coarse(ref["delta"][i]))
+                for i, m in enumerate(mounts)})
+    out["F_T"] = _change(np.hypot(*s["FT"]), np.hypot(*coarse(ref["FT"])))
+    out["a_w"] = _change(s["acc_w"], coarse(ref["acc_w"]))
+    return out
+
+
 def _change(a: np.ndarray, b: np.ndarray) -> float:
     peak = float(np.max(np.abs(b)))
     return float(np.max(np.abs(a - b)) / peak) if peak > 0 else 0.0
@@ -328,6 +351,7 @@ def transient_response(model: Any, event: RoadEvent, speed: float, *,
         raise ParameterError(f"tol must be a relative tolerance in (0, 1); got {tol!r}.")
     if not (isinstance(seat_x, (int, float)) and math.isfinite(seat_x)):
         raise ParameterError(f"seat_x must be a finite number [m]; got {seat_x!r}.")
+    given = record
     if record is None:
         record = choose_record(model, event, speed, params, tol, seat_x=seat_x,
                                duration=duration, dt=dt)
@@ -337,19 +361,16 @@ def transient_response(model: Any, event: RoadEvent, speed: float, *,
     static = static_limit(len(dofs), translation)["X"]
     s = _signals(model, ev, speed, record, params, seat_x, static)
     tols: dict[str, float] = {}
-    if check:
+    auto = duration is None and dt is None and given is None
+    for k in range(MAX_EXTENSIONS + 1):
+        if not check:
+            break
         ref = _signals(model, ev, speed, record.doubled(), params, seat_x, static)
-        n = record.n_samples
-
-        def coarse(y: np.ndarray) -> np.ndarray:
-            return y[..., 0:2 * n:2]
-
-        for i, d in enumerate(dofs):
-            tols[d] = _change(s["X"][i], coarse(ref["X"][i]))
-        for i, m in enumerate(model.mounts):
-            tols[f"delta.{m}"] = _change(s["delta"][i], coarse(ref["delta"][i]))
-        tols["F_T"] = _change(np.hypot(*s["FT"]), np.hypot(*coarse(ref["FT"])))
-        tols["a_w"] = _change(s["acc_w"], coarse(ref["acc_w"]))
+        tols = _changes(s, ref, record.n_samples, dofs, list(model.mounts))
+        if max(tols.values()) <= tol or not auto or k == MAX_EXTENSIONS:
+            break
+        # the automatic choice fell short: the doubled record is the better result
+        record, s = record.doubled(), ref
     t = record.time
     names = list(model.mounts)
     return TimeResponse(
