@@ -5,7 +5,7 @@ built models: spring, chain N = 80, rod) the way a front end does, by setting a 
 value, and times each move from the assignment to the new PNG and numbers. The split:
 evaluation (``ExplorerState.snapshot``: |F_T| on 500 frequencies for each of the three
 models, ride comfort on 240, the powertrain modes, every constraint) and drawing
-(``ExplorerFigure.draw``: blitted lines, or a full draw when a curve leaves its axes, and
+(``ExplorerFigure.draw``: blitted lines, or a redraw of one axes when a curve leaves it, and
 the PNG). The budget of the issue is 150 ms per move. The CPU column is this process's CPU
 time per move: on a machine whose cores are shared, wall time is larger by the contention
 (the 1-minute load average is printed).
@@ -49,10 +49,11 @@ def main() -> int:
         return out
 
     def timed_draw(snap):
-        n, t = app.figure.full_draws, time.perf_counter()
+        n = app.figure.full_draws + app.figure.axes_redraws
+        t = time.perf_counter()
         out = draw(snap)
         split["draw"] = time.perf_counter() - t
-        split["full"] = app.figure.full_draws > n
+        split["full"] = app.figure.full_draws + app.figure.axes_redraws > n
         return out
 
     app.state.snapshot, app.figure.draw = timed_snapshot, timed_draw
@@ -67,7 +68,7 @@ def main() -> int:
             rows.append((total, split["eval"], split["draw"], bool(split["full"]), cpu))
         timings[name] = rows
     head = (f"{'slider':<20}{'moves':>6}{'eval med':>10}{'draw med':>10}{'total med':>11}"
-            f"{'total max':>11}{'CPU med':>10}{'full draws':>12}{'<= 150 ms':>11}")
+            f"{'total max':>11}{'CPU med':>10}{'axes redrawn':>14}{'<= 150 ms':>11}")
     print(head)
     print("-" * len(head))
     every, cpus = [], []
@@ -79,7 +80,7 @@ def main() -> int:
               f"{1e3 * statistics.median(r[2] for r in rows):>8.1f}ms"
               f"{1e3 * statistics.median(tot):>9.1f}ms{1e3 * max(tot):>9.1f}ms"
               f"{1e3 * statistics.median(r[4] for r in rows):>8.1f}ms"
-              f"{sum(r[3] for r in rows):>12d}{sum(t <= BUDGET for t in tot):>8d}/{len(tot)}")
+              f"{sum(r[3] for r in rows):>14d}{sum(t <= BUDGET for t in tot):>8d}/{len(tot)}")
     print("-" * len(head))
     print(f"all {len(every)} moves: median {1e3 * statistics.median(every):.1f} ms, "
           f"95th percentile {1e3 * float(np.percentile(every, 95)):.1f} ms, max "

@@ -5,7 +5,9 @@ attributes of :class:`mountopt.explore.state.Snapshot`) into one matplotlib
 figure on the Agg canvas and returns PNG bytes. Moving a slider only moves
 lines: the axes, ticks and static shading are drawn once and restored from a
 saved background (blitting), and the moving artists are drawn on top. When a
-curve leaves its axis range the figure rescales with a full draw.
+curve leaves its axis range, that axes alone gets a new range and is redrawn
+into the background; a change of structure (mount model, constraint limits)
+redraws the whole figure.
 
 matplotlib is imported when a figure is created.
 """
@@ -25,6 +27,8 @@ COMFORT_BANDS = ((0.315, "#d8f0d8"), (0.63, "#eef6d0"), (1.0, "#fbf3c8"), (1.6, 
 """Upper limits [m/s²] and colours of the ISO 2631-1 Annex C comfort ranges."""
 _COLORS = {"spring": "#1f77b4", "chain": "#d62728", "rod": "#2ca02c", "problem": "#9467bd"}
 _OK, _BAD = "#2a7f2a", "#c0392b"
+_RESONANCE_LINES = 24
+"""Dashed lines kept for the mounts' internal resonances (their number varies with D, h)."""
 
 
 def _db(level: Any) -> np.ndarray:
@@ -72,10 +76,18 @@ class ExplorerFigure:
         self._key: Any = None
         self._background: Any = None
         self.full_draws = 0
+        self.axes_redraws = 0
 
     # ------------------------------------------------------------------ layout
     def _layout(self, snap: Any) -> None:
-        """Axis ranges and static content for ``snap`` (a full draw follows)."""
+        """Axis ranges and static content of every view for ``snap`` (a full draw follows)."""
+        for lay in (self._layout_force, self._layout_sag, self._layout_modes,
+                    self._layout_campbell):
+            lay(snap)
+        self._layout_comfort(max(3.0, 2.0 * float(snap.comfort)))
+        self._key = self._range_key(snap)
+
+    def _layout_force(self, snap: Any) -> None:
         f = np.asarray(snap.frequency)
         ys = [np.asarray(v) for v in snap.force.values()]
         lo = min(float(np.min(y)) for y in ys)
@@ -87,7 +99,8 @@ class ExplorerFigure:
         ax.set_title("transmitted force to the frame", fontsize=10)
         for m, line in self.lines.items():
             line.set_linewidth(2.2 if m == snap.mount_model else 1.0)
-        self._layout_comfort(max(3.0, 2.0 * float(snap.comfort)))
+
+    def _layout_sag(self, snap: Any) -> None:
         limit = snap.sag_limit
         top = max(2.5 * float(snap.sag), 1.6 * (limit or 0.0)) * 1e3
         a = self.ax_sag
@@ -100,6 +113,8 @@ class ExplorerFigure:
         if limit is not None:
             a.axvline(limit * 1e3, color=_BAD, ls="--")
         a.add_patch(self.sag_bar)
+
+    def _layout_modes(self, snap: Any) -> None:
         am = self.ax_modes
         am.clear()
         lo_w, hi_w = snap.mode_window
@@ -113,8 +128,6 @@ class ExplorerFigure:
         am.axvspan(lo_w or 0.0, hi_w or fmax, color="#d8f0d8")
         for line in self.mode_lines:
             am.add_line(line)
-        self._layout_campbell(snap)
-        self._key = self._range_key(snap)
 
     def _layout_comfort(self, top: float) -> None:
         a = self.ax_comfort
@@ -169,27 +182,43 @@ class ExplorerFigure:
         a.set_ylabel("road speed [m/s]")
         a.set_title("Campbell diagram: motor orders (mount resonances dashed)", fontsize=10)
         self.campbell_artists = [sc, a.axhline(snap.speed, color="k", lw=1.2, animated=True)]
-        self.campbell_artists += [a.axvline(x, color=_BAD, lw=0.9, ls="--", animated=True)
-                                  for x in cv["resonances"]]
+        self.campbell_artists += [a.axvline(0.0, color=_BAD, lw=0.9, ls="--", animated=True)
+                                  for _ in range(_RESONANCE_LINES)]   # a pool: see update
 
     @staticmethod
     def _range_key(snap: Any) -> Any:
         cv = snap.campbell
-        return (snap.mount_model, None if cv is None else len(cv["resonances"]),
-                snap.sag_limit, tuple(snap.mode_window))
+        return (snap.mount_model, cv is None, snap.sag_limit, tuple(snap.mode_window))
 
-    def _needs_layout(self, snap: Any) -> bool:
-        if self._background is None or self._key != self._range_key(snap):
-            return True
+    def _stale(self, snap: Any) -> list[Any]:
+        """The axes whose range no longer holds ``snap``'s data, with their layouts."""
+        out = []
         lo, hi = self.ax_force.get_ylim()
         ys = [np.asarray(v) for v in snap.force.values()]
         if min(float(np.min(y)) for y in ys) < lo or max(float(np.max(y)) for y in ys) > hi:
-            return True
+            out.append((self.ax_force, self._layout_force))
         if float(snap.comfort) > self.ax_comfort.get_xlim()[1]:
-            return True
+            out.append((self.ax_comfort,
+                        lambda s: self._layout_comfort(max(3.0, 2.0 * float(s.comfort)))))
         if max(float(snap.sag), 0.0) * 1e3 > self.ax_sag.get_xlim()[1]:
-            return True
-        return float(np.max(snap.modes)) > self.ax_modes.get_xlim()[1]
+            out.append((self.ax_sag, self._layout_sag))
+        if float(np.max(snap.modes)) > self.ax_modes.get_xlim()[1]:
+            out.append((self.ax_modes, self._layout_modes))
+        return out
+
+    def _redraw_axes(self, axes: list[Any]) -> None:
+        """Redraw the static content of ``axes`` alone into the saved background."""
+        from matplotlib.patches import Rectangle
+        renderer = self.canvas.get_renderer()
+        self.canvas.restore_region(self._background)
+        for ax in axes:
+            box = ax.get_tightbbox(renderer).padded(2.0)
+            patch = Rectangle((box.x0, box.y0), box.width, box.height, transform=None,
+                              facecolor=self.fig.get_facecolor(), edgecolor="none")
+            patch.set_figure(self.fig)
+            patch.draw(renderer)
+            ax.draw(renderer)                        # animated artists are left out
+        self._background = self.canvas.copy_from_bbox(self.fig.bbox)
 
     # ------------------------------------------------------------------ drawing
     def _update_artists(self, snap: Any) -> None:
@@ -210,7 +239,9 @@ class ExplorerFigure:
             cv = snap.campbell
             self.campbell_artists[0].set_array(np.ravel(_db(cv["level"])))
             self.campbell_artists[1].set_ydata([snap.speed, snap.speed])
-            for line, x in zip(self.campbell_artists[2:], cv["resonances"]):
+            res = np.asarray(cv["resonances"])[:_RESONANCE_LINES]
+            for i, line in enumerate(self.campbell_artists[2:]):
+                x = res[i] if i < res.size else np.nan       # unused lines draw nothing
                 line.set_xdata([x, x])
 
     def _animated(self) -> list[tuple[Any, Any]]:
@@ -222,11 +253,16 @@ class ExplorerFigure:
 
     def draw(self, snap: Any) -> bytes:
         """Draw ``snap`` and return the figure as PNG bytes."""
-        if self._needs_layout(snap):
+        if self._background is None or self._key != self._range_key(snap):
             self._layout(snap)
             self.canvas.draw()                       # animated artists are left out
             self._background = self.canvas.copy_from_bbox(self.fig.bbox)
             self.full_draws += 1
+        elif stale := self._stale(snap):
+            for _, lay in stale:
+                lay(snap)
+            self._redraw_axes([ax for ax, _ in stale])
+            self.axes_redraws += 1
         else:
             self.canvas.restore_region(self._background)
         self._update_artists(snap)
