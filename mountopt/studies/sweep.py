@@ -44,7 +44,7 @@ from mountopt.errors import SweepError
 from mountopt.io.files import read_text
 from mountopt.metrics.base import Metric
 from mountopt.studies.executors import chunks, run_tasks
-from mountopt.vehicle.params import ParameterError, Vehicle, flatten, unflatten
+from mountopt.vehicle.params import ParameterError, Vehicle, flatten, match_paths, unflatten
 
 __all__ = ["Evaluate", "SweepResult", "SweepError", "sweep", "load_sweep", "with_speed"]
 
@@ -336,7 +336,8 @@ class SweepResult:
         idx = {n: j for j, n in enumerate(names)}
         for a in self.axes:
             if a != SPEED:
-                p[idx[a]] = float(r[a])
+                for n in axis_names(a, idx):
+                    p[idx[n]] = float(r[a])
         base = self.target.vehicle
         return unflatten(base, p)
 
@@ -364,7 +365,7 @@ def _axes(axes: Mapping[str, Any], names: Sequence[str]) -> dict[str, np.ndarray
                          f"{{'speed': [10, 20, 30]}}; got {axes!r}.")
     out = {}
     for k, v in axes.items():
-        if k != SPEED and k not in names:
+        if k != SPEED and k not in names and not ("*" in k and match_paths(k, names)):
             import difflib
             close = difflib.get_close_matches(k, names, n=3)
             hint = f" Did you mean {close}?" if close else ""
@@ -377,6 +378,12 @@ def _axes(axes: Mapping[str, Any], names: Sequence[str]) -> dict[str, np.ndarray
             raise SweepError(f"sweep axis 'speed' must be > 0 m/s; got {arr.tolist()}.")
         out[k] = arr
     return out
+
+
+def axis_names(axis: str, names: Sequence[str]) -> list[str]:
+    """The parameters a sweep axis sets: itself, or every match of a ``*`` pattern
+    (``"mounts.*.temperature"``: all the mounts' temperatures at once)."""
+    return match_paths(axis, list(names)) if "*" in axis else [axis]
 
 
 def _points(axes: dict[str, np.ndarray]) -> list[dict]:
@@ -396,7 +403,8 @@ def _check_vehicles(base: Vehicle, points: list[dict], driven: set[str]) -> None
                 raise SweepError(f"sweep axis {k!r} is a design variable of the problem; "
                                  "sweep a fixed parameter instead.")
             if k != SPEED:
-                p[idx[k]] = v
+                for n in axis_names(k, idx):
+                    p[idx[n]] = v
         try:
             unflatten(base, p)
         except ParameterError as err:
@@ -486,7 +494,11 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
         What to compute at each point.
     axes : mapping of str to sequence of float
         One or two axes: a flat parameter name or ``"speed"`` [m/s] -> values
-        (SI). Two axes make a grid, the first the outer (row) axis.
+        (SI). Two axes make a grid, the first the outer (row) axis. A name
+        with ``*`` sets every parameter it matches to the axis value:
+        ``{"mounts.*.temperature": [253.15, 296.15, 333.15]}`` is a temperature
+        axis [K] (the temperature is a parameter of the built model and NLP, so
+        no point rebuilds or recompiles).
     executor : see :mod:`mountopt.studies.executors`
         Default: a process pool with one worker per core.
     store : path, optional
