@@ -186,7 +186,7 @@ def test_parseval_time_rms_matches_psd_route(preset):
     acc = model.frequency_response(f, speed).acceleration("y")
     rms_psd = comfort.weighted_rms_acceleration(acc, f, road.psd(f, speed, "average"), "Wk",
                                                 band)
-    assert rms_time == pytest.approx(rms_psd, rel=5e-3)
+    assert rms_time == pytest.approx(rms_psd, rel=1e-3)      # measured: 1.5e-4
 
 
 def test_shock_metrics_of_hand_signals():
