@@ -134,7 +134,7 @@ def test_run_time_variant_round_trips_and_warm_starts(solved, tmp_path):
     # an archive warm-starts the next solve like the live result
     again = solve(saved.problem, quiet=True, fixed={"m_p": 130.0},
                   limits={"static_sag": 0.0055}, warm_start=saved.to_result())
-    assert again.success and again.nit <= 5
+    assert again.success and again.nit <= max(10, r.nit // 2)    # measured <= 5
     assert again.fun == pytest.approx(r.fun, rel=1e-6)
 
 

@@ -96,6 +96,17 @@ def mount_modulus(mat, omega):
     return mat.E0 + mat.E_alpha * z**mat.alpha + mat.E_beta * z**mat.beta
 
 
+def clamping(v, big=1e4):
+    """Mounts 1e4 times lighter and softer (E/rho kept): to them the bodies are as heavy
+    as 1e4 times their mass (beyond the mass range of a vehicle), so the ends are clamped."""
+    def light(mt):
+        mat = mt.material
+        return dataclasses.replace(mt, material=dataclasses.replace(
+            mat, E0=mat.E0 / big, E_alpha=mat.E_alpha / big, E_beta=mat.E_beta / big,
+            rho=mat.rho / big))
+    return dataclasses.replace(v, mounts=tuple(light(mt) for mt in v.mounts))
+
+
 def test_internal_modes_match_clamped_chain_with_consistent_modulus():
     """Very heavy bodies clamp the mount ends: lam^2 m + E(w*) g_n = 0, w* = Im lam.
 
@@ -104,9 +115,7 @@ def test_internal_modes_match_clamped_chain_with_consistent_modulus():
     zeta = sin(arg E(w*)/2).
     """
     v = paper_2025()
-    big = 1e4
-    heavy = dataclasses.replace(v, m=v.m * big, I=v.I * big, m_f=v.m_f * big,
-                                m_r=v.m_r * big, m_p=v.m_p * big, I_p=v.I_p * big)
+    heavy = clamping(v)
     N = 6
     res = modes(heavy, n_elements=N, f_max=3500.0)
     mt = v.mounts[0]
@@ -149,9 +158,7 @@ def test_condensed_dynamic_stiffness_is_planar_models(rep, N):
 def test_rod_internal_modes_match_clamped_rod():
     """Heavy bodies: lam = i (n pi/h) sqrt(E(w*)/rho), w* = Im lam, to 1e-7."""
     v = paper_2025()
-    big = 1e4
-    heavy = dataclasses.replace(v, m=v.m * big, I=v.I * big, m_f=v.m_f * big,
-                                m_r=v.m_r * big, m_p=v.m_p * big, I_p=v.I_p * big)
+    heavy = clamping(v)
     res = modes(heavy, mount_model="rod", f_max=3500.0)
     mt = v.mounts[0]
     for n in (1, 2):
@@ -213,7 +220,7 @@ def test_modes_are_the_peaks_of_planar_model_responses(rep, N):
         assert 0 < zeta < 0.03
         if m.label in _INPUT:
             exc, dof = _INPUT[m.label]
-            a = np.abs(model.frequency_response(f, 1e5, exc)[dof])
+            a = np.abs(model.frequency_response(f, 30.0, exc)[dof])   # V: road input only
             expected = m.frequency * math.sqrt(1 - 2 * zeta**2)
             tol = 2 * rel_step + 2 * zeta**2                    # grid + modal interference
         else:                                                   # 4 coupled internal modes

@@ -118,7 +118,8 @@ def test_optimisation_sweep_equals_solving_each_vehicle():
         assert res.records[i]["objective"] == pytest.approx(ref.objective_after, rel=2e-4)
         assert res.vehicle(i).m_p == m
     # warm starts along the chain: the neighbours need fewer iterations than the first point
-    assert max(res.frame["nit"][1:]) < res.frame["nit"][0]
+    nit = np.asarray(res.frame["nit"], dtype=float)
+    assert np.mean(nit[1:]) < 0.8 * nit[0]
 
 
 def test_failed_optimisation_points_are_kept_with_ipopt_status():

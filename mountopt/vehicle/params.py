@@ -362,22 +362,25 @@ class Vehicle:
         self._check_load_path()
 
     def _check_load_path(self) -> None:
-        """Reject a powertrain that its mounts and swing arm cannot hold statically."""
+        """Reject a powertrain that its mounts cannot hold statically.
+
+        The swing arm does not count: a pin-jointed link to the rear axle, which
+        nothing but the link holds horizontally, carries no static force
+        (MODEL.md section 2, :mod:`mountopt.physics.statics`). A layout the
+        mounts alone do not restrain is a mechanism with a 0 Hz mode.
+        """
         if not any(abs(math.sin(mt.angle)) > 1e-6 for mt in self.mounts):
             raise ParameterError(
                 "Vehicle: mounts: no vertical load path for the powertrain: no mount has a "
                 "vertical component (|sin(angle)| > 0), so the swing arm alone would carry "
                 f"its weight. Mount angles [rad]: {[mt.angle for mt in self.mounts]}.")
-        # Static stiffness of the powertrain on its mounts and swing arm, far ends fixed.
+        # Static stiffness of the powertrain on its mounts, frame held.
         rows, weights = [], []
         for mt in self.mounts:
             ex, ey = mt.direction
             a, bb = mt.on_powertrain.x, mt.on_powertrain.y
             rows.append((ex, ey, a * ey - bb * ex))
             weights.append(mt.static_stiffness)
-        ex, ey = math.cos(self.phi), math.sin(self.phi)
-        rows.append((ex, ey, -self.x_sa * ey + self.y_sa * ex))
-        weights.append(self.k_sa)
         G = np.array(rows)
         # Scale the rotation column by a body length so the rank test is unit-free.
         L = max(1e-3, float(np.max(np.abs(G[:, 2]))))
@@ -386,8 +389,9 @@ class Vehicle:
                            compute_uv=False)
         if sv.size < 3 or sv[-1] < 1e-9 * sv[0]:
             raise ParameterError(
-                "Vehicle: mounts: the mounts and the swing arm do not restrain the powertrain "
-                "in all of x_p, y_p and gamma (singular static stiffness); add or move a mount.")
+                "Vehicle: mounts: the mounts do not restrain the powertrain in all of x_p, y_p "
+                "and gamma (singular static stiffness; the swing arm carries no static load, "
+                "its axle being free horizontally); add or move a mount.")
 
     def mount(self, name: str) -> Mount:
         """Return the mount called ``name`` (KeyError naming the known ones otherwise)."""
