@@ -8,7 +8,7 @@ import oracle
 import pytest
 from conftest import perturbed_vehicle
 
-from mountopt import ParameterError, paper_2025
+from mountopt import ParameterError, paper_2025, unflatten
 from mountopt.physics import DOFS, EXCITATIONS, PlanarModel
 
 TOL = 1e-9
@@ -164,13 +164,20 @@ def test_gradient_against_finite_differences():
     g = ca.Function("g", [p], [J, ca.gradient(J, p)])
     val, grad = g(model.p0)
     grad = np.asarray(grad).ravel()
+
+    def oracle_J(p):            # the independent dense assembly, not the graph checked
+        ft = oracle.response(unflatten(veh, p), f, 20.0, "powertrain_fy", n_elements=80)["F_T"]
+        return 0.5 * float(np.sum(np.abs(ft) ** 2))
+
+    assert oracle_J(model.p0) == pytest.approx(float(val), rel=1e-9)
     for i in idx:
-        h = 1e-6 * max(abs(model.p0[i]), 1e-3)
+        h = 1e-4 * max(abs(model.p0[i]), 1e-3)     # the dense solve's round-off: not smaller
         pp, pm = model.p0.copy(), model.p0.copy()
         pp[i] += h
         pm[i] -= h
-        fd = (float(g(pp)[0]) - float(g(pm)[0])) / (2 * h)
-        assert grad[i] == pytest.approx(fd, rel=1e-5, abs=1e-9 * abs(float(val)))
+        fd = (oracle_J(pp) - oracle_J(pm)) / (2 * h)
+        assert grad[i] == pytest.approx(fd, rel=1e-4, abs=1e-8 * abs(float(val))), \
+            model.parameter_names[i]
 
 
 def test_mount_profile_matches_oracle_internal_dofs():
