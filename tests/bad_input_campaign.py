@@ -491,6 +491,11 @@ def _cli_cases() -> list[Case]:
         (("pareto", "--max-iter", "x"), "--max-iter"),
         (("pareto", "--problem", "nosuch"), "nosuch"),
         (("nosuchcommand",), "nosuchcommand"),
+        (("explore", "--port", "abc"), "--port"),
+        (("explore", "--vehicle", str(bad_toml)), "cli_bad.toml"),
+        (("fit-material", str(tmpdir() / "none.csv")), "none.csv"),
+        (("fit-material", "data.csv", "--c1", "-1"), "--c1"),
+        (("fit-material", "data.csv", "--starts", "0"), "--starts"),
     ]
     return [Case("CLI", "mountopt " + " ".join(a), lambda a=a: cli(*a), (w,), cli=True)
             for a, w in runs]

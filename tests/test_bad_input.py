@@ -27,7 +27,7 @@ def test_the_campaign_covers_every_category_with_at_least_300_cases():
     assert {c.category for c in cases} == set(campaign.CATEGORIES)
     cli = {c.name.split()[1] for c in cases if c.category == "CLI"}
     assert cli >= {"reproduce", "frf", "converge", "modes", "optimize", "sensitivity", "sweep",
-                   "pareto"}
+                   "pareto", "explore", "fit-material"}
 
 
 def test_a_sweep_killed_mid_run_resumes_with_no_point_lost_or_recomputed(tmp_path):
