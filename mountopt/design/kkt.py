@@ -10,6 +10,7 @@ import numpy as np
 from mountopt.design.nlp import build_nlp
 from mountopt.design.nlp_instance import numeric_nlp
 from mountopt.design.result import OptimizationResult
+from mountopt.design.robust_nlp import robust_instance, robust_numeric
 
 __all__ = ["KKTReport", "kkt_check"]
 
@@ -66,25 +67,38 @@ def kkt_check(result: OptimizationResult, step: float = 1e-5, tol: float = 1e-5)
         termination need a looser one).
     """
     problem = result.problem
-    nlp = build_nlp(problem)
-    inst = result.instance()           # the fixed= / limits= of the solve
     x = result.solution["x"]
     lam_x, lam_g = result.solution["lam_x"], result.solution["lam_g"]
-    J0, g0 = numeric_nlp(problem, x, result.grids, inst)
+    if problem.scenarios:              # the robust NLP over the scenarios
+        rinst = robust_instance(problem, result.fixed or None, result.limits or None)
+        held = rinst.lbx == rinst.ubx  # variables held fixed in the solve (at their value)
+        lbx, ubx = np.where(held, x, rinst.lbx), np.where(held, x, rinst.ubx)
+        lbg, ubg = rinst.lbg, rinst.ubg
+        grids = result.scenario_grids  # type: ignore[attr-defined]
+
+        def evaluate(xx: np.ndarray) -> tuple[float, np.ndarray]:
+            return robust_numeric(problem, xx, grids, rinst)
+    else:
+        nlp = build_nlp(problem)
+        inst = result.instance()       # the fixed= / limits= of the solve
+        lbx, ubx, lbg, ubg = nlp.lbx, nlp.ubx, inst.lbg, inst.ubg
+
+        def evaluate(xx: np.ndarray) -> tuple[float, np.ndarray]:
+            return numeric_nlp(problem, xx, result.grids, inst)
+    J0, g0 = evaluate(x)
     n = x.size
     dJ = np.zeros(n)
     Jg = np.zeros((g0.size, n))
     for k in range(n):
         e = np.zeros(n)
         e[k] = step
-        Jp, gp = numeric_nlp(problem, x + e, result.grids, inst)
-        Jm, gm = numeric_nlp(problem, x - e, result.grids, inst)
+        Jp, gp = evaluate(x + e)
+        Jm, gm = evaluate(x - e)
         dJ[k] = (Jp - Jm) / (2 * step)
         Jg[:, k] = (gp - gm) / (2 * step)
     r = dJ + Jg.T @ lam_g + lam_x
-    lbg, ubg = inst.lbg, inst.ubg
     viol = np.r_[np.maximum(lbg - g0, 0), np.maximum(g0 - ubg, 0),
-                 np.maximum(nlp.lbx - x, 0), np.maximum(x - nlp.ubx, 0)]
+                 np.maximum(lbx - x, 0), np.maximum(x - ubx, 0)]
     viol = viol[np.isfinite(viol)]
 
     def comp(val: np.ndarray, lam: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> np.ndarray:
@@ -93,11 +107,11 @@ def kkt_check(result: OptimizationResult, step: float = 1e-5, tol: float = 1e-5)
         d_lo = np.where(np.isfinite(lb), val - lb, 0.0)
         return np.abs(np.where(lam > 0, lam * d_up, -lam * d_lo))
 
-    c = np.r_[comp(g0, lam_g, lbg, ubg), comp(x, lam_x, nlp.lbx, nlp.ubx)]
+    c = np.r_[comp(g0, lam_g, lbg, ubg), comp(x, lam_x, lbx, ubx)]
     sign = np.r_[np.where(~np.isfinite(ubg), np.maximum(lam_g, 0), 0),
                  np.where(~np.isfinite(lbg), np.maximum(-lam_g, 0), 0),
-                 np.where(~np.isfinite(nlp.ubx), np.maximum(lam_x, 0), 0),
-                 np.where(~np.isfinite(nlp.lbx), np.maximum(-lam_x, 0), 0)]
+                 np.where(~np.isfinite(ubx), np.maximum(lam_x, 0), 0),
+                 np.where(~np.isfinite(lbx), np.maximum(-lam_x, 0), 0)]
     return KKTReport(stationarity=float(np.max(np.abs(r))),
                      gradient_norm=float(np.max(np.abs(dJ))),
                      feasibility=float(np.max(viol)) if viol.size else 0.0,

@@ -31,7 +31,8 @@ from mountopt.errors import DesignError
 from mountopt.metrics.base import BandPeak, Metric
 from mountopt.vehicle.params import ParameterError, Vehicle, unflatten
 
-__all__ = ["NLPInstance", "SPEED", "instance", "start_point", "numeric_nlp", "grid_key"]
+__all__ = ["NLPInstance", "SPEED", "instance", "start_point", "numeric_nlp", "grid_key",
+           "move_grid"]
 
 SPEED = "speed"
 """The ``fixed=`` key of the forward speed [m/s] of every metric (a run-time NLP parameter)."""
@@ -304,13 +305,16 @@ def _speed_values(problem: DesignProblem, nlp: NLP, metrics: list[Metric], cons:
 
 def start_point(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,
                 margin: float = 1.001, grids: Mapping[str, np.ndarray] | None = None,
-                aux: bool = True) -> np.ndarray:
+                aux: bool = True, clip: bool = True) -> np.ndarray:
     """x with the epigraph variables t set to ``margin``·(grid peak)/scale at its
-    design (feasible), and (``aux``) the auxiliary variables to their start values."""
+    design (feasible), and (``aux``) the auxiliary variables to their start values.
+
+    ``clip=False`` takes the design of x as it is (a scenario's part tolerance
+    may leave the variables' bounds)."""
     nlp = build_nlp(problem)
     x = np.array(x, dtype=float)
     nz = len(problem.bound)
-    p = problem.parameters(problem.design_values(x[:nz]), inst.p0)
+    p = problem.parameters(problem.design_values(x[:nz], clip=clip), inst.p0)
     for k, term in enumerate(nlp.terms):
         if "t_index" in term:
             grid = None if grids is None else grids.get(term["grid_key"])
@@ -361,3 +365,20 @@ def numeric_nlp(problem: DesignProblem, x: np.ndarray,
 def grid_key(problem: DesignProblem, ci: int) -> str:
     """The NLP parameter name of the grid of constraint ``ci`` (if a band peak)."""
     return f"grid.{constraint_scope(ci, problem.constraints[ci])}"
+
+
+def move_grid(grid: np.ndarray, targets: np.ndarray, fixed: set[int]) -> np.ndarray:
+    """Move the nearest free grid point onto each target frequency (grid stays sorted)."""
+    g = grid.copy()
+    for t in targets:
+        order = np.argsort(np.abs(g - t))
+        for i in order:
+            if i in fixed or i in (0, g.size - 1):
+                continue
+            g[i] = t
+            fixed.add(int(i))
+            break
+        g = np.sort(g)
+    return g
+
+

@@ -21,6 +21,7 @@ import numpy as np
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.limits import limit_map
+from mountopt.design.scenarios import ResolvedScenario, Scenario, resolve_scenario
 from mountopt.design.variables import DesignVariable, resolve_path
 from mountopt.errors import DesignError
 from mountopt.metrics.base import Metric
@@ -47,6 +48,17 @@ class DesignProblem:
     mount_model, n_elements
         Passed to :class:`~mountopt.physics.model.PlanarModel`.
     name : str
+    scenarios : sequence of Scenario, optional
+        Scenarios the design must hold in (:mod:`mountopt.design.scenarios`):
+        one NLP over all of them (:mod:`mountopt.design.robust_nlp`). Empty:
+        the plain problem at the nominal vehicle.
+    aggregate : "worst", "mean" or weights
+        How the scenarios' objectives combine: their maximum (epigraph form),
+        their mean, or a weighted sum (a sequence, one weight per scenario, or
+        ``{scenario name: weight}``).
+    nominal_only : sequence of str
+        Labels of constraints imposed only at the nominal vehicle, not in
+        every scenario (e.g. a packaging limit).
     """
 
     vehicle: Vehicle
@@ -56,6 +68,9 @@ class DesignProblem:
     mount_model: Any = "chain"
     n_elements: Any = 80
     name: str = "design"
+    scenarios: Sequence[Scenario] = ()
+    aggregate: Any = "worst"
+    nominal_only: Sequence[str] = ()
     _model: PlanarModel | None = field(default=None, init=False, repr=False)
     cache: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
     """Objects derived from the problem (its NLP, IPOPT solvers); not pickled."""
@@ -101,6 +116,53 @@ class DesignProblem:
                 except ParameterError as err:
                     raise DesignError(f"DesignVariable {b.var.label!r}: at its bound {v!r} the "
                                       f"vehicle is invalid: {err}") from None
+        self._check_scenarios()
+
+    def _check_scenarios(self) -> None:
+        self.scenarios = tuple(self.scenarios)
+        self.nominal_only = tuple(str(n) for n in self.nominal_only)
+        seen: set[str] = set()
+        for sc in self.scenarios:
+            if not isinstance(sc, Scenario):
+                raise DesignError(f"DesignProblem: scenarios must be Scenario objects; "
+                                  f"got {sc!r}.")
+            if sc.name in seen:
+                raise DesignError(f"DesignProblem: scenario name {sc.name!r} is given twice; "
+                                  "scenario names must be unique.")
+            seen.add(sc.name)
+        self.resolved: tuple[ResolvedScenario, ...] = tuple(
+            resolve_scenario(sc, self.names, self.p0, self.bound) for sc in self.scenarios)
+        labels = [c.label for c in self.constraints]
+        for n in self.nominal_only:
+            if n not in labels:
+                raise DesignError(f"DesignProblem: nominal_only names {n!r}, which is no "
+                                  f"constraint label; labels are {labels}.")
+        self.scenario_weights = self._weights()
+
+    def _weights(self) -> np.ndarray | None:
+        """Weights of the scenarios' objectives (None for "worst")."""
+        agg, n = self.aggregate, len(self.scenarios)
+        if isinstance(agg, str):
+            if agg not in ("worst", "mean"):
+                raise DesignError(f"DesignProblem: aggregate must be 'worst', 'mean' or "
+                                  f"weights; got {agg!r}.")
+            return None if agg == "worst" else np.full(n, 1.0 / max(n, 1))
+        names = [sc.name for sc in self.scenarios]
+        if isinstance(agg, Mapping):
+            unknown = set(agg) - set(names)
+            if unknown:
+                raise DesignError(f"DesignProblem: aggregate weights name unknown scenarios "
+                                  f"{sorted(unknown)}; scenarios are {names}.")
+            agg = [agg.get(nm, 0.0) for nm in names]
+        try:
+            w = np.array([float(x) for x in agg])
+        except (TypeError, ValueError):
+            raise DesignError(f"DesignProblem: aggregate weights must be numbers; got "
+                              f"{agg!r}.") from None
+        if w.size != n or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
+            raise DesignError(f"DesignProblem: aggregate needs one finite weight >= 0 per "
+                              f"scenario ({n}), not all zero; got {list(agg)}.")
+        return w
 
     # ---------------------------------------------------------------- numbers
     @property

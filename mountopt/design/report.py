@@ -48,9 +48,11 @@ def band_peaks(problem: DesignProblem, inst: NLPInstance) -> dict[str, BandPeak]
 
 
 def check_peaks(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,
-                grids: dict[str, np.ndarray], factor: int) -> dict[str, PeakCheck]:
-    """:meth:`BandPeak.check` of every band peak at the design of x, on its grid."""
-    p = problem.parameters(problem.design_values(x[:len(problem.bound)]), inst.p0)
+                grids: dict[str, np.ndarray], factor: int,
+                clip: bool = True) -> dict[str, PeakCheck]:
+    """:meth:`BandPeak.check` of every band peak at the design of x, on its grid
+    (``clip=False``: the design of x as it is, see :func:`start_point`)."""
+    p = problem.parameters(problem.design_values(x[:len(problem.bound)], clip=clip), inst.p0)
     return {k: m.check(problem.model, p, grids[k], factor)
             for k, m in band_peaks(problem, inst).items()}
 
@@ -195,8 +197,12 @@ def _objective(problem: DesignProblem, values: dict[str, float], inst: NLPInstan
 def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any], ok: bool,
            status: str, message: str, nit: int, grids: dict[str, np.ndarray],
            refinements: int, build_time: float, solve_time: float, wall: float, factor: int,
-           jit: bool, cinfo: dict[str, Any], opts: dict[str, Any]) -> OptimizationResult:
-    """The OptimizationResult of IPOPT's solution ``sol`` (module docstring)."""
+           jit: bool, cinfo: dict[str, Any], opts: dict[str, Any],
+           clip: bool = True) -> OptimizationResult:
+    """The OptimizationResult of IPOPT's solution ``sol`` (module docstring).
+
+    ``clip=False`` takes the design of x as it is (a scenario's part tolerance,
+    :mod:`mountopt.design.robust_nlp`, may leave the variables' bounds)."""
     nlp = build_nlp(problem)
     x = np.array(sol["x"]).ravel()
     g = np.array(sol["g"]).ravel()
@@ -204,7 +210,7 @@ def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any], ok: b
     lam_p = np.array(sol["lam_p"]).ravel()
     nz = len(problem.bound)
     finite = bool(np.all(np.isfinite(x)))
-    last = problem.design_values(x[:nz]) if finite else {}
+    last = problem.design_values(x[:nz], clip=clip) if finite else {}
     vehicle = None
     if ok:
         try:
@@ -238,7 +244,7 @@ def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any], ok: b
     after = _metrics(problem, inst, p_after, grids) if finite else {}
     fine = _metrics(problem, inst, p_after, grids, fine=True, factor=factor) if finite else {}
     peaks = band_peaks(problem, inst)
-    peak_checks = check_peaks(problem, inst, x, grids, factor) if finite else {}
+    peak_checks = check_peaks(problem, inst, x, grids, factor, clip) if finite else {}
     for key, pc in peak_checks.items():       # the continuous maximum, not the fine grid's
         m = peaks[key]
         fine[m.name] = max(fine.get(m.name, 0.0), pc.refined_peak)

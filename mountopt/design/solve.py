@@ -43,10 +43,11 @@ import numpy as np
 
 from mountopt.design.compiled import compiled_nlp
 from mountopt.design.nlp import NLP, build_nlp
-from mountopt.design.nlp_instance import NLPInstance, instance, start_point
+from mountopt.design.nlp_instance import NLPInstance, instance, move_grid, start_point
 from mountopt.design.problem import DesignProblem
 from mountopt.design.report import check_peaks, failure_message, report
 from mountopt.design.result import OptimizationResult
+from mountopt.design.robust_solve import solve_robust
 from mountopt.design.solver_options import (
     DEFAULT_IPOPT_OPTIONS,
     SUCCESS_STATUSES,
@@ -147,10 +148,19 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
     verify_factor : int
         Refinement factor of the verification grids.
 
+    A problem with ``scenarios`` is solved over all of them in one NLP by
+    :func:`mountopt.design.robust_solve.solve_robust` (a
+    :class:`~mountopt.design.robust_solve.RobustResult`).
+
     Returns
     -------
     OptimizationResult
     """
+    if problem.scenarios:
+        return solve_robust(problem, fixed=fixed, limits=limits, warm_start=warm_start, x0=x0,
+                            options=options, quiet=quiet, jit=jit, cache_dir=cache_dir,
+                            refine=refine, max_refinements=max_refinements,
+                            peak_rtol=peak_rtol, verify_factor=verify_factor)
     t_start = time.perf_counter()
     run = _build(problem, fixed, limits, warm_start, x0, options, quiet, jit, cache_dir)
     start = _start(problem, run, warm_start, x0)
@@ -356,7 +366,7 @@ def _verify_peaks(problem: DesignProblem, run: _Run, start: _Start, step: _Step,
                 f"{refinements} refinement(s): the design is not verified. Increase "
                 "n_frequencies or max_refinements.")
     for k, c in start.missed.items():
-        start.grids[k] = _move_grid(start.grids[k], c.peak_frequencies[:8], start.moved[k])
+        start.grids[k] = move_grid(start.grids[k], c.peak_frequencies[:8], start.moved[k])
     start.x = x_sol.copy()
     for ti, term in enumerate(run.nlp.terms):   # keep the epigraph feasible on the new grid
         if "t_index" in term and term["grid_key"] in start.missed:
@@ -375,20 +385,3 @@ def _verified_message(step: _Step, message: str, start: _Start, refinements: int
     return (f"IPOPT: {step.status}." + (f" Band peaks verified on grids {factor}x as fine "
                                         f"within {peak_rtol:.1e} after {refinements} grid "
                                         "refinement(s)." if start.grids else ""))
-
-
-def _move_grid(grid: np.ndarray, targets: np.ndarray, fixed: set[int]) -> np.ndarray:
-    """Move the nearest free grid point onto each target frequency (grid stays sorted)."""
-    g = grid.copy()
-    for t in targets:
-        order = np.argsort(np.abs(g - t))
-        for i in order:
-            if i in fixed or i in (0, g.size - 1):
-                continue
-            g[i] = t
-            fixed.add(int(i))
-            break
-        g = np.sort(g)
-    return g
-
-

@@ -1,0 +1,274 @@
+"""Yield of a design under random fixed parameters: :func:`robust_check`.
+
+Draws ``n`` seeded samples of chosen parameters (normal, uniform or
+log-normal per path, as factors on the design's value or as absolute values),
+evaluates every objective term and every constraint of the problem for each
+sample through the numeric metric path (``metric.numeric(model, p)``, one
+PlanarModel, no rebuild per sample), on any executor, and returns the share of
+samples that meet every constraint (the yield) with its Wilson score interval.
+
+The samples are drawn in this process before any task runs and the tasks are
+fixed chunks of them, so the numbers are identical on every executor.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mountopt.design.nlp_instance import instance
+from mountopt.design.problem import DesignProblem
+from mountopt.design.report import FEASIBILITY_RTOL
+from mountopt.design.result import OptimizationResult
+from mountopt.errors import DesignError
+from mountopt.studies.executors import chunks, run_tasks
+from mountopt.vehicle.params import Vehicle, flatten, match_paths
+from mountopt.vehicle.validation import check_parameter
+
+__all__ = ["Distribution", "RobustCheck", "robust_check", "wilson_interval", "CHUNK"]
+
+CHUNK = 50
+"""Samples per task (fixed, so the tasks do not depend on the executor)."""
+
+KINDS = ("normal", "uniform", "lognormal")
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """The distribution of one parameter path (``*`` wildcards: one draw for all matches).
+
+    Parameters
+    ----------
+    kind : {"normal", "uniform", "lognormal"}
+    a, b : float
+        normal: mean and standard deviation; uniform: low and high; lognormal:
+        median and sigma (of the logarithm).
+    relative : bool
+        The draw is a factor on the design's value (default) or the value
+        itself [SI].
+    """
+
+    kind: str
+    a: float
+    b: float
+    relative: bool = True
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise DesignError(f"Distribution: kind must be one of {KINDS}; got {self.kind!r}.")
+        for nm in ("a", "b"):
+            v = getattr(self, nm)
+            if not (isinstance(v, (int, float)) and math.isfinite(v)):
+                raise DesignError(f"Distribution: {nm} must be a finite number; got {v!r}.")
+        if self.kind in ("normal", "lognormal") and self.b < 0:
+            raise DesignError(f"Distribution {self.kind}: the spread b must be >= 0; got "
+                              f"{self.b!r}.")
+        if self.kind == "uniform" and self.b < self.a:
+            raise DesignError(f"Distribution uniform: high b = {self.b!r} < low a = "
+                              f"{self.a!r}.")
+        if self.kind == "lognormal" and self.a <= 0:
+            raise DesignError(f"Distribution lognormal: the median a must be > 0; got "
+                              f"{self.a!r}.")
+
+    def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        if self.kind == "normal":
+            return rng.normal(self.a, self.b, n)
+        if self.kind == "uniform":
+            return rng.uniform(self.a, self.b, n)
+        return self.a * np.exp(rng.normal(0.0, self.b, n))
+
+
+def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """Wilson score interval of a proportion k/n (default 95 %)."""
+    if n <= 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+@dataclass
+class RobustCheck:
+    """What :func:`robust_check` returns.
+
+    Attributes
+    ----------
+    n, seed : int
+    paths : list of str
+        The sampled paths (the distributions' keys).
+    draws : numpy.ndarray
+        (n, paths) the drawn values (factors for relative distributions).
+    metrics : dict of str to numpy.ndarray
+        Every objective term and constraint value per sample [its unit].
+    limits : dict of str to (lower, upper)
+        The constraints' bounds (None: no bound on that side).
+    objective : list of str
+        The objective metrics' names (keys of :attr:`metrics`).
+    feasible : numpy.ndarray of bool
+        Every constraint met (to the feasibility tolerance of a solve).
+    yield_ : float
+        feasible.mean().
+    interval : (float, float)
+        95 % Wilson score interval of the yield.
+    worst : list of int
+        Indices of the samples with the largest relative constraint violation
+        (then the largest objective), worst first (at most 10).
+    """
+
+    n: int
+    seed: int
+    paths: list[str]
+    draws: np.ndarray
+    metrics: dict[str, np.ndarray]
+    limits: dict[str, tuple[float | None, float | None]]
+    objective: list[str]
+    feasible: np.ndarray
+    yield_: float
+    interval: tuple[float, float]
+    worst: list[int] = field(default_factory=list)
+
+    def worst_objective(self) -> float:
+        """The largest value of the (first) objective metric over the samples."""
+        return float(np.max(self.metrics[self.objective[0]]))
+
+    def table(self) -> str:
+        lo, hi = self.interval
+        lines = [f"yield {100 * self.yield_:.1f} % of {self.n} samples (95 % Wilson interval "
+                 f"{100 * lo:.1f}-{100 * hi:.1f} %), seed {self.seed}",
+                 f"{'metric':<28} {'mean':>11} {'std':>11} {'min':>11} {'max':>11} "
+                 f"{'lower':>9} {'upper':>9}"]
+        for name, v in self.metrics.items():
+            lim = self.limits.get(name, (None, None))
+            f = [("" if b is None else f"{b:.4g}") for b in lim]
+            lines.append(f"{name:<28} {np.mean(v):>11.5g} {np.std(v):>11.5g} "
+                         f"{np.min(v):>11.5g} {np.max(v):>11.5g} {f[0]:>9} {f[1]:>9}")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.table()
+
+    def plot(self, axes: Any = None) -> Any:
+        """Histograms of every metric with the limits drawn (matplotlib Figure)."""
+        from mountopt.plotting.robust import check_histograms
+
+        return check_histograms(self.metrics, self.limits, self.yield_, self.n, axes=axes)
+
+
+def _evaluate(problem: DesignProblem, p_design: np.ndarray, index: list[list[int]],
+              dists: list[Distribution], draws: np.ndarray, baselines: Sequence[float],
+              cons: Sequence[Any]) -> dict[str, np.ndarray]:
+    """The metrics of a chunk of samples (a module-level task)."""
+    model = problem.model
+    out: dict[str, list[float]] = {}
+    for row in draws:
+        p = p_design.copy()
+        for idx, d, v in zip(index, dists, row):
+            p[idx] = p_design[idx] * v if d.relative else v
+        for _, m in problem.terms:
+            out.setdefault(m.name, []).append(float(m.numeric(model, p)))
+        for ci, con in enumerate(cons):
+            for e in con.report(model, p, baselines[ci], None):
+                out.setdefault(e.name, []).append(float(e.value))
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[str, Distribution],
+                 n: int = 1000, executor: Any = "serial", seed: int = 0,
+                 problem: DesignProblem | None = None, progress: bool = False) -> RobustCheck:
+    """The yield of a design under random fixed parameters.
+
+    Parameters
+    ----------
+    design : OptimizationResult or Vehicle
+        A result (its problem and optimum) or a vehicle (then give ``problem``,
+        whose objective and constraints are evaluated).
+    distributions : dict of str to Distribution
+        ``{path or wildcard: Distribution}``; a wildcard gets one draw for all
+        the fields it matches (one compound batch). Design fields may be
+        sampled too (a part tolerance).
+    n : int
+        Number of samples.
+    executor
+        As :func:`mountopt.studies.executors.run_tasks` (default ``"serial"``).
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Raises
+    ------
+    DesignError
+        Unknown path, no problem for a vehicle, n < 1, a failed result.
+    ParameterError
+        A sample outside a field's physical range.
+    """
+    if isinstance(design, OptimizationResult):
+        if design.vehicle is None:
+            raise DesignError("robust_check: the result has no design (the solve failed).")
+        problem = problem or design.problem
+        vehicle = design.vehicle
+    elif isinstance(design, Vehicle):
+        vehicle = design
+    else:
+        raise DesignError(f"robust_check: design must be an OptimizationResult or a Vehicle; "
+                          f"got {type(design).__name__}.")
+    if not isinstance(problem, DesignProblem):
+        raise DesignError("robust_check: give problem= (whose objective and constraints are "
+                          "checked) with a vehicle.")
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+        raise DesignError(f"robust_check: n must be an integer >= 1; got {n!r}.")
+    names, p_design = flatten(vehicle)
+    if list(names) != list(problem.names):
+        raise DesignError("robust_check: the vehicle has other parameters than the problem's.")
+    paths, index, dists = [], [], []
+    for path, d in distributions.items():
+        if not isinstance(d, Distribution):
+            raise DesignError(f"robust_check: the distribution of {path!r} must be a "
+                              f"Distribution; got {d!r}.")
+        hit = match_paths(str(path), names)
+        if not hit:
+            raise DesignError(f"robust_check: path {path!r} matches no parameter of the "
+                              "vehicle (names of mountopt.vehicle.parameter_names).")
+        paths.append(str(path))
+        index.append([names.index(h) for h in hit])
+        dists.append(d)
+    rng = np.random.default_rng(seed)
+    draws = np.column_stack([d.draw(rng, n) for d in dists]) if dists else np.zeros((n, 0))
+    for j, (idx, d) in enumerate(zip(index, dists)):     # every sample a physical vehicle
+        for i in idx:
+            vals = p_design[i] * draws[:, j] if d.relative else draws[:, j]
+            for v in (vals.min(), vals.max()):
+                check_parameter(names[i], float(v), f"robust_check sample of {paths[j]!r}")
+    inst = instance(problem)
+    cons = list(inst.constraints)
+    tasks = [(problem, p_design, index, dists, draws[list(c)], inst.baselines, cons)
+             for c in chunks(range(n), CHUNK)]
+    parts = run_tasks(_evaluate, tasks, executor, progress=progress,
+                      units=[len(t[4]) for t in tasks], description="robust_check")
+    metrics = {k: np.concatenate([pt[k] for pt in parts]) for k in parts[0]}
+    limits: dict[str, tuple[float | None, float | None]] = {}
+    for ci, con in enumerate(cons):
+        for e in con.report(problem.model, p_design, inst.baselines[ci], None):
+            limits[e.name] = (e.lower, e.upper)
+    viol = np.zeros(n)
+    for name, (lo, hi) in limits.items():
+        v = metrics[name]
+        b = max(abs(x) for x in (lo, hi) if x is not None)
+        r = np.zeros(n)
+        if lo is not None:
+            r = np.maximum(r, (lo - v) / b)
+        if hi is not None:
+            r = np.maximum(r, (v - hi) / b)
+        viol = np.maximum(viol, r)
+    feasible = viol <= FEASIBILITY_RTOL
+    objective = [m.name for _, m in problem.terms]
+    order = np.lexsort((-metrics[objective[0]], -viol))
+    k = int(feasible.sum())
+    return RobustCheck(n=n, seed=int(seed), paths=paths, draws=draws, metrics=metrics,
+                       limits=limits, objective=objective, feasible=feasible,
+                       yield_=k / n, interval=wilson_interval(k, n),
+                       worst=[int(i) for i in order[:10]])
