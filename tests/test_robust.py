@@ -226,3 +226,25 @@ def test_yield_check_bad_input(boundary):
         robust_check(boundary, {"m_p": Distribution("normal", 1.0, 2.0)}, n=50)
     with pytest.raises(DesignError, match="problem="):
         robust_check(boundary.vehicle, {"m_p": Distribution("normal", 1.0, 0.1)}, n=5)
+
+
+def test_band_peak_worst_case_shares_one_epigraph_with_a_nominal_only_constraint(preset):
+    # max over scenarios and frequencies in one epigraph: the multipliers of each
+    # scenario's epigraph rows (2 t λ summed) add up to 1; the optimum's objective is the
+    # worst scenario's verified peak; the sag (nominal only) is imposed in an extra copy
+    from mountopt.metrics import PeakForce
+
+    prob = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.06), DV("mounts.*.h", 0.015, 0.06)],
+                         PeakForce(band=(1000.0, 3000.0), n_frequencies=40,
+                                   excitation="powertrain_fy"),
+                         [at_most(StaticSag(), 5e-3)], n_elements=4,
+                         nominal_only=["static_sag"],
+                         scenarios=[Scenario("cold", temperature=253.15),
+                                    Scenario("hot", temperature=333.15)])
+    r = solve(prob, quiet=True)
+    assert r.success
+    assert sum(s.multiplier for s in r.scenarios) == pytest.approx(1.0, abs=1e-6)
+    worst = max(r.scenarios, key=lambda s: s.objective)
+    assert worst.active and r.fun == pytest.approx(worst.objective, rel=1e-6)
+    assert r.constraints[0].value <= 5e-3 * (1 + 1e-6)          # at the nominal vehicle
+    assert kkt_check(r).ok

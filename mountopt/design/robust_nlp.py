@@ -158,7 +158,7 @@ def _build(problem: DesignProblem) -> RobustNLP:
     x = ca.MX.sym("x", len(x_names))
     P = ca.MX.sym("p", n_p1 * C)
     cols = []
-    for _name, _, design, _, _ in specs:
+    for j, (_name, _, design, _, _) in enumerate(specs):
         zs = [scaled_design(b.var, x[k], *design.get(b.var.label, (1.0, 0.0)))
               for k, b in enumerate(problem.bound)]
         cols.append(ca.vertcat(*zs, *[x[int(i)] for i in index[j]]))

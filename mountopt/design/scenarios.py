@@ -248,7 +248,7 @@ def temperature_scenarios(temperatures: Sequence[float], unit: str = "degC") -> 
     out = []
     for t in temperatures:
         t = float(t)
-        kelvin = t + ZERO_CELSIUS if unit == "degC" else t
+        kelvin = round(t + ZERO_CELSIUS, 9) if unit == "degC" else t   # -20 °C: 253.15 K
         label = f"T={t:g}C" if unit == "degC" else f"T={t:g}K"
         out.append(Scenario(label, temperature=kelvin))
     return out

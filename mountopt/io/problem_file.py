@@ -171,11 +171,13 @@ def shipped_problem_files() -> dict[str, Path]:
 
 def problems_equal(a: DesignProblem, b: DesignProblem) -> bool:
     """Whether two design problems pose the same NLP: vehicle, model options, variables,
-    objective terms, constraints and name (all numbers compared exactly)."""
+    objective terms, constraints, scenarios and name (all numbers compared exactly)."""
     return (a.name == b.name and a.vehicle == b.vehicle and a.mount_model == b.mount_model
             and a.n_elements == b.n_elements and tuple(a.variables) == tuple(b.variables)
             and [(float(w), m) for w, m in a.terms] == [(float(w), m) for w, m in b.terms]
-            and tuple(a.constraints) == tuple(b.constraints))
+            and tuple(a.constraints) == tuple(b.constraints)
+            and tuple(a.scenarios) == tuple(b.scenarios) and a.aggregate == b.aggregate
+            and tuple(a.nominal_only) == tuple(b.nominal_only))
 
 
 def is_problem_file(name: str) -> bool:

@@ -19,7 +19,9 @@ from typing import Any
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.problem import DesignProblem
+from mountopt.design.scenarios import Scenario
 from mountopt.design.variables import DesignVariable
+from mountopt.errors import DesignError
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
 from mountopt.io.vehicle_file import (
     ConfigError,
@@ -28,6 +30,7 @@ from mountopt.io.vehicle_file import (
     find_line,
     load_vehicle,
     preset_path,
+    temperature_to_si,
     to_si,
 )
 from mountopt.metrics.base import Metric
@@ -36,7 +39,8 @@ from mountopt.vehicle.params import ParameterError, Vehicle, match_paths, parame
 __all__ = ["ProblemReader"]
 
 _TOP = ("name", "description", "vehicle", "mount_model", "n_elements", "variables",
-        "objective", "constraints", "solver")
+        "objective", "constraints", "solver", "scenarios", "aggregate", "nominal_only")
+_SCENARIO = ("name", "values", "scale", "add", "temperature", "speed")
 _VAR = ("path", "position", "lower", "upper", "initial", "scale", "ties", "tie", "name")
 _CONSTRAINT_KEYS = {"at_most": ("metric", "upper", "name"),
                     "at_least": ("metric", "lower", "name"),
@@ -99,14 +103,82 @@ class ProblemReader(TableReader):
             raise self.error("constraints", "must be an array of tables ([[constraints]]).")
         constraints = [self.constraint(c, f"constraints[{i}]") for i, c in enumerate(raw_cons)]
         pname = self.typed(doc.get("name", name), "name", str, "a string")
+        robust = self.robust(doc)
         try:
             problem = DesignProblem(vehicle=vehicle, variables=variables, objective=objective,
                                     constraints=constraints, name=pname, **per_mount)
         except ParameterError as err:
             raise self.error(self.blame_variable(str(err), variables), str(err)) from None
+        if robust:
+            try:
+                problem = dataclasses.replace(problem, **robust)
+            except (ParameterError, DesignError) as err:
+                m = re.search(r"scenario '([^']*)'", str(err))
+                names = [sc.name for sc in robust.get("scenarios", ())]
+                key = (f"scenarios[{names.index(m.group(1))}]"
+                       if m and m.group(1) in names else "scenarios")
+                raise self.error(key, str(err)) from None
         opts = self.solver(doc.get("solver", {}), problem)
         desc = self.typed(doc.get("description", ""), "description", str, "a string")
         return problem, opts, desc
+
+    def robust(self, doc: dict) -> dict[str, Any]:
+        """``scenarios`` / ``aggregate`` / ``nominal_only`` of the DesignProblem."""
+        out: dict[str, Any] = {}
+        raw = doc.get("scenarios", [])
+        if not isinstance(raw, list):
+            raise self.error("scenarios", "must be an array of tables ([[scenarios]]).")
+        if raw:
+            out["scenarios"] = [self.scenario(r, f"scenarios[{i}]") for i, r in enumerate(raw)]
+        if "aggregate" in doc:
+            agg = doc["aggregate"]
+            if not isinstance(agg, (str, list, dict)):
+                raise self.error("aggregate", f"must be 'worst', 'mean', an array of weights or "
+                                              f"a table {{scenario = weight}}; got {agg!r}.")
+            out["aggregate"] = agg
+        if "nominal_only" in doc:
+            nom = doc["nominal_only"]
+            if not isinstance(nom, list) or not all(isinstance(n, str) for n in nom):
+                raise self.error("nominal_only", f"must be an array of constraint labels; "
+                                                 f"got {nom!r}.")
+            out["nominal_only"] = nom
+        return out
+
+    def scenario(self, raw: Any, key: str) -> Scenario:
+        """One ``[[scenarios]]`` table: quantities with units, scale factors plain."""
+        self.keys(raw, key, _SCENARIO, ("name",))
+        kw: dict[str, Any] = {"name": self.typed(raw["name"], f"{key}.name", str, "a string")}
+        for what in ("values", "add"):
+            if what in raw:
+                kw[what] = {}
+                for name, v in self.dotted(raw[what], f"{key}.{what}"):
+                    si = self.path_unit(name, f"{key}.{what}")[0]
+                    if what == "add" and si == "K" and isinstance(v, str):
+                        raise self.error(f"{key}.{what}", f"a temperature difference of "
+                                         f"{name!r} is a plain number in K; got {v!r}.")
+                    if what == "values" and si == "K":
+                        try:
+                            kw[what][name] = temperature_to_si(v)
+                        except (QuantityError, ParameterError, ConfigError) as err:
+                            raise self.error(f"{key}.{what}", str(err)) from None
+                        continue
+                    kw[what][name] = self.q(v, f"{key}.{what}", si)
+        if "scale" in raw:
+            kw["scale"] = {}
+            for name, v in self.dotted(raw["scale"], f"{key}.scale"):
+                self.path_unit(name, f"{key}.scale")
+                kw["scale"][name] = self.q(v, f"{key}.scale", "")
+        if "temperature" in raw:
+            try:
+                kw["temperature"] = temperature_to_si(raw["temperature"])
+            except (QuantityError, ParameterError, ConfigError) as err:
+                raise self.error(f"{key}.temperature", str(err)) from None
+        if "speed" in raw:
+            kw["speed"] = self.q(raw["speed"], f"{key}.speed", "m/s")
+        try:
+            return Scenario(**kw)
+        except (ParameterError, DesignError) as err:
+            raise self.error(key, str(err)) from None
 
     def vehicle_entry(self, raw: Any) -> Vehicle:
         if isinstance(raw, dict):

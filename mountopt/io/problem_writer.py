@@ -254,6 +254,17 @@ def dump_problem(problem: DesignProblem, solve_options: Mapping[str, Any] | None
         out.append(f"vehicle = {_str(preset)}")
     out += [f"mount_model = {_plain(problem.mount_model, 'mount_model')}",
             f"n_elements = {_plain(problem.n_elements, 'n_elements')}"]
+    if problem.scenarios:
+        agg = list(problem.aggregate) if isinstance(problem.aggregate, tuple) else \
+            problem.aggregate
+        out.append(f"aggregate = {_plain(agg, 'aggregate')}")
+    if problem.nominal_only:
+        out.append(f"nominal_only = {_plain(list(problem.nominal_only), 'nominal_only')}")
+    for sc in problem.scenarios:       # SI numbers (temperatures in K): an exact round trip
+        out += ["", "[[scenarios]]", f"name = {_str(sc.name)}"]
+        for k, v in sc.to_dict().items():
+            if k != "name":
+                out.append(f"{k} = {_plain(v, f'scenarios.{sc.name}.{k}')}")
     for b in problem.bound:
         out += ["", "[[variables]]", *_variable_lines(b.var, name_unit(problem.names[
             b.index[0]]))]

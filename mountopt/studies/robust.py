@@ -119,6 +119,11 @@ class RobustCheck:
     worst : list of int
         Indices of the samples with the largest relative constraint violation
         (then the largest objective), worst first (at most 10).
+    pass_rates : dict of str to float
+        Share of samples meeting each constraint.
+
+    Constraints named in the problem's ``nominal_only`` are specifications at
+    the nominal vehicle and are not checked under the sampled parameters.
     """
 
     n: int
@@ -132,6 +137,7 @@ class RobustCheck:
     yield_: float
     interval: tuple[float, float]
     worst: list[int] = field(default_factory=list)
+    pass_rates: dict[str, float] = field(default_factory=dict)
 
     def worst_objective(self) -> float:
         """The largest value of the (first) objective metric over the samples."""
@@ -146,8 +152,10 @@ class RobustCheck:
         for name, v in self.metrics.items():
             lim = self.limits.get(name, (None, None))
             f = [("" if b is None else f"{b:.4g}") for b in lim]
+            rate = self.pass_rates.get(name)
             lines.append(f"{name:<28} {np.mean(v):>11.5g} {np.std(v):>11.5g} "
-                         f"{np.min(v):>11.5g} {np.max(v):>11.5g} {f[0]:>9} {f[1]:>9}")
+                         f"{np.min(v):>11.5g} {np.max(v):>11.5g} {f[0]:>9} {f[1]:>9}"
+                         + ("" if rate is None else f"  met by {100 * rate:.1f} %"))
         return "\n".join(lines)
 
     def __str__(self) -> str:
@@ -244,15 +252,17 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
             for v in (vals.min(), vals.max()):
                 check_parameter(names[i], float(v), f"robust_check sample of {paths[j]!r}")
     inst = instance(problem)
-    cons = list(inst.constraints)
-    tasks = [(problem, p_design, index, dists, draws[list(c)], inst.baselines, cons)
+    keep = [ci for ci, c in enumerate(problem.constraints) if c.label not in problem.nominal_only]
+    cons = [inst.constraints[ci] for ci in keep]
+    bases = [inst.baselines[ci] for ci in keep]
+    tasks = [(problem, p_design, index, dists, draws[list(c)], bases, cons)
              for c in chunks(range(n), CHUNK)]
     parts = run_tasks(_evaluate, tasks, executor, progress=progress,
                       units=[len(t[4]) for t in tasks], description="robust_check")
     metrics = {k: np.concatenate([pt[k] for pt in parts]) for k in parts[0]}
     limits: dict[str, tuple[float | None, float | None]] = {}
     for ci, con in enumerate(cons):
-        for e in con.report(problem.model, p_design, inst.baselines[ci], None):
+        for e in con.report(problem.model, p_design, bases[ci], None):
             limits[e.name] = (e.lower, e.upper)
     viol = np.zeros(n)
     for name, (lo, hi) in limits.items():
@@ -265,10 +275,22 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
             r = np.maximum(r, (v - hi) / b)
         viol = np.maximum(viol, r)
     feasible = viol <= FEASIBILITY_RTOL
+    pass_rates = {name: float(np.mean(_within(metrics[name], lo, hi)))
+                  for name, (lo, hi) in limits.items()}
     objective = [m.name for _, m in problem.terms]
     order = np.lexsort((-metrics[objective[0]], -viol))
     k = int(feasible.sum())
     return RobustCheck(n=n, seed=int(seed), paths=paths, draws=draws, metrics=metrics,
                        limits=limits, objective=objective, feasible=feasible,
                        yield_=k / n, interval=wilson_interval(k, n),
-                       worst=[int(i) for i in order[:10]])
+                       worst=[int(i) for i in order[:10]], pass_rates=pass_rates)
+
+
+def _within(v: np.ndarray, lo: float | None, hi: float | None) -> np.ndarray:
+    b = max(abs(x) for x in (lo, hi) if x is not None)
+    ok = np.ones(v.size, dtype=bool)
+    if lo is not None:
+        ok &= v >= lo - FEASIBILITY_RTOL * b
+    if hi is not None:
+        ok &= v <= hi + FEASIBILITY_RTOL * b
+    return ok

@@ -1,0 +1,79 @@
+"""Time the six-scenario robust hf_force problem and the yield check; print tables.
+
+Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_robust.py [--n-elements 80]
+[--n-frequencies 500] [--samples 1000]``
+
+1. The plain ``hf_force`` problem and ``robust_hf`` (-20/23/60 degC x E0 0.85/1.15,
+   worst case), both compiled: IPOPT iterations, time per iteration, total.
+   Targets: per iteration <= 6x the plain problem's, total <= 60 s.
+2. ``robust_check`` of both optima on the same seeded samples (E0 normal, 5 %
+   standard deviation, one draw per compound; every mount's temperature uniform
+   on -20...60 degC), on two worker processes (target <= 30 s for 1000), against the
+   constraints of robust_hf (the mode band is nominal-only, so not sampled): yield
+   with its Wilson interval and the worst-case objective.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from mountopt.problems import hf_force, robust_hf
+
+from mountopt.design import solve
+from mountopt.studies.robust import Distribution, robust_check
+
+DISTRIBUTIONS = {"mounts.*.material.E0": Distribution("normal", 1.0, 0.05),
+                 "mounts.*.temperature": Distribution("uniform", 253.15, 333.15,
+                                                      relative=False)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n-elements", type=int, default=80)
+    ap.add_argument("--n-frequencies", type=int, default=500)
+    ap.add_argument("--samples", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=2026)
+    a = ap.parse_args()
+    kw = {"n_elements": a.n_elements, "n_frequencies": a.n_frequencies}
+    rows = []
+    results = {}
+    for label, make in (("hf_force (1 scenario)", hf_force.make_problem),
+                        ("robust_hf (6 scenarios)", robust_hf.make_problem)):
+        t0 = time.perf_counter()
+        r = solve(make(**kw), quiet=True, jit=True)
+        wall = time.perf_counter() - t0
+        results[label] = r
+        rows.append((label, r.success, r.nit, r.solve_time / max(r.nit, 1), r.build_time,
+                     wall, r.fun))
+    print(f"n_elements={a.n_elements}, n_frequencies={a.n_frequencies}, compiled NLP")
+    print(f"{'problem':<26} {'ok':>5} {'iter':>5} {'s/iter':>9} {'build':>8} {'total':>8} "
+          f"{'objective':>11}")
+    for row in rows:
+        print(f"{row[0]:<26} {row[1]!s:>5} {row[2]:>5} {row[3]:>9.4f} {row[4]:>8.2f} "
+              f"{row[5]:>8.2f} {row[6]:>11.4g}")
+    print(f"per-iteration ratio: {rows[1][3] / rows[0][3]:.2f} (target <= 6)")
+    robust = results["robust_hf (6 scenarios)"]
+    print("\nrobust optimum per scenario:")
+    print(robust.scenario_table())
+    print(f"\nrobust_check: {a.samples} samples, seed {a.seed}, two workers; "
+          "E0 ~ N(1, 0.05) x design, T ~ U(-20, 60 degC)")
+    print(f"{'design':<26} {'yield':>7} {'95% Wilson':>15} {'worst obj':>11} {'mean obj':>11} "
+          f"{'time':>7}")
+    for label, r in results.items():
+        if r.vehicle is None:
+            print(f"{label:<26} (no design: the solve failed)")
+            continue
+        t0 = time.perf_counter()
+        chk = robust_check(r, DISTRIBUTIONS, n=a.samples, executor=2, seed=a.seed,
+                           problem=robust_hf.make_problem(**kw))
+        t = time.perf_counter() - t0
+        obj = chk.metrics[chk.objective[0]]
+        print(f"{label:<26} {100 * chk.yield_:>6.1f}% {100 * chk.interval[0]:>6.1f}-"
+              f"{100 * chk.interval[1]:<6.1f}% {chk.worst_objective():>11.4g} "
+              f"{obj.mean():>11.4g} {t:>7.1f}")
+        print(chk.table())
+
+
+if __name__ == "__main__":
+    main()
