@@ -27,7 +27,8 @@ def test_every_command_has_help_with_vehicle_and_out(command, capsys):
 
 def test_parser_lists_every_command():
     sub = next(a for a in build_parser()._actions if a.dest == "command")
-    assert sorted(sub.choices) == sorted([*COMMANDS, "explore", "fit-material"])   # no --vehicle
+    assert sorted(sub.choices) == sorted([*COMMANDS, "explore", "fit-material",
+                                          "robust-check"])   # no --vehicle
 
 
 def test_sweep_prints_and_writes_the_metric(tmp_path, capsys):

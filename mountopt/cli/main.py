@@ -133,6 +133,33 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     return run_problem(args.problem, argv)
 
 
+def _cmd_robust_check(args: argparse.Namespace) -> int:
+    from mountopt.io.archive import load_result
+    from mountopt.studies.robust import parse_distribution, robust_check, scenario_distributions
+    saved = load_result(args.result)
+    if saved.problem is None:
+        raise ValueError(f"{args.result}: the archive holds no readable problem "
+                         f"({saved.problem_reason}).")
+    dists = dict(parse_distribution(d) for d in args.dist) or scenario_distributions(
+        saved.problem)
+    if not dists:
+        raise ValueError("the problem has no scenarios to sample from; give --dist.")
+    chk = robust_check(saved, dists, n=args.samples, seed=args.seed,
+                       executor="serial" if args.workers == 1 else args.workers)
+    print(f"robust check of {args.result}: " + ", ".join(
+        f"{k} ~ {d.kind}({d.a:g}, {d.b:g}{'' if d.relative else ', absolute'})"
+        for k, d in dists.items()))
+    print(chk.table())
+    out = _out(args)
+    if out is not None:
+        import matplotlib.pyplot as plt
+        fig = chk.plot()
+        fig.savefig(out / "robust_check.png", dpi=120)
+        plt.close(fig)
+        print(f"wrote {out / 'robust_check.png'}")
+    return 0
+
+
 def _save_plot(ax, path) -> None:
     import matplotlib.pyplot as plt
     fig = ax.figure
@@ -437,6 +464,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("problem_args", nargs=argparse.REMAINDER,
                    help="options of the problem (see mountopt optimize NAME --help)")
     p.set_defaults(func=_cmd_optimize)
+
+    p = sub.add_parser("robust-check", help="yield of a saved optimum under random fixed "
+                                            "parameters (default: spanning its scenarios)")
+    p.add_argument("result", help="RESULT.json written by 'mountopt optimize --out'")
+    p.add_argument("--samples", type=integer(1, 10**7), default=1000)
+    p.add_argument("--seed", type=integer(0), default=0)
+    p.add_argument("--workers", type=integer(1, 1024), default=1,
+                   help="worker processes (1: in this process)")
+    p.add_argument("--dist", action="append", default=[], metavar="PATH=KIND:A:B[:abs]",
+                   help="a distribution, e.g. 'mounts.*.material.E0=normal:1:0.05' (a factor) "
+                        "or 'mounts.*.temperature=uniform:253.15:333.15:abs' [SI]")
+    p.add_argument("--out", help="directory for the histograms (robust_check.png)")
+    p.set_defaults(func=_cmd_robust_check)
 
     p = sub.add_parser("sensitivity", help="ranked elasticities d ln J / d ln p of a metric "
                                            "to every parameter (AD), tornado plot")

@@ -63,19 +63,22 @@ class ScenarioReport:
     multiplier : float
         The multiplier of its epigraph row f_s <= T (they sum to 1 at a worst-case
         optimum), or its weight.
-    result : OptimizationResult
-        The plain report of this scenario: constraints, margins, active
-        constraints and their multipliers, metrics, peak checks.
     constraints : list of ReportEntry
         The constraints imposed in this scenario.
+    result : OptimizationResult or None
+        The plain report of this scenario: constraints, margins, active
+        constraints and their multipliers, metrics, peak checks. An attribute,
+        not a field: a result archive stores the fields above only.
     """
 
     name: str
     objective: float
     active: bool
     multiplier: float
-    result: OptimizationResult = field(repr=False)
     constraints: list[ReportEntry] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.result: OptimizationResult | None = None
 
     @property
     def feasible(self) -> bool:
@@ -318,7 +321,8 @@ def _result(problem: DesignProblem, rinst: RobustInstance, sol: dict[str, Any], 
                 mult = float(rnlp.weights[k_obj])
             k_obj += 1
         scen.append(ScenarioReport(name=c.name, objective=rj.objective_after, active=False,
-                                   multiplier=mult, result=rj, constraints=imposed))
+                                   multiplier=mult, constraints=imposed))
+        scen[-1].result = rj
     worst = max(s.objective for s in scen)
     for s in scen:
         s.active = (s.objective >= worst - ACTIVE_RTOL * abs(worst) if rnlp.weights is None
@@ -347,7 +351,7 @@ def _result(problem: DesignProblem, rinst: RobustInstance, sol: dict[str, Any], 
                   build_time, solve_time, wall, factor, jit, cinfo, opts)
     fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(OptimizationResult)}
     actives = [dataclasses.replace(a, name=f"{s.name}:{a.name}")
-               for s in scen for a in s.result.active_constraints]
+               for s in scen for a in (s.result.active_constraints if s.result else [])]
     fields.update(success=ok, status=status, message=message,
                   fun=float(sol["f"]) * rinst.fun_scale, active_constraints=actives,
                   vehicle=problem.vehicle_at(problem.design_values(x[:nz]), nominal.p0)

@@ -29,7 +29,8 @@ from mountopt.studies.executors import chunks, run_tasks
 from mountopt.vehicle.params import Vehicle, flatten, match_paths
 from mountopt.vehicle.validation import check_parameter
 
-__all__ = ["Distribution", "RobustCheck", "robust_check", "wilson_interval", "CHUNK"]
+__all__ = ["Distribution", "RobustCheck", "robust_check", "wilson_interval", "CHUNK",
+           "scenario_distributions", "parse_distribution"]
 
 CHUNK = 50
 """Samples per task (fixed, so the tasks do not depend on the executor)."""
@@ -193,9 +194,10 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
 
     Parameters
     ----------
-    design : OptimizationResult or Vehicle
-        A result (its problem and optimum) or a vehicle (then give ``problem``,
-        whose objective and constraints are evaluated).
+    design : OptimizationResult, SavedResult or Vehicle
+        A result (its problem and optimum; also one read back by
+        :func:`mountopt.io.archive.load_result`) or a vehicle (then give
+        ``problem``, whose objective and constraints are evaluated).
     distributions : dict of str to Distribution
         ``{path or wildcard: Distribution}``; a wildcard gets one draw for all
         the fields it matches (one compound batch). Design fields may be
@@ -214,13 +216,14 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
     ParameterError
         A sample outside a field's physical range.
     """
-    if isinstance(design, OptimizationResult):
-        if design.vehicle is None:
+    if isinstance(design, Vehicle):
+        vehicle = design
+    elif isinstance(design, OptimizationResult) or (hasattr(design, "vehicle")
+                                                    and hasattr(design, "problem")):
+        if design.vehicle is None:          # a result, or one read back from an archive
             raise DesignError("robust_check: the result has no design (the solve failed).")
         problem = problem or design.problem
         vehicle = design.vehicle
-    elif isinstance(design, Vehicle):
-        vehicle = design
     else:
         raise DesignError(f"robust_check: design must be an OptimizationResult or a Vehicle; "
                           f"got {type(design).__name__}.")
@@ -294,3 +297,45 @@ def _within(v: np.ndarray, lo: float | None, hi: float | None) -> np.ndarray:
     if hi is not None:
         ok &= v <= hi + FEASIBILITY_RTOL * b
     return ok
+
+
+def scenario_distributions(problem: DesignProblem) -> dict[str, Distribution]:
+    """Distributions spanning a problem's scenarios (the default of ``mountopt robust-check``).
+
+    A scaled path whose factors over the scenarios and the nominal 1 span [lo, hi] gets a normal
+    factor of mean (lo + hi)/2 and standard deviation (hi - lo)/6 (the
+    corners at ±3 σ); the temperature and set values (with the nominal value)
+    span a uniform distribution of their range (absolute). Paths the scenarios only add to
+    are not sampled.
+    """
+    scale: dict[str, list[float]] = {}
+    value: dict[str, list[float]] = {}
+    for sc in problem.scenarios:      # each span includes the nominal (factor 1, value p0)
+        for k, v in sc.scale.items():
+            scale.setdefault(k, [1.0]).append(v)
+        vals = dict(sc.values)
+        if sc.temperature is not None:
+            vals["mounts.*.temperature"] = sc.temperature
+        for k, v in vals.items():
+            nominal = float(problem.p0[problem.names.index(match_paths(k, problem.names)[0])])
+            value.setdefault(k, [nominal]).append(v)
+    out = {k: Distribution("normal", (min(v) + max(v)) / 2, (max(v) - min(v)) / 6)
+           for k, v in scale.items()}
+    out.update({k: Distribution("uniform", min(v), max(v), relative=False)
+                for k, v in value.items() if k not in out})
+    return out
+
+
+def parse_distribution(text: str) -> tuple[str, Distribution]:
+    """``"PATH=KIND:A:B"`` (a factor) or ``"PATH=KIND:A:B:abs"`` (values [SI]) parsed."""
+    path, sep, spec = str(text).partition("=")
+    parts = spec.split(":")
+    if not sep or not path or len(parts) not in (3, 4) or (len(parts) == 4
+                                                            and parts[3] != "abs"):
+        raise DesignError(f"distribution {text!r}: write PATH=KIND:A:B or PATH=KIND:A:B:abs "
+                          "(KIND normal / uniform / lognormal).")
+    try:
+        a, b = float(parts[1]), float(parts[2])
+    except ValueError:
+        raise DesignError(f"distribution {text!r}: A and B must be numbers.") from None
+    return path, Distribution(parts[0], a, b, relative=len(parts) == 3)
