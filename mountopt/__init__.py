@@ -59,13 +59,16 @@ _NAMES = {
                          "ResponseMagnitude", "Excursion", "ShockVDV"),
     "mountopt.design": ("DesignVariable", "DesignProblem", "solve", "Constraint",
                         "MountSystemModeBounds", "at_most", "at_least", "not_worse_than",
-                        "OptimizationResult", "kkt_check", "optimum_sensitivity"),
+                        "OptimizationResult", "kkt_check", "optimum_sensitivity", "Scenario",
+                        "RobustResult", "temperature_scenarios", "tolerance_corners",
+                        "scenario_product"),
     "mountopt.analysis": ("elasticities", "frequency_sensitivity", "convergence", "peaks"),
     "mountopt.io": ("load_vehicle", "loads_vehicle", "save_vehicle", "dump_vehicle",
                     "load_problem_file", "save_result", "load_result", "save_table",
                     "load_table"),
     "mountopt.studies": ("sweep", "Evaluate", "pareto_front", "multistart", "reproduce",
-                         "load_sweep", "load_front", "load_problem"),
+                         "load_sweep", "load_front", "load_problem", "robust_check",
+                         "Distribution"),
     "mountopt.explore": ("explore", "ExplorerState"),
 }
 _WHERE = {name: mod for mod, names in _NAMES.items() for name in names}

@@ -28,6 +28,7 @@ NOTEBOOKS = [
     "04_sensitivity_and_pareto",
     "05_motor_orders",
     "06_temperature_and_materials",
+    "07_robust_design",
     "08_transients",
     "09_explore",
 ]

@@ -18,6 +18,7 @@ from mountopt.design import (
     DesignVariable,
     MountSystemModeBounds,
     at_most,
+    evaluate_scenarios,
     kkt_check,
     solve,
 )
@@ -70,6 +71,11 @@ def test_worst_case_objective_bounds_every_scenario_and_equals_the_active_ones(p
         if s.active:
             assert s.objective == pytest.approx(r.fun, rel=1e-4)
     assert not next(s for s in r.scenarios if s.name == "mid").active
+    # the same numbers from the scenarios evaluated at the design, without a solve
+    again = evaluate_scenarios(toy(preset, three), r.x)
+    assert [s.objective for s in again] == pytest.approx([s.objective for s in r.scenarios],
+                                                         rel=1e-12)
+    assert [s.active for s in again] == [s.active for s in r.scenarios]
     assert next(s for s in r.scenarios if s.name == "mid").multiplier == pytest.approx(
         0.0, abs=1e-6)
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from mountopt.problems import robust_hf
 
 from mountopt.cli.main import main
 from mountopt.errors import ConfigError
@@ -16,7 +17,6 @@ from mountopt.io.problem_file import (
     loads_problem,
     problems_equal,
 )
-from mountopt.problems import robust_hf
 
 SMALL = """
 name = "small_robust"

@@ -43,7 +43,8 @@ from mountopt.design.robust_nlp import (
 from mountopt.design.solver_options import SUCCESS_STATUSES, ipopt_options
 from mountopt.errors import DesignError
 
-__all__ = ["ScenarioReport", "RobustResult", "solve_robust", "ACTIVE_RTOL"]
+__all__ = ["ScenarioReport", "RobustResult", "solve_robust", "ACTIVE_RTOL", "margin",
+           "evaluate_scenarios", "scenario_table"]
 
 ACTIVE_RTOL = 1e-4
 """A scenario is active in the worst case when its objective is within this of the maximum."""
@@ -119,23 +120,7 @@ class RobustResult(OptimizationResult):
 
     def scenario_table(self) -> str:
         """Per scenario: objective, multiplier, every imposed constraint and its margin."""
-        names = []
-        for s in self.scenarios:
-            names += [c.name for c in s.constraints if c.name not in names]
-        head = f"{'scenario':<18} {'objective':>11} {'active':>6} {'mult':>7}"
-        head += "".join(f" {n[:22]:>22}" for n in names)
-        lines = [head]
-        for s in self.scenarios:
-            row = (f"{s.name:<18} {s.objective:>11.5g} {'yes' if s.active else '':>6} "
-                   f"{s.multiplier:>7.3f}")
-            by = {c.name: c for c in s.constraints}
-            for n in names:
-                c = by.get(n)
-                row += (f" {'-':>22}" if c is None else
-                        f" {c.value:>11.4g} ({100 * margin(c):>6.2f}%)")
-            lines.append(row)
-        lines.append("(constraint value, its margin to the nearest bound in % of the bound)")
-        return "\n".join(lines)
+        return scenario_table(self.scenarios)
 
     def table(self) -> str:
         return super().table() + "\n\nScenarios (" + str(self.aggregate) + "):\n" + \
@@ -379,3 +364,61 @@ def _imposed(problem: DesignProblem, c: Any, inst: Any, rj: OptimizationResult
         out += inst.constraints[k].report(problem.model, p, inst.baselines[k],
                                           rj.grids.get(grid_key(problem, k)))
     return out
+
+
+def evaluate_scenarios(problem: DesignProblem, values: Mapping[str, float]
+                       ) -> list[ScenarioReport]:
+    """Every scenario of ``problem`` at a given design (no solve): objective and constraints.
+
+    For comparing designs (e.g. the nominal optimum) scenario by scenario, on the
+    problem's own band-peak grids (``multiplier`` is NaN, ``active`` marks the worst).
+    """
+    rnlp = build_robust_nlp(problem)
+    rinst = robust_instance(problem)
+    nlp = build_nlp(problem)
+    grid = {k: v for k, v in nlp.param_values.items() if k.startswith("grid.")}
+    z = np.array([float(b.var.to_scaled(values[b.var.label])) for b in problem.bound])
+    x = np.r_[z, np.zeros(len(rnlp.x_names) - rnlp.nz)]
+    out = []
+    for j, (c, inst) in enumerate(zip(rnlp.copies, rinst.insts)):
+        if not c.objective:
+            continue
+        xj = copy_x(problem, rnlp, j, x)
+        p = problem.parameters(problem.design_values(xj[:rnlp.nz], clip=False), inst.p0)
+        objective = float(sum(w * m.numeric(problem.model, p) / s for (w, _), m, s in
+                              zip(problem.terms, inst.metrics, inst.term_scales))
+                          * inst.fun_scale)
+        cons = []
+        for owner, sl in nlp.blocks:
+            if isinstance(owner, tuple) or sl.start not in set(int(r) for r in c.rows):
+                continue
+            k = parameter_index(problem.constraints, owner)
+            cons += inst.constraints[k].report(problem.model, p, inst.baselines[k],
+                                               grid.get(grid_key(problem, k)))
+        out.append(ScenarioReport(name=c.name, objective=objective, active=False,
+                                  multiplier=math.nan, constraints=cons))
+    worst = max(s.objective for s in out)
+    for s in out:
+        s.active = s.objective >= worst * (1 - ACTIVE_RTOL)
+    return out
+
+
+def scenario_table(reports: list[ScenarioReport]) -> str:
+    """The table of :meth:`RobustResult.scenario_table` for any list of scenario reports."""
+    names: list[str] = []
+    for s in reports:
+        names += [c.name for c in s.constraints if c.name not in names]
+    head = f"{'scenario':<18} {'objective':>11} {'active':>6} {'mult':>7}"
+    head += "".join(f" {n[:22]:>22}" for n in names)
+    lines = [head]
+    for s in reports:
+        row = (f"{s.name:<18} {s.objective:>11.5g} {'yes' if s.active else '':>6} "
+               f"{s.multiplier:>7.3f}")
+        by = {c.name: c for c in s.constraints}
+        for n in names:
+            c = by.get(n)
+            row += (f" {'-':>22}" if c is None else
+                    f" {c.value:>11.4g} ({100 * margin(c):>6.2f}%)")
+        lines.append(row)
+    lines.append("(constraint value, its margin to the nearest bound in % of the bound)")
+    return "\n".join(lines)

@@ -5,6 +5,7 @@ from mountopt.studies.executors import SerialExecutor, resolve_executor, run_tas
 from mountopt.studies.multistart import MultiStartResult, multistart, start_points
 from mountopt.studies.pareto import ParetoFront, load_front, pareto_front
 from mountopt.studies.reproduce import ReproduceResult, reproduce
+from mountopt.studies.robust import Distribution, RobustCheck, robust_check
 from mountopt.studies.runner import (
     available_problems,
     load_problem,
@@ -21,4 +22,5 @@ __all__ = ["sweep", "Evaluate", "SweepResult", "load_sweep", "with_speed", "pare
            "ParetoFront", "load_front", "multistart", "MultiStartResult", "start_points",
            "run_tasks", "resolve_executor", "SerialExecutor", "reproduce", "ReproduceResult",
            "load_problem", "available_problems", "run_problem", "run_problem_file",
-           "solve_and_report", "problem_arguments", "report_and_plot", "vehicle_argument"]
+           "solve_and_report", "problem_arguments", "report_and_plot", "vehicle_argument",
+           "robust_check", "Distribution", "RobustCheck"]
