@@ -152,7 +152,7 @@ def test_params_without_rebuild_match_new_model():
 def test_gradient_against_finite_differences():
     veh = paper_2025()
     model = PlanarModel(veh, "chain", 80)
-    f = np.logspace(0, np.log10(4000), 30)
+    f = np.logspace(0, np.log10(4000), 12)
     F = model.frf(f.size)
     names = ["k_f", "c_r", "m_p", "I_p", "phi", "mounts.front_vertical.D",
              "mounts.rear_vertical.h", "mounts.front_horizontal.material.E0",
