@@ -580,11 +580,11 @@ def killed_sweep(where: Path, n: int = 24) -> dict[str, Any]:
             "import bad_input_campaign as c, numpy as np, time\n"
             "from mountopt.studies.sweep import sweep\n"
             "s = sys.modules['mountopt.studies.sweep']\n"
-            "orig = s._evaluate_chain\n"
+            "orig = s.evaluate_chain\n"
             "def slow(target, points):\n"
             "    time.sleep(0.15)\n"
             "    return orig(target, points)\n"
-            "s._evaluate_chain = slow\n"
+            "s.evaluate_chain = slow\n"
             f"sweep(c._sweep_target(), {{c.AXIS: np.linspace(3e6, 9e6, {n})}},"
             f" executor='serial', store={str(store)!r}, progress=False, chain_length=1)\n")
     log = where / "killed.log"
@@ -605,17 +605,17 @@ def killed_sweep(where: Path, n: int = 24) -> dict[str, Any]:
     from mountopt.studies.sweep import sweep
     computed: list[int] = []
     s = sys.modules["mountopt.studies.sweep"]
-    orig = s._evaluate_chain
+    orig = s.evaluate_chain
 
     def spy(target: Any, points: list[dict]) -> list[dict]:
         computed.extend(p["index"] for p in points)
         return orig(target, points)
-    s._evaluate_chain = spy
+    s.evaluate_chain = spy
     try:
         resumed = sweep(_sweep_target(), {AXIS: np.linspace(3e6, 9e6, n)}, executor="serial",
                         store=store, progress=False, chain_length=1)
     finally:
-        s._evaluate_chain = orig
+        s.evaluate_chain = orig
     fresh = sweep(_sweep_target(), {AXIS: np.linspace(3e6, 9e6, n)}, executor="serial",
                   progress=False)
     ok = (0 < len(before) < n and resumed.resumed == len(set(before))

@@ -34,7 +34,7 @@ from mountopt.design.problem import DesignProblem
 from mountopt.errors import ParetoError
 from mountopt.metrics.base import Metric
 from mountopt.studies.executors import chunks, run_tasks
-from mountopt.studies.sweep import records_frame, result_record
+from mountopt.studies.records import records_frame, result_record
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["ParetoFront", "ParetoError", "pareto_front", "load_front"]

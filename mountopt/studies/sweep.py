@@ -22,15 +22,15 @@ With ``store="sweep.jsonl"`` each finished chain is appended to a JSON-lines
 journal as soon as it arrives; running the same sweep again with the same
 store skips the saved points (an interrupted sweep resumes). The journal's
 first line identifies the sweep, so a store cannot be resumed by a different
-sweep by mistake.
+sweep by mistake (:mod:`mountopt.studies.journal`).
+
+What is computed at a point, and the chain workers, live in
+:mod:`mountopt.studies.sweep_targets`.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
 import itertools
-import json
 import math
 import time
 from collections.abc import Mapping, Sequence
@@ -40,190 +40,29 @@ from typing import Any
 
 import numpy as np
 
-from mountopt.errors import SweepError
+from mountopt.errors import ParameterError, SweepError
 from mountopt.io.files import read_text
-from mountopt.metrics.base import Metric
 from mountopt.studies.executors import chunks, run_tasks
-from mountopt.vehicle.params import ParameterError, Vehicle, flatten, match_paths, unflatten
+from mountopt.studies.journal import (
+    append_records,
+    end_broken_line,
+    journal_head,
+    read_journal,
+    start_journal,
+    sweep_signature,
+)
+from mountopt.studies.records import records_frame
+from mountopt.studies.sweep_targets import (
+    SPEED,
+    Evaluate,
+    evaluate_chain,
+    optimise_chain,
+    optimise_cold,
+    with_speed,
+)
+from mountopt.vehicle.params import Vehicle, flatten, match_paths, unflatten
 
 __all__ = ["Evaluate", "SweepResult", "SweepError", "sweep", "load_sweep", "with_speed"]
-
-SPEED = "speed"
-
-
-# --------------------------------------------------------------------------- targets
-
-@dataclass(frozen=True)
-class Evaluate:
-    """Evaluate named metrics of a vehicle (the target of a metric sweep).
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-        The base design; the swept fields replace its values.
-    metrics : mapping of str to Metric
-        Column name -> metric (anything with ``numeric(model, p)``).
-    mount_model, n_elements
-        Passed to :class:`~mountopt.physics.model.PlanarModel`.
-    """
-
-    vehicle: Vehicle
-    metrics: Any
-    mount_model: Any = "chain"
-    n_elements: Any = 80
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.vehicle, Vehicle):
-            raise SweepError(f"Evaluate: vehicle must be a Vehicle; got {self.vehicle!r}.")
-        items = (tuple(self.metrics.items()) if isinstance(self.metrics, Mapping)
-                 else tuple(self.metrics))
-        if not items:
-            raise SweepError("Evaluate: give at least one metric, e.g. "
-                             "{'peak': PeakForce()}.")
-        for name, m in items:
-            if not isinstance(name, str) or not callable(getattr(m, "numeric", None)):
-                raise SweepError(f"Evaluate: metrics must map names to Metric objects; got "
-                                 f"{name!r}: {m!r}.")
-        object.__setattr__(self, "metrics", items)
-
-    @property
-    def names(self) -> list[str]:
-        return [n for n, _ in self.metrics]
-
-
-_MODELS: dict[str, Any] = {}
-
-
-def _model(vehicle: Vehicle, mount_model: Any, n_elements: Any) -> Any:
-    """A PlanarModel per (structure, representation), cached in each process."""
-    from mountopt.physics.model import PlanarModel
-    key = repr((mount_model, n_elements, vehicle))   # the vehicle fixes the structure
-    if key not in _MODELS:
-        if len(_MODELS) > 8:
-            _MODELS.clear()
-        _MODELS[key] = PlanarModel(vehicle, mount_model=mount_model, n_elements=n_elements)
-    return _MODELS[key]
-
-
-def with_speed(obj: Any, speed: float) -> Any:
-    """A copy of a metric, constraint or problem with every metric's speed set
-    (:meth:`~mountopt.metrics.base.Metric.at_speed`); metrics without a speed are
-    returned unchanged.
-
-    An optimisation sweep does not need it: the speed is an NLP parameter, set by
-    ``solve(problem, fixed={"speed": V})`` without a rebuild.
-    """
-    from mountopt.design.constraints import Constraint
-    from mountopt.design.problem import DesignProblem
-    if isinstance(obj, DesignProblem):
-        objective = (with_speed(obj.objective, speed) if isinstance(obj.objective, Metric)
-                     else [(w, with_speed(m, speed)) for w, m in obj.terms])
-        return DesignProblem(vehicle=obj.vehicle, variables=obj.variables, objective=objective,
-                             constraints=[with_speed(c, speed) for c in obj.constraints],
-                             mount_model=obj.mount_model, n_elements=obj.n_elements,
-                             name=f"{obj.name}@{speed:g}m/s")
-    if isinstance(obj, Constraint):
-        return dataclasses.replace(obj, metric=obj.metric.at_speed(speed))
-    if isinstance(obj, Metric):
-        return obj.at_speed(speed)
-    return obj
-
-
-# --------------------------------------------------------------------------- tasks
-
-def _evaluate_chain(target: Evaluate, points: list[dict]) -> list[dict]:
-    """Worker: the metrics at each point of a chain (a failure is a failed row)."""
-    model = _model(target.vehicle, target.mount_model, target.n_elements)
-    out = []
-    for pt in points:
-        t0 = time.perf_counter()
-        rec: dict[str, Any] = {"index": pt["index"]}
-        values = pt["values"]
-        fixed = {k: v for k, v in values.items() if k != SPEED}
-        try:
-            p = model.parameters(fixed)
-            for name, metric in target.metrics:
-                m = with_speed(metric, values[SPEED]) if SPEED in values else metric
-                v = float(m.numeric(model, p))
-                if not math.isfinite(v):
-                    raise FloatingPointError(f"metric {name!r} is {v!r}")
-                rec[name] = v
-            rec.update(success=True, status="evaluated", message="")
-        except (ArithmeticError, ValueError, RuntimeError) as err:
-            rec.update(success=False, status="error", message=f"{type(err).__name__}: {err}")
-        rec["time"] = time.perf_counter() - t0
-        out.append(rec)
-    return out
-
-
-def _optimise_chain(problem: Any, points: list[dict], solve_kwargs: dict,
-                    x_start: dict | None) -> list[dict]:
-    """Worker: solve at each point of a chain, each warm-started from the previous.
-
-    The swept fields and the speed are run-time values of the one built NLP
-    (``fixed=``, the speed as ``fixed["speed"]``): no point rebuilds or recompiles.
-    """
-    from mountopt.design.solve import solve
-    out = []
-    prev = None
-    solve_kwargs = dict(solve_kwargs)
-    base_fixed = dict(solve_kwargs.pop("fixed", None) or {})    # the study's own overrides
-    prob = problem
-    for pt in points:
-        fixed = {**base_fixed, **pt["values"]}
-        rec: dict[str, Any] = {"index": pt["index"]}
-        t0 = time.perf_counter()
-        try:
-            kw = dict(solve_kwargs)
-            if prev is not None and prev.success:
-                kw["warm_start"] = prev
-                kw.pop("x0", None)
-            elif x_start:
-                kw["x0"] = x_start
-            r = solve(prob, fixed=fixed or None, **kw)
-            start = ("warm start" if "warm_start" in kw else
-                     "previous point's design" if "x0" in kw else "initial design")
-            extra_nit = 0
-            if not r.success and ("warm_start" in kw or "x0" in kw):
-                extra_nit = r.nit                      # a failed warm start: retry cold
-                r = solve(prob, fixed=fixed or None, **solve_kwargs)
-                start = "initial design (after a failed warm start)"
-        except (ArithmeticError, ValueError, RuntimeError) as err:
-            rec.update(success=False, status="error", message=f"{type(err).__name__}: {err}",
-                       time=time.perf_counter() - t0)
-            out.append(rec)
-            prev = None
-            continue
-        rec.update(result_record(r))
-        rec["nit"] += extra_nit
-        rec["start"] = start
-        rec["time"] = time.perf_counter() - t0
-        rec["_result"] = r
-        out.append(rec)
-        prev = r
-    return out
-
-
-def records_frame(records: Sequence[dict]) -> Any:
-    """A tidy pandas DataFrame of study records (keys starting with ``_`` left out)."""
-    import pandas as pd
-    return pd.DataFrame([{k: v for k, v in r.items() if not k.startswith("_")}
-                         for r in records])
-
-
-def result_record(r: Any) -> dict[str, Any]:
-    """The table row of an OptimizationResult: ``objective``, the metrics after (NaN if
-    it failed), the design ``x.<name>`` (IPOPT's last iterate if it failed),
-    ``success``, ``status``, ``message`` and ``nit``."""
-    rec: dict[str, Any] = {"objective": float(r.objective_after) if r.success else math.nan}
-    for k, v in (r.metrics_after or {}).items():
-        rec[k] = float(v) if r.success else math.nan
-    x = r.x if r.success else r.last_iterate
-    for k, v in (x or {}).items():
-        rec[f"x.{k}"] = float(v)
-    rec.update(success=bool(r.success), status=str(r.status), message=str(r.message),
-               nit=int(r.nit))
-    return rec
 
 
 # --------------------------------------------------------------------------- result
@@ -411,76 +250,6 @@ def _check_vehicles(base: Vehicle, points: list[dict], driven: set[str]) -> None
             raise SweepError(f"sweep point {pt['values']} is not a valid vehicle: {err}") from None
 
 
-def _signature(target: Any, axes: dict[str, np.ndarray], extra: Any) -> str:
-    from mountopt.design.problem import DesignProblem
-    from mountopt.version import __version__
-    if isinstance(target, DesignProblem):
-        desc = repr((target.vehicle, target.variables, target.objective, target.constraints,
-                     target.mount_model, target.n_elements))
-    else:
-        desc = repr(target)
-    blob = json.dumps({"target": desc, "axes": {k: v.tolist() for k, v in axes.items()},
-                       "extra": repr(extra), "version": __version__}, sort_keys=True)
-    return hashlib.sha256(blob.encode()).hexdigest()[:16]
-
-
-def _jsonable(v: Any) -> Any:
-    if isinstance(v, (np.floating, float)):
-        v = float(v)
-        return v if math.isfinite(v) else None
-    if isinstance(v, (np.integer,)):
-        return int(v)
-    if isinstance(v, np.bool_):
-        return bool(v)
-    return v
-
-
-def _journal_head(path: Path, lines: list[str]) -> dict:
-    """The header (line 1) of a sweep journal; SweepError naming the file otherwise."""
-    try:
-        head = json.loads(lines[0])
-    except json.JSONDecodeError as err:
-        raise SweepError(f"{str(path)}:1: not a mountopt sweep journal (the header is not "
-                         f"JSON: {err.msg}; truncated or another file).") from None
-    if not isinstance(head, dict) or head.get("kind") != "mountopt-sweep" \
-            or "signature" not in head or not isinstance(head.get("axes"), dict):
-        raise SweepError(f"{str(path)}:1: not a mountopt sweep journal (no mountopt-sweep "
-                         "header with signature and axes).")
-    return head
-
-
-def _end_broken_line(path: Path) -> None:
-    """Terminate a last line cut off by an interruption, so the next record starts afresh."""
-    with path.open("rb+") as fh:
-        fh.seek(0, 2)
-        if fh.tell() == 0:
-            return
-        fh.seek(-1, 2)
-        if fh.read(1) != b"\n":
-            fh.write(b"\n")
-
-
-def _read_store(path: Path, signature: str) -> dict[int, dict]:
-    done: dict[int, dict] = {}
-    lines = read_text(path, "sweep journal").splitlines()
-    if not lines:
-        return done
-    head = _journal_head(path, lines)
-    if head.get("signature") != signature:
-        raise SweepError(f"store {str(path)!r} holds another sweep (signature "
-                         f"{head.get('signature')} != {signature}); give a new path, or "
-                         "resume=False to overwrite it.")
-    for line in lines[1:]:
-        try:
-            rec = json.loads(line)
-        except json.JSONDecodeError:       # a line cut by an interruption
-            continue
-        if not isinstance(rec, dict) or not isinstance(rec.get("index"), int):
-            continue                       # not a record of this journal: recomputed
-        rec = {k: (math.nan if v is None else v) for k, v in rec.items()}
-        done[int(rec["index"])] = rec
-    return done
-
 
 def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
           store: str | Path | None = None, resume: bool = True, progress: bool = True,
@@ -552,22 +321,16 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
             chain_length = 4 if len(grid) == 1 else len(list(grid.values())[1])
     else:
         chain_length = chain_length or 8
-    signature = _signature(target, grid, (chain_length, warm_start,
-                                          sorted(solve_kwargs.items(), key=str)))
+    signature = sweep_signature(target, grid, (chain_length, warm_start,
+                                               sorted(solve_kwargs.items(), key=str)))
     done: dict[int, dict] = {}
     path = Path(store) if store is not None else None
     if path is not None:
         if resume and path.exists():
-            done = _read_store(path, signature)
-            _end_broken_line(path)
+            done = read_journal(path, signature)
+            end_broken_line(path)
         if not (resume and path.exists() and path.stat().st_size > 0):
-            path.parent.mkdir(parents=True, exist_ok=True)
-            head = {"kind": "mountopt-sweep", "signature": signature,
-                    "axes": {k: v.tolist() for k, v in grid.items()}, "target_kind": kind,
-                    "created": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
-            from mountopt.version import __version__
-            head["mountopt_version"] = __version__
-            path.write_text(json.dumps(head) + "\n")
+            start_journal(path, signature, grid, kind)
     tasks, units = [], []
     for c in chunks(points, chain_length):
         todo = [pt for pt in c if pt["index"] not in done]
@@ -586,15 +349,11 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
         units.append(len(todo))
 
     def save(i: int, recs: list[dict]) -> None:
-        if path is None:
-            return
-        with path.open("a") as fh:
-            for r in recs:
-                fh.write(json.dumps({k: _jsonable(v) for k, v in r.items()
-                                     if not k.startswith("_")}) + "\n")
+        if path is not None:
+            append_records(path, recs)
 
-    fn = _evaluate_chain if kind == "metrics" else (_optimise_chain if warm_start
-                                                     else _optimise_cold)
+    fn = evaluate_chain if kind == "metrics" else (optimise_chain if warm_start
+                                                    else optimise_cold)
     out = run_tasks(fn, tasks, executor, progress=progress, units=units,
                     description=f"sweep ({kind})", on_result=save)
     computed = {r["index"]: r for recs in out for r in recs}
@@ -618,11 +377,6 @@ def sweep(target: Any, axes: Mapping[str, Any], *, executor: Any = None,
                        resumed=len(done), wall_time=time.perf_counter() - t_start)
 
 
-def _optimise_cold(problem: Any, points: list[dict], solve_kwargs: dict,
-                   x_start: dict | None) -> list[dict]:
-    """Worker: solve each point of a chain from the problem's initial design."""
-    return [r for pt in points for r in _optimise_chain(problem, [pt], solve_kwargs, None)]
-
 
 def load_sweep(path: str | Path) -> SweepResult:
     """A sweep's journal read back as a SweepResult (without its target)."""
@@ -630,8 +384,8 @@ def load_sweep(path: str | Path) -> SweepResult:
     lines = read_text(path, "sweep journal").splitlines()
     if not lines:
         raise SweepError(f"store {str(path)!r} is empty.")
-    head = _journal_head(path, lines)
-    done = _read_store(path, head["signature"])
+    head = journal_head(path, lines)
+    done = read_journal(path, head["signature"])
     grid = {k: np.asarray(v, dtype=float) for k, v in head["axes"].items()}
     points = _points(grid)
     records = []
