@@ -55,8 +55,12 @@ def test_quadratic_toy_has_the_closed_form_robust_optimum(preset, aggregate, k_o
     objs = {s.name: s.objective for s in r.scenarios}
     assert objs["soft"] == pytest.approx((k_opt - 2e4) ** 2, rel=1e-5)
     assert objs["stiff"] == pytest.approx((k_opt - 3e4) ** 2, rel=1e-5)
+    w = {"worst": None, "mean": [0.5, 0.5]}.get(aggregate, aggregate) if isinstance(
+        aggregate, str) else aggregate
+    expect = max(objs.values()) if w is None else np.dot(w, [objs["soft"], objs["stiff"]])
+    assert r.objective_after == pytest.approx(expect, rel=1e-12)
+    assert r.fun == pytest.approx(expect, rel=1e-6)
     if aggregate == "worst":
-        assert r.fun == pytest.approx(max(objs.values()), rel=1e-6)
         assert r.active_scenarios() == ["soft", "stiff"]
         # stationarity in T: the epigraph multipliers sum to 1, equal by symmetry
         assert [s.multiplier for s in r.scenarios] == pytest.approx([0.5, 0.5], abs=1e-6)

@@ -198,6 +198,8 @@ def _build(problem: DesignProblem) -> RobustNLP:
     weights = problem.scenario_weights
     if use_t:
         J = x[len(x_names) - 1]
+    elif share:       # w·t, as the plain NLP's objective, without a pass through the map
+        J = nlp.terms[0]["weight"] * x[shared]
     elif worst:
         J = F[obj_cols[0]]
     else:

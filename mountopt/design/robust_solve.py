@@ -43,8 +43,13 @@ from mountopt.design.robust_nlp import (
 from mountopt.design.solver_options import SUCCESS_STATUSES, ipopt_options
 from mountopt.errors import DesignError
 
-__all__ = ["ScenarioReport", "RobustResult", "solve_robust", "ACTIVE_RTOL", "margin",
+__all__ = ["ScenarioReport", "RobustResult", "solve_robust", "ACTIVE_RTOL", "ROBUST_MAX_ITER",
+           "margin",
            "evaluate_scenarios", "scenario_table"]
+
+ROBUST_MAX_ITER = 2000
+"""IPOPT's iteration limit of a robust solve unless the options give one: the six-scenario
+``robust_hf`` took 626 iterations (the plain ``hf_force`` 112)."""
 
 ACTIVE_RTOL = 1e-4
 """A scenario is active in the worst case when its objective is within this of the maximum."""
@@ -104,9 +109,13 @@ def margin(c: ReportEntry) -> float:
 class RobustResult(OptimizationResult):
     """:class:`OptimizationResult` of a problem with scenarios.
 
-    ``fun`` is the aggregate (worst-case, mean or weighted) objective; the
-    tables of the plain fields (``constraints``, ``metrics_after``, ...) are at
-    the nominal vehicle; ``vehicle`` is the one design (at the nominal vehicle).
+    ``fun`` is the aggregate (worst-case, mean or weighted) objective as IPOPT
+    reported it; ``objective_after`` / ``objective_fine`` the largest
+    scenario objective re-evaluated (on the final grids / twice as fine and by
+    the local search); ``objective_nominal`` the objective at the nominal
+    vehicle. The other plain fields (``constraints``, ``metrics_after``, ...)
+    are at the nominal vehicle; ``vehicle`` is the one design (at the nominal
+    vehicle).
     ``scenarios`` has one :class:`ScenarioReport` per scenario;
     ``scenario_grids`` are the band-peak grids of every copy of the NLP.
     """
@@ -114,6 +123,7 @@ class RobustResult(OptimizationResult):
     scenarios: list[ScenarioReport] = field(default_factory=list)
     aggregate: Any = "worst"
     scenario_grids: list[dict[str, np.ndarray]] = field(default_factory=list, repr=False)
+    objective_nominal: float = math.nan
 
     def active_scenarios(self) -> list[str]:
         return [s.name for s in self.scenarios if s.active]
@@ -183,6 +193,9 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
     nlp = build_nlp(problem)
     rinst = robust_instance(problem, fixed, limits, _start_design(problem, x0, warm_start))
     opts = ipopt_options(options, quiet)
+    user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
+    if "max_iter" not in user:
+        opts["max_iter"] = max(int(opts.get("max_iter", 0)), ROBUST_MAX_ITER)
     solver, cinfo = _solver(problem, rnlp.fun, opts, jit, cache_dir, quiet)
     build_time = time.perf_counter() - t_start
     default = {k: v.copy() for k, v in nlp.param_values.items() if k.startswith("grid.")}
@@ -337,7 +350,15 @@ def _result(problem: DesignProblem, rinst: RobustInstance, sol: dict[str, Any], 
     fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(OptimizationResult)}
     actives = [dataclasses.replace(a, name=f"{s.name}:{a.name}")
                for s in scen for a in (s.result.active_constraints if s.result else [])]
+    objs = np.array([s.objective for s in scen])
+    fines = np.array([_objective_fine(s.result) for s in scen])
+    if rnlp.weights is None:
+        worst_after, worst_fine = float(objs.max()), float(fines.max())
+    else:
+        worst_after = float(rnlp.weights @ objs)
+        worst_fine = float(rnlp.weights @ fines)
     fields.update(success=ok, status=status, message=message,
+                  objective_after=worst_after, objective_fine=worst_fine,
                   fun=float(sol["f"]) * rinst.fun_scale, active_constraints=actives,
                   vehicle=problem.vehicle_at(problem.design_values(x[:nz]), nominal.p0)
                   if ok else None,
@@ -346,7 +367,11 @@ def _result(problem: DesignProblem, rinst: RobustInstance, sol: dict[str, Any], 
                             "lam_g": lam_g, "lam_p": np.zeros(0)},
                   x_names=list(rnlp.x_names), g_names=list(rnlp.g_names))
     return RobustResult(**fields, scenarios=scen, aggregate=problem.aggregate,
-                        scenario_grids=grids)
+                        scenario_grids=grids, objective_nominal=base.objective_after)
+
+
+def _objective_fine(r: OptimizationResult | None) -> float:
+    return math.nan if r is None else float(r.objective_fine)
 
 
 def _imposed(problem: DesignProblem, c: Any, inst: Any, rj: OptimizationResult
