@@ -171,10 +171,10 @@ def cli(*argv: str) -> tuple[int, str]:
 # --------------------------------------------------------------------------- cases
 
 def _api_cases() -> list[Case]:
-    from mountopt.vehicle.params import _VEHICLE_SCALARS
+    from mountopt.vehicle.parameters import VEHICLE_SCALARS
     out = []
     v = vehicle()
-    for name in _VEHICLE_SCALARS:
+    for name in VEHICLE_SCALARS:
         for bad in BAD_VALUES:
             out.append(Case("API", f"Vehicle({name}={bad!r})",
                             lambda n=name, b=bad: dataclasses.replace(v, **{n: b}), (n_(name),)))

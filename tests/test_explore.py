@@ -20,7 +20,7 @@ from mountopt.io.vehicle_file import load_vehicle
 from mountopt.metrics import PeakForce, RideComfort, StaticSag
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import mode_frequencies
-from mountopt.vehicle.params import flatten
+from mountopt.vehicle.parameters import flatten
 
 pytest.importorskip("ipywidgets")
 

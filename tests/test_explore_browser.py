@@ -70,7 +70,7 @@ def test_moving_a_slider_shows_the_models_number(served, tmp_path):
     from mountopt.explore.state import ExplorerState
     from mountopt.io.vehicle_file import load_vehicle
     from mountopt.metrics.parameters import StaticSag
-    from mountopt.vehicle.params import flatten
+    from mountopt.vehicle.parameters import flatten
     url, _ = served
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)

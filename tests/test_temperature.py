@@ -24,7 +24,8 @@ from mountopt.physics.material import (
     wlf_shift,
     zener_modulus,
 )
-from mountopt.vehicle.params import Material, flatten, unflatten
+from mountopt.vehicle.parameters import flatten, unflatten
+from mountopt.vehicle.params import Material
 
 T_REF, C1, C2 = 296.15, 6.2, 145.0
 

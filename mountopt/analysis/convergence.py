@@ -30,9 +30,10 @@ from typing import Any
 
 import numpy as np
 
+from mountopt.errors import ParameterError
 from mountopt.physics.model import EXCITATIONS, PlanarModel
 from mountopt.plotting.convergence import plot_convergence, plot_order
-from mountopt.vehicle.params import ParameterError, Vehicle
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["METRICS", "ConvergenceResult", "OrderResult", "convergence",
            "convergence_order", "n_sequence", "relative_deviation", "plot_convergence",

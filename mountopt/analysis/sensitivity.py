@@ -9,7 +9,7 @@ finite-difference check along an independent route.
 that are objectives, constraints and sweep columns, with the same defaults),
 builds its CasADi MX expression J(p) with ``metric.symbolic(GraphContext(model,
 p))`` on a symbolic flat parameter vector p (every numeric field of the vehicle,
-:func:`mountopt.vehicle.params.flatten`), takes one reverse-mode gradient dJ/dp
+:func:`mountopt.vehicle.parameters.flatten`), takes one reverse-mode gradient dJ/dp
 and returns the elasticities ∂ln J/∂ln p = (p/J)·dJ/dp, ranked, in a
 :class:`SensitivityResult` (table, DataFrame, tornado plot, central
 finite-difference check through ``metric.numeric``). :func:`frequency_sensitivity`
@@ -37,11 +37,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
 from mountopt.metrics.response import check_response, response_magnitude_squared
 from mountopt.physics.model import PlanarModel
 from mountopt.plotting.sensitivity import plot_frequency_sensitivity, plot_tornado
-from mountopt.vehicle.params import ParameterError
 
 __all__ = [
     "SensitivityResult",

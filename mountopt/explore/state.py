@@ -44,7 +44,8 @@ from mountopt.metrics.parameters import StaticSag
 from mountopt.metrics.ride import RideComfort
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import mode_frequencies
-from mountopt.vehicle.params import Vehicle, unflatten
+from mountopt.vehicle.parameters import unflatten
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["Control", "Snapshot", "ExplorerState", "MOUNT_MODELS", "display_unit",
            "KELVIN"]

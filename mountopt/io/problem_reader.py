@@ -21,7 +21,7 @@ from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.problem import DesignProblem
 from mountopt.design.scenarios import Scenario
 from mountopt.design.variables import DesignVariable
-from mountopt.errors import DesignError
+from mountopt.errors import DesignError, ParameterError
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
 from mountopt.io.vehicle_file import (
     ConfigError,
@@ -34,7 +34,8 @@ from mountopt.io.vehicle_file import (
     to_si,
 )
 from mountopt.metrics.base import Metric
-from mountopt.vehicle.params import ParameterError, Vehicle, match_paths, parameter_names
+from mountopt.vehicle.parameters import match_paths, parameter_names
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["ProblemReader"]
 
@@ -505,7 +506,7 @@ class ProblemReader(TableReader):
             units = {name_unit(n)[0] for n in hit}
             if len(units) != 1:
                 raise self.entry_error("solver.fixed", name, (
-                    "matches no parameter of the vehicle (names of mountopt.vehicle.params."
+                    "matches no parameter of the vehicle (names of mountopt.vehicle.parameters."
                     "parameter_names)." if not units else
                     f"matches fields of different units {sorted(units)}."))
             try:

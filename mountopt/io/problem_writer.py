@@ -23,7 +23,8 @@ from mountopt.errors import NotRepresentable
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
 from mountopt.io.vehicle_file import ConfigError, dump_vehicle, load_vehicle, quantity_str
 from mountopt.metrics.base import Metric
-from mountopt.vehicle.params import Vehicle, match_paths
+from mountopt.vehicle.parameters import match_paths
+from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.presets import PRESET_DIR
 
 __all__ = ["NotRepresentable", "dump_problem", "save_problem_file"]

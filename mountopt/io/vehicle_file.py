@@ -58,7 +58,7 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
-from mountopt.errors import ConfigError
+from mountopt.errors import ConfigError, ParameterError
 from mountopt.io.files import read_text
 from mountopt.vehicle.motor import Motor, MotorOrder
 from mountopt.vehicle.params import (
@@ -66,7 +66,6 @@ from mountopt.vehicle.params import (
     PRESET_WLF,
     Material,
     Mount,
-    ParameterError,
     Point,
     Vehicle,
     material_fields,

@@ -33,9 +33,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from mountopt.errors import NonFiniteError
+from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.params import NumericParameters, ParameterError
+from mountopt.vehicle.parameters import NumericParameters
 
 __all__ = [
     "GraphContext",

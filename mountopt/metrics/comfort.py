@@ -42,8 +42,8 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
+from mountopt.errors import ParameterError
 from mountopt.physics.iso2631 import WEIGHTINGS, positive_frequencies, weighting
-from mountopt.vehicle.params import ParameterError
 
 __all__ = [
     "WEIGHTINGS",

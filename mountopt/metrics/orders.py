@@ -37,7 +37,7 @@ from mountopt.metrics.base import BandPeak, GraphContext, PeakCheck, local_maxim
 from mountopt.physics.order_response import ORDER_BAND, QUANTITIES
 from mountopt.physics.orders import combine, frame_moment_arms, order_columns, points_function
 from mountopt.vehicle.motor import Motor, check_load
-from mountopt.vehicle.params import ParameterView
+from mountopt.vehicle.parameters import ParameterView
 
 __all__ = ["OrderForce", "SEGMENT_OFFSET", "OrderLayout"]
 

@@ -17,7 +17,7 @@ from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
 from mountopt.physics.statics import GRAVITY, static_deflection
 from mountopt.physics.topology import mount_data
-from mountopt.vehicle.params import NumericParameters
+from mountopt.vehicle.parameters import NumericParameters
 from mountopt.vehicle.validation import GRAVITY_RANGE, check_field, check_range
 
 __all__ = ["ParameterMetric", "StaticSag", "MountMass", "ParameterCombination",

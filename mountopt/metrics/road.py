@@ -26,7 +26,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
-from mountopt.vehicle.params import ParameterError
+from mountopt.errors import ParameterError
 
 __all__ = [
     "CLASS_MEANS",

@@ -33,7 +33,8 @@ from mountopt.modes.result import ModeTable
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import mode_frequencies, powertrain_mass, powertrain_stiffness
 from mountopt.physics.topology import POWERTRAIN_DOFS
-from mountopt.vehicle.params import NumericParameters, Vehicle, flatten
+from mountopt.vehicle.parameters import NumericParameters, flatten
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["MOUNT_SYSTEM_LABELS", "MountSystemMode", "MountSystemModes", "mount_system_modes"]
 

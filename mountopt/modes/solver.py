@@ -51,6 +51,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from mountopt.errors import ParameterError
 from mountopt.modes.mount_system import mount_system_modes
 from mountopt.modes.result import RIGID_LABELS, ModalResult, Mode, describe_mode
 from mountopt.modes.rod import RodRemainder, default_rod_modes
@@ -64,7 +65,7 @@ from mountopt.modes.system import (
 )
 from mountopt.physics.model import PlanarModel
 from mountopt.plotting.modes import plot_modes
-from mountopt.vehicle.params import ParameterError, Vehicle
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["RIGID_LABELS", "ModalSystem", "Mode", "ModalResult", "assemble_system", "modes",
            "plot_modes"]

@@ -23,16 +23,12 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from mountopt.errors import ParameterError
 from mountopt.modes.rod import RodRemainder, add_rod_ritz, mount_modulus
 from mountopt.physics.model import DOFS, PlanarModel
 from mountopt.physics.topology import elements, masses
-from mountopt.vehicle.params import (
-    Material,
-    NumericParameters,
-    ParameterError,
-    Vehicle,
-    flatten,
-)
+from mountopt.vehicle.parameters import NumericParameters, flatten
+from mountopt.vehicle.params import Material, Vehicle
 
 __all__ = ["ModalSystem", "assemble_system"]
 

@@ -8,7 +8,7 @@ DOFs from elements, each mount condensed exactly to its 2×2 block
     frf_1(p, f, V, u) -> X_re, X_im, FT_re, FT_im, FS_re, FS_im, qP_re, qP_im, qS_re, qS_im
 
 is a function of the whole flat parameter vector p (every numeric field of
-the vehicle, :func:`mountopt.vehicle.params.flatten`), the frequency f [Hz], the speed
+the vehicle, :func:`mountopt.vehicle.parameters.flatten`), the frequency f [Hz], the speed
 V [m/s] and the excitation weights u = (road, F_x, F_y, M) of MODEL.md
 section 5. It is mapped over the frequency grid. The same Function gives the
 numbers of :meth:`PlanarModel.frequency_response` and is the model inside the
@@ -25,21 +25,20 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from mountopt.errors import NonFiniteError
+from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.linsolve import solve_symmetric
 from mountopt.physics.response import FrequencyResponse
 from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses, mount_data
-from mountopt.vehicle.params import (
-    ParameterError,
+from mountopt.vehicle.parameters import (
     ParameterView,
-    Vehicle,
     flatten,
     match_paths,
     parameter_names,
     unflatten,
 )
+from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.validation import (
     SPEED_RANGE,
     check_parameter,

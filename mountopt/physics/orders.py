@@ -28,7 +28,7 @@ from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.material import mount_modulus
 from mountopt.physics.order_response import OrderResponse
 from mountopt.vehicle.motor import Motor, channel_weights, check_load
-from mountopt.vehicle.params import NumericParameters, ParameterView
+from mountopt.vehicle.parameters import NumericParameters, ParameterView
 
 __all__ = ["points_function", "order_columns", "combine", "frame_moment_arms",
            "order_response", "internal_resonances"]

@@ -65,7 +65,7 @@ from mountopt.physics.topology import (
     mount_element,
     projection,
 )
-from mountopt.vehicle.params import NumericParameters
+from mountopt.vehicle.parameters import NumericParameters
 
 __all__ = [
     "GRAVITY",

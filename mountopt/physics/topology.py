@@ -14,7 +14,7 @@ mount. A tyre's second end is the road (g_2 = {}); its road input is the
 front one delayed by :attr:`Element.road_lag`/V.
 
 :func:`elements` returns that declaration for a parameter view ``P`` (anything
-read by name: :class:`~mountopt.vehicle.params.ParameterView`, a numeric one, or
+read by name: :class:`~mountopt.vehicle.parameters.ParameterView`, a numeric one, or
 the metrics' graph context), so its entries are floats or CasADi symbols alike.
 Every assembly reads it: the condensed 8×8 model
 (:func:`mountopt.physics.model.assemble`), the full M, C, K(ω) of the modes

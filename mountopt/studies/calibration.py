@@ -38,7 +38,8 @@ from mountopt.design.variables import DesignVariable
 from mountopt.metrics.parameters import ParameterExpression
 from mountopt.metrics.shape import BandLevel, LevelRatio
 from mountopt.studies.claims import near
-from mountopt.vehicle.params import Vehicle, flatten
+from mountopt.vehicle.parameters import flatten
+from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.presets import paper_2025
 
 __all__ = ["RANGES", "POSITION_RANGES", "SPEED_MARGIN", "PEAK_MARGIN_DB", "claim_constraints",

@@ -26,7 +26,8 @@ from mountopt.design.report import FEASIBILITY_RTOL
 from mountopt.design.result import OptimizationResult
 from mountopt.errors import DesignError
 from mountopt.studies.executors import chunks, run_tasks
-from mountopt.vehicle.params import Vehicle, flatten, match_paths
+from mountopt.vehicle.parameters import flatten, match_paths
+from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.validation import check_parameter
 
 __all__ = ["Distribution", "RobustCheck", "robust_check", "wilson_interval", "CHUNK",

@@ -4,15 +4,8 @@ The lowest layer: it imports nothing else of mountopt but :mod:`mountopt.errors`
 """
 
 from mountopt.vehicle.motor import Motor, MotorOrder, paper_motor
-from mountopt.vehicle.params import (
-    Material,
-    Mount,
-    Point,
-    Vehicle,
-    flatten,
-    parameter_names,
-    unflatten,
-)
+from mountopt.vehicle.parameters import flatten, parameter_names, unflatten
+from mountopt.vehicle.params import Material, Mount, Point, Vehicle
 from mountopt.vehicle.presets import PRESET_DIR, paper_2025, paper_2025_calibrated, paper_material
 
 __all__ = ["Material", "Mount", "Point", "Vehicle", "flatten", "unflatten", "parameter_names",

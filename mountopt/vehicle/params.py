@@ -4,20 +4,14 @@ Every quantity is SI (m, kg, s, N, rad, Pa). Variants are made with
 :func:`dataclasses.replace`, which re-runs the validation. The field names are
 those of ``MODEL.md`` section 7.
 
-The numeric fields are also exposed as one flat, named parameter vector
-(:func:`flatten`), the vector the CasADi graph of
-:class:`mountopt.physics.model.PlanarModel` is a function of, so any field can become
-a design variable without rebuilding the graph. Names are dotted paths:
-``"k_f"``, ``"mounts.front_vertical.D"``,
-``"mounts.front_vertical.material.E0"``,
-``"mounts.front_vertical.on_powertrain.x"``.
+The numeric fields are also exposed as one flat, named parameter vector: see
+:mod:`mountopt.vehicle.parameters`, whose public names (``flatten``, ``unflatten``,
+``parameter_names``, ``ParameterView`` ...) are also importable from here.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,7 +20,17 @@ import numpy as np
 
 from mountopt.errors import ParameterError
 from mountopt.vehicle.motor import Motor
-from mountopt.vehicle.validation import check_field, check_parameter, check_parameters
+from mountopt.vehicle.parameters import (
+    VEHICLE_SCALARS,
+    NumericParameters,
+    ParameterView,
+    flatten,
+    match_paths,
+    mount_fields,
+    parameter_names,
+    unflatten,
+)
+from mountopt.vehicle.validation import check_field
 
 __all__ = [
     "ParameterError",
@@ -276,11 +280,6 @@ class Mount:
         return (math.cos(self.angle), math.sin(self.angle))
 
 
-_VEHICLE_SCALARS = ("p", "b", "m", "I", "m_f", "m_r", "m_p", "I_p", "k_f", "k_r", "c_f", "c_r",
-                    "k_pf", "k_pr", "c_pf", "c_pr", "x_sa", "y_sa", "phi", "k_sa")
-"""The scalar fields of Vehicle, in the order of the flat vector (ranges: validation.py)."""
-
-
 @dataclass(frozen=True, kw_only=True)
 class Vehicle:
     """The planar motorcycle: four rigid bodies, suspension, tyres, swing arm, mounts.
@@ -343,7 +342,7 @@ class Vehicle:
     motor: Motor | None = None
 
     def __post_init__(self) -> None:
-        for name in _VEHICLE_SCALARS:
+        for name in VEHICLE_SCALARS:
             object.__setattr__(self, name, check_field("Vehicle", name, getattr(self, name)))
         if self.b >= self.p:
             raise ParameterError(f"Vehicle: b must be < p = {self.p:g} m (the sprung centre "
@@ -403,126 +402,3 @@ class Vehicle:
     @property
     def mount_names(self) -> tuple[str, ...]:
         return tuple(mt.name for mt in self.mounts)
-
-
-# --------------------------------------------------------------------------- flatten
-
-_GEOMETRY_FIELDS = ("angle", "on_powertrain.x", "on_powertrain.y", "on_frame.x",
-                    "on_frame.y", "D", "h")
-
-
-def mount_fields(mount: Mount) -> tuple[str, ...]:
-    """The flat-vector fields of ``mount`` (relative to ``"mounts.<name>."``), in order.
-
-    Geometry, then the fields of its material's law (:func:`material_fields`),
-    then the operating temperature.
-    """
-    return (*_GEOMETRY_FIELDS, *(f"material.{f}" for f in mount.material.fields),
-            "temperature")
-
-
-def parameter_names(vehicle: Vehicle) -> list[str]:
-    """Names of the flat parameter vector of ``vehicle``, in order."""
-    names = list(_VEHICLE_SCALARS)
-    for mt in vehicle.mounts:
-        names += [f"mounts.{mt.name}.{f}" for f in mount_fields(mt)]
-    return names
-
-
-def match_paths(pattern: str, names: Sequence[str]) -> list[str]:
-    """The ``names`` matched by ``pattern``, where ``*`` matches one dotted segment.
-
-    ``match_paths("mounts.*.temperature", names)`` gives every mount's temperature.
-    """
-    rx = re.compile("^" + ".".join("[^.]+" if s == "*" else re.escape(s)
-                                   for s in pattern.split(".")) + "$")
-    return [n for n in names if rx.match(n)]
-
-
-def _get(obj: Any, dotted: str) -> float:
-    for part in dotted.split("."):
-        obj = getattr(obj, part)
-    return float(obj)
-
-
-def flatten(vehicle: Vehicle) -> tuple[list[str], np.ndarray]:
-    """Flatten every numeric field of ``vehicle`` into (names, values) [SI]."""
-    names = parameter_names(vehicle)
-    values = [getattr(vehicle, n) for n in _VEHICLE_SCALARS]
-    for mt in vehicle.mounts:
-        values += [_get(mt, f) for f in mount_fields(mt)]
-    return names, np.asarray(values, dtype=float)
-
-
-def unflatten(template: Vehicle, values: Any) -> Vehicle:
-    """Build a validated Vehicle with the structure of ``template`` and new ``values``.
-
-    Parameters
-    ----------
-    template : Vehicle
-        Gives the mounts (names, count); its numbers are replaced.
-    values : array_like or dict
-        The full flat vector in :func:`parameter_names` order, or a dict
-        ``{name: value}`` of the entries to change.
-    """
-    names, base = flatten(template)
-    if isinstance(values, dict):
-        vec = base.copy()
-        index = {n: i for i, n in enumerate(names)}
-        for k, v in values.items():
-            if k not in index:
-                raise KeyError(f"unknown parameter {k!r}; known: {names}")
-            vec[index[k]] = check_parameter(k, v, "unflatten")
-    else:
-        vec = check_parameters(names, values, "unflatten")
-    val = dict(zip(names, vec.tolist()))
-    mounts = []
-    for mt in template.mounts:
-        g = {f: val[f"mounts.{mt.name}.{f}"] for f in mount_fields(mt)}
-        mat = dataclasses.replace(mt.material,
-                                  **{f: g[f"material.{f}"] for f in mt.material.fields})
-        mounts.append(dataclasses.replace(
-            mt, angle=g["angle"], D=g["D"], h=g["h"], material=mat, temperature=g["temperature"],
-            on_powertrain=Point(x=g["on_powertrain.x"], y=g["on_powertrain.y"]),
-            on_frame=Point(x=g["on_frame.x"], y=g["on_frame.y"])))
-    return dataclasses.replace(template, mounts=tuple(mounts),
-                               **{n: val[n] for n in _VEHICLE_SCALARS})
-
-
-class ParameterView:
-    """Read access by name to a flat parameter vector (:func:`flatten`), numeric or symbolic.
-
-    The one named view of the parameter vector: the model's assembly, the
-    statics and the metrics read ``P["m_p"]``, ``P["mounts.front_vertical.D"]``
-    through it, whether ``p`` holds floats or CasADi symbols.
-
-    Parameters
-    ----------
-    names : sequence of str
-        The parameter names, in the order of ``p``.
-    p : array-like or casadi.SX / casadi.MX
-        The values.
-    """
-
-    def __init__(self, names: Sequence[str], p: Any) -> None:
-        self.names = list(names)
-        self.index = {n: i for i, n in enumerate(self.names)}
-        self.p = p
-
-    def __getitem__(self, name: str) -> Any:
-        return self.p[self.index[name]]
-
-    @property
-    def mount_names(self) -> list[str]:
-        """The names of the mounts, in the order of the vector."""
-        return [n.split(".")[1] for n in self.names if n.startswith("mounts.") and n.endswith(".D")]
-
-
-class NumericParameters(ParameterView):
-    """A :class:`ParameterView` of a numeric vector; entries are returned as floats."""
-
-    def __init__(self, names: Sequence[str], p: Any) -> None:
-        super().__init__(names, np.asarray(p, dtype=float).ravel())
-
-    def __getitem__(self, name: str) -> float:
-        return float(self.p[self.index[name]])

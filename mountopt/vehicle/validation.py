@@ -214,7 +214,7 @@ def check_parameter(name: str, value: Any, where: str = "") -> float:
     Parameters
     ----------
     name : str
-        Flat parameter name (:func:`mountopt.vehicle.params.parameter_names`).
+        Flat parameter name (:func:`mountopt.vehicle.parameters.parameter_names`).
     value : float
         The value [SI].
     where : str
