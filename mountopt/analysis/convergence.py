@@ -5,18 +5,12 @@ the transmitted force changes by less than 5 % (its N = 80).
 :func:`convergence` runs that procedure and, beside it, measures the error of
 each N against the exact continuous ``rod`` mount (the N → ∞ limit, MODEL.md
 section 4), so the user sees whether the change criterion says anything about
-the error. :func:`convergence_order` measures the observed order p of the
-chain's error, error ∝ N^(−p), well below the chain's cut-off frequency.
+the error. :func:`~mountopt.analysis.convergence_order.convergence_order` (also
+importable from here) measures the observed order p of the chain's error,
+error ∝ N^(−p), well below the chain's cut-off frequency.
 
-Metrics (both on the magnitude |F_T| of MODEL.md section 4, over the grid):
-
-- ``"peak"`` (default): max_f |a(f) − b(f)| / max_f |b(f)|, the largest
-  deviation relative to the largest force of the band. It is blind to
-  deviations where the force is small compared with its band maximum.
-- ``"pointwise"``: max_f |a(f) − b(f)| / |b(f)|, the largest relative
-  deviation at any frequency, the strict measure.
-
-Here a is the response under test and b the reference: for the change, the
+The metrics ``"peak"`` and ``"pointwise"`` are those of
+:mod:`mountopt.analysis.chain_deviation`: for the change, the reference is the
 newer N (b = |F_T(N_k)|, a = |F_T(N_{k−1})|); for the error, the rod.
 """
 
@@ -24,46 +18,30 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from mountopt.analysis.chain_deviation import (
+    METRICS,
+    chain_force,
+    check_excitation,
+    check_metric,
+    fit_order,
+    frequency_grid,
+    model_mounts,
+    relative_deviation,
+)
+from mountopt.analysis.convergence_order import OrderResult, convergence_order
 from mountopt.errors import ParameterError
-from mountopt.physics.model import EXCITATIONS, PlanarModel
+from mountopt.physics.model import PlanarModel
 from mountopt.plotting.convergence import plot_convergence, plot_order
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["METRICS", "ConvergenceResult", "OrderResult", "convergence",
            "convergence_order", "n_sequence", "relative_deviation", "plot_convergence",
            "plot_order"]
-
-METRICS = ("peak", "pointwise")
-
-
-def relative_deviation(a: np.ndarray, b: np.ndarray, metric: str = "peak") -> float:
-    """Relative deviation of ``a`` from the reference ``b`` (real, non-negative arrays).
-
-    Parameters
-    ----------
-    a, b : numpy.ndarray
-        Magnitudes on the same frequency grid; ``b`` is the reference.
-    metric : {"peak", "pointwise"}
-        ``"peak"``: max|a − b| / max|b|; ``"pointwise"``: max(|a − b| / |b|).
-
-    Returns
-    -------
-    float
-        The deviation [-] (0.05 is 5 %).
-    """
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    if metric == "peak":
-        return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
-    if metric == "pointwise":
-        return float(np.max(np.abs(a - b) / np.abs(b)))
-    raise ParameterError(f"metric must be one of {METRICS}; got {metric!r}.")
 
 
 def n_sequence(n_start: int, growth: float, n_max: int) -> list[int]:
@@ -94,48 +72,6 @@ def n_sequence(n_start: int, growth: float, n_max: int) -> list[int]:
         if nxt > n_max:
             return out
         out.append(nxt)
-
-
-def _split(model_or_vehicle: Any) -> tuple[Vehicle, dict[str, str], bool]:
-    """Vehicle, the base mount representation by name and the jit flag."""
-    if isinstance(model_or_vehicle, PlanarModel):
-        m = model_or_vehicle
-        return m.vehicle, {n: rep for n, (rep, _) in m.mounts.items()}, m.jit
-    if isinstance(model_or_vehicle, Vehicle):
-        return model_or_vehicle, {n: "chain" for n in model_or_vehicle.mount_names}, False
-    raise ParameterError(f"expected a PlanarModel or a Vehicle; got {model_or_vehicle!r}.")
-
-
-def _grid(band: Sequence[float], n_freq: int) -> np.ndarray:
-    try:
-        lo, hi = (float(x) for x in band)
-    except (TypeError, ValueError):
-        raise ParameterError(f"band must be a pair (f_lo, f_hi) [Hz]; got {band!r}.") from None
-    if not (0 < lo < hi and math.isfinite(hi)):
-        raise ParameterError(f"band must satisfy 0 < f_lo < f_hi [Hz]; got {band!r}.")
-    if isinstance(n_freq, bool) or not isinstance(n_freq, (int, np.integer)) or n_freq < 2:
-        raise ParameterError(f"n_freq must be an integer >= 2; got {n_freq!r}.")
-    return np.geomspace(lo, hi, int(n_freq))
-
-
-def _force(vehicle: Vehicle, models: dict[str, str], n: int, f: np.ndarray, speed: float,
-           excitation: str, jit: bool) -> np.ndarray:
-    model = PlanarModel(vehicle, mount_model=dict(models), n_elements=n, jit=jit)
-    return model.frequency_response(f, speed, excitation).transmitted_force_norm
-
-
-def _fit_order(n: np.ndarray, err: np.ndarray) -> float:
-    """Least-squares slope p of log(err) = c − p·log(N) (nan if fewer than 2 points)."""
-    ok = np.isfinite(err) & (err > 0)
-    if ok.sum() < 2:
-        return float("nan")
-    slope = np.polyfit(np.log(n[ok]), np.log(err[ok]), 1)[0]
-    return float(-slope)
-
-
-def _check_excitation(excitation: str) -> None:
-    if excitation not in EXCITATIONS:
-        raise ParameterError(f"excitation must be one of {EXCITATIONS}; got {excitation!r}.")
 
 
 @dataclass(frozen=True)
@@ -246,7 +182,7 @@ class ConvergenceResult:
         if len(self.n) < 3:
             return float("nan")
         k = max(1, len(self.n) - max(2, len(self.n) // 2))
-        return _fit_order(self.n[k:].astype(float), self.change[k:])
+        return fit_order(self.n[k:].astype(float), self.change[k:])
 
     @property
     def order(self) -> float:
@@ -258,7 +194,7 @@ class ConvergenceResult:
         (see :func:`convergence_order`).
         """
         k = max(0, len(self.n) - max(2, len(self.n) // 2))
-        return _fit_order(self.n[k:].astype(float), self.error[k:])
+        return fit_order(self.n[k:].astype(float), self.error[k:])
 
     def table(self) -> str:
         """Plain-text table: N, change, error against the rod, Richardson estimate, time."""
@@ -353,21 +289,20 @@ def convergence(model_or_vehicle: PlanarModel | Vehicle, criterion: float = 0.05
     """
     if not (isinstance(criterion, (int, float)) and 0 < criterion < 1):
         raise ParameterError(f"criterion must be in (0, 1) (0.05 is 5 %); got {criterion!r}.")
-    if metric not in METRICS:
-        raise ParameterError(f"metric must be one of {METRICS}; got {metric!r}.")
-    _check_excitation(excitation)
-    vehicle, models, jit = _split(model_or_vehicle)
+    check_metric(metric)
+    check_excitation(excitation)
+    vehicle, models, jit = model_mounts(model_or_vehicle)
     if "chain" not in models.values():
         raise ParameterError("convergence: the model has no chain mount, so N changes nothing.")
-    f = _grid(band, n_freq)
+    f = frequency_grid(band, n_freq)
     seq = n_sequence(n_start, growth, n_max)
 
     rod = None
     rod_time = float("nan")
     if reference:
         t0 = time.perf_counter()
-        rod = _force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
-                     0, f, speed, excitation, jit)
+        rod = chain_force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
+                          0, f, speed, excitation, jit)
         rod_time = time.perf_counter() - t0
 
     ns: list[int] = []
@@ -378,7 +313,7 @@ def convergence(model_or_vehicle: PlanarModel | Vehicle, criterion: float = 0.05
     n_conv = None
     for n in seq:
         t0 = time.perf_counter()
-        F = _force(vehicle, models, n, f, speed, excitation, jit)
+        F = chain_force(vehicle, models, n, f, speed, excitation, jit)
         times.append(time.perf_counter() - t0)
         changes.append(relative_deviation(forces[-1], F, metric) if forces else float("nan"))
         errors.append(relative_deviation(F, rod, metric) if rod is not None else float("nan"))
@@ -394,129 +329,3 @@ def convergence(model_or_vehicle: PlanarModel | Vehicle, criterion: float = 0.05
         time=np.asarray(times), frequency=f, force=np.vstack(forces), force_rod=rod,
         criterion=float(criterion), metric=metric, band=(lo, hi), excitation=excitation,
         speed=float(speed), n_converged=n_conv, rod_time=rod_time)
-
-
-@dataclass(frozen=True)
-class OrderResult:
-    """Observed convergence order of the chain towards the rod (:func:`convergence_order`).
-
-    Attributes
-    ----------
-    n : numpy.ndarray
-        The N (int).
-    error : numpy.ndarray
-        Deviation of |F_T(N)| from the rod [-] (``metric``).
-    local_order : numpy.ndarray
-        log(e_k / e_{k+1}) / log(N_{k+1} / N_k) between neighbours (length len(n) − 1).
-    order : float
-        Least-squares p of error ∝ N^(−p) over all N.
-    band : tuple of float
-        (f_lo, f_hi) [Hz].
-    cutoff_ratio : float
-        f_hi over the lowest chain cut-off frequency (1/π)·sqrt(k/m̄) of the
-        smallest N, at f_hi: how far below the cut-off the band is.
-    excitation : str
-        The excitation.
-    metric : str
-        The metric.
-    """
-
-    n: np.ndarray
-    error: np.ndarray
-    local_order: np.ndarray
-    order: float
-    band: tuple[float, float]
-    cutoff_ratio: float
-    excitation: str
-    metric: str
-
-    def table(self) -> str:
-        """Plain-text table: N, error against the rod, local order."""
-        lo, hi = self.band
-        lines = [f"Order of the chain's error vs rod: |F_T|, {self.excitation!r}, band "
-                 f"{lo:g}-{hi:g} Hz (f_hi / chain cut-off <= {self.cutoff_ratio:.3g}), "
-                 f"metric {self.metric!r}",
-                 f"{'N':>6} {'error [%]':>12} {'local order':>12}"]
-        for k, (n, e) in enumerate(zip(self.n, self.error, strict=True)):
-            lo_s = f"{self.local_order[k - 1]:.3f}" if k > 0 else "-"
-            lines.append(f"{int(n):>6} {100 * e:>12.4g} {lo_s:>12}")
-        lines.append(f"observed order (least squares): {self.order:.3f}")
-        return "\n".join(lines)
-
-    def __str__(self) -> str:
-        return self.table()
-
-    def plot(self, ax: Any = None) -> Any:
-        """Error against N (log-log); see :func:`plot_order`."""
-        return plot_order(self, ax=ax)
-
-
-def _min_cutoff_hz(vehicle: Vehicle, n: int, f_hz: float) -> float:
-    """Lowest chain cut-off (1/π)·sqrt(Re k / m̄) over the mounts, k at f_hz [Hz]."""
-    from mountopt.physics.material import complex_modulus
-
-    out = math.inf
-    for mt in vehicle.mounts:
-        mat = mt.material
-        E = complex_modulus(mat.E0, mat.E_alpha, mat.E_beta, mat.tau, mat.alpha, mat.beta,
-                            2 * math.pi * f_hz)
-        k = (n + 1) * mt.area * float(E[0]) / mt.h
-        out = min(out, math.sqrt(k / (mt.mass / n)) / math.pi)
-    return out
-
-
-def convergence_order(model_or_vehicle: PlanarModel | Vehicle,
-                      band: tuple[float, float] = (1.0, 500.0),
-                      n_values: Sequence[int] = (10, 20, 40, 80, 160, 320),
-                      excitation: str = "powertrain_fy", speed: float = 30.0,
-                      n_freq: int = 200, metric: str = "pointwise") -> OrderResult:
-    """Observed order p of the chain's error against the rod, error ∝ N^(−p).
-
-    The error at each N is ``metric`` (module docstring) of |F_T(N)| against
-    the rod's |F_T|, over a log-spaced grid in ``band``. Choose the band
-    well below the cut-off of the smallest N (:attr:`OrderResult.cutoff_ratio`
-    ≪ 1), where the error is governed by the discretisation's leading term.
-
-    Parameters
-    ----------
-    model_or_vehicle : PlanarModel or Vehicle
-        As in :func:`convergence`.
-    band : (float, float)
-        (f_lo, f_hi) [Hz].
-    n_values : sequence of int
-        The N, increasing.
-    excitation : str
-        One of :data:`mountopt.physics.model.EXCITATIONS`.
-    speed : float
-        Forward speed [m/s].
-    n_freq : int
-        Number of frequencies.
-    metric : {"peak", "pointwise"}
-        The deviation measure.
-
-    Returns
-    -------
-    OrderResult
-    """
-    if metric not in METRICS:
-        raise ParameterError(f"metric must be one of {METRICS}; got {metric!r}.")
-    _check_excitation(excitation)
-    ns = np.asarray([int(n) for n in n_values], dtype=int)
-    if ns.size < 2 or np.any(np.diff(ns) <= 0) or ns[0] < 1:
-        raise ParameterError(f"n_values must be >= 2 increasing integers >= 1; got {n_values!r}.")
-    vehicle, models, jit = _split(model_or_vehicle)
-    if "chain" not in models.values():
-        raise ParameterError("convergence_order: the model has no chain mount.")
-    f = _grid(band, n_freq)
-    rod = _force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
-                 0, f, speed, excitation, jit)
-    err = np.array([relative_deviation(_force(vehicle, models, int(n), f, speed, excitation,
-                                              jit), rod, metric) for n in ns])
-    local = np.log(err[:-1] / err[1:]) / np.log(ns[1:] / ns[:-1])
-    return OrderResult(n=ns, error=err, local_order=local,
-                       order=_fit_order(ns.astype(float), err), band=(float(f[0]),
-                                                                       float(f[-1])),
-                       cutoff_ratio=float(f[-1]) / _min_cutoff_hz(vehicle, int(ns[0]),
-                                                                   float(f[-1])),
-                       excitation=excitation, metric=metric)
-

@@ -268,7 +268,7 @@ def chain_only_hf_peaks(d: ClaimInputs, band: tuple[float, float] = (1000.0, 500
 
 
 def n80_converged(d: ClaimInputs, tol: float = 0.05) -> ClaimResult:
-    from mountopt.analysis.convergence import relative_deviation
+    from mountopt.analysis.chain_deviation import relative_deviation
 
     if d.hf_force is None:
         return ClaimResult("n80_within_5pct", "cannot be tested",
