@@ -258,3 +258,20 @@ def test_band_peak_worst_case_shares_one_epigraph_with_a_nominal_only_constraint
     assert worst.active and r.fun == pytest.approx(worst.objective, rel=1e-6)
     assert r.constraints[0].value <= 5e-3 * (1 + 1e-6)          # at the nominal vehicle
     assert kkt_check(r).ok
+
+
+def test_a_relative_constraint_follows_the_sample(preset):
+    # "no worse than the baseline design": under a sampled powertrain mass the baseline
+    # sags as much as the design itself (it is the design), so every sample meets it,
+    # whereas the same noise against a fixed limit at the nominal sag fails half of them
+    from mountopt.design import not_worse_than
+
+    rel = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.05)], MountMass(),
+                        [not_worse_than(StaticSag(), 0.0)], n_elements=2)
+    d = {"m_p": Distribution("normal", 1.0, 0.02)}
+    chk = robust_check(preset, d, n=200, seed=5, problem=rel)
+    assert chk.yield_ == 1.0
+    sag0 = chk.limits["static_sag"][1]
+    fixed = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.05)], MountMass(),
+                          [at_most(StaticSag(), sag0)], n_elements=2)
+    assert abs(robust_check(preset, d, n=200, seed=5, problem=fixed).yield_ - 0.5) < 0.1

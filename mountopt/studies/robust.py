@@ -109,7 +109,9 @@ class RobustCheck:
     metrics : dict of str to numpy.ndarray
         Every objective term and constraint value per sample [its unit].
     limits : dict of str to (lower, upper)
-        The constraints' bounds (None: no bound on that side).
+        The constraints' bounds at the design's own parameters (None: no bound
+        on that side). A relative constraint's bound follows each sample (the
+        baseline design under the sample's non-design parameters).
     objective : list of str
         The objective metrics' names (keys of :attr:`metrics`).
     feasible : numpy.ndarray of bool
@@ -173,18 +175,33 @@ class RobustCheck:
 def _evaluate(problem: DesignProblem, p_design: np.ndarray, index: list[list[int]],
               dists: list[Distribution], draws: np.ndarray, baselines: Sequence[float],
               cons: Sequence[Any]) -> dict[str, np.ndarray]:
-    """The metrics of a chunk of samples (a module-level task)."""
+    """The metrics of a chunk of samples (a module-level task), with each constraint's
+    bounds per sample (keys ``"<name>|lower"``, ``"<name>|upper"``; NaN: no bound).
+
+    A relative constraint refers to the baseline design under the sample's
+    non-design parameters (as in the robust NLP: the baseline at the same
+    temperature, load, ...; a part tolerance of a design field is not applied to it).
+    """
     model = problem.model
+    driven = {i for b in problem.bound for i in b.index}
     out: dict[str, list[float]] = {}
     for row in draws:
-        p = p_design.copy()
+        p, p_base = p_design.copy(), problem.p0.copy()
         for idx, d, v in zip(index, dists, row):
             p[idx] = p_design[idx] * v if d.relative else v
+            free = [i for i in idx if i not in driven]
+            p_base[free] = problem.p0[free] * v if d.relative else v
         for _, m in problem.terms:
             out.setdefault(m.name, []).append(float(m.numeric(model, p)))
         for ci, con in enumerate(cons):
-            for e in con.report(model, p, baselines[ci], None):
+            base = (con.baseline(model, p_base) if getattr(con, "relative", False)
+                    else baselines[ci])
+            for e in con.report(model, p, base, None):
                 out.setdefault(e.name, []).append(float(e.value))
+                for side in ("lower", "upper"):
+                    b = getattr(e, side)
+                    out.setdefault(f"{e.name}|{side}", []).append(math.nan if b is None
+                                                                  else float(b))
     return {k: np.array(v) for k, v in out.items()}
 
 
@@ -264,23 +281,20 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
     parts = run_tasks(_evaluate, tasks, executor, progress=progress,
                       units=[len(t[4]) for t in tasks], description="robust_check")
     metrics = {k: np.concatenate([pt[k] for pt in parts]) for k in parts[0]}
+    bounds = {k: metrics.pop(k) for k in list(metrics) if "|" in k}
     limits: dict[str, tuple[float | None, float | None]] = {}
     for ci, con in enumerate(cons):
         for e in con.report(problem.model, p_design, bases[ci], None):
             limits[e.name] = (e.lower, e.upper)
     viol = np.zeros(n)
-    for name, (lo, hi) in limits.items():
-        v = metrics[name]
-        b = max(abs(x) for x in (lo, hi) if x is not None)
-        r = np.zeros(n)
-        if lo is not None:
-            r = np.maximum(r, (lo - v) / b)
-        if hi is not None:
-            r = np.maximum(r, (v - hi) / b)
+    pass_rates = {}
+    for name in limits:
+        v, lo, hi = metrics[name], bounds[f"{name}|lower"], bounds[f"{name}|upper"]
+        b = np.fmax(np.abs(np.nan_to_num(lo)), np.abs(np.nan_to_num(hi)))
+        r = np.fmax(np.nan_to_num(lo - v, nan=0.0), np.nan_to_num(v - hi, nan=0.0)) / b
         viol = np.maximum(viol, r)
+        pass_rates[name] = float(np.mean(r <= FEASIBILITY_RTOL))
     feasible = viol <= FEASIBILITY_RTOL
-    pass_rates = {name: float(np.mean(_within(metrics[name], lo, hi)))
-                  for name, (lo, hi) in limits.items()}
     objective = [m.name for _, m in problem.terms]
     order = np.lexsort((-metrics[objective[0]], -viol))
     k = int(feasible.sum())
@@ -288,16 +302,6 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
                        limits=limits, objective=objective, feasible=feasible,
                        yield_=k / n, interval=wilson_interval(k, n),
                        worst=[int(i) for i in order[:10]], pass_rates=pass_rates)
-
-
-def _within(v: np.ndarray, lo: float | None, hi: float | None) -> np.ndarray:
-    b = max(abs(x) for x in (lo, hi) if x is not None)
-    ok = np.ones(v.size, dtype=bool)
-    if lo is not None:
-        ok &= v >= lo - FEASIBILITY_RTOL * b
-    if hi is not None:
-        ok &= v <= hi + FEASIBILITY_RTOL * b
-    return ok
 
 
 def scenario_distributions(problem: DesignProblem) -> dict[str, Distribution]:
