@@ -13,10 +13,9 @@ with the worst case over the six scenarios as the objective (the peak
 transmitted force over 1-5 kHz, in one epigraph over scenarios and
 frequencies). The isolation band of the powertrain modes (5-14 Hz) is a
 specification at room temperature and nominal compound: it is imposed at the
-nominal vehicle only (``nominal_only``); with it imposed at -20 °C too, IPOPT
-finds no feasible point within 300 iterations (the cold rubber lifts the
-highest mode above 14 Hz while the soft-compound corner needs the stiffness
-for the sag).
+nominal vehicle only (``nominal_only``); with it imposed in every scenario
+IPOPT stopped at 300 iterations (20 elements, 60 frequencies) with the highest
+mode at -20 °C near 18 Hz: the cold rubber lifts it above 14 Hz.
 
 Run: ``mountopt optimize robust_hf --out results/`` or ``python problems/robust_hf.py``.
 """
