@@ -14,8 +14,8 @@ transmitted force over 1-5 kHz, in one epigraph over scenarios and
 frequencies). The isolation band of the powertrain modes (5-14 Hz) is a
 specification at room temperature and nominal compound: it is imposed at the
 nominal vehicle only (``nominal_only``); with it imposed in every scenario
-IPOPT stopped at 300 iterations (20 elements, 60 frequencies) with the highest
-mode at -20 °C near 18 Hz: the cold rubber lifts it above 14 Hz.
+IPOPT stops at 2000 iterations (10 elements, 60 frequencies) with the highest
+mode at -20 °C at 25 Hz: the cold rubber lifts it far above 14 Hz.
 
 Run: ``mountopt optimize robust_hf --out results/`` or ``python problems/robust_hf.py``.
 """
