@@ -19,7 +19,7 @@ import numpy as np
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import BandPeak, GraphContext, Metric
 from mountopt.physics.statics import LOWER_TRIANGLE, mode_frequencies, mode_matrix
-from mountopt.vehicle.params import NumericParameters
+from mountopt.vehicle.parameters import NumericParameters
 from mountopt.vehicle.validation import check_real
 
 __all__ = ["Constraint", "MountSystemModeBounds", "ReportEntry", "at_most", "at_least",

@@ -27,9 +27,10 @@ from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.limits import limit_keys, limit_map, limit_value, parameter_index
 from mountopt.design.nlp import NLP, build_nlp, constraint_scope, objective_scope
 from mountopt.design.problem import DesignProblem
-from mountopt.errors import DesignError
+from mountopt.errors import DesignError, ParameterError
 from mountopt.metrics.base import BandPeak, Metric
-from mountopt.vehicle.params import ParameterError, Vehicle, unflatten
+from mountopt.vehicle.parameters import unflatten
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["NLPInstance", "SPEED", "instance", "start_point", "numeric_nlp", "grid_key",
            "move_grid"]

@@ -51,7 +51,7 @@ from mountopt.design.result import OptimizationResult
 from mountopt.errors import DesignError
 from mountopt.metrics.base import BandPeak, GraphContext
 from mountopt.plotting.sensitivity import plot_tornado
-from mountopt.vehicle.params import match_paths
+from mountopt.vehicle.parameters import match_paths
 
 __all__ = ["OptimumSensitivity", "ResolveCheck", "optimum_sensitivity"]
 

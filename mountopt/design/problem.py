@@ -23,10 +23,11 @@ from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.limits import limit_map
 from mountopt.design.scenarios import ResolvedScenario, Scenario, resolve_scenario
 from mountopt.design.variables import DesignVariable, resolve_path
-from mountopt.errors import DesignError
+from mountopt.errors import DesignError, ParameterError
 from mountopt.metrics.base import Metric
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.params import ParameterError, Vehicle, flatten, match_paths, unflatten
+from mountopt.vehicle.parameters import flatten, match_paths, unflatten
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["DesignProblem"]
 

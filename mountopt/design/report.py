@@ -23,10 +23,9 @@ from mountopt.design.nlp import NLP, build_nlp
 from mountopt.design.nlp_instance import NLPInstance, grid_key
 from mountopt.design.problem import DesignProblem
 from mountopt.design.result import Active, OptimizationResult
-from mountopt.errors import NonFiniteError
+from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.metrics.base import BandPeak, PeakCheck
 from mountopt.physics.statics import mode_frequencies
-from mountopt.vehicle.params import ParameterError
 
 __all__ = ["FEASIBILITY_RTOL", "band_peaks", "check_peaks", "failure_message", "report"]
 

@@ -13,7 +13,8 @@ from mountopt.design.nlp import build_nlp
 from mountopt.design.nlp_instance import NLPInstance, instance
 from mountopt.design.problem import DesignProblem
 from mountopt.metrics.base import PeakCheck
-from mountopt.vehicle.params import Vehicle, flatten
+from mountopt.vehicle.parameters import flatten
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["Active", "OptimizationResult", "before_after_table"]
 

@@ -1,7 +1,7 @@
 """Scenarios: the fixed-parameter values a design must also hold under.
 
 A :class:`Scenario` is a name and changes of the vehicle's flat parameters
-(names of :func:`mountopt.vehicle.params.parameter_names`, ``*`` wildcards for
+(names of :func:`mountopt.vehicle.parameters.parameter_names`, ``*`` wildcards for
 one name segment): ``values`` (set), ``scale`` (multiply the nominal value),
 ``add`` (add to it), ``temperature`` (every mount's temperature [K]) and
 ``speed`` (the forward speed of every metric [m/s]). Changes are applied in
@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import DesignError, ParameterError
-from mountopt.vehicle.params import match_paths
+from mountopt.vehicle.parameters import match_paths
 from mountopt.vehicle.validation import SPEED_RANGE, check_parameter, check_range
 
 __all__ = ["Scenario", "ResolvedScenario", "TEMPERATURE_PATH", "resolve_scenario",

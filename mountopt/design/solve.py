@@ -99,7 +99,7 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
     problem : DesignProblem
     fixed : dict, optional
         Run-time values of non-design parameters ``{name: value}`` [SI], names
-        of :func:`mountopt.vehicle.params.parameter_names` (``*`` wildcards allowed).
+        of :func:`mountopt.vehicle.parameters.parameter_names` (``*`` wildcards allowed).
         The optimum is that of ``DesignProblem(vehicle=<vehicle with these
         fields>, ...)``: relative-constraint baselines, objective scales and
         start values are recomputed at the overridden vehicle, which is the

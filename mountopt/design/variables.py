@@ -1,7 +1,7 @@
 """Design variables: fields of the flat parameter vector the optimiser drives.
 
 A :class:`DesignVariable` addresses fields of the flat parameter vector by
-name (:func:`mountopt.vehicle.params.parameter_names`), with wildcards and ties;
+name (:func:`mountopt.vehicle.parameters.parameter_names`), with wildcards and ties;
 :func:`resolve_path` binds it to the vector of one vehicle (:class:`Bound`).
 
 Scaling: ``"log"``: v = v_ref·exp(z), v_ref = sqrt(lower·upper), for moduli
@@ -20,7 +20,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import DesignError, ParameterError
-from mountopt.vehicle.params import match_paths
+from mountopt.vehicle.parameters import match_paths
 from mountopt.vehicle.validation import check_parameter, check_real
 
 __all__ = ["DesignError", "DesignVariable", "match_paths"]
@@ -167,7 +167,7 @@ def resolve_path(var: DesignVariable, names: list[str], p0: np.ndarray) -> Bound
             hint = f" Did you mean {close}?" if close else ""
             raise DesignError(f"DesignVariable {var.label!r}: path {pat!r} matches no "
                               f"parameter of the vehicle.{hint} Parameter names are those of "
-                              "mountopt.vehicle.params.parameter_names(vehicle).")
+                              "mountopt.vehicle.parameters.parameter_names(vehicle).")
         paths += [h for h in hit if h not in paths]
     idx = tuple(names.index(n) for n in paths)
     base = p0[list(idx)]

@@ -8,7 +8,7 @@
   precision, so they read back bit-exactly (non-finite values as the strings
   ``"NaN"``, ``"Infinity"``, ``"-Infinity"``: the file is strict JSON). The
   vehicles are stored as their flat parameter vector by name
-  (:func:`mountopt.vehicle.params.flatten`), the baseline also as vehicle-file text.
+  (:func:`mountopt.vehicle.parameters.flatten`), the baseline also as vehicle-file text.
   :func:`load_result` returns a :class:`SavedResult` with the attribute names
   of OptimizationResult, a real :class:`~mountopt.vehicle.params.Vehicle` and the
   rebuilt :class:`~mountopt.design.problem.DesignProblem`.
@@ -39,7 +39,8 @@ from mountopt.design.result import Active
 from mountopt.errors import ConfigError, MissingDependencyError
 from mountopt.io.files import read_json
 from mountopt.metrics.base import PeakCheck
-from mountopt.vehicle.params import Vehicle, flatten, unflatten
+from mountopt.vehicle.parameters import flatten, unflatten
+from mountopt.vehicle.params import Vehicle
 
 __all__ = ["FORMAT_VERSION", "SavedResult", "MissingDependencyError", "save_result",
            "load_result", "result_to_dict", "result_from_dict", "save_table", "load_table",

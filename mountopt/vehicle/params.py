@@ -6,7 +6,7 @@ those of ``MODEL.md`` section 7.
 
 The numeric fields are also exposed as one flat, named parameter vector: see
 :mod:`mountopt.vehicle.parameters`, whose public names (``flatten``, ``unflatten``,
-``parameter_names``, ``ParameterView`` ...) are also importable from here.
+``parameter_names``, ``ParameterView`` ...) live there.
 """
 
 from __future__ import annotations
@@ -20,37 +20,20 @@ import numpy as np
 
 from mountopt.errors import ParameterError
 from mountopt.vehicle.motor import Motor
-from mountopt.vehicle.parameters import (
-    VEHICLE_SCALARS,
-    NumericParameters,
-    ParameterView,
-    flatten,
-    match_paths,
-    mount_fields,
-    parameter_names,
-    unflatten,
-)
+from mountopt.vehicle.parameters import VEHICLE_SCALARS
 from mountopt.vehicle.validation import check_field
 
 __all__ = [
-    "ParameterError",
     "Point",
     "Material",
     "Mount",
     "Vehicle",
-    "flatten",
-    "unflatten",
-    "parameter_names",
-    "ParameterView",
-    "NumericParameters",
     "LAWS",
     "LAW_FIELDS",
     "PRESET_WLF",
     "material_fields",
     "material_law",
-    "mount_fields",
     "check_temperature",
-    "match_paths",
 ]
 
 
@@ -118,7 +101,7 @@ class Material:
     the static modulus (ω → 0) is E0 for both laws at every temperature.
 
     The law is a structural choice, like the number of mounts: the flat
-    parameter vector (:func:`flatten`) holds only the fields of each
+    parameter vector (:func:`~mountopt.vehicle.parameters.flatten`) holds only the fields of each
     material's own law, so every entry acts on the model.
 
     Attributes
