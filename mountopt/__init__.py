@@ -39,7 +39,7 @@ from mountopt.errors import (
 from mountopt.version import __version__
 
 _SUBPACKAGES = ("vehicle", "physics", "modes", "metrics", "design", "analysis", "io",
-                "studies", "plotting", "cli", "errors")
+                "studies", "explore", "plotting", "cli", "errors")
 _MODULES = {"comfort": "mountopt.metrics.comfort", "road": "mountopt.metrics.road",
             "elements": "mountopt.physics.elements", "material": "mountopt.analysis.material",
             "statics": "mountopt.physics.statics", "sensitivity": "mountopt.analysis.sensitivity",
@@ -53,7 +53,7 @@ _NAMES = {
     "mountopt.vehicle.motor": ("Motor", "MotorOrder", "paper_motor"),
     "mountopt.physics.order_response": ("OrderResponse",),
     "mountopt.metrics.orders": ("OrderForce",),
-    "mountopt.modes": ("modes", "ModalResult", "mount_system_modes"),
+    "mountopt.modes": ("ModalResult", "mount_system_modes"),
     "mountopt.metrics": ("Metric", "BandPeak", "PeakForce", "RideComfort", "StaticSag",
                          "MountMass", "ParameterCombination", "ParameterExpression",
                          "ResponseMagnitude", "Excursion", "ShockVDV"),
@@ -69,7 +69,7 @@ _NAMES = {
     "mountopt.studies": ("sweep", "Evaluate", "pareto_front", "multistart", "reproduce",
                          "load_sweep", "load_front", "load_problem", "robust_check",
                          "Distribution"),
-    "mountopt.explore": ("explore", "ExplorerState"),
+    "mountopt.explore": ("ExplorerState",),
 }
 _WHERE = {name: mod for mod, names in _NAMES.items() for name in names}
 

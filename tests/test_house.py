@@ -17,7 +17,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "mountopt"
 
-LAYERS = ["errors", "version", "plotting", "vehicle", "physics", "modes", "metrics", "design",
+LAYERS = ["errors", "version", "callable_package", "plotting", "vehicle", "physics", "modes",
+          "metrics", "design",
           "analysis", "io", "studies", "explore", "cli"]
 """Lowest first; ``mountopt/__init__.py`` (lazy, by importlib) sits above them all."""
 
@@ -175,3 +176,13 @@ def test_every_error_derives_from_the_base():
     from mountopt import errors
     for name in errors.__all__:
         assert issubclass(getattr(errors, name), errors.MountoptError), name
+
+
+def test_modes_and_explore_are_callable_whatever_was_imported_first():
+    code = ("import mountopt as mo; f1 = callable(mo.modes) and callable(mo.explore); "
+            "import mountopt.modes.solver, mountopt.explore.state; "
+            "print(f1 and callable(mo.modes) and callable(mo.explore) "
+            "and mo.modes.ModalResult is not None)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "True"

@@ -8,10 +8,9 @@
 
 from __future__ import annotations
 
-import sys
-import types
 from typing import Any
 
+from mountopt.callable_package import make_callable
 from mountopt.explore.state import Control, ExplorerState, Snapshot
 
 __all__ = ["explore", "ExplorerState", "Snapshot", "Control"]
@@ -42,13 +41,4 @@ def explore(vehicle: Any = None, problem: Any = None, *,
     return ExplorerApp(ExplorerState(vehicle, problem, **kw), save_path=save_path)
 
 
-class CallableModule(types.ModuleType):
-    """This package, callable: ``mountopt.explore(...)`` is :func:`explore` whether the
-    name resolves to the function (the lazy table of :mod:`mountopt`) or to this package
-    (which Python binds to ``mountopt.explore`` once any of its modules is imported)."""
-
-    def __call__(self, *args: Any, **kw: Any) -> Any:
-        return explore(*args, **kw)
-
-
-sys.modules[__name__].__class__ = CallableModule
+make_callable(__name__, explore)
