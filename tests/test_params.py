@@ -130,3 +130,10 @@ def test_material_ok():
     assert Mount(name="a", angle=0.0, on_powertrain=(0, 0), on_frame=(0, 0), D=0.01, h=0.01,
                  material=paper_2025().mounts[0].material).mass == pytest.approx(
         1100 * math.pi * 1e-4 / 4 * 0.01)
+
+
+def test_close_names_hint_suggests_near_paths_only():
+    from mountopt.vehicle.parameters import close_names_hint, parameter_names
+    names = parameter_names(paper_2025())
+    assert "'m_p'" in close_names_hint("m_pp", names)
+    assert close_names_hint("zzzzzz", names) == ""

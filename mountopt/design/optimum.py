@@ -51,7 +51,7 @@ from mountopt.design.result import OptimizationResult
 from mountopt.errors import DesignError
 from mountopt.metrics.base import BandPeak, GraphContext
 from mountopt.plotting.sensitivity import plot_tornado
-from mountopt.vehicle.parameters import match_paths
+from mountopt.vehicle.parameters import close_names_hint, match_paths
 
 __all__ = ["OptimumSensitivity", "ResolveCheck", "optimum_sensitivity"]
 
@@ -290,10 +290,8 @@ def _select(problem: DesignProblem, parameters: str | Sequence[str] | None) -> l
     for pat in parameters:
         hit = match_paths(pat, problem.names)
         if not hit:
-            import difflib
-            close = difflib.get_close_matches(pat, problem.names, n=3, cutoff=0.6)
             raise DesignError(f"optimum_sensitivity: {pat!r} matches no parameter."
-                              + (f" Did you mean {close}?" if close else ""))
+                              + close_names_hint(pat, problem.names))
         driven = [h for h in hit if h not in free]
         if driven and pat == driven[0]:
             raise DesignError(f"optimum_sensitivity: {pat!r} is a design variable's field, "

@@ -12,7 +12,6 @@ runs it.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,7 +25,7 @@ from mountopt.design.variables import DesignVariable, resolve_path
 from mountopt.errors import DesignError, ParameterError
 from mountopt.metrics.base import Metric
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.parameters import flatten, match_paths, unflatten
+from mountopt.vehicle.parameters import close_names_hint, flatten, match_paths, unflatten
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["DesignProblem"]
@@ -244,8 +243,7 @@ class DesignProblem:
         for pat, val in fixed.items():
             hit = match_paths(str(pat), self.names)
             if not hit:
-                close = difflib.get_close_matches(str(pat), self.names, n=3, cutoff=0.6)
-                hint = f" Did you mean {close}?" if close else ""
+                hint = close_names_hint(pat, self.names)
                 raise DesignError(f"fixed: {pat!r} matches no parameter of the vehicle.{hint} "
                                   "Names are those of mountopt.vehicle.parameter_names(vehicle).")
             for n in hit:

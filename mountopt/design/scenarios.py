@@ -21,7 +21,6 @@ errors naming the scenario and the path. Helpers build the usual sets:
 
 from __future__ import annotations
 
-import difflib
 import itertools
 import math
 from collections.abc import Mapping, Sequence
@@ -31,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import DesignError, ParameterError
-from mountopt.vehicle.parameters import match_paths
+from mountopt.vehicle.parameters import close_names_hint, match_paths
 from mountopt.vehicle.validation import SPEED_RANGE, check_parameter, check_range
 
 __all__ = ["Scenario", "ResolvedScenario", "TEMPERATURE_PATH", "resolve_scenario",
@@ -146,8 +145,7 @@ class ResolvedScenario:
 def _match(scenario: str, pattern: str, names: Sequence[str]) -> list[str]:
     hit = match_paths(pattern, names)
     if not hit:
-        close = difflib.get_close_matches(pattern, names, n=3, cutoff=0.6)
-        hint = f" Did you mean {close}?" if close else ""
+        hint = close_names_hint(pattern, names)
         raise DesignError(f"scenario {scenario!r}: path {pattern!r} matches no parameter of "
                           f"the vehicle.{hint} Names are those of "
                           "mountopt.vehicle.parameter_names(vehicle).")

@@ -11,7 +11,6 @@ z in [0, 1]; a float s: v = s·z.
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -20,7 +19,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import DesignError, ParameterError
-from mountopt.vehicle.parameters import match_paths
+from mountopt.vehicle.parameters import close_names_hint, match_paths
 from mountopt.vehicle.validation import check_parameter, check_real
 
 __all__ = ["DesignError", "DesignVariable", "match_paths"]
@@ -163,8 +162,7 @@ def resolve_path(var: DesignVariable, names: list[str], p0: np.ndarray) -> Bound
     for pat in (var.path, *var.ties):
         hit = match_paths(pat, names)
         if not hit:
-            close = difflib.get_close_matches(pat, names, n=3, cutoff=0.6)
-            hint = f" Did you mean {close}?" if close else ""
+            hint = close_names_hint(pat, names)
             raise DesignError(f"DesignVariable {var.label!r}: path {pat!r} matches no "
                               f"parameter of the vehicle.{hint} Parameter names are those of "
                               "mountopt.vehicle.parameters.parameter_names(vehicle).")

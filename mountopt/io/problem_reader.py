@@ -34,7 +34,7 @@ from mountopt.io.vehicle_file import (
     to_si,
 )
 from mountopt.metrics.base import Metric
-from mountopt.vehicle.parameters import match_paths, parameter_names
+from mountopt.vehicle.parameters import close_names_hint, match_paths, parameter_names
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["ProblemReader"]
@@ -210,8 +210,7 @@ class ProblemReader(TableReader):
         """(SI, display) unit of the fields a path matches; errors for no match."""
         hit = match_paths(pattern, self.names)
         if not hit:
-            close = difflib.get_close_matches(pattern, self.names, n=3, cutoff=0.6)
-            hint = f" Did you mean {close}?" if close else ""
+            hint = close_names_hint(pattern, self.names)
             raise self.error(key, f"{pattern!r} matches no parameter of the vehicle.{hint} "
                                   "Names are those of mountopt.vehicle.parameter_names(vehicle).")
         units = {name_unit(n) for n in hit}
@@ -306,9 +305,8 @@ class ProblemReader(TableReader):
         if type(m).__name__ == "ParameterCombination":
             for p, _ in m.coefficients:
                 if p not in self.names:
-                    close = difflib.get_close_matches(p, self.names, n=3, cutoff=0.6)
                     raise self.error(f"{key}.coefficients", f"unknown parameter path {p!r}."
-                                     + (f" Did you mean {close}?" if close else ""))
+                                     + close_names_hint(p, self.names))
         if type(m).__name__ == "MountMass" and m.mounts is not None:
             known = {n.split(".")[1] for n in self.names if n.startswith("mounts.")}
             bad = sorted(set(m.mounts) - known)

@@ -17,6 +17,7 @@ fields only, and that module imports from this one (:data:`VEHICLE_SCALARS`).
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import re
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
@@ -35,6 +36,7 @@ __all__ = [
     "parameter_names",
     "mount_fields",
     "match_paths",
+    "close_names_hint",
     "ParameterView",
     "NumericParameters",
 ]
@@ -164,3 +166,12 @@ class NumericParameters(ParameterView):
 
     def __getitem__(self, name: str) -> float:
         return float(self.p[self.index[name]])
+
+
+def close_names_hint(pattern: str, names: Sequence[str]) -> str:
+    """`` Did you mean [...]?`` with up to three parameter names close to ``pattern``, or ``""``.
+
+    The suggestion every "matches no parameter" error carries.
+    """
+    close = difflib.get_close_matches(str(pattern), list(names), n=3, cutoff=0.6)
+    return f" Did you mean {close}?" if close else ""
