@@ -313,6 +313,40 @@ def test_unknown_ipopt_options_are_rejected(preset):
         solve(prob, quiet=True, x0={"D": 0.03})
 
 
+def test_real_ipopt_options_with_an_integer_looking_default_take_any_number():
+    # IPOPT documents mu_max's default as 100000; it is a real option all the same
+    from mountopt.design.solver_options import check_option_value
+
+    check_option_value("mu_max", 1e-3)
+    check_option_value("mu_target", 1e-9)
+    with pytest.raises(OptionError, match=r"'max_iter' takes an integer"):
+        check_option_value("max_iter", 2.5)
+    with pytest.raises(OptionError, match=r"'mu_max' must satisfy 0 < mu_max"):
+        check_option_value("mu_max", -1.0)
+
+
+def test_an_infeasible_start_gets_the_monotone_barrier_to_the_same_optimum(preset):
+    # the preset sags 3.5 mm: a 3 mm limit makes the start infeasible. The run then uses
+    # the monotone barrier from 1e-3 (unless the user chose a barrier option), and finds
+    # the optimum the probing oracle finds: the lightest mounts on the sag limit
+    from mountopt.design.solver_options import INFEASIBLE_START_OPTIONS
+
+    def prob(limit):
+        return DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.05)], MountMass(),
+                             [at_most(StaticSag(), limit)], n_elements=2)
+
+    tight = solve(prob(3e-3), quiet=True)
+    assert tight.success
+    assert {k: tight.options[k] for k in INFEASIBLE_START_OPTIONS} == INFEASIBLE_START_OPTIONS
+    assert tight.constraints[0].value == pytest.approx(3e-3, rel=1e-6)
+    probing = solve(prob(3e-3), quiet=True, options={"mu_oracle": "probing"})
+    assert probing.options["mu_strategy"] == "adaptive"
+    assert probing.x["mounts.*.D"] == pytest.approx(tight.x["mounts.*.D"], rel=1e-6)
+    loose = solve(prob(5e-3), quiet=True)            # feasible start: the defaults
+    assert loose.success and loose.options["mu_strategy"] == "adaptive"
+    assert loose.options["mu_oracle"] == "probing"
+
+
 # ------------------------------------------------------------------ the result
 
 

@@ -14,7 +14,9 @@
 2. :func:`_start`: the start point (the variables' initial values, ``x0=``, or
    a warm start's x, multipliers and grids);
 3. :func:`_ipopt`: one IPOPT run (``stats()["success"]`` and
-   ``["return_status"]`` read);
+   ``["return_status"]`` read); from a start that violates a row, with the
+   monotone barrier of
+   :data:`~mountopt.design.solver_options.INFEASIBLE_START_OPTIONS`;
 4. :func:`_verify_peaks`: every band peak checked on a grid twice as fine plus a
    local search around its maxima; a missed peak moves grid points onto it and
    step 3 runs again (warm start, same compiled functions: the grid is an NLP
@@ -53,6 +55,9 @@ from mountopt.design.solver_options import (
     SUCCESS_STATUSES,
     OptionError,
     ipopt_options,
+    start_options,
+    start_violation,
+    user_option_names,
 )
 from mountopt.errors import DesignError
 
@@ -183,7 +188,7 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
     message = _verified_message(step, message, start, refinements, peak_rtol, verify_factor)
     return report(problem, run.inst, step.sol, step.ok, step.status, message, nit, start.grids,
                   refinements, run.build_time, solve_time, time.perf_counter() - t_start,
-                  verify_factor, jit, run.cinfo, run.opts)
+                  verify_factor, jit, run.cinfo, step.opts)
 
 
 # --------------------------------------------------------------------------- 1. build
@@ -198,6 +203,8 @@ class _Run:
     opts: dict[str, Any]
     cinfo: dict[str, Any]
     build_time: float
+    user: set[str] = field(default_factory=set)     # the IPOPT options the user set
+    solver_for: Any = None       # opts -> (solver, compile info), cached per problem
 
 
 def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0: Any,
@@ -212,7 +219,9 @@ def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0:
         user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
         opts.update({k: v for k, v in WARM_START_OPTIONS.items() if k not in user})
     solver, cinfo = _solver(problem, nlp, opts, jit, cache_dir, quiet)
-    return _Run(nlp, inst, solver, opts, cinfo, time.perf_counter() - t0)
+    return _Run(nlp, inst, solver, opts, cinfo, time.perf_counter() - t0,
+                user_option_names(options),
+                lambda o: _solver(problem, nlp, o, jit, cache_dir, quiet))
 
 
 def _solver(problem: DesignProblem, nlp: NLP, opts: dict[str, Any], jit: bool,
@@ -327,21 +336,32 @@ class _Step:
     ok: bool
     nit: int
     time: float
+    opts: dict[str, Any] = field(default_factory=dict)   # the IPOPT options of this run
 
 
 def _ipopt(run: _Run, start: _Start) -> _Step:
+    """One IPOPT run from ``start`` (an infeasible start gets the monotone barrier of
+    :data:`~mountopt.design.solver_options.INFEASIBLE_START_OPTIONS`)."""
     t0 = time.perf_counter()
     args = dict(x0=start.x, lbx=run.nlp.lbx, ubx=run.nlp.ubx, lbg=run.inst.lbg,
                 ubg=run.inst.ubg,
                 p=run.nlp.param_vector({**start.grids, **run.inst.parameter_values()}))
     if start.lam_x is not None:
         args.update(lam_x0=start.lam_x, lam_g0=start.lam_g)
-    sol = run.solver(**args)
-    stats = run.solver.stats()
+    solver, opts = run.solver, run.opts
+    if run.solver_for is not None:
+        g0 = np.array(run.nlp.fun(start.x, args["p"])[1]).ravel()
+        opts = start_options(run.opts, run.user,
+                             start_violation(start.x, g0, run.nlp.lbx, run.nlp.ubx,
+                                             run.inst.lbg, run.inst.ubg))
+        if opts != run.opts:
+            solver = run.solver_for(opts)[0]
+    sol = solver(**args)
+    stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     ok = bool(stats.get("success", False)) and status in SUCCESS_STATUSES
     return _Step(sol, stats, status, ok, int(stats.get("iter_count", 0)),
-                 time.perf_counter() - t0)
+                 time.perf_counter() - t0, opts)
 
 
 # --------------------------------------------------------------------------- 4. verify peaks

@@ -7,8 +7,10 @@ far more than it saves); the adaptive barrier update with the *probing* oracle
 (iterations on ``hf_force`` / ``ride_comfort``, N = 80, 500 frequencies:
 probing 113 / 50, quality-function 50 / 136, monotone 132 / 94, to the same
 optima); and ``honor_original_bounds``, so a returned design never leaves its
-bounds. Unknown option names are rejected against the option list that the
-linked IPOPT itself documents.
+bounds. A run from an infeasible start switches to a monotone barrier from 10⁻³
+(:data:`INFEASIBLE_START_OPTIONS`, :func:`start_options`). Unknown option names
+are rejected against the option list that the linked IPOPT itself documents,
+and values against the type and range it documents.
 """
 
 from __future__ import annotations
@@ -28,8 +30,9 @@ import numpy as np
 
 from mountopt.errors import OptionError
 
-__all__ = ["DEFAULT_IPOPT_OPTIONS", "SUCCESS_STATUSES", "OptionError", "ipopt_option_names",
-           "ipopt_options", "check_option_value"]
+__all__ = ["DEFAULT_IPOPT_OPTIONS", "SUCCESS_STATUSES", "INFEASIBLE_START_OPTIONS",
+           "INFEASIBLE_START_VIOLATION", "OptionError", "ipopt_option_names", "ipopt_options",
+           "check_option_value", "start_options", "start_violation", "user_option_names"]
 
 DEFAULT_IPOPT_OPTIONS: dict[str, Any] = {
     "hessian_approximation": "limited-memory",
@@ -46,6 +49,59 @@ DEFAULT_IPOPT_OPTIONS: dict[str, Any] = {
 """IPOPT options of every solve; the user's ``options`` are merged over these."""
 
 SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+INFEASIBLE_START_OPTIONS: dict[str, Any] = {"mu_strategy": "monotone", "mu_init": 1e-3}
+"""The barrier strategy of a run whose start point violates a constraint row by more
+than :data:`INFEASIBLE_START_VIOLATION` (unless the user set ``mu_strategy``,
+``mu_oracle`` or ``mu_init``).
+
+From an infeasible start the probing oracle picks a large barrier parameter μ
+(0.2-1). Each of the n epigraph rows t² - |F(f)|² >= 0 then pulls the epigraph
+variable up with μ·2t/(t² - |F|²), so the barrier problem's minimiser sits
+near t ≈ 2μn, far above the peak (n = 3000 rows over six scenarios: t went
+from 1.7 to 190), and the limited-memory Hessian brings t back down by
+about 1 % per iteration. A monotone μ from 10⁻³ keeps t near the peak.
+Measured (compiled, N = 80, 500 frequencies; same optima): ``robust_hf`` 626 → 109
+iterations, ``hf_force_with_pothole`` 739 → 161. Feasible starts (``hf_force``,
+``ride_comfort``, ``motor_orders``) keep the probing oracle: there it takes
+112 / 50 / 166 iterations, monotone 68 / 77 / 529.
+"""
+
+INFEASIBLE_START_VIOLATION = 1e-4
+"""Largest row violation of a start point still taken as feasible (IPOPT's default
+``constr_viol_tol``; the rows are scaled by their baselines)."""
+
+_BARRIER_OPTIONS = ("mu_strategy", "mu_oracle", "mu_init")
+
+
+def start_violation(x: np.ndarray, g: np.ndarray, lbx: np.ndarray, ubx: np.ndarray,
+                    lbg: np.ndarray, ubg: np.ndarray) -> float:
+    """Largest violation of a point's bounds and rows (0 for a feasible point)."""
+    parts = [np.zeros(1), lbx - x, x - ubx, lbg - g, g - ubg]
+    v = np.concatenate([np.asarray(a, dtype=float).ravel() for a in parts])
+    v = v[~np.isnan(v)]
+    return float(np.max(v)) if v.size else 0.0
+
+
+def start_options(opts: Mapping[str, Any], user: set[str], violation: float
+                  ) -> dict[str, Any]:
+    """``opts`` with :data:`INFEASIBLE_START_OPTIONS` when the start is infeasible and
+    the user chose no barrier option (names in ``user``, without the prefix).
+
+    A warm start (``warm_start_init_point``) is left alone: it hands IPOPT the
+    previous multipliers, and the probing oracle then picks a small μ itself.
+    """
+    out = dict(opts)
+    if (violation > INFEASIBLE_START_VIOLATION and not user & set(_BARRIER_OPTIONS)
+            and opts.get("warm_start_init_point") != "yes"):
+        out.pop("mu_oracle", None)
+        out.update(INFEASIBLE_START_OPTIONS)
+    return out
+
+
+def user_option_names(options: Mapping[str, Any] | None) -> set[str]:
+    """The option names the user gave, without the ``"ipopt."`` prefix."""
+    return {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
 
 
 _IPOPT_NAMES: list[str] | None = None
@@ -69,8 +125,18 @@ def ipopt_option_names() -> list[str]:
         text = _capture_output(lambda: ca.nlpsol("doc", "ipopt", {"x": x, "f": x**2},
                                                  opts)(x0=1.0))
         _IPOPT_NAMES = sorted(set(re.findall(r"^([a-z][a-z0-9_]+) {2,}", text, re.M)))
+        # the plain text gives the ranges, the doxygen text the types: an integer-looking
+        # default (mu_max's 100000) does not make an option an integer one
+        dox = _capture_output(lambda: ca.nlpsol(
+            "doc", "ipopt", {"x": x, "f": x**2},
+            {**opts, "ipopt.print_options_mode": "doxygen"})(x0=1.0))
+        integer = set(re.findall(r"<strong>([a-z][a-z0-9_]+)</strong>(?:(?!<strong>).)*?"
+                                 r"this integer option", dox, re.S))
         for name, lo, lo_op, default, hi_op, hi in _NUMERIC_SPEC.findall(text):
-            kind = "integer" if re.fullmatch(r"-?\d+", default) else "number"
+            if integer:
+                kind = "integer" if name in integer else "number"
+            else:                            # no doxygen text: guess from the default
+                kind = "integer" if re.fullmatch(r"-?\d+", default) else "number"
             _IPOPT_SPECS[name] = (kind, float(lo), lo_op == "<", float(hi), hi_op == "<")
     return list(_IPOPT_NAMES)
 
