@@ -275,3 +275,70 @@ def test_a_relative_constraint_follows_the_sample(preset):
     fixed = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.05)], MountMass(),
                           [at_most(StaticSag(), sag0)], n_elements=2)
     assert abs(robust_check(preset, d, n=200, seed=5, problem=fixed).yield_ - 0.5) < 0.1
+
+
+# ------------------------------------------------------------------ the NLP's structure
+
+def _jacobian_problem(preset, case):
+    """Scenario problems covering the robust NLP's layouts: one band peak in a shared
+    epigraph with a nominal-only constraint (an extra nominal copy) and part tolerances on
+    a log- and a linear-scaled variable; two objective terms (T over the copies); the
+    mean."""
+    from mountopt.metrics import PeakForce
+
+    peak = PeakForce(band=(1000.0, 3000.0), n_frequencies=12, excitation="powertrain_fy")
+    variables = [DV("mounts.*.material.E0", 2e6, 15e6),
+                 DV("mounts.*.h", 0.015, 0.06, scale="linear")]
+    scen = [Scenario("cold", temperature=253.15,
+                     scale={"mounts.*.material.E0": 0.85, "mounts.*.h": 1.05}),
+            Scenario("hot", temperature=333.15, add={"m_p": 10.0})]
+    objective = {"shared": peak, "two_terms": [(1.0, peak), (0.5, MountMass())],
+                 "mean": peak}[case]
+    return DesignProblem(preset, variables, objective,
+                         [at_most(StaticSag(), 5e-3), at_most(MountMass(), 0.5)],
+                         n_elements=3, scenarios=scen, nominal_only=["static_sag"],
+                         aggregate="mean" if case == "mean" else "worst")
+
+
+@pytest.mark.parametrize("case", ["shared", "two_terms", "mean"])
+def test_the_jacobian_assembled_scenario_by_scenario_is_casadis_jacobian(preset, case):
+    # the compiled robust NLP takes its constraint Jacobian copy by copy (each copy's own
+    # forward sweep, mapped, then the chain rule to the robust x); it must be the
+    # Jacobian of the robust g, which CasADi differentiates as one graph
+    import casadi as ca
+
+    from mountopt.design.nlp import build_nlp
+    from mountopt.design.robust_nlp import build_robust_nlp, parameter_vector, robust_instance
+
+    prob = _jacobian_problem(preset, case)
+    rnlp, rinst, nlp = build_robust_nlp(prob), robust_instance(prob), build_nlp(prob)
+    assert [c.name for c in rnlp.copies][-1] == "(nominal)"
+    assert (rnlp.shared is not None) == (case == "shared")
+    assert (rnlp.t_index is not None) == (case == "two_terms")
+    grids = [{k: v for k, v in nlp.param_values.items() if k.startswith("grid.")}
+             for _ in rnlp.copies]
+    p = parameter_vector(prob, rinst, grids)
+    x = rinst.x0 + 0.05 * np.random.default_rng(11).standard_normal(rinst.x0.size)
+    xs, ps = ca.MX.sym("x", x.size), ca.MX.sym("p", p.size)
+    whole = ca.Function("whole", [xs, ps], [ca.jacobian(rnlp.fun(xs, ps)[1], xs)])
+    g, jac = rnlp.jac_g(x, p)
+    ref = np.array(ca.densify(whole(x, p)))
+    assert np.array_equal(np.array(g).ravel(), np.array(rnlp.fun(x, p)[1]).ravel())
+    assert np.abs(ref).max() > 0
+    assert np.allclose(np.array(ca.densify(jac)), ref, rtol=1e-12, atol=1e-12 * abs(ref).max())
+
+
+def test_the_compiled_robust_solve_takes_the_interpreted_path(preset):
+    # the compiled library carries the assembled Jacobian instead of CasADi's: the same
+    # derivatives give the same iterates and the same optimum
+    import shutil
+
+    if shutil.which("gcc") is None:
+        pytest.skip("no C compiler")
+    prob = _jacobian_problem(preset, "shared")
+    a = solve(prob, quiet=True)
+    b = solve(dataclasses.replace(prob), quiet=True, jit=True)
+    assert a.success and b.success
+    assert b.nit == a.nit
+    assert b.fun == pytest.approx(a.fun, rel=1e-9)
+    assert b.x["mounts.*.h"] == pytest.approx(a.x["mounts.*.h"], rel=1e-8)

@@ -9,9 +9,12 @@ Hessian) are generated into one C file, compiled with
 given the external, finds those Functions in the library by name
 (``External::factory``), so nothing is differentiated or compiled at run time.
 
+A derivative Function can be given in place of CasADi's own (``overrides``; the
+robust NLP's Jacobian assembled scenario by scenario).
+
 The library is keyed by a SHA-256 of the serialised NLP Function (the whole
-graph, constants included), the Hessian mode, the CasADi version and the
-compiler flags; a cache hit costs one ``dlopen``. The cache directory is
+graph, constants included) and of any override, the Hessian mode, the CasADi
+version and the compiler flags; a cache hit costs one ``dlopen``. The cache directory is
 ``$MOUNTOPT_CACHE_DIR``, else ``$XDG_CACHE_HOME/mountopt``, else
 ``~/.cache/mountopt``.
 """
@@ -24,6 +27,7 @@ import shutil
 import subprocess
 import tempfile
 import time
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -51,18 +55,22 @@ def cache_directory(cache_dir: str | os.PathLike | None = None) -> Path:
     return path
 
 
-def _key(nlp: ca.Function, hessian: str, compiler: str) -> str:
+def _key(nlp: ca.Function, hessian: str, compiler: str,
+         overrides: Mapping[str, ca.Function]) -> str:
     h = hashlib.sha256()
     for part in (ca.__version__, compiler, " ".join(FLAGS), hessian):
         h.update(part.encode())
         h.update(b"\0")
     h.update(nlp.serialize().encode())
+    for name in sorted(overrides):
+        h.update(name.encode() + b"\0" + overrides[name].serialize().encode())
     return h.hexdigest()[:24]
 
 
 def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory",
                  cache_dir: str | os.PathLike | None = None, compiler: str = "gcc",
-                 verbose: bool = False) -> tuple[ca.Function, dict[str, Any]]:
+                 verbose: bool = False, overrides: Mapping[str, ca.Function] | None = None
+                 ) -> tuple[ca.Function, dict[str, Any]]:
     """The NLP as a compiled external Function with its derivatives, from the cache.
 
     Parameters
@@ -77,6 +85,11 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
         C compiler command.
     verbose : bool
         Print what is compiled.
+    overrides : dict, optional
+        Derivative Functions to compile in place of CasADi's own, by IPOPT's name
+        (e.g. ``{"nlp_jac_g": f}`` with the signature of ``nlp_jac_g``: the robust
+        NLP's Jacobian assembled scenario by scenario). They must compute the same
+        derivatives; they are part of the cache key.
 
     Returns
     -------
@@ -86,8 +99,12 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
     """
     if nlp.name() != "nlp":
         raise ValueError(f"compiled_nlp: the NLP Function must be named 'nlp'; got {nlp.name()!r}.")
+    overrides = dict(overrides or {})
+    for name, f in overrides.items():
+        if f.name() != name:
+            raise ValueError(f"compiled_nlp: the override for {name!r} is named {f.name()!r}.")
     directory = cache_directory(cache_dir)
-    key = _key(nlp, hessian_approximation, compiler)
+    key = _key(nlp, hessian_approximation, compiler, overrides)
     so = directory / f"mountopt_nlp_{key}.so"
     info: dict[str, Any] = {"path": str(so), "cached": so.exists(), "compile_time": 0.0}
     if not so.exists():
@@ -104,7 +121,7 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
             cg = ca.CodeGenerator(cname, {"with_header": False})
             cg.add(nlp)
             for n in names:
-                cg.add(probe.get_function(n))
+                cg.add(overrides.get(n) or probe.get_function(n))
             cg.generate(tmp + os.sep)
             out = Path(tmp) / (so.name + ".part")
             cmd = [compiler, *FLAGS, str(Path(tmp) / cname), "-o", str(out), "-lm"]

@@ -11,7 +11,19 @@ scenario. With ``aggregate="worst"`` the NLP is
 
 (with one scenario simply min f_1), with ``"mean"`` or weights min Σ w_s f_s.
 Every objective is divided by the *nominal* objective scale, so the scenarios'
-objectives are comparable. A constraint named in ``problem.nominal_only`` is
+objectives are comparable.
+
+What is mapped is the plain NLP cut to the rows the objective copies impose: a
+nominal-only constraint (the mode band of ``robust_hf``) and its auxiliary
+variables are left out of the map, and the extra nominal copy evaluates a
+Function of its own rows only, without the band peaks' frequency responses.
+:attr:`RobustNLP.jac_g` is the constraint Jacobian assembled the same way: each
+copy's own forward sweep (``factory("jac:g:x")`` of the cut plain NLP, mapped),
+times d(copy x)/d(robust x). It equals CasADi's Jacobian of the whole robust g
+(tested to 1e-12) and is what the compiled NLP uses
+(:func:`~mountopt.design.compiled.compiled_nlp` ``overrides``): 108 ms against
+159 ms for CasADi's own at ``robust_hf``'s full size, six times the plain
+``hf_force`` Jacobian (18 ms). A constraint named in ``problem.nominal_only`` is
 imposed only at the nominal vehicle (a scenario without any change, or an
 extra nominal copy that carries only those rows). Relative constraints refer
 to the baseline design in the scenario's non-design parameters.
@@ -92,6 +104,7 @@ class RobustNLP:
     weights: np.ndarray | None   # per objective copy (None: worst)
     nz: int
     shared: int | None = None    # the epigraph variable t shared by the copies (or None)
+    jac_g: ca.Function | None = None   # (x, p) -> (g, dg/dx), assembled copy by copy
 
 
 def scaled_design(var: Any, z: Any, a: float, b: float) -> Any:
@@ -128,7 +141,7 @@ def build_robust_nlp(problem: DesignProblem) -> RobustNLP:
 
 def _build(problem: DesignProblem) -> RobustNLP:
     nlp = build_nlp(problem)
-    nz, nx1, ng1 = len(problem.bound), len(nlp.x_names), len(nlp.g_names)
+    nz, nx1 = len(problem.bound), len(nlp.x_names)
     ny = nx1 - nz
     n_p1 = int(nlp.fun.size1_in(1))
     specs = _copies(problem)
@@ -162,39 +175,59 @@ def _build(problem: DesignProblem) -> RobustNLP:
         zs = [scaled_design(b.var, x[k], *design.get(b.var.label, (1.0, 0.0)))
               for k, b in enumerate(problem.bound)]
         cols.append(ca.vertcat(*zs, *[x[int(i)] for i in index[j]]))
-    F, G = nlp.fun.map(C)(ca.horzcat(*cols), ca.reshape(P, n_p1, C))
-    g_parts, g_names = [], []
+    rows_of, unused_of = zip(*[_copy_rows(problem, nlp, objective, nominal)
+                               for (_n, _f, _d, objective, nominal) in specs])
+    # the objective copies through one mapped Function of the union of their rows (the
+    # nominal-only rows, e.g. the mode band, and their auxiliary variables left out); a
+    # copy without objective (the extra nominal one) through a Function of its own rows,
+    # without the band peaks' frequency responses
+    Pm = ca.reshape(P, n_p1, C)
+    union = np.unique(np.concatenate([rows_of[j] for j in obj_cols]))
+    mapped = _rows_function(nlp, union)
+    X_obj = ca.horzcat(*[cols[j] for j in obj_cols])
+    F_obj, G_obj = mapped.map(len(obj_cols))(X_obj, Pm[:, obj_cols])
+    # the Jacobian the same way: each copy's own (forward mode over its x only), mapped,
+    # then the chain rule to the robust x (d cols_j / dx: a selection, the design part
+    # shifted or scaled by a part tolerance)
+    jac1 = mapped.factory("copy_jacobian", ["x", "p"], ["f", "g", "jac:f:x", "jac:g:x"])
+    F2_obj, G2_obj, JF_obj, JG_obj = jac1.map(len(obj_cols))(X_obj, Pm[:, obj_cols])
+    column = {j: k for k, j in enumerate(obj_cols)}
+    F = {j: F_obj[column[j]] for j in obj_cols}
+    dcol = {j: ca.jacobian(cols[j], x) for j in range(C)}
+
+    def copy_block(M: Any, j: int) -> Any:      # copy j's block of a mapped Jacobian
+        k = column[j]
+        return ca.mtimes(M[:, k * nx1:(k + 1) * nx1], dcol[j])
+
+    g_parts, g_names, jac_parts, g2_parts = [], [], [], []   # g2: g in the Jacobian Function
     if use_t:
         T = x[len(x_names) - 1]
         g_parts.append(ca.vertcat(*[F[j] - T for j in obj_cols]))
+        g2_parts.append(ca.vertcat(*[F2_obj[column[j]] - T for j in obj_cols]))
+        jac_parts.append(ca.vertcat(*[copy_block(JF_obj, j) for j in obj_cols])
+                         - ca.jacobian(ca.repmat(T, len(obj_cols), 1), x))
         g_names += [f"{specs[j][0]}:objective<=T" for j in obj_cols]
     n_epi = len(g_names)
     copies = []
-    for j, (name, fixed, design, objective, nominal) in enumerate(specs):
-        keep = np.zeros(ng1, dtype=bool)
-        used = np.zeros(nx1, dtype=bool)
-        used[:nz] = True
-        for owner, sl in nlp.blocks:
-            if isinstance(owner, tuple):
-                on = objective
-            else:
-                only = owner.label in problem.nominal_only
-                on = nominal if only else objective
-                if on and id(owner) in nlp.aux_slices:
-                    used[nlp.aux_slices[id(owner)]] = True
-            keep[sl] = on
-        for term in nlp.terms:
-            if "t_index" in term and objective:
-                used[term["t_index"]] = True
-        rows = np.flatnonzero(keep)
+    for j, (name, fixed, design, objective, _nominal) in enumerate(specs):
+        rows = rows_of[j]
         start = n_epi + sum(c.rows.size for c in copies)
-        if rows.size:
-            g_parts.append(G[[int(r) for r in rows], j])
+        if rows.size and objective:
+            sel = [int(k) for k in np.searchsorted(union, rows)]
+            g_parts.append(G_obj[sel, column[j]])
+            g2_parts.append(G2_obj[sel, column[j]])
+            jac_parts.append(copy_block(JG_obj, j)[sel, :])
+        elif rows.size:
+            own = _rows_function(nlp, rows)
+            g_parts.append(own(cols[j], Pm[:, j])[1])
+            jac_own = own.factory("copy_jacobian_own", ["x", "p"], ["g", "jac:g:x"])
+            g_own, j_own = jac_own(cols[j], Pm[:, j])
+            g2_parts.append(g_own)
+            jac_parts.append(ca.mtimes(j_own, dcol[j]))
         g_names += [f"{name}:{nlp.g_names[r]}" for r in rows]
         copies.append(Copy(name=name, fixed=dict(fixed), design=dict(design),
-                           objective=objective, rows=rows,
-                           unused=np.flatnonzero(~used), x_index=index[j],
-                           g_slice=slice(start, start + rows.size)))
+                           objective=objective, rows=rows, unused=unused_of[j],
+                           x_index=index[j], g_slice=slice(start, start + rows.size)))
     weights = problem.scenario_weights
     if use_t:
         J = x[len(x_names) - 1]
@@ -206,9 +239,63 @@ def _build(problem: DesignProblem) -> RobustNLP:
         J = sum(float(w) * F[j] for w, j in zip(weights, obj_cols))
     g = ca.vertcat(*g_parts) if g_parts else ca.MX(0, 1)
     fun = ca.Function("nlp", [x, P], [J, g], ["x", "p"], ["f", "g"])
+    jac = ca.vertcat(*jac_parts) if jac_parts else ca.MX(0, x.numel())
+    g2 = ca.vertcat(*g2_parts) if g2_parts else ca.MX(0, 1)
+    jac_g = ca.Function("nlp_jac_g", [x, P], [g2, jac], ["x", "p"], ["g", "jac_g_x"])
     return RobustNLP(fun=fun, copies=copies, x_names=x_names, g_names=g_names,
                      t_index=len(x_names) - 1 if use_t else None,
-                     epigraph_rows=slice(0, n_epi), weights=weights, nz=nz, shared=shared)
+                     epigraph_rows=slice(0, n_epi), weights=weights, nz=nz, shared=shared,
+                     jac_g=jac_g)
+
+
+def _copy_rows(problem: DesignProblem, nlp: Any, objective: bool, nominal: bool
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """(rows of the plain NLP a copy imposes, its epigraph / auxiliary variables that
+    appear in none of them) for a copy with or without objective, nominal or not."""
+    nz, nx1, ng1 = len(problem.bound), len(nlp.x_names), len(nlp.g_names)
+    keep = np.zeros(ng1, dtype=bool)
+    used = np.zeros(nx1, dtype=bool)
+    used[:nz] = True
+    for owner, sl in nlp.blocks:
+        if isinstance(owner, tuple):
+            on = objective
+        else:
+            on = nominal if owner.label in problem.nominal_only else objective
+            if on and id(owner) in nlp.aux_slices:
+                used[nlp.aux_slices[id(owner)]] = True
+        keep[sl] = on
+    for term in nlp.terms:
+        if "t_index" in term and objective:
+            used[term["t_index"]] = True
+    return np.flatnonzero(keep), np.flatnonzero(~used)
+
+
+def _rows_function(nlp: Any, rows: np.ndarray) -> ca.Function:
+    """``(x, p) -> (f, g[rows])`` of the plain NLP, holding only what f and those rows need.
+
+    The plain NLP's Function is inlined and its g (a ``vertcat``) taken apart into
+    the expressions it concatenates, so the parts without a selected row, and what
+    only they need, are left out.
+    """
+    fun = nlp.fun
+    ng = int(fun.size1_out(1))
+    if rows.size == ng:
+        return fun
+    x = ca.MX.sym("x", fun.sparsity_in(0))
+    p = ca.MX.sym("p", fun.sparsity_in(1))
+    f, g = fun.call([x, p], True, False)
+    parts = [g.dep(i) for i in range(g.n_dep())] if g.op() == ca.OP_VERTCAT else [g]
+    if any(not q.is_column() or not q.is_dense() for q in parts):
+        parts = [g]
+    offsets = np.cumsum([0] + [int(q.numel()) for q in parts])
+    picked = []
+    for part, a, b in zip(parts, offsets[:-1], offsets[1:]):
+        inside = rows[(rows >= a) & (rows < b)] - a
+        if inside.size == b - a:
+            picked.append(part)
+        elif inside.size:
+            picked.append(part[[int(r) for r in inside]])
+    return ca.Function("nlp_rows", [x, p], [f, ca.vertcat(*picked)], ["x", "p"], ["f", "g"])
 
 
 @dataclass

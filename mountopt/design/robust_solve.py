@@ -40,7 +40,13 @@ from mountopt.design.robust_nlp import (
     parameter_vector,
     robust_instance,
 )
-from mountopt.design.solver_options import SUCCESS_STATUSES, ipopt_options
+from mountopt.design.solver_options import (
+    SUCCESS_STATUSES,
+    ipopt_options,
+    start_options,
+    start_violation,
+    user_option_names,
+)
 from mountopt.errors import DesignError
 
 __all__ = ["ScenarioReport", "RobustResult", "solve_robust", "ACTIVE_RTOL", "ROBUST_MAX_ITER",
@@ -48,8 +54,10 @@ __all__ = ["ScenarioReport", "RobustResult", "solve_robust", "ACTIVE_RTOL", "ROB
            "evaluate_scenarios", "scenario_table"]
 
 ROBUST_MAX_ITER = 2000
-"""IPOPT's iteration limit of a robust solve unless the options give one: the six-scenario
-``robust_hf`` took 626 iterations (the plain ``hf_force`` 112)."""
+"""IPOPT's iteration limit of a robust solve unless the options give one (the plain
+default is 300). The six-scenario ``robust_hf`` takes 109 iterations; under the probing
+oracle from its infeasible start it took 626, see
+:data:`~mountopt.design.solver_options.INFEASIBLE_START_OPTIONS`."""
 
 ACTIVE_RTOL = 1e-4
 """A scenario is active in the worst case when its objective is within this of the maximum."""
@@ -146,8 +154,10 @@ def _solver(problem: DesignProblem, fun: ca.Function, opts: dict[str, Any], jit:
         return solver, (dict(info, cached=True) if info else info)
     info: dict[str, Any] = {}
     if jit:
+        rnlp = build_robust_nlp(problem)
+        over = {"nlp_jac_g": rnlp.jac_g} if rnlp.jac_g is not None else {}
         fun, info = compiled_nlp(fun, str(opts.get("hessian_approximation", "exact")),
-                                 cache_dir=cache_dir, verbose=not quiet)
+                                 cache_dir=cache_dir, verbose=not quiet, overrides=over)
     sopts = {"ipopt." + k: v for k, v in opts.items()}
     sopts["print_time"] = not quiet
     name = "mountopt_robust_" + "_".join(w for w in re.split(r"[^A-Za-z0-9]+", problem.name)
@@ -193,7 +203,7 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
     nlp = build_nlp(problem)
     rinst = robust_instance(problem, fixed, limits, _start_design(problem, x0, warm_start))
     opts = ipopt_options(options, quiet)
-    user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
+    user = user_option_names(options)
     if "max_iter" not in user:
         opts["max_iter"] = max(int(opts.get("max_iter", 0)), ROBUST_MAX_ITER)
     solver, cinfo = _solver(problem, rnlp.fun, opts, jit, cache_dir, quiet)
@@ -215,8 +225,13 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
                     p=parameter_vector(problem, rinst, grids))
         if lam_x is not None:
             args.update(lam_x0=lam_x, lam_g0=lam_g)
-        sol = solver(**args)
-        stats = solver.stats()
+        g0 = np.array(rnlp.fun(x, args["p"])[1]).ravel()
+        run_opts = start_options(opts, user, start_violation(x, g0, rinst.lbx, rinst.ubx,
+                                                             rinst.lbg, rinst.ubg))
+        run_solver = solver if run_opts == opts else \
+            _solver(problem, rnlp.fun, run_opts, jit, cache_dir, quiet)[0]
+        sol = run_solver(**args)
+        stats = run_solver.stats()
         solve_time += time.perf_counter() - t0
         nit += int(stats.get("iter_count", 0))
         status = str(stats.get("return_status", "unknown"))
@@ -252,7 +267,7 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
                   f"re-solving (refinement {refinements}).")
     return _result(problem, rinst, sol, ok, status, message, nit, grids, refinements,
                    build_time, solve_time, time.perf_counter() - t_start, verify_factor, jit,
-                   cinfo, opts)
+                   cinfo, run_opts)
 
 
 def _feasible_epigraph(problem: DesignProblem, rinst: RobustInstance, x: np.ndarray,
