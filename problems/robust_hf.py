@@ -14,8 +14,9 @@ transmitted force over 1-5 kHz, in one epigraph over scenarios and
 frequencies). The isolation band of the powertrain modes (5-14 Hz) is a
 specification at room temperature and nominal compound: it is imposed at the
 nominal vehicle only (``nominal_only``); with it imposed in every scenario
-IPOPT stops at 2000 iterations (10 elements, 60 frequencies) with the highest
-mode at -20 °C at 25 Hz: the cold rubber lifts it far above 14 Hz.
+(10 elements, 60 frequencies) IPOPT reports a locally infeasible problem after
+1356 iterations: the cold, stiff corner keeps its highest mode at 14.2 Hz while
+the hot, soft one is down at 7.5 Hz, and the sag limit holds the soft corner up.
 
 Run: ``mountopt optimize robust_hf --out results/`` or ``python problems/robust_hf.py``.
 """
