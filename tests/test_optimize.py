@@ -388,6 +388,40 @@ def test_compiled_nlp_is_cached_on_disk_and_gives_the_same_optimum(tmp_path):
     assert r2.x["mounts.fv.D"] == pytest.approx(r_int.x["mounts.fv.D"], rel=1e-10)
 
 
+def test_the_compiled_jacobian_assembled_block_by_block_is_casadis_jacobian(preset):
+    # the compiled NLP differentiates the multi-row blocks forward and the one-row blocks
+    # in reverse, each on the graph cut to its rows: it must be the Jacobian of g that
+    # CasADi gives for the whole graph, here with every kind of block (epigraph, excursion
+    # rows on the road response that a one-row shock VDV shares, a mode band with its
+    # auxiliary variables, scalar constraints, a relative one)
+    from mountopt.design import MountSystemModeBounds, not_worse_than
+    from mountopt.design.jacobian import constraint_jacobian, row_groups
+    from mountopt.design.nlp_instance import instance
+    from mountopt.metrics import Excursion, ShockVDV
+    from mountopt.physics.road_events import Bump
+
+    bump = Bump(height=0.02, length=0.5)
+    prob = DesignProblem(
+        preset, [DV("mounts.*.D", 0.02, 0.06), DV("mounts.*.material.E0", 2e6, 15e6)],
+        PeakForce(band=(1000.0, 3000.0), n_frequencies=10, excitation="powertrain_fy"),
+        [at_most(StaticSag(), 5e-3), MountSystemModeBounds(f_min=2.0, f_max=40.0),
+         at_most(Excursion(bump, 10.0, mount="front_vertical", n_times=12), 0.02),
+         at_most(ShockVDV(bump, 10.0), 50.0),
+         not_worse_than(RideComfort(road="average", speeds=20.0, n_frequencies=24), 0.1)],
+        n_elements=3)
+    nlp, inst = build_nlp(prob), instance(prob)
+    groups = row_groups(nlp)
+    assert groups.forward.size > 0 and groups.reverse.size >= 3
+    p = nlp.param_vector(inst.parameter_values())
+    x = inst.x0 + 0.03 * np.random.default_rng(5).standard_normal(inst.x0.size)
+    xs, ps = ca.MX.sym("x", x.size), ca.MX.sym("p", p.size)
+    whole = ca.Function("whole", [xs, ps], [ca.jacobian(nlp.fun(xs, ps)[1], xs)])
+    g, jac = constraint_jacobian(nlp)(x, p)
+    ref = np.array(ca.densify(whole(x, p)))
+    assert np.array_equal(np.array(g).ravel(), np.array(nlp.fun(x, p)[1]).ravel())
+    assert np.allclose(np.array(ca.densify(jac)), ref, rtol=1e-12, atol=1e-12 * abs(ref).max())
+
+
 def test_a_success_claimed_under_loose_tolerances_is_refused_if_infeasible(preset):
     """IPOPT told to accept anything stops at the infeasible start (sag 3.5 mm > 3 mm);
     the re-evaluation of the constraints refuses the design."""

@@ -70,6 +70,7 @@ class NLP:
     aux_slices: dict[int, slice]            # auxiliary variables of a constraint, by id
     row_scales: dict[int, float] = field(default_factory=dict)   # by id of constraint
     default: Any = None                     # the NLPInstance without overrides (lazily)
+    jac_g: Any = None                       # nlp_jac_g block by block (lazily, design.jacobian)
 
     def param_vector(self, values: dict[str, np.ndarray] | None = None) -> np.ndarray:
         vals = dict(self.param_values)

@@ -18,12 +18,12 @@ nominal-only constraint (the mode band of ``robust_hf``) and its auxiliary
 variables are left out of the map, and the extra nominal copy evaluates a
 Function of its own rows only, without the band peaks' frequency responses.
 :attr:`RobustNLP.jac_g` is the constraint Jacobian assembled the same way: each
-copy's own forward sweep (``factory("jac:g:x")`` of the cut plain NLP, mapped),
-times d(copy x)/d(robust x). It equals CasADi's Jacobian of the whole robust g
-(tested to 1e-12) and is what the compiled NLP uses
-(:func:`~mountopt.design.compiled.compiled_nlp` ``overrides``): 108 ms against
-159 ms for CasADi's own at ``robust_hf``'s full size, six times the plain
-``hf_force`` Jacobian (18 ms). A constraint named in ``problem.nominal_only`` is
+copy's own, block by block as for the plain NLP (:mod:`mountopt.design.jacobian`),
+mapped, times d(copy x)/d(robust x). It equals CasADi's Jacobian of the whole
+robust g (tested to 1e-12) and is what the compiled NLP uses
+(:func:`~mountopt.design.compiled.compiled_nlp` ``overrides``): 75 ms at
+``robust_hf``'s full size against 159 ms for CasADi's own Jacobian of the
+seven mapped copies; six times the plain ``hf_force`` Jacobian (12.6 ms). A constraint named in ``problem.nominal_only`` is
 imposed only at the nominal vehicle (a scenario without any change, or an
 extra nominal copy that carries only those rows). Relative constraints refer
 to the baseline design in the scenario's non-design parameters.
@@ -44,6 +44,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from mountopt.design.jacobian import assemble, group_jacobians, row_groups, rows_function
 from mountopt.design.nlp import build_nlp
 from mountopt.design.nlp_instance import NLPInstance, instance, numeric_nlp, start_point
 from mountopt.design.problem import DesignProblem
@@ -183,14 +184,17 @@ def _build(problem: DesignProblem) -> RobustNLP:
     # without the band peaks' frequency responses
     Pm = ca.reshape(P, n_p1, C)
     union = np.unique(np.concatenate([rows_of[j] for j in obj_cols]))
-    mapped = _rows_function(nlp, union)
+    mapped = rows_function(nlp, union)
     X_obj = ca.horzcat(*[cols[j] for j in obj_cols])
-    F_obj, G_obj = mapped.map(len(obj_cols))(X_obj, Pm[:, obj_cols])
-    # the Jacobian the same way: each copy's own (forward mode over its x only), mapped,
+    n_obj = len(obj_cols)
+    F_obj, G_obj = mapped.map(n_obj)(X_obj, Pm[:, obj_cols])
+    # the Jacobian the same way: each copy's own, block by block (design.jacobian), mapped,
     # then the chain rule to the robust x (d cols_j / dx: a selection, the design part
     # shifted or scaled by a part tolerance)
-    jac1 = mapped.factory("copy_jacobian", ["x", "p"], ["f", "g", "jac:f:x", "jac:g:x"])
-    F2_obj, G2_obj, JF_obj, JG_obj = jac1.map(len(obj_cols))(X_obj, Pm[:, obj_cols])
+    groups = row_groups(nlp, union)
+    j_fwd, j_rev = group_jacobians(nlp, groups)
+    Gf, Jf = j_fwd.map(n_obj)(X_obj, Pm[:, obj_cols])
+    F2_obj, Gr, JF_obj, Jr = j_rev.map(n_obj)(X_obj, Pm[:, obj_cols])
     column = {j: k for k, j in enumerate(obj_cols)}
     F = {j: F_obj[column[j]] for j in obj_cols}
     dcol = {j: ca.jacobian(cols[j], x) for j in range(C)}
@@ -198,6 +202,10 @@ def _build(problem: DesignProblem) -> RobustNLP:
     def copy_block(M: Any, j: int) -> Any:      # copy j's block of a mapped Jacobian
         k = column[j]
         return ca.mtimes(M[:, k * nx1:(k + 1) * nx1], dcol[j])
+
+    def copy_rows(j: int) -> tuple[Any, Any]:   # copy j's g and Jacobian over the union
+        k = column[j]
+        return assemble(groups, Gf[:, k], copy_block(Jf, j), Gr[:, k], copy_block(Jr, j))
 
     g_parts, g_names, jac_parts, g2_parts = [], [], [], []   # g2: g in the Jacobian Function
     if use_t:
@@ -215,13 +223,16 @@ def _build(problem: DesignProblem) -> RobustNLP:
         if rows.size and objective:
             sel = [int(k) for k in np.searchsorted(union, rows)]
             g_parts.append(G_obj[sel, column[j]])
-            g2_parts.append(G2_obj[sel, column[j]])
-            jac_parts.append(copy_block(JG_obj, j)[sel, :])
+            g_j, jac_j = copy_rows(j)
+            g2_parts.append(g_j[sel])
+            jac_parts.append(jac_j[sel, :])
         elif rows.size:
-            own = _rows_function(nlp, rows)
-            g_parts.append(own(cols[j], Pm[:, j])[1])
-            jac_own = own.factory("copy_jacobian_own", ["x", "p"], ["g", "jac:g:x"])
-            g_own, j_own = jac_own(cols[j], Pm[:, j])
+            g_parts.append(rows_function(nlp, rows)(cols[j], Pm[:, j])[1])
+            own = row_groups(nlp, rows)
+            o_fwd, o_rev = group_jacobians(nlp, own)
+            g_f, j_f = o_fwd(cols[j], Pm[:, j])
+            _f, g_r, _jf, j_r = o_rev(cols[j], Pm[:, j])
+            g_own, j_own = assemble(own, g_f, j_f, g_r, j_r)
             g2_parts.append(g_own)
             jac_parts.append(ca.mtimes(j_own, dcol[j]))
         g_names += [f"{name}:{nlp.g_names[r]}" for r in rows]
@@ -268,34 +279,6 @@ def _copy_rows(problem: DesignProblem, nlp: Any, objective: bool, nominal: bool
         if "t_index" in term and objective:
             used[term["t_index"]] = True
     return np.flatnonzero(keep), np.flatnonzero(~used)
-
-
-def _rows_function(nlp: Any, rows: np.ndarray) -> ca.Function:
-    """``(x, p) -> (f, g[rows])`` of the plain NLP, holding only what f and those rows need.
-
-    The plain NLP's Function is inlined and its g (a ``vertcat``) taken apart into
-    the expressions it concatenates, so the parts without a selected row, and what
-    only they need, are left out.
-    """
-    fun = nlp.fun
-    ng = int(fun.size1_out(1))
-    if rows.size == ng:
-        return fun
-    x = ca.MX.sym("x", fun.sparsity_in(0))
-    p = ca.MX.sym("p", fun.sparsity_in(1))
-    f, g = fun.call([x, p], True, False)
-    parts = [g.dep(i) for i in range(g.n_dep())] if g.op() == ca.OP_VERTCAT else [g]
-    if any(not q.is_column() or not q.is_dense() for q in parts):
-        parts = [g]
-    offsets = np.cumsum([0] + [int(q.numel()) for q in parts])
-    picked = []
-    for part, a, b in zip(parts, offsets[:-1], offsets[1:]):
-        inside = rows[(rows >= a) & (rows < b)] - a
-        if inside.size == b - a:
-            picked.append(part)
-        elif inside.size:
-            picked.append(part[[int(r) for r in inside]])
-    return ca.Function("nlp_rows", [x, p], [f, ca.vertcat(*picked)], ["x", "p"], ["f", "g"])
 
 
 @dataclass

@@ -158,6 +158,7 @@ def _solver(problem: DesignProblem, fun: ca.Function, opts: dict[str, Any], jit:
         over = {"nlp_jac_g": rnlp.jac_g} if rnlp.jac_g is not None else {}
         fun, info = compiled_nlp(fun, str(opts.get("hessian_approximation", "exact")),
                                  cache_dir=cache_dir, verbose=not quiet, overrides=over)
+        problem.cache["robust_nlp_compiled"] = fun  # (x, p) -> (f, g), for the start check
     sopts = {"ipopt." + k: v for k, v in opts.items()}
     sopts["print_time"] = not quiet
     name = "mountopt_robust_" + "_".join(w for w in re.split(r"[^A-Za-z0-9]+", problem.name)
@@ -225,7 +226,8 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
                     p=parameter_vector(problem, rinst, grids))
         if lam_x is not None:
             args.update(lam_x0=lam_x, lam_g0=lam_g)
-        g0 = np.array(rnlp.fun(x, args["p"])[1]).ravel()
+        g0 = np.array(problem.cache.get("robust_nlp_compiled", rnlp.fun)(x, args["p"])[1]
+                      ).ravel()
         run_opts = start_options(opts, user, start_violation(x, g0, rinst.lbx, rinst.ubx,
                                                              rinst.lbg, rinst.ubg))
         run_solver = solver if run_opts == opts else \

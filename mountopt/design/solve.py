@@ -44,6 +44,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.design.compiled import compiled_nlp
+from mountopt.design.jacobian import constraint_jacobian
 from mountopt.design.nlp import NLP, build_nlp
 from mountopt.design.nlp_instance import NLPInstance, instance, move_grid, start_point
 from mountopt.design.problem import DesignProblem
@@ -205,6 +206,7 @@ class _Run:
     build_time: float
     user: set[str] = field(default_factory=set)     # the IPOPT options the user set
     solver_for: Any = None       # opts -> (solver, compile info), cached per problem
+    problem_cache: dict[str, Any] = field(default_factory=dict)     # problem.cache
 
 
 def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0: Any,
@@ -221,7 +223,7 @@ def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0:
     solver, cinfo = _solver(problem, nlp, opts, jit, cache_dir, quiet)
     return _Run(nlp, inst, solver, opts, cinfo, time.perf_counter() - t0,
                 user_option_names(options),
-                lambda o: _solver(problem, nlp, o, jit, cache_dir, quiet))
+                lambda o: _solver(problem, nlp, o, jit, cache_dir, quiet), problem.cache)
 
 
 def _solver(problem: DesignProblem, nlp: NLP, opts: dict[str, Any], jit: bool,
@@ -244,7 +246,9 @@ def _new_solver(problem: DesignProblem, nlp: NLP, opts: dict[str, Any], jit: boo
     fun = nlp.fun
     if jit:
         fun, info = compiled_nlp(nlp.fun, str(opts.get("hessian_approximation", "exact")),
-                                 cache_dir=cache_dir, verbose=not quiet)
+                                 cache_dir=cache_dir, verbose=not quiet,
+                                 overrides={"nlp_jac_g": constraint_jacobian(nlp)})
+        problem.cache["nlp_compiled"] = fun        # (x, p) -> (f, g), for the start check
     sopts = {"ipopt." + k: v for k, v in opts.items()}
     sopts["print_time"] = not quiet
     name = "mountopt_" + "_".join(w for w in re.split(r"[^A-Za-z0-9]+", problem.name) if w)
@@ -350,7 +354,8 @@ def _ipopt(run: _Run, start: _Start) -> _Step:
         args.update(lam_x0=start.lam_x, lam_g0=start.lam_g)
     solver, opts = run.solver, run.opts
     if run.solver_for is not None:
-        g0 = np.array(run.nlp.fun(start.x, args["p"])[1]).ravel()
+        evaluate = run.problem_cache.get("nlp_compiled", run.nlp.fun)
+        g0 = np.array(evaluate(start.x, args["p"])[1]).ravel()
         opts = start_options(run.opts, run.user,
                              start_violation(start.x, g0, run.nlp.lbx, run.nlp.ubx,
                                              run.inst.lbg, run.inst.ubg))

@@ -1,0 +1,130 @@
+"""The constraint Jacobian of a compiled NLP, assembled block by block.
+
+CasADi differentiates g as one output, in one AD mode for all its rows. With a
+band peak's hundreds of epigraph rows that is forward mode, one sweep per
+design variable, and a one-row constraint such as the ride comfort pays those
+ten sweeps over its 240 frequency responses too, although one reverse sweep
+gives its gradient. Here the rows are split into two groups, each
+differentiated on a Function cut to its rows (:func:`rows_function`), in the
+mode CasADi picks for it:
+
+- the rows of the blocks with more than one row (epigraphs, band-peak and
+  excursion constraints, the mode band): forward, together, so that blocks
+  on the same frequency responses keep sharing them;
+- the one-row blocks (sag, comfort, mass, spacing, a shock VDV) and the
+  objective: reverse, a sweep per row.
+
+A one-row block on the same frequency responses as a multi-row one (a shock
+VDV beside excursion rows) has them evaluated once more in its reverse sweep.
+The result equals CasADi's Jacobian of the whole g (tested to 1e-12); the
+compiled NLPs use it (:func:`~mountopt.design.compiled.compiled_nlp`
+``overrides``). At ``hf_force``'s full size (N = 80, 500 frequencies) it takes
+12.6 ms against 18 ms for CasADi's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+__all__ = ["RowGroups", "rows_function", "row_groups", "group_jacobians", "assemble",
+           "constraint_jacobian"]
+
+
+def rows_function(nlp: Any, rows: np.ndarray) -> ca.Function:
+    """``(x, p) -> (f, g[rows])`` of a plain NLP, holding only what f and those rows need.
+
+    The NLP's Function is inlined and its g (a ``vertcat``) taken apart into the
+    expressions it concatenates, so the parts without a selected row, and what
+    only they need, are left out.
+    """
+    fun = nlp.fun
+    ng = int(fun.size1_out(1))
+    rows = np.asarray(rows, dtype=int)
+    if rows.size == ng:
+        return fun
+    x = ca.MX.sym("x", fun.sparsity_in(0))
+    p = ca.MX.sym("p", fun.sparsity_in(1))
+    f, g = fun.call([x, p], True, False)
+    parts = [g.dep(i) for i in range(g.n_dep())] if g.op() == ca.OP_VERTCAT else [g]
+    if any(not q.is_column() or not q.is_dense() for q in parts):
+        parts = [g]
+    offsets = np.cumsum([0] + [int(q.numel()) for q in parts])
+    picked = []
+    for part, a, b in zip(parts, offsets[:-1], offsets[1:]):
+        inside = rows[(rows >= a) & (rows < b)] - a
+        if inside.size == b - a:
+            picked.append(part)
+        elif inside.size:
+            picked.append(part[[int(r) for r in inside]])
+    g_out = ca.vertcat(*picked) if picked else ca.MX(0, 1)
+    return ca.Function("nlp_rows", [x, p], [f, g_out], ["x", "p"], ["f", "g"])
+
+
+@dataclass(frozen=True)
+class RowGroups:
+    """A set of NLP rows split for differentiation.
+
+    Attributes
+    ----------
+    rows : numpy.ndarray
+        The rows (sorted), in the order of the assembled g.
+    forward, reverse : numpy.ndarray
+        Positions into ``rows`` of the multi-row blocks' rows and of the one-row
+        blocks' rows.
+    """
+
+    rows: np.ndarray
+    forward: np.ndarray
+    reverse: np.ndarray
+
+
+def row_groups(nlp: Any, rows: np.ndarray | None = None) -> RowGroups:
+    """Split ``rows`` (default all) by the size of the block each row belongs to."""
+    ng = int(nlp.fun.size1_out(1))
+    rows = np.arange(ng) if rows is None else np.unique(np.asarray(rows, dtype=int))
+    size = np.ones(ng, dtype=int)
+    for _owner, sl in nlp.blocks:
+        size[sl] = sl.stop - sl.start
+    multi = size[rows] > 1
+    return RowGroups(rows=rows, forward=np.flatnonzero(multi), reverse=np.flatnonzero(~multi))
+
+
+def group_jacobians(nlp: Any, groups: RowGroups) -> tuple[ca.Function, ca.Function]:
+    """The two Functions of a row split: ``(x, p) -> (g_fwd, dg_fwd/dx)`` for the
+    multi-row blocks, and ``(x, p) -> (f, g_rev, df/dx, dg_rev/dx)`` for the
+    objective and the one-row blocks."""
+    fwd = rows_function(nlp, groups.rows[groups.forward])
+    rev = rows_function(nlp, groups.rows[groups.reverse])
+    j_fwd = fwd.factory("jacobian_rows_forward", ["x", "p"], ["g", "jac:g:x"])
+    j_rev = rev.factory("jacobian_rows_reverse", ["x", "p"], ["f", "g", "jac:f:x", "jac:g:x"])
+    return j_fwd, j_rev
+
+
+def assemble(groups: RowGroups, g_fwd: Any, j_fwd: Any, g_rev: Any, j_rev: Any
+             ) -> tuple[Any, Any]:
+    """(g, dg/dx) over ``groups.rows`` from the two groups' parts (MX)."""
+    order = np.argsort(np.r_[groups.forward, groups.reverse], kind="stable")
+    idx = [int(i) for i in order]
+    g = ca.vertcat(g_fwd, g_rev)
+    jac = ca.vertcat(j_fwd, j_rev)
+    if idx != list(range(len(idx))):
+        g, jac = g[idx], jac[idx, :]
+    return g, jac
+
+
+def constraint_jacobian(nlp: Any) -> ca.Function:
+    """``nlp_jac_g(x, p) -> (g, jac_g_x)`` of a plain NLP, block by block (kept on ``nlp``)."""
+    if getattr(nlp, "jac_g", None) is None:
+        groups = row_groups(nlp)
+        j_fwd, j_rev = group_jacobians(nlp, groups)
+        x = ca.MX.sym("x", nlp.fun.sparsity_in(0))
+        p = ca.MX.sym("p", nlp.fun.sparsity_in(1))
+        g_fwd, jac_fwd = j_fwd(x, p)
+        _f, g_rev, _jf, jac_rev = j_rev(x, p)
+        g, jac = assemble(groups, g_fwd, jac_fwd, g_rev, jac_rev)
+        nlp.jac_g = ca.Function("nlp_jac_g", [x, p], [g, jac], ["x", "p"], ["g", "jac_g_x"])
+    return nlp.jac_g
