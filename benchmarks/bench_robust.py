@@ -1,11 +1,12 @@
 """Time the six-scenario robust hf_force problem and the yield check; print tables.
 
 Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_robust.py [--n-elements 80]
-[--n-frequencies 500] [--samples 1000]``
+[--n-frequencies 500] [--samples 1000] [--repeat 3]``
 
 1. The plain ``hf_force`` problem and ``robust_hf`` (-20/23/60 degC x E0 0.85/1.15,
-   worst case), both compiled: IPOPT iterations, time per iteration, total.
-   Targets: per iteration <= 6x the plain problem's, total <= 60 s.
+   worst case), both compiled: IPOPT iterations, time per iteration, total (the
+   first solve, with the compile unless cached, and the median of ``--repeat``
+   more). Targets: per iteration <= 6x the plain problem's, total <= 60 s.
 2. ``robust_check`` of both optima on the same seeded samples (E0 normal, 5 %
    standard deviation, one draw per compound; every mount's temperature uniform
    on -20...60 degC), on two worker processes (target <= 30 s for 1000), against the
@@ -16,6 +17,7 @@ Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_robust.py [--n-elements 80
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 
 from mountopt.problems import hf_force, robust_hf
@@ -34,25 +36,37 @@ def main() -> None:
     ap.add_argument("--n-frequencies", type=int, default=500)
     ap.add_argument("--samples", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="timed solves per problem after the first (medians reported)")
     a = ap.parse_args()
     kw = {"n_elements": a.n_elements, "n_frequencies": a.n_frequencies}
     rows = []
     results = {}
+    per_iter: dict[str, list[float]] = {}
     for label, make in (("hf_force (1 scenario)", hf_force.make_problem),
                         ("robust_hf (6 scenarios)", robust_hf.make_problem)):
         t0 = time.perf_counter()
-        r = solve(make(**kw), quiet=True, jit=True)
-        wall = time.perf_counter() - t0
+        r = solve(make(**kw), quiet=True, jit=True)     # compiles on first use (cached)
+        first = time.perf_counter() - t0
+        walls, per_iter[label] = [], []
+        for _ in range(max(a.repeat, 1)):                # a new problem: no solver reused
+            t0 = time.perf_counter()
+            r = solve(make(**kw), quiet=True, jit=True)
+            walls.append(time.perf_counter() - t0)
+            per_iter[label].append(r.solve_time / max(r.nit, 1))
         results[label] = r
-        rows.append((label, r.success, r.nit, r.solve_time / max(r.nit, 1), r.build_time,
-                     wall, r.fun))
-    print(f"n_elements={a.n_elements}, n_frequencies={a.n_frequencies}, compiled NLP")
-    print(f"{'problem':<26} {'ok':>5} {'iter':>5} {'s/iter':>9} {'build':>8} {'total':>8} "
-          f"{'objective':>11}")
+        rows.append((label, r.success, r.nit, statistics.median(per_iter[label]),
+                     r.build_time, first, statistics.median(walls), r.fun))
+    print(f"n_elements={a.n_elements}, n_frequencies={a.n_frequencies}, compiled NLP; "
+          f"medians of {max(a.repeat, 1)} solves after the first")
+    print(f"{'problem':<26} {'ok':>5} {'iter':>5} {'s/iter':>9} {'build':>8} {'first':>8} "
+          f"{'total':>8} {'objective':>11}")
     for row in rows:
         print(f"{row[0]:<26} {row[1]!s:>5} {row[2]:>5} {row[3]:>9.4f} {row[4]:>8.2f} "
-              f"{row[5]:>8.2f} {row[6]:>11.4g}")
-    print(f"per-iteration ratio: {rows[1][3] / rows[0][3]:.2f} (target <= 6)")
+              f"{row[5]:>8.2f} {row[6]:>8.2f} {row[7]:>11.4g}")
+    ratios = [rob / plain for plain, rob in zip(*per_iter.values())]
+    print(f"per-iteration ratio: {rows[1][3] / rows[0][3]:.2f} (target <= 6; run by run "
+          f"{min(ratios):.2f}-{max(ratios):.2f})")
     robust = results["robust_hf (6 scenarios)"]
     print("\nrobust optimum per scenario:")
     print(robust.scenario_table())

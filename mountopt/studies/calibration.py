@@ -20,6 +20,16 @@ reverted, in :func:`mountopt.vehicle.presets.paper_2025_calibrated`.
 
 Run ``python -m mountopt.studies.calibration`` (or :func:`calibrate`); the
 result says, constraint by constraint, what the closest variant reaches.
+
+The preset violates the claims, so the solve starts infeasible. The frozen
+values are the optimum IPOPT reaches with its probing barrier update
+(:data:`CALIBRATION_OPTIONS`, 176 iterations, objective 1.197). With the
+monotone barrier that :func:`~mountopt.design.solve.solve` now takes from an
+infeasible start, it reaches another local optimum that also meets every
+claim and is slightly closer to the assumed values (50 iterations, objective
+1.142: c_f 787, c_r 1473 N s/m, β 0.348, front vertical D/h 44.2/38.0 mm,
+rear 48.6/36.3 mm); ``calibrate(options={})`` gives it. The frozen preset is
+kept.
 """
 
 from __future__ import annotations
@@ -43,7 +53,7 @@ from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.presets import paper_2025
 
 __all__ = ["RANGES", "POSITION_RANGES", "SPEED_MARGIN", "PEAK_MARGIN_DB", "claim_constraints",
-           "calibration_problem", "calibrate", "CalibrationReport"]
+           "calibration_problem", "calibrate", "CalibrationReport", "CALIBRATION_OPTIONS"]
 
 MOUNTS = ("front_vertical", "rear_vertical", "front_horizontal", "rear_horizontal")
 RANGES: dict[str, tuple[float, float, str]] = {
@@ -161,12 +171,18 @@ class CalibrationReport:
         return "\n".join(lines)
 
 
+CALIBRATION_OPTIONS: dict[str, Any] = {"mu_strategy": "adaptive", "mu_oracle": "probing"}
+"""IPOPT's barrier update of the study: the one the frozen preset came from."""
+
+
 def calibrate(vehicle: Vehicle | None = None, quiet: bool = True,
               only: tuple[str, ...] | None = None, x0: dict | None = None,
-              **margins: float) -> CalibrationReport:
-    """Solve :func:`calibration_problem` and report (module docstring)."""
+              options: dict[str, Any] | None = None, **margins: float) -> CalibrationReport:
+    """Solve :func:`calibration_problem` and report (module docstring); ``options``
+    (IPOPT's, default :data:`CALIBRATION_OPTIONS`)."""
     prob = calibration_problem(vehicle, only, **margins)
-    res = solve(prob, quiet=quiet, refine=False, x0=x0)
+    res = solve(prob, quiet=quiet, refine=False, x0=x0,
+                options=CALIBRATION_OPTIONS if options is None else options)
     before = {e.name: e.value for e in res.constraints_before}
     rows = [(e.name, before.get(e.name, math.nan), e.value, e.lower) for e in res.constraints]
     moved = {k: (res.x_before[k], v) for k, v in (res.x or res.last_iterate).items()
