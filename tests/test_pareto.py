@@ -131,16 +131,24 @@ def test_failed_optimisation_points_are_kept_with_ipopt_status():
 
 
 def test_speed_sweep_of_an_optimisation_changes_the_comfort_optimum():
+    # the preset breaks the 0.6 force bound: both the sweep's first point and the reference
+    # start infeasible. With the monotone barrier such a start gets, the sweep's warm start
+    # from 10 m/s reaches a neighbouring local optimum at 30 m/s (0.03 % lower); with the
+    # probing barrier on both routes they meet
+    probing = {"mu_oracle": "probing"}
     res = sweep(tradeoff(0.6), {"speed": [10.0, 30.0]}, executor="serial", progress=False,
-                jit=False)
+                jit=False, options=probing)
+    default = sweep(tradeoff(0.6), {"speed": [10.0, 30.0]}, executor="serial", progress=False,
+                    jit=False)
     base = tradeoff()
     at_30 = DesignProblem(base.vehicle, base.variables, RideComfort(n_frequencies=40,
                                                                     speeds=30.0),
                           [at_most(StaticSag(), 0.006),
                            Constraint(PeakForce(n_frequencies=40, speed=30.0), upper=0.6,
                                       relative=True, name="peak_force")], n_elements=4)
-    ref = solve(at_30, quiet=True)
+    ref = solve(at_30, quiet=True, options=probing)
     assert res.records[1]["objective"] == pytest.approx(ref.objective_after, rel=2e-4)
+    assert default.records[1]["objective"] == pytest.approx(ref.objective_after, rel=1e-3)
     assert res.records[0]["objective"] != pytest.approx(res.records[1]["objective"], rel=1e-2)
 
 
