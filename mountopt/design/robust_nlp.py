@@ -23,10 +23,12 @@ mapped, times d(copy x)/d(robust x). It equals CasADi's Jacobian of the whole
 robust g (tested to 1e-12) and is what the compiled NLP uses
 (:func:`~mountopt.design.compiled.compiled_nlp` ``overrides``): 75 ms at
 ``robust_hf``'s full size against 159 ms for CasADi's own Jacobian of the
-seven mapped copies; six times the plain ``hf_force`` Jacobian (12.6 ms). A constraint named in ``problem.nominal_only`` is
-imposed only at the nominal vehicle (a scenario without any change, or an
-extra nominal copy that carries only those rows). Relative constraints refer
-to the baseline design in the scenario's non-design parameters.
+seven mapped copies; six times the plain ``hf_force`` Jacobian (12.6 ms).
+
+A constraint named in ``problem.nominal_only`` is imposed only at the nominal
+vehicle (a scenario without any change, or an extra nominal copy that carries
+only those rows). Relative constraints refer to the baseline design in the
+scenario's non-design parameters.
 
 :func:`robust_instance` gives the numbers of one solve (per-copy
 NLPInstance, bounds, start point, parameter vector); :func:`robust_numeric`

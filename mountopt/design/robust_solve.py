@@ -207,7 +207,7 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
     user = user_option_names(options)
     if "max_iter" not in user:
         opts["max_iter"] = max(int(opts.get("max_iter", 0)), ROBUST_MAX_ITER)
-    solver, cinfo = _solver(problem, rnlp.fun, opts, jit, cache_dir, quiet)
+    cinfo: dict[str, Any] = {}
     build_time = time.perf_counter() - t_start
     default = {k: v.copy() for k, v in nlp.param_values.items() if k.startswith("grid.")}
     grids = [{k: v.copy() for k, v in default.items()} for _ in rnlp.copies]
@@ -221,7 +221,7 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
     moved = [{k: set() for k in default} for _ in rnlp.copies]
     nit, solve_time, refinements = 0, 0.0, 0
     while True:
-        t0 = time.perf_counter()
+        t_build = time.perf_counter()     # choosing and making the solver: build time
         args = dict(x0=x, lbx=rinst.lbx, ubx=rinst.ubx, lbg=rinst.lbg, ubg=rinst.ubg,
                     p=parameter_vector(problem, rinst, grids))
         if lam_x is not None:
@@ -230,8 +230,10 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
                       ).ravel()
         run_opts = start_options(opts, user, start_violation(x, g0, rinst.lbx, rinst.ubx,
                                                              rinst.lbg, rinst.ubg))
-        run_solver = solver if run_opts == opts else \
-            _solver(problem, rnlp.fun, run_opts, jit, cache_dir, quiet)[0]
+        run_solver, info = _solver(problem, rnlp.fun, run_opts, jit, cache_dir, quiet)
+        cinfo = cinfo or info
+        t0 = time.perf_counter()
+        build_time += t0 - t_build
         sol = run_solver(**args)
         stats = run_solver.stats()
         solve_time += time.perf_counter() - t0

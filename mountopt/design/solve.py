@@ -196,17 +196,17 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
 
 @dataclass
 class _Run:
-    """What a solve runs: the built NLP, the numbers of this solve and the solver."""
+    """What a solve runs: the built NLP, the numbers of this solve, and its solvers (one
+    per set of IPOPT options, made on first use: compiled, cached per problem)."""
 
     nlp: NLP
     inst: NLPInstance
-    solver: ca.Function
     opts: dict[str, Any]
-    cinfo: dict[str, Any]
-    build_time: float
-    user: set[str] = field(default_factory=set)     # the IPOPT options the user set
-    solver_for: Any = None       # opts -> (solver, compile info), cached per problem
-    problem_cache: dict[str, Any] = field(default_factory=dict)     # problem.cache
+    user: set[str]                # the IPOPT options the user set
+    solver_for: Any               # opts -> (solver, compile info)
+    problem_cache: dict[str, Any]     # problem.cache
+    build_time: float = 0.0       # NLP, numbers, solvers and the start checks [s]
+    cinfo: dict[str, Any] = field(default_factory=dict)    # the first solver's compile info
 
 
 def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0: Any,
@@ -220,10 +220,9 @@ def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0:
     if warm_start is not None:
         user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
         opts.update({k: v for k, v in WARM_START_OPTIONS.items() if k not in user})
-    solver, cinfo = _solver(problem, nlp, opts, jit, cache_dir, quiet)
-    return _Run(nlp, inst, solver, opts, cinfo, time.perf_counter() - t0,
-                user_option_names(options),
-                lambda o: _solver(problem, nlp, o, jit, cache_dir, quiet), problem.cache)
+    return _Run(nlp, inst, opts, user_option_names(options),
+                lambda o: _solver(problem, nlp, o, jit, cache_dir, quiet), problem.cache,
+                time.perf_counter() - t0)
 
 
 def _solver(problem: DesignProblem, nlp: NLP, opts: dict[str, Any], jit: bool,
@@ -345,22 +344,23 @@ class _Step:
 
 def _ipopt(run: _Run, start: _Start) -> _Step:
     """One IPOPT run from ``start`` (an infeasible start gets the monotone barrier of
-    :data:`~mountopt.design.solver_options.INFEASIBLE_START_OPTIONS`)."""
-    t0 = time.perf_counter()
+    :data:`~mountopt.design.solver_options.INFEASIBLE_START_OPTIONS`). Choosing and
+    making the solver counts as build time, the run as solve time."""
+    t_build = time.perf_counter()
     args = dict(x0=start.x, lbx=run.nlp.lbx, ubx=run.nlp.ubx, lbg=run.inst.lbg,
                 ubg=run.inst.ubg,
                 p=run.nlp.param_vector({**start.grids, **run.inst.parameter_values()}))
     if start.lam_x is not None:
         args.update(lam_x0=start.lam_x, lam_g0=start.lam_g)
-    solver, opts = run.solver, run.opts
-    if run.solver_for is not None:
-        evaluate = run.problem_cache.get("nlp_compiled", run.nlp.fun)
-        g0 = np.array(evaluate(start.x, args["p"])[1]).ravel()
-        opts = start_options(run.opts, run.user,
-                             start_violation(start.x, g0, run.nlp.lbx, run.nlp.ubx,
-                                             run.inst.lbg, run.inst.ubg))
-        if opts != run.opts:
-            solver = run.solver_for(opts)[0]
+    evaluate = run.problem_cache.get("nlp_compiled", run.nlp.fun)
+    g0 = np.array(evaluate(start.x, args["p"])[1]).ravel()
+    opts = start_options(run.opts, run.user,
+                         start_violation(start.x, g0, run.nlp.lbx, run.nlp.ubx,
+                                         run.inst.lbg, run.inst.ubg))
+    solver, info = run.solver_for(opts)
+    run.cinfo = run.cinfo or info
+    t0 = time.perf_counter()
+    run.build_time += t0 - t_build
     sol = solver(**args)
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
