@@ -67,6 +67,20 @@ def main() -> None:
     ratios = [rob / plain for plain, rob in zip(*per_iter.values())]
     print(f"per-iteration ratio: {rows[1][3] / rows[0][3]:.2f} (target <= 6; run by run "
           f"{min(ratios):.2f}-{max(ratios):.2f})")
+    # the preset is feasible for hf_force (IPOPT's probing barrier) and infeasible for
+    # robust_hf (the monotone one): the same barrier on both separates the NLPs' cost
+    same = {"mu_strategy": "monotone", "mu_init": 1e-3}
+    alike = {}
+    for label, make in (("hf_force (1 scenario)", hf_force.make_problem),
+                        ("robust_hf (6 scenarios)", robust_hf.make_problem)):
+        times = []
+        for _ in range(max(a.repeat, 1)):
+            r = solve(make(**kw), quiet=True, jit=True, options=same)
+            times.append(r.solve_time / max(r.nit, 1))
+        alike[label] = (statistics.median(times), r.nit)
+    (p1, n1), (p6, n6) = alike.values()
+    print(f"the same barrier on both ({same}): {p1:.4f} s/iter ({n1} iterations) and "
+          f"{p6:.4f} s/iter ({n6}), ratio {p6 / p1:.2f}")
     robust = results["robust_hf (6 scenarios)"]
     print("\nrobust optimum per scenario:")
     print(robust.scenario_table())
