@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 
 __all__ = ["RowGroups", "rows_function", "row_groups", "group_jacobians", "assemble",
-           "constraint_jacobian"]
+           "rows_jacobian", "constraint_jacobian"]
 
 
 def rows_function(nlp: Any, rows: np.ndarray) -> ca.Function:
@@ -116,15 +116,22 @@ def assemble(groups: RowGroups, g_fwd: Any, j_fwd: Any, g_rev: Any, j_rev: Any
     return g, jac
 
 
+def rows_jacobian(nlp: Any, rows: np.ndarray | None = None, name: str = "nlp_jac_g"
+                  ) -> ca.Function:
+    """``(x, p) -> (g[rows], d g[rows] / dx)`` of a plain NLP, block by block (default all
+    rows: the signature of IPOPT's ``nlp_jac_g``)."""
+    groups = row_groups(nlp, rows)
+    j_fwd, j_rev = group_jacobians(nlp, groups)
+    x = ca.MX.sym("x", nlp.fun.sparsity_in(0))
+    p = ca.MX.sym("p", nlp.fun.sparsity_in(1))
+    g_fwd, jac_fwd = j_fwd(x, p)
+    _f, g_rev, _jf, jac_rev = j_rev(x, p)
+    g, jac = assemble(groups, g_fwd, jac_fwd, g_rev, jac_rev)
+    return ca.Function(name, [x, p], [g, jac], ["x", "p"], ["g", "jac_g_x"])
+
+
 def constraint_jacobian(nlp: Any) -> ca.Function:
     """``nlp_jac_g(x, p) -> (g, jac_g_x)`` of a plain NLP, block by block (kept on ``nlp``)."""
     if getattr(nlp, "jac_g", None) is None:
-        groups = row_groups(nlp)
-        j_fwd, j_rev = group_jacobians(nlp, groups)
-        x = ca.MX.sym("x", nlp.fun.sparsity_in(0))
-        p = ca.MX.sym("p", nlp.fun.sparsity_in(1))
-        g_fwd, jac_fwd = j_fwd(x, p)
-        _f, g_rev, _jf, jac_rev = j_rev(x, p)
-        g, jac = assemble(groups, g_fwd, jac_fwd, g_rev, jac_rev)
-        nlp.jac_g = ca.Function("nlp_jac_g", [x, p], [g, jac], ["x", "p"], ["g", "jac_g_x"])
+        nlp.jac_g = rows_jacobian(nlp)
     return nlp.jac_g

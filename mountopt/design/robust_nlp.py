@@ -46,7 +46,13 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from mountopt.design.jacobian import assemble, group_jacobians, row_groups, rows_function
+from mountopt.design.jacobian import (
+    assemble,
+    group_jacobians,
+    row_groups,
+    rows_function,
+    rows_jacobian,
+)
 from mountopt.design.nlp import build_nlp
 from mountopt.design.nlp_instance import NLPInstance, instance, numeric_nlp, start_point
 from mountopt.design.problem import DesignProblem
@@ -230,11 +236,7 @@ def _build(problem: DesignProblem) -> RobustNLP:
             jac_parts.append(jac_j[sel, :])
         elif rows.size:
             g_parts.append(rows_function(nlp, rows)(cols[j], Pm[:, j])[1])
-            own = row_groups(nlp, rows)
-            o_fwd, o_rev = group_jacobians(nlp, own)
-            g_f, j_f = o_fwd(cols[j], Pm[:, j])
-            _f, g_r, _jf, j_r = o_rev(cols[j], Pm[:, j])
-            g_own, j_own = assemble(own, g_f, j_f, g_r, j_r)
+            g_own, j_own = rows_jacobian(nlp, rows, "copy_jacobian_own")(cols[j], Pm[:, j])
             g2_parts.append(g_own)
             jac_parts.append(ca.mtimes(j_own, dcol[j]))
         g_names += [f"{name}:{nlp.g_names[r]}" for r in rows]

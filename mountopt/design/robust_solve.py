@@ -43,8 +43,7 @@ from mountopt.design.robust_nlp import (
 from mountopt.design.solver_options import (
     SUCCESS_STATUSES,
     ipopt_options,
-    start_options,
-    start_violation,
+    options_for_start,
     user_option_names,
 )
 from mountopt.errors import DesignError
@@ -226,10 +225,9 @@ def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = 
                     p=parameter_vector(problem, rinst, grids))
         if lam_x is not None:
             args.update(lam_x0=lam_x, lam_g0=lam_g)
-        g0 = np.array(problem.cache.get("robust_nlp_compiled", rnlp.fun)(x, args["p"])[1]
-                      ).ravel()
-        run_opts = start_options(opts, user, start_violation(x, g0, rinst.lbx, rinst.ubx,
-                                                             rinst.lbg, rinst.ubg))
+        run_opts = options_for_start(opts, user,
+                                     problem.cache.get("robust_nlp_compiled", rnlp.fun), x,
+                                     args["p"], rinst.lbx, rinst.ubx, rinst.lbg, rinst.ubg)
         run_solver, info = _solver(problem, rnlp.fun, run_opts, jit, cache_dir, quiet)
         cinfo = cinfo or info
         t0 = time.perf_counter()

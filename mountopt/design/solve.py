@@ -56,8 +56,7 @@ from mountopt.design.solver_options import (
     SUCCESS_STATUSES,
     OptionError,
     ipopt_options,
-    start_options,
-    start_violation,
+    options_for_start,
     user_option_names,
 )
 from mountopt.errors import DesignError
@@ -218,7 +217,7 @@ def _build(problem: DesignProblem, fixed: Any, limits: Any, warm_start: Any, x0:
         _check_warm_start(nlp, warm_start, x0)
     opts = ipopt_options(options, quiet)
     if warm_start is not None:
-        user = {k[len("ipopt."):] if k.startswith("ipopt.") else k for k in (options or {})}
+        user = user_option_names(options)
         opts.update({k: v for k, v in WARM_START_OPTIONS.items() if k not in user})
     return _Run(nlp, inst, opts, user_option_names(options),
                 lambda o: _solver(problem, nlp, o, jit, cache_dir, quiet), problem.cache,
@@ -352,11 +351,9 @@ def _ipopt(run: _Run, start: _Start) -> _Step:
                 p=run.nlp.param_vector({**start.grids, **run.inst.parameter_values()}))
     if start.lam_x is not None:
         args.update(lam_x0=start.lam_x, lam_g0=start.lam_g)
-    evaluate = run.problem_cache.get("nlp_compiled", run.nlp.fun)
-    g0 = np.array(evaluate(start.x, args["p"])[1]).ravel()
-    opts = start_options(run.opts, run.user,
-                         start_violation(start.x, g0, run.nlp.lbx, run.nlp.ubx,
-                                         run.inst.lbg, run.inst.ubg))
+    opts = options_for_start(run.opts, run.user,
+                             run.problem_cache.get("nlp_compiled", run.nlp.fun), start.x,
+                             args["p"], run.nlp.lbx, run.nlp.ubx, run.inst.lbg, run.inst.ubg)
     solver, info = run.solver_for(opts)
     run.cinfo = run.cinfo or info
     t0 = time.perf_counter()

@@ -32,7 +32,8 @@ from mountopt.errors import OptionError
 
 __all__ = ["DEFAULT_IPOPT_OPTIONS", "SUCCESS_STATUSES", "INFEASIBLE_START_OPTIONS",
            "INFEASIBLE_START_VIOLATION", "OptionError", "ipopt_option_names", "ipopt_options",
-           "check_option_value", "start_options", "start_violation", "user_option_names"]
+           "check_option_value", "options_for_start", "start_options", "start_violation",
+           "user_option_names"]
 
 DEFAULT_IPOPT_OPTIONS: dict[str, Any] = {
     "hessian_approximation": "limited-memory",
@@ -97,6 +98,14 @@ def start_options(opts: Mapping[str, Any], user: set[str], violation: float
         out.pop("mu_oracle", None)
         out.update(INFEASIBLE_START_OPTIONS)
     return out
+
+
+def options_for_start(opts: Mapping[str, Any], user: set[str], fun: Any, x: np.ndarray,
+                      p: np.ndarray, lbx: np.ndarray, ubx: np.ndarray, lbg: np.ndarray,
+                      ubg: np.ndarray) -> dict[str, Any]:
+    """:func:`start_options` for the start x of the NLP ``fun(x, p) -> (f, g)``."""
+    g0 = np.array(fun(x, p)[1], dtype=float).ravel()
+    return start_options(opts, user, start_violation(x, g0, lbx, ubx, lbg, ubg))
 
 
 def user_option_names(options: Mapping[str, Any] | None) -> set[str]:
