@@ -258,6 +258,13 @@ def test_band_peak_worst_case_shares_one_epigraph_with_a_nominal_only_constraint
     assert worst.active and r.fun == pytest.approx(worst.objective, rel=1e-6)
     assert r.constraints[0].value <= 5e-3 * (1 + 1e-6)          # at the nominal vehicle
     assert kkt_check(r).ok
+    # the active epigraph rows, scenario by scenario: those of the worst scenario, at its
+    # peak (a scenario below the worst case has none)
+    active = r.epigraph_active()
+    assert set(active) == {f"{s.name}:peak_force" for s in r.scenarios if s.multiplier > 1e-6}
+    assert f"{worst.name}:peak_force" in active
+    f_peak = worst.result.peak_checks["grid.objective0.peak_force"].f_peak
+    assert min(abs(np.array(active[f"{worst.name}:peak_force"]) - f_peak)) < 60.0
 
 
 def test_a_relative_constraint_follows_the_sample(preset):

@@ -135,6 +135,26 @@ class RobustResult(OptimizationResult):
     def active_scenarios(self) -> list[str]:
         return [s.name for s in self.scenarios if s.active]
 
+    def epigraph_active(self, rtol: float = 1e-3) -> dict[str, list[float]]:
+        """Active epigraph frequencies [Hz] per scenario (``"<scenario>:<metric>"``): the
+        rows whose multiplier is above ``rtol`` times the largest of any scenario (each
+        scenario's plain report holds its own rows; none after loading from an archive,
+        which keeps the scenario tables only)."""
+        nlp = build_nlp(self.problem)
+        blocks = [(nlp.terms[o[1]], sl) for o, sl in nlp.blocks if isinstance(o, tuple)]
+        reports = [s for s in self.scenarios if s.result is not None]
+        top = max([float(np.max(s.result.solution["lam_g"][sl], initial=0.0))
+                   for s in reports for _t, sl in blocks], default=0.0)
+        out: dict[str, list[float]] = {}
+        for s in reports:
+            for term, sl in blocks:
+                lam = s.result.solution["lam_g"][sl]
+                on = lam > rtol * top
+                if top > 0 and on.any():
+                    grid = s.result.grids[term["grid_key"]]
+                    out[f"{s.name}:{term['metric'].name}"] = sorted(float(f) for f in grid[on])
+        return out
+
     def scenario_table(self) -> str:
         """Per scenario: objective, multiplier, every imposed constraint and its margin."""
         return scenario_table(self.scenarios)
