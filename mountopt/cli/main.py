@@ -9,36 +9,21 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mountopt.errors import MountoptError
-from mountopt.studies.arguments import (
-    ArgumentParser,
-    flag_error,
-    in_range,
-    integer,
-    real,
-    real_list,
+from mountopt.cli.common import (
+    HZ,
+    N_ELEMENTS,
+    SPEED,
+    add_common,
+    check_band,
+    out_dir,
+    vehicle_from_args,
 )
-from mountopt.vehicle.validation import FIELD_RANGES, SPEED_RANGE
+from mountopt.cli.studies import add_studies_parsers
+from mountopt.errors import MountoptError
+from mountopt.studies.arguments import ArgumentParser, flag_error, in_range, integer, real
+from mountopt.vehicle.validation import FIELD_RANGES
 
 __all__ = ["main"]
-
-_HZ = real(0.0, 1e6, "Hz")                   # a frequency: > 0, at most 1 MHz
-_N_ELEMENTS = integer(0, 5000)
-_SPEED = in_range(SPEED_RANGE)
-
-
-def _band(lo_flag: str, hi_flag: str, lo: float, hi: float) -> None:
-    if not lo < hi:
-        raise flag_error(lo_flag, f"must be below {hi_flag} = {hi:g} Hz; got {lo:g} Hz")
-
-
-def _vehicle(args: argparse.Namespace):
-    from mountopt.vehicle.presets import paper_2025
-    path = getattr(args, "vehicle", None)
-    if path:
-        from mountopt.io.vehicle_file import load_vehicle
-        return load_vehicle(path)
-    return paper_2025()
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
@@ -51,7 +36,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         from mountopt.vehicle.presets import paper_2025_calibrated
         vehicle, label = paper_2025_calibrated(), "Preset: paper_2025_calibrated"
     else:
-        vehicle, label = _vehicle(args), ""
+        vehicle, label = vehicle_from_args(args), ""
     reproduce(args.out, vehicle=vehicle, n_elements=args.n_elements, jit=bool(args.jit),
               label=label)
     return 0
@@ -61,8 +46,9 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from mountopt.physics.model import DOFS, PlanarModel
-    _band("--f-min", "--f-max", args.f_min, args.f_max)
-    model = PlanarModel(_vehicle(args), args.mount_model, args.n_elements, jit=bool(args.jit))
+    check_band("--f-min", "--f-max", args.f_min, args.f_max)
+    model = PlanarModel(vehicle_from_args(args), args.mount_model, args.n_elements,
+                        jit=bool(args.jit))
     f = np.logspace(np.log10(args.f_min), np.log10(args.f_max), args.n_freq)
     fr = model.frequency_response(f, speed=args.speed, excitation=args.excitation)
     names = list(DOFS) if args.dof == ["all"] else args.dof
@@ -83,11 +69,11 @@ def _cmd_converge(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from mountopt.analysis.convergence import convergence
-    _band("--f-min", "--f-max", args.f_min, args.f_max)
-    res = convergence(_vehicle(args), criterion=args.criterion, band=(args.f_min, args.f_max),
-                      excitation=args.excitation, speed=args.speed, n_start=args.n_start,
-                      growth=args.growth, n_max=args.n_max, metric=args.metric,
-                      stop=not args.all)
+    check_band("--f-min", "--f-max", args.f_min, args.f_max)
+    res = convergence(vehicle_from_args(args), criterion=args.criterion,
+                      band=(args.f_min, args.f_max), excitation=args.excitation,
+                      speed=args.speed, n_start=args.n_start, growth=args.growth,
+                      n_max=args.n_max, metric=args.metric, stop=not args.all)
     print(res.table())
     if args.out:
         import matplotlib
@@ -108,7 +94,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from mountopt.modes.solver import modes
-    res = modes(_vehicle(args), n_elements=args.n_elements, mount_model=args.mount_model,
+    res = modes(vehicle_from_args(args), n_elements=args.n_elements, mount_model=args.mount_model,
                 f_max=args.f_max)
     print(res.table())
     if args.out:
@@ -150,7 +136,7 @@ def _cmd_robust_check(args: argparse.Namespace) -> int:
         f"{k} ~ {d.kind}({d.a:g}, {d.b:g}{'' if d.relative else ', absolute'})"
         for k, d in dists.items()))
     print(chk.table())
-    out = _out(args)
+    out = out_dir(args)
     if out is not None:
         import matplotlib.pyplot as plt
         fig = chk.plot()
@@ -160,185 +146,10 @@ def _cmd_robust_check(args: argparse.Namespace) -> int:
     return 0
 
 
-def _save_plot(ax, path) -> None:
-    import matplotlib.pyplot as plt
-    fig = ax.figure
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    print(f"wrote {path}")
-
-
-def _out(args: argparse.Namespace):
-    from pathlib import Path
-    if not args.out:
-        return None
-    import matplotlib
-    matplotlib.use("Agg")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    return out
-
-
-def _cmd_optimum_sensitivity(args: argparse.Namespace) -> int:
-    from mountopt.design.optimum import optimum_sensitivity
-    from mountopt.design.solve import solve
-    problem, kw = _problem(args)
-    kw = _solve_options(args, kw)
-    kw.setdefault("quiet", True)
-    result = solve(problem, **kw)
-    print(f"{problem.name}: {result.status}, J* = {result.fun:.6g}, {result.nit} iterations")
-    if not result.success:
-        print(result.message)
-        return 1
-    res = optimum_sensitivity(result, args.params)
-    print(res.table(args.rows))
-    if args.fd_check:
-        top = [n for n in res.names[:args.rows] if not (n.endswith(".f_min")
-                                                        or n.endswith(".f_max"))][:3]
-        print(res.check_resolve(top).table())
-    out = _out(args)
-    if out is not None:
-        res.to_frame().to_csv(out / "optimum_sensitivity.csv")
-        print(f"wrote {out / 'optimum_sensitivity.csv'}")
-        _save_plot(res.plot(n=min(args.rows, 20)), out / "optimum_sensitivity.png")
-    return 0
-
-
-def _cmd_sensitivity(args: argparse.Namespace) -> int:
-    from mountopt.analysis.sensitivity import elasticities
-    from mountopt.physics.model import PlanarModel
-    if args.problem:
-        return _cmd_optimum_sensitivity(args)
-    model = PlanarModel(_vehicle(args), args.mount_model, args.n_elements, jit=bool(args.jit))
-    metric = _metrics([args.metric], args)[args.metric]     # the sweep's metrics, one family
-    res = elasticities(model, metric, params=args.params)
-    print(res.table(args.rows))
-    if args.fd_check:
-        err = res.check_fd(n=args.rows)
-        print(f"finite-difference check of the top {args.rows}: max relative discrepancy of "
-              f"the elasticities {err:.2e} ({'OK' if err < 1e-4 else 'LARGE'})")
-    out = _out(args)
-    if out is not None:
-        res.to_frame().to_csv(out / f"sensitivity_{args.metric}.csv", index=False)
-        print(f"wrote {out / f'sensitivity_{args.metric}.csv'}")
-        _save_plot(res.plot(n=min(args.rows, 20)), out / f"tornado_{args.metric}.png")
-    return 0
-
-
-def _axis(text: str) -> tuple[str, np.ndarray]:
-    """NAME=START:STOP:N[:log] or NAME=v1,v2,... (SI values)."""
-    if "=" not in text:
-        raise ValueError(f"--axis {text!r}: write NAME=START:STOP:N[:log] or NAME=v1,v2,...")
-    name, spec = text.split("=", 1)
-    try:
-        if ":" in spec:
-            parts = spec.split(":")
-            if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3] not in ("log", "lin")):
-                raise ValueError
-            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
-            if n < 1:
-                raise ValueError
-            log = len(parts) == 4 and parts[3] == "log"
-            return name, np.geomspace(a, b, n) if log else np.linspace(a, b, n)
-        return name, np.array([float(v) for v in spec.split(",")])
-    except ValueError:
-        raise ValueError(f"--axis {text!r}: write NAME=START:STOP:N[:log] (N >= 1) or "
-                         "NAME=v1,v2,... with numbers in SI units") from None
-
-
-def _problem(args: argparse.Namespace):
-    """(DesignProblem, solve options) from a problem name of problems/ or a problem file."""
-    from mountopt.studies.runner import find_problem_file, is_problem_file, load_problem
-    name = args.problem
-    if is_problem_file(name):
-        import dataclasses
-
-        from mountopt.io.problem_file import load_problem_file
-        spec = load_problem_file(find_problem_file(name))
-        problem = spec.problem
-        if args.vehicle:
-            problem = dataclasses.replace(problem, vehicle=_vehicle(args))
-        return problem, dict(spec.solve_options)
-    mod = load_problem(name)
-    return mod.make_problem(_vehicle(args), n_elements=args.n_elements,
-                            n_frequencies=args.n_frequencies), {}
-
-
-def _executor(text: str):
-    return int(text) if text.isdigit() else text
-
-
-def _solve_options(args: argparse.Namespace, base: dict) -> dict:
-    from mountopt.design.compiled import default_jit
-    kw = dict(base)
-    if args.jit is not None or "jit" not in kw:
-        kw["jit"] = default_jit(args.jit)
-    if args.max_iter is not None:
-        kw["options"] = dict(kw.get("options") or {}, max_iter=args.max_iter)
-    return kw
-
-
-def _cmd_sweep(args: argparse.Namespace) -> int:
-    from mountopt.studies.sweep import Evaluate, sweep
-    axes = dict(_axis(a) for a in args.axis)
-    if len(axes) != len(args.axis):
-        raise ValueError("--axis: each name once")
-    if args.problem:
-        target, kw = _problem(args)
-        kw = _solve_options(args, kw)
-    else:
-        target, kw = Evaluate(_vehicle(args), _metrics(args.metric, args),
-                              mount_model=args.mount_model, n_elements=args.n_elements), {}
-    res = sweep(target, axes, executor=_executor(args.executor), store=args.store,
-                resume=not args.no_resume, progress=not args.no_progress, **kw)
-    print(res.table())
-    out = _out(args)
-    if out is not None:
-        print(f"wrote {res.save(out / 'sweep.csv')}")
-        for c in res.columns[:4]:
-            _save_plot(res.plot(c), out / f"sweep_{c}.png")
-    return 0 if res.success.all() else 1
-
-
-def _metrics(names: Sequence[str], args: argparse.Namespace) -> dict:
-    from mountopt.metrics.force import PeakForce
-    from mountopt.metrics.parameters import MountMass, StaticSag
-    from mountopt.metrics.ride import RideComfort
-    make = {"peak_force": lambda: PeakForce(band=(args.f_min, args.f_max),
-                                            n_frequencies=args.n_frequencies,
-                                            excitation=args.excitation, speed=args.speed),
-            "ride_comfort": lambda: RideComfort(road=args.road, speeds=args.speed,
-                                                seat_x=args.seat_x),
-            "static_sag": StaticSag, "mount_mass": MountMass}
-    bad = [n for n in names if n not in make]
-    if bad:
-        raise ValueError(f"--metric {bad}: choose from {sorted(make)}")
-    if "peak_force" in names:
-        _band("--f-min", "--f-max", args.f_min, args.f_max)
-    return {n: make[n]() for n in names}
-
-
-def _cmd_pareto(args: argparse.Namespace) -> int:
-    from mountopt.studies.pareto import pareto_front
-    problem, kw = _problem(args)
-    kw = _solve_options(args, kw)
-    levels = None if args.levels is None else real_list("--levels", args.levels)
-    front = pareto_front(problem, constraint=args.constraint, levels=levels,
-                         n_points=args.n_points, executor=_executor(args.executor),
-                         progress=not args.no_progress, **kw)
-    print(front.table())
-    out = _out(args)
-    if out is not None:
-        print(f"wrote {front.save(out)}")
-        _save_plot(front.plot(), out / "pareto_front.png")
-    return 0 if front.success.all() else 1
-
-
 def _cmd_explore(args: argparse.Namespace) -> int:
     from mountopt.explore.server import serve
     if args.vehicle:
-        _vehicle(args)                      # a bad file fails here, in one line
+        vehicle_from_args(args)                      # a bad file fails here, in one line
     return serve(args.vehicle, port=args.port, save_path=args.save)
 
 
@@ -384,48 +195,29 @@ def build_parser() -> argparse.ArgumentParser:
                     "mounts, and mount design optimisation (CasADi + IPOPT).")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    def common(p: argparse.ArgumentParser, out_default: str | None = None) -> None:
-        p.add_argument("--vehicle", metavar="FILE.toml",
-                       help="vehicle description (default: the paper_2025 preset)")
-        p.add_argument("--out", default=out_default, metavar="DIR", help="output directory")
-        p.add_argument("--jit", action="store_true", default=None,
-                       help="compile with gcc (studies and optimisations: the default when "
-                            "gcc exists)")
-
-    def metric_options(p: argparse.ArgumentParser) -> None:
-        """The fields of the metrics of ``_metrics`` (sensitivity and sweep alike)."""
-        p.add_argument("--excitation", default="powertrain_fy",
-                       choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-        p.add_argument("--f-min", type=_HZ, default=1000.0, help="peak_force band start [Hz]")
-        p.add_argument("--f-max", type=_HZ, default=5000.0, help="peak_force band end [Hz]")
-        p.add_argument("--road", default="C", help="ride_comfort: ISO 8608 class (C)")
-        p.add_argument("--speed", type=_SPEED, default=20.0, help="forward speed [m/s]")
-        p.add_argument("--seat-x", type=in_range(FIELD_RANGES["Point.x"]), default=0.0,
-                       help="ride_comfort: seat position from the sprung centre of mass [m]")
-
     p = sub.add_parser("reproduce", help="the paper's figures 3-7 as PNG + CSV, and a summary")
-    common(p, "reproduce_out")
-    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80, help="N of chain mounts (80)")
+    add_common(p, "reproduce_out")
+    p.add_argument("--n-elements", type=N_ELEMENTS, default=80, help="N of chain mounts (80)")
     p.add_argument("--preset", choices=("paper", "calibrated"), default="paper",
                    help="paper_2025 (default) or paper_2025_calibrated (assumed values moved "
                         "until every testable claim of the paper holds)")
     p.set_defaults(func=_cmd_reproduce)
 
     from mountopt.cli.campbell import add_campbell_parser
-    add_campbell_parser(sub, common)
+    add_campbell_parser(sub, add_common)
 
     from mountopt.cli.transient import add_transient_parser
-    add_transient_parser(sub, common)
+    add_transient_parser(sub, add_common)
 
     p = sub.add_parser("frf", help="print a frequency response table")
-    common(p)
+    add_common(p)
     p.add_argument("--excitation", default="road",
                    choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-    p.add_argument("--speed", type=_SPEED, default=30.0, help="forward speed [m/s]")
+    p.add_argument("--speed", type=SPEED, default=30.0, help="forward speed [m/s]")
     p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
-    p.add_argument("--f-min", type=_HZ, default=0.1, help="[Hz]")
-    p.add_argument("--f-max", type=_HZ, default=5000.0, help="[Hz]")
+    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
+    p.add_argument("--f-min", type=HZ, default=0.1, help="[Hz]")
+    p.add_argument("--f-max", type=HZ, default=5000.0, help="[Hz]")
     p.add_argument("--n-freq", type=integer(2, 10**6), default=1000)
     p.add_argument("--rows", type=integer(1), default=25, help="rows printed")
     p.add_argument("--dof", nargs="+", default=["y", "y_f", "y_r", "y_p"],
@@ -434,13 +226,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("converge", help="the paper's convergence study in N, with the rod's "
                                         "verdict on it")
-    common(p)
+    add_common(p)
     p.add_argument("--criterion", type=real(0.0, 1.0), default=0.05, help="relative change (0.05)")
     p.add_argument("--excitation", default="road",
                    choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
-    p.add_argument("--speed", type=_SPEED, default=30.0, help="[m/s]")
-    p.add_argument("--f-min", type=_HZ, default=0.1, help="band start [Hz]")
-    p.add_argument("--f-max", type=_HZ, default=5000.0, help="band end [Hz]")
+    p.add_argument("--speed", type=SPEED, default=30.0, help="[m/s]")
+    p.add_argument("--f-min", type=HZ, default=0.1, help="band start [Hz]")
+    p.add_argument("--f-max", type=HZ, default=5000.0, help="band end [Hz]")
     p.add_argument("--metric", default="pointwise", choices=["pointwise", "peak"])
     p.add_argument("--n-start", type=integer(1, 5000), default=5)
     p.add_argument("--growth", type=real(1.0, 100.0), default=2.0)
@@ -449,16 +241,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_converge)
 
     p = sub.add_parser("modes", help="natural modes with the mounts' internal DOFs")
-    common(p)
+    add_common(p)
     p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
-    p.add_argument("--f-max", type=_HZ, default=2000.0, help="highest mode [Hz]")
+    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
+    p.add_argument("--f-max", type=HZ, default=2000.0, help="highest mode [Hz]")
     p.set_defaults(func=_cmd_modes)
 
     p = sub.add_parser("optimize", help="run a mount design problem with IPOPT: a name of "
                                         "problems/ (hf_force, ride_comfort, tradeoff) or a "
                                         "problem FILE.toml")
-    common(p)
+    add_common(p)
     p.add_argument("problem", help="problem name (hf_force, ride_comfort, tradeoff) or "
                                    "FILE.toml")
     p.add_argument("problem_args", nargs=argparse.REMAINDER,
@@ -478,68 +270,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="directory for the histograms (robust_check.png)")
     p.set_defaults(func=_cmd_robust_check)
 
-    p = sub.add_parser("sensitivity", help="ranked elasticities d ln J / d ln p of a metric "
-                                           "to every parameter (AD), tornado plot")
-    common(p)
-    p.add_argument("--metric", default="peak_force",
-                   choices=["peak_force", "ride_comfort", "static_sag", "mount_mass"])
-    p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
-    metric_options(p)
-    p.add_argument("--params", nargs="+", default=None, help="parameters (default all)")
-    p.add_argument("--rows", type=integer(1), default=15, help="rows printed")
-    p.add_argument("--fd-check", action="store_true",
-                   help="check against central differences (with --problem: re-solves)")
-    p.add_argument("--problem", default=None,
-                   help="instead: solve this problem (name or FILE.toml) and give the "
-                        "optimum's sensitivity to the fixed parameters and constraint limits")
-    p.add_argument("--n-frequencies", type=integer(2, 10**6), default=500,
-                   help="peak_force grid points (with --problem: of the problem's band)")
-    p.add_argument("--no-jit", dest="jit", action="store_false", default=None,
-                   help="--problem: interpreted CasADi (default: compiled if gcc exists)")
-    p.add_argument("--max-iter", type=integer(0), default=None, help="--problem: IPOPT max_iter")
-    p.set_defaults(func=_cmd_sensitivity)
-
-    def study(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--executor", default="process",
-                       help="serial, process (default: a pool, one worker per core) or a "
-                            "worker count")
-        p.add_argument("--n-elements", type=_N_ELEMENTS, default=80)
-        p.add_argument("--n-frequencies", type=integer(2, 10**6), default=500,
-                       help="grid points of the 1-5 kHz band (problems of problems/)")
-        p.add_argument("--no-jit", dest="jit", action="store_false", default=None,
-                       help="interpreted CasADi (default: compiled if gcc exists)")
-        p.add_argument("--max-iter", type=integer(0), default=None, help="IPOPT max_iter")
-        p.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-    p = sub.add_parser("sweep", help="sweep one or two parameters (or the speed) of metrics or "
-                                     "of an optimisation")
-    common(p)
-    p.add_argument("--axis", action="append", required=True, metavar="NAME=SPEC",
-                   help="NAME=START:STOP:N[:log] or NAME=v1,v2,... (SI); NAME a parameter "
-                        "path or 'speed'; give one or two")
-    p.add_argument("--metric", nargs="+", default=["peak_force", "ride_comfort"],
-                   help="metrics to evaluate: peak_force ride_comfort static_sag mount_mass")
-    p.add_argument("--problem", default=None,
-                   help="optimise at each point instead: a problem name or FILE.toml")
-    p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    metric_options(p)
-    p.add_argument("--store", default=None, metavar="FILE.jsonl",
-                   help="journal written as the sweep runs; an interrupted sweep resumes")
-    p.add_argument("--no-resume", action="store_true", help="overwrite the store")
-    study(p)
-    p.set_defaults(func=_cmd_sweep)
-
-    p = sub.add_parser("pareto", help="Pareto front (ε-constraint) of a problem: ride comfort "
-                                      "against peak HF force by default")
-    common(p)
-    p.add_argument("--problem", default="tradeoff", help="problem name or FILE.toml (tradeoff)")
-    p.add_argument("--constraint", default=None, help="label of the ε-constraint")
-    p.add_argument("--levels", default=None,
-                   help="comma-separated limits (default: between the two anchor optima)")
-    p.add_argument("--n-points", type=integer(2, 1000), default=6)
-    study(p)
-    p.set_defaults(func=_cmd_pareto)
+    add_studies_parsers(sub)
 
     p = sub.add_parser("explore", help="serve the design explorer (sliders, live views, "
                                        "optimise from here) as a page on localhost (Voilà)")

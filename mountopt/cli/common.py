@@ -1,0 +1,64 @@
+"""What the ``mountopt`` subcommands share: argument types, the vehicle of ``--vehicle``,
+the ``--vehicle / --out / --jit`` options, the output directory and saving a plot."""
+
+from __future__ import annotations
+
+import argparse
+
+from mountopt.studies.arguments import flag_error, in_range, integer, real
+from mountopt.vehicle.validation import SPEED_RANGE
+
+__all__ = ["HZ", "N_ELEMENTS", "SPEED", "check_band", "vehicle_from_args", "add_common",
+           "save_plot", "out_dir"]
+
+HZ = real(0.0, 1e6, "Hz")                   # a frequency: > 0, at most 1 MHz
+N_ELEMENTS = integer(0, 5000)
+SPEED = in_range(SPEED_RANGE)
+
+
+def check_band(lo_flag: str, hi_flag: str, lo: float, hi: float) -> None:
+    """A band [lo, hi] in Hz must have lo < hi (the error names the flag)."""
+    if not lo < hi:
+        raise flag_error(lo_flag, f"must be below {hi_flag} = {hi:g} Hz; got {lo:g} Hz")
+
+
+def vehicle_from_args(args: argparse.Namespace):
+    """The vehicle of ``--vehicle FILE.toml``, else the paper_2025 preset."""
+    from mountopt.vehicle.presets import paper_2025
+    path = getattr(args, "vehicle", None)
+    if path:
+        from mountopt.io.vehicle_file import load_vehicle
+        return load_vehicle(path)
+    return paper_2025()
+
+
+def add_common(p: argparse.ArgumentParser, out_default: str | None = None) -> None:
+    """``--vehicle``, ``--out`` and ``--jit``."""
+    p.add_argument("--vehicle", metavar="FILE.toml",
+                   help="vehicle description (default: the paper_2025 preset)")
+    p.add_argument("--out", default=out_default, metavar="DIR", help="output directory")
+    p.add_argument("--jit", action="store_true", default=None,
+                   help="compile with gcc (studies and optimisations: the default when "
+                        "gcc exists)")
+
+
+def save_plot(ax, path) -> None:
+    """Save the figure of ``ax`` to ``path`` and close it."""
+    import matplotlib.pyplot as plt
+    fig = ax.figure
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    print(f"wrote {path}")
+
+
+def out_dir(args: argparse.Namespace):
+    """The ``--out`` directory, created (None without ``--out``); plots off-screen."""
+    from pathlib import Path
+    if not args.out:
+        return None
+    import matplotlib
+    matplotlib.use("Agg")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    return out
