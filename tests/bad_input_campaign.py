@@ -381,8 +381,9 @@ def _optimisation_cases() -> list[Case]:
 
 
 def _file_cases() -> list[Case]:
-    from mountopt.io.archive import load_json, load_result, load_table
+    from mountopt.io.archive import load_json, load_result
     from mountopt.io.problem_file import load_problem_file
+    from mountopt.io.tables import load_table
     from mountopt.io.vehicle_file import load_vehicle
     from mountopt.studies.sweep import load_sweep
     from mountopt.vehicle.presets import PRESET_DIR

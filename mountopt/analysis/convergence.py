@@ -127,7 +127,7 @@ class ConvergenceResult:
 
     def to_frame(self) -> Any:
         """One row per N: change and error against the rod [relative], time [s]
-        (save with :func:`mountopt.io.archive.save_table`)."""
+        (save with :func:`mountopt.io.tables.save_table`)."""
         import pandas as pd
         return pd.DataFrame({"N": self.n, "change": self.change, "error_vs_rod": self.error,
                              "time_s": self.time,

@@ -85,7 +85,7 @@ def _cmd_converge(args: argparse.Namespace) -> int:
         ax.figure.savefig(out / "convergence.png", dpi=120)
         plt.close(ax.figure)
         print(f"wrote {out / 'convergence.png'}")
-        from mountopt.io.archive import save_table
+        from mountopt.io.tables import save_table
         print(f"wrote {save_table(res.to_frame(), out / 'convergence.csv')}")
     return 0
 
@@ -102,7 +102,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         out.mkdir(parents=True, exist_ok=True)
         (out / "modes.txt").write_text(res.table() + "\n")
         print(f"wrote {out / 'modes.txt'}")
-        from mountopt.io.archive import save_table
+        from mountopt.io.tables import save_table
         print(f"wrote {save_table(res.to_frame(), out / 'modes.csv')}")
     return 0
 

@@ -5,10 +5,8 @@ from mountopt.io.archive import (
     SavedResult,
     load_json,
     load_result,
-    load_table,
     save_json,
     save_result,
-    save_table,
     version_metadata,
 )
 from mountopt.io.problem_file import (
@@ -22,6 +20,7 @@ from mountopt.io.problem_file import (
     save_problem_file,
     shipped_problem_files,
 )
+from mountopt.io.tables import load_table, save_table
 from mountopt.io.vehicle_file import (
     dump_vehicle,
     load_vehicle,

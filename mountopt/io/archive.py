@@ -1,4 +1,4 @@
-"""Results and tables on disk: JSON archives of optimisation results, CSV / Parquet tables.
+"""Results on disk: JSON archives of optimisation results, and the JSON conventions.
 
 - :func:`save_result` / :func:`load_result`: an
   :class:`~mountopt.design.result.OptimizationResult` as one JSON file, with the
@@ -12,9 +12,8 @@
   :func:`load_result` returns a :class:`SavedResult` with the attribute names
   of OptimizationResult, a real :class:`~mountopt.vehicle.params.Vehicle` and the
   rebuilt :class:`~mountopt.design.problem.DesignProblem`.
-- :func:`save_table` / :func:`load_table`: a pandas DataFrame as CSV (exact
-  floats, a JSON metadata sidecar ``NAME.csv.json``) or Parquet (metadata in
-  the file's schema), chosen by suffix; for sweeps and Pareto fronts.
+- :mod:`mountopt.io.tables` writes and reads the tables (CSV / Parquet) with
+  the metadata of :func:`version_metadata`.
 - :func:`to_jsonable`, :func:`save_json`, :func:`version_metadata`: the same
   conventions for other study objects.
 """
@@ -23,7 +22,6 @@ from __future__ import annotations
 
 import dataclasses
 import datetime
-import importlib.util
 import json
 import math
 import platform
@@ -43,8 +41,8 @@ from mountopt.vehicle.parameters import flatten, unflatten
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["FORMAT_VERSION", "SavedResult", "MissingDependencyError", "save_result",
-           "load_result", "result_to_dict", "result_from_dict", "save_table", "load_table",
-           "to_jsonable", "save_json", "load_json", "version_metadata"]
+           "load_result", "result_to_dict", "result_from_dict", "to_jsonable", "save_json",
+           "load_json", "version_metadata"]
 
 FORMAT_VERSION = 1
 """Version of the result-archive layout (bumped on incompatible changes)."""
@@ -421,116 +419,3 @@ def load_result(path: str | Path) -> SavedResult:
                           "save_result.", key=key, path=str(path)) from None
     except (ValueError, TypeError, AttributeError) as err:
         raise ConfigError(f"unreadable entry: {err}", path=str(path)) from None
-
-
-# --------------------------------------------------------------------------- tables
-
-def _require(module: str, extra: str) -> None:
-    if importlib.util.find_spec(module) is None:
-        raise MissingDependencyError(f"{module} is not installed; it is needed for this "
-                                     "table format. Install it with "
-                                     f'pip install "mountopt[{extra}]".')
-
-
-def _table_format(path: Path) -> str:
-    suffix = path.suffix.lower()
-    if suffix not in (".csv", ".parquet"):
-        raise ConfigError(f"table file {str(path)!r}: the suffix must be .csv or .parquet; got "
-                          f"{suffix or 'none'!r}.")
-    return suffix[1:]
-
-
-def _sidecar(path: Path) -> Path:
-    return path.with_name(path.name + ".json")
-
-
-def save_table(df: Any, path: str | Path, metadata: Mapping[str, Any] | None = None) -> Path:
-    """Write a DataFrame as CSV or Parquet (by the suffix of ``path``), with metadata.
-
-    Parameters
-    ----------
-    df : pandas.DataFrame
-        Flat columns; a non-default index is stored too.
-    path : str or Path
-        ``*.csv``: floats at repr precision (they read back bit-exactly), the
-        metadata in a sidecar ``*.csv.json``. ``*.parquet``: the metadata in
-        the file's schema (needs pyarrow: ``pip install "mountopt[parquet]"``).
-    metadata : mapping, optional
-        JSON-able extras, stored beside :func:`version_metadata`.
-
-    Returns
-    -------
-    Path
-    """
-    path = Path(path)
-    fmt = _table_format(path)
-    _require("pandas", "parquet")
-    import pandas as pd
-    if not isinstance(df, pd.DataFrame):
-        raise TypeError(f"save_table: expected a pandas DataFrame; got {type(df).__name__}.")
-    meta = version_metadata(**to_jsonable(dict(metadata or {})))
-    default_index = isinstance(df.index, pd.RangeIndex) and df.index.start == 0 \
-        and df.index.step == 1 and df.index.name is None
-    if fmt == "parquet":
-        _require("pyarrow", "parquet")
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-        table = pa.Table.from_pandas(df, preserve_index=not default_index)
-        schema_meta = dict(table.schema.metadata or {})
-        schema_meta[b"mountopt"] = json.dumps(meta, allow_nan=False).encode()
-        pq.write_table(table.replace_schema_metadata(schema_meta), path)
-        return path
-    if isinstance(df.columns, pd.MultiIndex):
-        raise ValueError("save_table: CSV needs flat column names; use .parquet or flatten "
-                         "the columns.")
-    index = None if default_index else [n if n is not None else f"level_{i}"
-                                        for i, n in enumerate(df.index.names)]
-    out = df if default_index else df.rename_axis(index)
-    out.to_csv(path, index=not default_index)
-    kinds = {str(c): ("string" if (df[c].dtype == object or isinstance(df[c].dtype,
-                                                                        pd.StringDtype))
-                      else str(df[c].dtype)) for c in df.columns}
-    side = {"format": "mountopt.table", "metadata": meta, "index": index, "dtypes": kinds}
-    _sidecar(path).write_text(json.dumps(side, indent=1, allow_nan=False) + "\n",
-                              encoding="utf-8")
-    return path
-
-
-def load_table(path: str | Path) -> Any:
-    """Read a table written by :func:`save_table`; its metadata is in ``df.attrs["mountopt"]``."""
-    path = Path(path)
-    fmt = _table_format(path)
-    _require("pandas", "parquet")
-    import pandas as pd
-    if fmt == "parquet":
-        _require("pyarrow", "parquet")
-        import pyarrow.parquet as pq
-        if not path.is_file():
-            raise FileNotFoundError(f"no table file {str(path)!r}")
-        try:
-            table = pq.read_table(path)
-        except (ValueError, OSError) as err:          # pyarrow's ArrowInvalid is a ValueError
-            raise ConfigError(f"not a readable Parquet table: {err}", path=str(path)) from None
-        df = table.to_pandas()
-        raw = (table.schema.metadata or {}).get(b"mountopt")
-        df.attrs["mountopt"] = json.loads(raw) if raw else {}
-        return df
-    side = read_json(_sidecar(path), "table sidecar") if _sidecar(path).is_file() else {}
-    if not isinstance(side, dict):
-        raise ConfigError("the table sidecar is not a JSON object.", path=str(_sidecar(path)))
-    kw: dict[str, Any] = {}
-    if int(pd.__version__.split(".")[0]) < 3:      # exact floats (pandas 3: the default)
-        kw["float_precision"] = "round_trip"
-    strings = [c for c, k in side.get("dtypes", {}).items() if k == "string"]
-    if strings:
-        kw["dtype"] = {c: str for c in strings}
-    index = side.get("index")
-    try:
-        df = pd.read_csv(path, **kw)
-    except (ValueError, UnicodeDecodeError) as err:   # pandas' EmptyDataError, ParserError
-        raise ConfigError(f"not a readable CSV table: {' '.join(str(err).split())}",
-                          path=str(path)) from None
-    if index:
-        df = df.set_index(index)
-    df.attrs["mountopt"] = side.get("metadata", {})
-    return df

@@ -143,7 +143,7 @@ class ModalResult(ModeTable):
 
     def to_frame(self) -> Any:
         """One row per mode: natural and damped frequency [Hz], damping ratio, label and
-        kinetic-energy shares (save with :func:`mountopt.io.archive.save_table`)."""
+        kinetic-energy shares (save with :func:`mountopt.io.tables.save_table`)."""
         import pandas as pd
         rows = []
         for i, m in enumerate(self.modes, start=1):

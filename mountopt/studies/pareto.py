@@ -234,7 +234,8 @@ class ParetoFront:
     def save(self, directory: str | Path) -> Path:
         """Write ``front.json`` (the study), ``front.csv`` (the table) and one
         ``point_<i>.json`` result archive per successful point into ``directory``."""
-        from mountopt.io.archive import save_result, save_table
+        from mountopt.io.archive import save_result
+        from mountopt.io.tables import save_table
         from mountopt.version import __version__
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
@@ -257,7 +258,8 @@ class ParetoFront:
 
 def load_front(directory: str | Path) -> ParetoFront:
     """A front saved by :meth:`ParetoFront.save` (the points' results as archives)."""
-    from mountopt.io.archive import load_result, load_table
+    from mountopt.io.archive import load_result
+    from mountopt.io.tables import load_table
     d = Path(directory)
     meta = json.loads((d / "front.json").read_text())
     if meta.get("kind") != "mountopt-pareto-front":

@@ -183,7 +183,7 @@ class SweepResult:
 
     def save(self, path: str | Path) -> Path:
         """Write the table as CSV or Parquet (by the suffix), with a JSON sidecar."""
-        from mountopt.io.archive import save_table
+        from mountopt.io.tables import save_table
         return save_table(self.frame, path)
 
     def plot(self, column: str | None = None, kind: str = "auto", ax: Any = None,
