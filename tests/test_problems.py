@@ -62,6 +62,12 @@ def test_reduced_ride_comfort_main_prints_the_table_and_writes_the_plot(tmp_path
     assert code == 0
     assert "objective: ride_comfort" in out and "-> OK" in out
     assert (tmp_path / "ride_comfort_before_after.png").stat().st_size > 10_000
+    # the result archive too, as for a problem file (what mountopt robust-check reads)
+    from mountopt.io import load_result
+
+    saved = load_result(tmp_path / "result.json")
+    assert saved.success and saved.problem.name == "ride_comfort"
+    assert f"result: {tmp_path / 'result.json'}" in out
 
 
 def test_reduced_tradeoff_front_is_monotone():

@@ -118,7 +118,7 @@ def run_problem_file(path: str, argv: Sequence[str] | None = None) -> int:
 def problem_arguments(description: str) -> Any:
     """The common argparse parser of the problem scripts."""
     ap = ArgumentParser(description=description)
-    _solver_arguments(ap, out="directory for the before/after plots",
+    _solver_arguments(ap, out="directory for result.json and the before/after plots",
                       jit="compile the NLP with gcc (cached on disk; default if gcc exists)",
                       vehicle="vehicle file (default: the paper_2025 preset)")
     ap.add_argument("--n-elements", type=integer(0, 5000), default=80,
@@ -179,12 +179,16 @@ def solve_and_report(make_problem: Any, argv: Sequence[str] | None, description:
                      stem: str) -> int:
     """The ``main`` of a one-problem script: parse :func:`problem_arguments`, build
     ``make_problem(vehicle, n_elements=, n_frequencies=)``, solve, print the table and
-    the KKT check, write the plots; 0 on success, 1 if the solve failed."""
+    the KKT check, write the plots and (with ``--out``) ``result.json``, as a problem
+    file does; 0 on success, 1 if the solve failed."""
     from mountopt.design.solve import solve
+    from mountopt.io.archive import save_result
     args = problem_arguments(description).parse_args(argv)
     options = {} if args.max_iter is None else {"max_iter": args.max_iter}
     problem = make_problem(vehicle_argument(args), n_elements=args.n_elements,
                            n_frequencies=args.n_frequencies)
     result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)
     report_and_plot(result, args.out, stem)
+    if args.out:
+        print(f"  result: {save_result(result, os.path.join(args.out, 'result.json'))}")
     return 0 if result.success else 1
