@@ -121,7 +121,7 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
             cg = ca.CodeGenerator(cname, {"with_header": False})
             cg.add(nlp)
             for n in names:
-                cg.add(overrides.get(n) or probe.get_function(n))
+                cg.add(overrides[n] if n in overrides else probe.get_function(n))
             cg.generate(tmp + os.sep)
             out = Path(tmp) / (so.name + ".part")
             cmd = [compiler, *FLAGS, str(Path(tmp) / cname), "-o", str(out), "-lm"]

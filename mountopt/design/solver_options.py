@@ -79,9 +79,8 @@ def start_violation(x: np.ndarray, g: np.ndarray, lbx: np.ndarray, ubx: np.ndarr
                     lbg: np.ndarray, ubg: np.ndarray) -> float:
     """Largest violation of a point's bounds and rows (0 for a feasible point)."""
     parts = [np.zeros(1), lbx - x, x - ubx, lbg - g, g - ubg]
-    v = np.concatenate([np.asarray(a, dtype=float).ravel() for a in parts])
-    v = v[~np.isnan(v)]
-    return float(np.max(v)) if v.size else 0.0
+    return float(np.nanmax(np.concatenate([np.asarray(a, dtype=float).ravel()
+                                           for a in parts])))
 
 
 def start_options(opts: Mapping[str, Any], user: set[str], violation: float
