@@ -62,7 +62,7 @@ def memory_probe() -> None:
 
 
 def dense_oracle_time(n_freq: int) -> float:
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "support"))
     import oracle
     veh = paper_2025()
     f = F[:: max(1, F.size // n_freq)]

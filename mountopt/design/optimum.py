@@ -6,7 +6,7 @@ active set unchanged nearby) dJ*/dθ = ∂L/∂θ at (x*, λ*) for anything θ t
 NLP depends on, L = f + λ_gᵀ g + λ_xᵀ x. So no re-solve is needed:
 
 - a fixed parameter p_j (NLP parameter ``"fixed"``): CasADi's nlpsol returns
-  ``lam_p`` = −∂L/∂p (checked in ``tests/test_optimum.py``: lam_p is the
+  ``lam_p`` = −∂L/∂p (checked in ``tests/design/test_optimum.py``: lam_p is the
   *negative* derivative of the optimal value), in NLP units; × ``fun_scale``
   gives the objective's unit. A relative constraint's bound r·baseline(p)
   moves with p too: its term (dJ*/d bound)·r·∂baseline/∂p is added, with

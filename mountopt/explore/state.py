@@ -174,7 +174,7 @@ class Snapshot:
 
 def mode_window_report(c: Any, modes: np.ndarray) -> list[ReportEntry]:
     """The report of a mode-window constraint ``c`` (f_min, f_max, name) from its modes
-    [Hz, ascending], as ``c.report`` gives it (tests/test_explore.py checks that)."""
+    [Hz, ascending], as ``c.report`` gives it (tests/explore/test_state.py checks that)."""
     out = []
     if c.f_min is not None:
         out.append(ReportEntry(f"{c.name}.lowest", float(modes[0]), c.f_min, None, "Hz"))

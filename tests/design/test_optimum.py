@@ -11,11 +11,13 @@ import shutil
 
 import numpy as np
 import pytest
+from vehicles import decoupled
 
 from mountopt import paper_2025
 from mountopt.design import (
     DesignProblem,
     DesignVariable,
+    MountSystemModeBounds,
     OptimumSensitivity,
     at_most,
     not_worse_than,
@@ -152,7 +154,6 @@ def test_optimum_sensitivity_of_an_analytic_optimum():
     """min (πD²/4)(ρ1 h1 + ρ2 h2) s.t. sag W/((πD²/4)(E1/h1 + E2/h2)) <= s_max:
     m* = W (ρ1 h1 + ρ2 h2)/(s_max (E1/h1 + E2/h2)); at equal mounts the elasticities
     are m_p (W = m_p g): +1, s_max: −1, E1: −1/2, ρ1: +1/2, h1: +1/2 + 1/2 = 1."""
-    from test_optimize import decoupled
     v = decoupled()
     prob = DesignProblem(v, [DV("mounts.fv.D", 0.01, 0.1, ties=("mounts.rv.D",), name="Dv")],
                          MountMass(mounts=("fv", "rv")), [at_most(StaticSag(), 4e-3)],
@@ -210,7 +211,6 @@ def test_results_and_problems_pickle_small(base):
 def test_the_compiled_nlp_does_not_depend_on_fixed_values(tmp_path):
     """Two problems on vehicles that differ in a non-design field share one library,
     and fixed= on a compiled problem reproduces the rebuilt optimum."""
-    from test_optimize import decoupled
 
     def problem(v):
         return DesignProblem(v, [DV("mounts.fv.D", 0.01, 0.1, ties=("mounts.rv.D",))],
@@ -235,7 +235,6 @@ def test_weighted_sum_and_mode_bound_sensitivities():
     baselines m0, s0 move with it): the objective-scale chain must cancel the direct
     terms. Mode bounds: m* ∝ f_min² (elasticity 2), split between the pitch (I_p) and
     fore-aft (m_p) mounts by their mass shares; an inactive f_max has none."""
-    from test_optimize import MountSystemModeBounds, decoupled
     prob = DesignProblem(paper_2025(), [DV("mounts.*.D", 0.02, 0.08, name="D")],
                          [(1.0, MountMass()), (3.0, StaticSag())], n_elements=2)
     r = solve(prob, quiet=True, options={"tol": 1e-12})

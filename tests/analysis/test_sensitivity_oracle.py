@@ -1,5 +1,5 @@
 """Elasticities (AD through the CasADi graph) against central differences of an
-independent route: the dense oracle (tests/oracle.py) for responses and forces, and
+independent route: the dense oracle (tests/support/oracle.py) for responses and forces, and
 the 3x3 static stiffness written out here for the sag (the WLF shift of the mount
 temperature written out here too, as the oracle's tau). A parameter that the graph
 did not wire in would show as 0 against a non-zero difference."""

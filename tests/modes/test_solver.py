@@ -7,8 +7,8 @@ import numpy as np
 import oracle
 import pytest
 import scipy.linalg as sla
-from conftest import perturbed_vehicle
 from scipy.optimize import brentq
+from vehicles import perturbed_vehicle
 
 from mountopt import Material, ParameterError, paper_2025
 from mountopt.modes import RIGID_LABELS, assemble_system, modes

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[1] / "mountopt"
+PACKAGE = Path(__file__).resolve().parents[2] / "mountopt"
 
 LAYERS = ["errors", "version", "callable_package", "plotting", "vehicle", "physics", "modes",
           "metrics", "design",

@@ -1,6 +1,6 @@
 """A campaign of bad inputs and faults, as a new user would make them; prints a count table.
 
-Run ``python tests/bad_input_campaign.py`` (about a minute). Each case is one
+Run ``python tests/support/bad_input_campaign.py`` (about a minute). Each case is one
 call into mountopt with a bad input (it must fail with a clear error) or with
 a valid but extreme input (it must give a correct result, or fail honestly).
 The outcome of each case is one of:
@@ -18,7 +18,7 @@ The outcome of each case is one of:
 ``silent``
     A result where an error was due, or a result that fails its check.
 
-tests/test_bad_input.py runs every case marked ``fast`` and asserts its outcome
+tests/system/test_bad_input.py runs every case marked ``fast`` and asserts its outcome
 is ``clear`` or ``correct``.
 """
 
@@ -68,7 +68,7 @@ class Case:
     check : callable, optional
         For ``needles=None``: True if the result is correct / an honest failure.
     fast : bool
-        Part of the test suite (tests/test_bad_input.py).
+        Part of the test suite (tests/system/test_bad_input.py).
     """
 
     category: str

@@ -1,6 +1,6 @@
 """Bad inputs on every path get a clear error; valid extremes a correct result.
 
-The cases are those of the campaign (tests/bad_input_campaign.py, which prints
+The cases are those of the campaign (tests/support/bad_input_campaign.py, which prints
 the count table): dataclass fields, params= overrides, metric fields, road and
 comfort arrays, optimisation options and bounds, files, every CLI subcommand
 (exit status 2, one line naming the flag), interrupted sweep journals and

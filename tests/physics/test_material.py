@@ -2,7 +2,7 @@
 
 References: the WLF formula by hand; the identity E(ω, T) = E_law(a_T·ω), i.e. the
 model at T equals the model at T_ref with τ replaced by a_T·τ, checked against the
-independent oracle (tests/oracle.py) given the shifted τ; closed forms of the
+independent oracle (tests/support/oracle.py) given the shifted τ; closed forms of the
 laws at their limits; passivity (Re E > 0, Im E >= 0).
 """
 

@@ -13,6 +13,7 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
+from iso2631_tables import ANNEX_C, NOMINAL, TABLE3_WD, TABLE3_WK
 from scipy import linalg, signal
 
 from mountopt import comfort, road
@@ -20,12 +21,6 @@ from mountopt.errors import ParameterError
 
 # Band n has the exact mid-band frequency 10^(n/10) Hz: n = -3 (0.5 Hz) ... 19 (80 Hz).
 BANDS = np.arange(-3, 20)
-NOMINAL = [0.5, 0.63, 0.8, 1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, 12.5, 16, 20, 25,
-           31.5, 40, 50, 63, 80]
-TABLE3_WK = [418, 459, 477, 482, 484, 494, 531, 631, 804, 967, 1039, 1054, 1036, 988, 902,
-             768, 636, 513, 405, 314, 246, 186, 132]
-TABLE3_WD = [853, 944, 992, 1011, 1008, 968, 890, 776, 642, 512, 409, 323, 253, 212, 161,
-             125, 100, 80.0, 63.2, 49.4, 38.8, 29.5, 21.1]
 
 
 # ---------------------------------------------------------------- weightings
@@ -327,13 +322,6 @@ def test_symbolic_speed_and_frf_match_numeric(sym):
 
 # ---------------------------------------------------------------- comfort label
 
-
-# ISO 2631-1:1997, Annex C, C.2.3, as the standard prints it (m/s^2):
-#   less than 0.315 not uncomfortable; 0.315 to 0.63 a little uncomfortable;
-#   0.5 to 1 fairly uncomfortable; 0.8 to 1.6 uncomfortable;
-#   1.25 to 2.5 very uncomfortable; greater than 2 extremely uncomfortable.
-ANNEX_C = [(0.0, 0.315, "not"), (0.315, 0.63, "a little"), (0.5, 1.0, "fairly"),
-           (0.8, 1.6, ""), (1.25, 2.5, "very"), (2.0, math.inf, "extremely")]
 
 
 @pytest.mark.parametrize("a_w", [0.0, 0.2, 0.3149, 0.315, 0.4, 0.5, 0.55, 0.63, 0.7, 0.8,

@@ -3,15 +3,14 @@ differences, problems with analytic optima, failure modes, the compiled-NLP cach
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import shutil
 
 import casadi as ca
 import numpy as np
 import pytest
+from vehicles import decoupled
 
-from mountopt import Material, Mount, Point, paper_2025
 from mountopt.design import (
     DesignProblem,
     DesignVariable,
@@ -35,18 +34,6 @@ from mountopt.metrics import (
 from mountopt.physics import GRAVITY, PlanarModel, mode_frequencies
 
 DV = DesignVariable
-
-
-def decoupled(a=0.2, h=0.04, E0=5.5e6):
-    """Vertical mounts at (±a, 0), horizontal mounts at y = 0, P = S: the bounce, pitch
-    and fore-aft modes and the sag of the powertrain in closed form."""
-    v = paper_2025()
-    mat = Material(E0=E0, E_alpha=0.0, E_beta=0.0, tau=1e-9, alpha=0.1, beta=0.3, rho=1100.0)
-    pts = {"fv": (a, math.pi / 2), "rv": (-a, math.pi / 2), "fh": (a, 0.0), "rh": (-a, 0.0)}
-    mounts = tuple(Mount(name=n, angle=ang, on_powertrain=Point(x=x, y=0.0),
-                         on_frame=Point(x=x, y=0.0), D=0.04, h=h, material=mat)
-                   for n, (x, ang) in pts.items())
-    return dataclasses.replace(v, mounts=mounts)
 
 
 # ------------------------------------------------------------------ design variables

@@ -12,7 +12,7 @@ around the powertrain:
   and a force on the powertrain reaches the frame entirely through the mounts
   (|F_T|/F -> 1: the pin-jointed swing arm ends at an axle free in x, so it
   carries no static load);
-* the response equals that of the independent dense assembly (tests/oracle.py).
+* the response equals that of the independent dense assembly (tests/support/oracle.py).
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import oracle
 import pytest
-from conftest import perturbed_vehicle
+from vehicles import perturbed_vehicle
 
 from mountopt import ParameterError, paper_2025, unflatten
 from mountopt.physics import DOFS, EXCITATIONS, PlanarModel

@@ -59,7 +59,7 @@ def test_comfort_table_follows_road_classes(result):
     for V in (10.0, 20.0, 30.0):
         for lo, hi in ("AB", "BC", "CD"):
             assert a[V, hi] / a[V, lo] == pytest.approx(2.0, rel=1e-12)
-    # the values and labels against ISO 2631-1 and Annex C: tests/test_reproduce_numbers.py
+    # the values and labels against ISO 2631-1 and Annex C: tests/studies/test_reproduce_numbers.py
 
 
 def test_modes_in_summary(result):

@@ -1,6 +1,6 @@
 """The numbers ``reproduce`` writes, recomputed independently.
 
-The CSVs of the figures against the dense oracle (tests/oracle.py), and the
+The CSVs of the figures against the dense oracle (tests/support/oracle.py), and the
 comfort table against this file's own ISO 2631-1 Wk (the rational filter of
 Annex A written out below), ISO 8608 class-mean road PSDs and a trapezoidal
 integral; the comfort labels against the ranges of ISO 2631-1 Annex C as the
@@ -15,7 +15,7 @@ import math
 import numpy as np
 import oracle
 import pytest
-from test_comfort import ANNEX_C, NOMINAL, TABLE3_WK
+from iso2631_tables import ANNEX_C, NOMINAL, TABLE3_WK
 
 from mountopt import paper_2025
 from mountopt.studies import reproduce

@@ -1,6 +1,6 @@
 """The calibrated preset: its claims through the oracle, its changes within their ranges.
 
-The responses come from tests/oracle.py (dense assembly, no package code); the
+The responses come from tests/support/oracle.py (dense assembly, no package code); the
 verdicts from :mod:`mountopt.studies.claims` (tested on hand-made responses in
 test_claims.py). Below 100 Hz the oracle's exact rod stands for the chain (the
 two differ there by parts per million); above 1 kHz the oracle's chain N = 80.

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import perturbed_vehicle
+from vehicles import perturbed_vehicle
 
 from mountopt import paper_2025
 from mountopt.physics.topology import DOFS, elements, masses

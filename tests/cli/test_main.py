@@ -88,10 +88,7 @@ def test_sweep_over_speed_changes_only_comfort(capsys):
 
 def _small_problem_file(tmp_path):
     """The small trade-off problem of test_pareto as a problem file."""
-    import sys
-    from pathlib import Path
-    sys.path.insert(0, str(Path(__file__).parent))
-    from test_pareto import tradeoff
+    from small_problems import tradeoff
 
     from mountopt.io import save_problem_file
     path = tmp_path / "small.toml"
