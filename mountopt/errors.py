@@ -20,6 +20,8 @@ __all__ = [
     "CompileError",
     "MissingDependencyError",
     "NonFiniteError",
+    "BudgetError",
+    "FitError",
 ]
 
 
@@ -89,3 +91,11 @@ class MissingDependencyError(MountoptError, ImportError):
 
 class NonFiniteError(MountoptError, ArithmeticError):
     """A computed response, metric or result holds NaN or inf (the message says where)."""
+
+
+class BudgetError(ParameterError):
+    """Work estimated above the memory or time budget, refused before it starts."""
+
+
+class FitError(ParameterError):
+    """Data that the model cannot be fitted to (too few points, no passive law fits)."""

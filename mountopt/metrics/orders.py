@@ -38,6 +38,13 @@ from mountopt.physics.order_response import ORDER_BAND, QUANTITIES
 from mountopt.physics.orders import combine, frame_moment_arms, order_columns, points_function
 from mountopt.vehicle.motor import Motor, check_load
 from mountopt.vehicle.parameters import ParameterView
+from mountopt.vehicle.validation import (
+    FIELD_RANGES,
+    check_choice,
+    check_int,
+    check_interval,
+    check_sequence,
+)
 
 __all__ = ["OrderForce", "SEGMENT_OFFSET", "OrderLayout"]
 
@@ -115,36 +122,21 @@ class OrderForce(BandPeak):
     field_units = {"rpm": ("rpm", "rpm"), "band": ("Hz", "Hz")}
 
     def __post_init__(self) -> None:
-        for what, unit in (("rpm", "rpm"), ("band", "Hz")):
-            try:
-                lo, hi = (float(b) for b in getattr(self, what))
-            except (TypeError, ValueError):
-                raise ParameterError(f"OrderForce: {what} must be a pair (lo, hi) [{unit}]; "
-                                     f"got {getattr(self, what)!r}.") from None
-            if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-                raise ParameterError(f"OrderForce: {what} must satisfy 0 < lo < hi [{unit}]; "
-                                     f"got {getattr(self, what)!r}.")
-            object.__setattr__(self, what, (lo, hi))
+        for what in ("rpm", "band"):
+            object.__setattr__(self, what, check_interval(
+                f"OrderForce: {what}", getattr(self, what), FIELD_RANGES[f"OrderForce.{what}"]))
         if self.motor is not None and not isinstance(self.motor, Motor):
             raise ParameterError(f"OrderForce: motor must be a Motor or None; got "
                                  f"{self.motor!r}.")
         if self.orders is not None:
-            ks = tuple(float(k) for k in np.atleast_1d(self.orders))
-            if not ks or any(not (math.isfinite(k) and k > 0) for k in ks):
-                raise ParameterError(f"OrderForce: orders must be order numbers > 0 [cycles "
-                                     f"per revolution]; got {self.orders!r}.")
-            object.__setattr__(self, "orders", ks)
-        if self.quantity not in QUANTITIES:
-            raise ParameterError(f"OrderForce: quantity must be one of {QUANTITIES}; got "
-                                 f"{self.quantity!r}.")
-        if self.aggregate not in ("peak", "rms"):
-            raise ParameterError(f"OrderForce: aggregate must be 'peak' or 'rms'; got "
-                                 f"{self.aggregate!r}.")
-        if (isinstance(self.n_speeds, bool) or int(self.n_speeds) != self.n_speeds
-                or self.n_speeds < 3):
-            raise ParameterError(f"OrderForce: n_speeds must be an integer >= 3; got "
-                                 f"{self.n_speeds!r}.")
-        object.__setattr__(self, "n_speeds", int(self.n_speeds))
+            seq = ([self.orders] if np.ndim(self.orders) == 0
+                   and not isinstance(self.orders, (str, bytes)) else self.orders)
+            object.__setattr__(self, "orders", tuple(float(k) for k in check_sequence(
+                "OrderForce: orders", seq, FIELD_RANGES["MotorOrder.order"])))
+        check_choice("OrderForce: quantity", self.quantity, QUANTITIES)
+        check_choice("OrderForce: aggregate", self.aggregate, ("peak", "rms"))
+        object.__setattr__(self, "n_speeds", check_int("OrderForce: n_speeds", self.n_speeds,
+                                                       3, 10000))
         object.__setattr__(self, "load", check_load(self.load))
         if self.motor is not None:
             self._segments(self.motor)            # bad orders / rpm fail here

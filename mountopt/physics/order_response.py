@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import ParameterError
+from mountopt.vehicle.validation import FIELD_RANGES, check_int, check_interval, check_real
 
 __all__ = ["OrderResponse", "QUANTITIES", "ORDER_BAND"]
 
@@ -71,7 +72,8 @@ class OrderResponse:
         return np.sqrt(np.sum(np.abs(self.net_force) ** 2, axis=-1))
 
     def _index(self, order: float) -> int:
-        hit = np.flatnonzero(self.orders == float(order))
+        k = check_real("OrderResponse: order", order, "cycles per revolution")
+        hit = np.flatnonzero(self.orders == k)
         if hit.size == 0:
             raise ParameterError(f"OrderResponse: no order {order!r}; orders are "
                                  f"{self.orders.tolist()}.")
@@ -89,7 +91,7 @@ class OrderResponse:
             return self.net_force_norm
         if quantity == "moment":
             return np.abs(self.net_moment)
-        if quantity in self.mount_forces:
+        if isinstance(quantity, str) and quantity in self.mount_forces:
             return np.abs(self.mount_forces[quantity])
         raise ParameterError(f"OrderResponse: quantity must be one of {QUANTITIES} or a mount "
                              f"name {list(self.mount_forces)}; got {quantity!r}.")
@@ -109,8 +111,14 @@ class OrderResponse:
                   **kwargs: Any) -> Any:
         """Plot |quantity| of one order against rpm (road speed on a second axis)."""
         from mountopt.plotting.orders import plot_order_cut
-        return plot_order_cut(self, [order] if np.isscalar(order) else order, quantity, ax,
-                              **kwargs)
+        ks = [order] if np.ndim(order) == 0 and not isinstance(order, str) else order
+        if isinstance(ks, (str, bytes)) or not len(ks):
+            raise ParameterError(f"OrderResponse: order must be an order number or a sequence "
+                                 f"of them [cycles per revolution]; got {order!r}.")
+        for k in ks:
+            self._index(k)                                # names an order not computed
+        self.level(quantity)                              # names a bad quantity
+        return plot_order_cut(self, list(ks), quantity, ax, **kwargs)
 
     def overall(self, quantity: str = "mount", ax: Any = None, **kwargs: Any) -> Any:
         """Plot the overall level (power sum over the orders) against rpm."""
@@ -130,8 +138,18 @@ class OrderResponse:
 
         Each row: order, rpm, frequency [Hz], road speed [m/s], level, level in
         dB re 1 (N or N m) and, for ``"mount"``, the mount that carries it.
+        ``band`` is (lo, hi) with lo < hi [Hz]; ``n`` (an integer >= 1, or None
+        for all) keeps the largest n rows. The speeds are the response's, which
+        :func:`~mountopt.physics.orders.order_response` keeps sorted.
         """
-        lo, hi = (float(b) for b in band)
+        lo, hi = check_interval("worst_crossings: band", band,
+                                FIELD_RANGES["OrderResponse.band"])
+        if n is not None:
+            n = check_int("worst_crossings: n", n, 1)
+        if np.any(np.diff(self.rpm) <= 0):
+            raise ParameterError("worst_crossings: the response's rpm must be strictly "
+                                 "increasing (order_response sorts them); got "
+                                 f"{self.rpm.tolist()[:6]}...")
         L = self.level(quantity)
         names = list(self.mount_forces)
         which = (np.argmax(np.abs(np.stack([self.mount_forces[m] for m in names])), axis=0)
@@ -152,7 +170,7 @@ class OrderResponse:
                         row["mount"] = names[int(which[i, j])]
                     rows.append(row)
         rows.sort(key=lambda r: -r["level"])
-        return rows[:n] if n else rows
+        return rows[:n] if n is not None else rows
 
     def columns(self) -> dict[str, np.ndarray]:
         """Long-format columns, one row per (order, speed): the map of :meth:`campbell`."""

@@ -29,6 +29,7 @@ from mountopt.physics.material import mount_modulus
 from mountopt.physics.order_response import OrderResponse
 from mountopt.vehicle.motor import Motor, channel_weights, check_load
 from mountopt.vehicle.parameters import NumericParameters, ParameterView
+from mountopt.vehicle.validation import FIELD_RANGES, check_sequence
 
 __all__ = ["points_function", "order_columns", "combine", "frame_moment_arms",
            "order_response", "internal_resonances"]
@@ -143,7 +144,8 @@ def frame_moment_arms(P: ParameterView, mounts: Sequence[str]) -> list[Any]:
 def _check_orders(motor: Motor, orders: Any) -> tuple[float, ...]:
     if orders is None:
         return motor.order_numbers
-    ks = tuple(float(k) for k in np.atleast_1d(orders))
+    seq = [orders] if np.ndim(orders) == 0 and not isinstance(orders, (str, bytes)) else orders
+    ks = tuple(float(k) for k in check_sequence("orders", seq, FIELD_RANGES["MotorOrder.order"]))
     for k in ks:
         motor.terms(k)                                   # raises for an unknown order
     return ks
@@ -159,7 +161,8 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
     motor : Motor or None
         None: the model's vehicle's motor.
     rpm : array_like
-        Motor speeds [rpm], each in (0, n_max].
+        Motor speeds [rpm], each in (0, n_max]; sorted ascending for the caller
+        (duplicates dropped), so the rows of the response follow the run-up.
     load : float
         Load fraction λ ∈ [0, 1] of the traction curve.
     orders : sequence of float, optional
@@ -169,7 +172,7 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
         :meth:`PlanarModel.frequency_response`).
     """
     motor = _motor_of(model, motor)
-    n = motor.check_rpm(rpm)
+    n = np.unique(motor.check_rpm(rpm))
     lam = check_load(load)
     ks = _check_orders(motor, orders)
     p = model.parameters(params)

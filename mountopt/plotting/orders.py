@@ -38,7 +38,9 @@ def _finish(ax: Any, ylabel: str, motor: Any) -> Any:
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    sec = ax.secondary_xaxis("top", functions=(motor.road_speed, motor.rpm))
+    tie = motor.rolling_radius / motor.reduction * 2 * np.pi / 60    # V per rpm (any axis
+    sec = ax.secondary_xaxis("top", functions=(lambda n: n * tie,    # value, unchecked)
+                                               lambda V: V / tie))
     sec.set_xlabel("road speed [m/s]")
     return ax
 

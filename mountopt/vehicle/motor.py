@@ -28,6 +28,14 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import ParameterError
+from mountopt.vehicle.validation import (
+    FIELD_RANGES,
+    ORDER_F_MAX,
+    check_choice,
+    check_field,
+    check_int,
+    check_range,
+)
 
 __all__ = ["MotorOrder", "Motor", "CHANNELS", "ORDER_CHANNELS", "paper_motor", "check_load",
            "traction_torque", "channel_weights", "rpm_to_omega"]
@@ -45,23 +53,14 @@ def rpm_to_omega(rpm: Any) -> Any:
     return rpm * RPM
 
 
-def _number(owner: str, name: str, value: Any, unit: str, *, lo: float = 0.0,
-            lo_open: bool = True, hi: float | None = None) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ParameterError(f"{owner}: {name} must be a real number [{unit}]; got {value!r}.")
-    v = float(value)
-    bad = not math.isfinite(v) or (v <= lo if lo_open else v < lo) or (hi is not None and v > hi)
-    if bad:
-        rng = f"{'>' if lo_open else '>='} {lo:g}" + (f" and <= {hi:g}" if hi is not None
-                                                     else "")
-        raise ParameterError(f"{owner}: {name} must be finite and {rng} [{unit}]; got {v!r}.")
-    return v
+def _number(owner: str, name: str, value: Any, unit: str = "", **_: Any) -> float:
+    """A field of the motor checked against the one range table (``<owner>.<name>``)."""
+    return check_field(owner, name, value)
 
 
 def _count(owner: str, name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ParameterError(f"{owner}: {name} must be an integer >= 1; got {value!r}.")
-    return int(value)
+    rng = FIELD_RANGES[f"{owner}.{name}"]
+    return check_int(f"{owner}: {name}", value, int(rng.lo), int(rng.hi))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -90,18 +89,10 @@ class MotorOrder:
 
     def __post_init__(self) -> None:
         o = "MotorOrder"
-        object.__setattr__(self, "order", _number(o, "order", self.order,
-                                                  "cycles per revolution"))
-        if self.channel not in CHANNELS:
-            raise ParameterError(f"{o}: channel must be one of {CHANNELS}; got "
-                                 f"{self.channel!r}.")
-        object.__setattr__(self, "ratio", _number(o, "ratio", self.ratio, "1", lo_open=False,
-                                                  hi=1.0))
-        object.__setattr__(self, "unbalance", _number(o, "unbalance", self.unbalance, "kg m",
-                                                      lo_open=False, hi=1.0))
-        object.__setattr__(self, "phase", _number(o, "phase", self.phase, "rad",
-                                                  lo=-2 * math.pi, lo_open=False,
-                                                  hi=2 * math.pi))
+        object.__setattr__(self, "order", _number(o, "order", self.order))
+        check_choice(f"{o}: channel", self.channel, CHANNELS)
+        for name in ("ratio", "unbalance", "phase"):
+            object.__setattr__(self, name, _number(o, name, getattr(self, name)))
         if self.channel == "moment" and self.unbalance != 0.0:
             raise ParameterError(f"{o}: a 'moment' order takes a ripple ratio, not an "
                                  f"unbalance; got unbalance = {self.unbalance!r} kg m.")
@@ -156,15 +147,26 @@ class Motor:
         o = "Motor"
         object.__setattr__(self, "pole_pairs", _count(o, "pole_pairs", self.pole_pairs))
         object.__setattr__(self, "slots", _count(o, "slots", self.slots))
-        for name, unit, hi in (("T_max", "N m", 1e5), ("P_max", "W", 1e7),
-                               ("n_max", "rpm", 1e6), ("reduction", "1", 1e3),
-                               ("rolling_radius", "m", 10.0)):
-            object.__setattr__(self, name, _number(o, name, getattr(self, name), unit, hi=hi))
-        orders = tuple(self.orders)
+        for name in ("T_max", "P_max", "n_max", "reduction", "rolling_radius"):
+            object.__setattr__(self, name, _number(o, name, getattr(self, name)))
+        given = self.orders
+        if isinstance(given, MotorOrder):
+            given = (given,)
+        if isinstance(given, (str, bytes, dict)) or not hasattr(given, "__iter__"):
+            raise ParameterError(f"{o}: orders must be a non-empty sequence of MotorOrder; "
+                                 f"got {self.orders!r}.")
+        orders = tuple(given)
         if not orders or not all(isinstance(k, MotorOrder) for k in orders):
             raise ParameterError(f"{o}: orders must be a non-empty sequence of MotorOrder; "
                                  f"got {self.orders!r}.")
         object.__setattr__(self, "orders", orders)
+        top = max(k.order for k in orders)
+        if top * self.n_max / 60.0 > ORDER_F_MAX:
+            raise ParameterError(
+                f"{o}: order {top:g} at n_max = {self.n_max:g} rpm is at "
+                f"{top * self.n_max / 60.0:g} Hz, beyond the model's validity "
+                f"({ORDER_F_MAX:g} Hz); was n_max given in rev/s or rad/s instead of rpm, "
+                "or the order as an electrical one times the pole pairs?")
 
     # ---------------------------------------------------------------- speeds
     @property
@@ -187,22 +189,32 @@ class Motor:
 
     def check_rpm(self, rpm: Any) -> np.ndarray:
         """``rpm`` as a 1-D float array, each in (0, n_max] (ParameterError otherwise)."""
-        n = np.atleast_1d(np.asarray(rpm, dtype=float)).ravel()
-        if n.size == 0:
-            raise ParameterError("rpm must hold at least one motor speed [rpm]; got none.")
-        bad = ~np.isfinite(n) | (n <= 0) | (n > self.n_max * (1 + 1e-12))
-        if bad.any():
-            raise ParameterError(f"rpm must be finite, > 0 and <= n_max = {self.n_max:g} rpm; "
-                                 f"got {float(n[bad][0])!r} rpm.")
-        return n
+        from mountopt.vehicle.validation import Range, check_sequence
+        seq = [rpm] if np.ndim(rpm) == 0 and not isinstance(rpm, (str, bytes)) else rpm
+        return check_sequence("rpm", seq, Range("rpm", 0.0, self.n_max * (1 + 1e-12),
+                                                why="n_max of the motor"))
 
     def road_speed(self, rpm: Any) -> Any:
-        """Road speed V = Ω·r_w/i [m/s] at motor speed ``rpm`` [rpm]."""
-        return rpm_to_omega(rpm) * self.rolling_radius / self.reduction
+        """Road speed V = Ω·r_w/i [m/s] at motor speed ``rpm`` [rpm], each in (0, n_max]."""
+        if not isinstance(rpm, np.ndarray) and _symbolic(rpm):
+            return rpm_to_omega(rpm) * self.rolling_radius / self.reduction
+        n = self.check_rpm(rpm)
+        V = rpm_to_omega(n) * self.rolling_radius / self.reduction
+        return float(V[0]) if np.ndim(rpm) == 0 else V.reshape(np.shape(rpm))
 
     def rpm(self, speed: Any) -> Any:
-        """Motor speed [rpm] at road speed ``speed`` [m/s] (the inverse of :meth:`road_speed`)."""
-        return speed * self.reduction / self.rolling_radius / RPM
+        """Motor speed [rpm] at road speed ``speed`` [m/s] (the inverse of :meth:`road_speed`);
+        a speed beyond that at n_max is a ParameterError."""
+        if _symbolic(speed):
+            return speed * self.reduction / self.rolling_radius / RPM
+        top = self.n_max * RPM * self.rolling_radius / self.reduction
+        from mountopt.vehicle.validation import Range, check_sequence
+        seq = [speed] if np.ndim(speed) == 0 and not isinstance(speed, (str, bytes)) else speed
+        V = check_sequence("speed", seq, Range("m/s", 0.0, top * (1 + 1e-12),
+                                               why=f"the road speed at n_max = {self.n_max:g} "
+                                                   "rpm"))
+        n = V * self.reduction / self.rolling_radius / RPM
+        return float(n[0]) if np.ndim(speed) == 0 else n.reshape(np.shape(speed))
 
     # ---------------------------------------------------------------- torque
     def torque(self, rpm: Any, load: float = 1.0) -> Any:
@@ -219,7 +231,11 @@ class Motor:
 
 def check_load(load: Any) -> float:
     """The load fraction λ as a float in [0, 1] (ParameterError otherwise)."""
-    return _number("Motor", "load", load, "fraction of full load", lo_open=False, hi=1.0)
+    return check_range("load", load, FIELD_RANGES["Motor.load"])
+
+
+def _symbolic(x: Any) -> bool:
+    return type(x).__module__.startswith("casadi")
 
 
 def _fmin(a: Any, b: Any) -> Any:

@@ -21,7 +21,7 @@ import numpy as np
 from mountopt.errors import ParameterError
 from mountopt.vehicle.motor import Motor
 from mountopt.vehicle.parameters import VEHICLE_SCALARS
-from mountopt.vehicle.validation import check_field
+from mountopt.vehicle.validation import check_field, check_plausible
 
 __all__ = [
     "Point",
@@ -374,6 +374,10 @@ class Vehicle:
                 "Vehicle: mounts: the mounts do not restrain the powertrain in all of x_p, y_p "
                 "and gamma (singular static stiffness; the swing arm carries no static load, "
                 "its axle being free horizontally); add or move a mount.")
+        check_plausible("Vehicle", m_p=self.m_p, I_p=self.I_p, m=self.m, I=self.I, mounts=[
+            (mt.name, mt.static_stiffness, mt.h, mt.mass, *mt.direction,
+             mt.on_powertrain.x * mt.direction[1] - mt.on_powertrain.y * mt.direction[0])
+            for mt in self.mounts])
 
     def mount(self, name: str) -> Mount:
         """Return the mount called ``name`` (KeyError naming the known ones otherwise)."""

@@ -260,6 +260,8 @@ def test_vehicle_file_round_trip_with_zener_and_celsius():
     cold = text.replace('temperature = "253.15 K"', 'temperature = "-20 degC"', 1)
     assert loads_vehicle(cold).mounts[0].temperature == 253.15          # exactly
     with pytest.raises(ConfigError, match=r"mounts\[0\].temperature: .*T_ref − C2 = 151.15 K"):
+        loads_vehicle(text.replace('temperature = "253.15 K"', 'temperature = "-122.5 degC"', 1))
+    with pytest.raises(ConfigError, match=r"mounts\[0\].temperature: .*did you give °C"):
         loads_vehicle(text.replace('temperature = "253.15 K"', 'temperature = "-150 degC"', 1))
     with pytest.raises(ConfigError, match=r"mounts\[0\].material.E_inf: missing field"):
         loads_vehicle(text.replace('E_inf = "400 MPa"\n', "", 1))
