@@ -178,6 +178,21 @@ def test_mode_bounds_hold_in_every_scenario(preset):
     assert r.success
     for s in r.scenarios:
         assert all(c.violation <= 1e-6 * 14.0 for c in s.constraints)
+    # the scenarios are not ignored: each scenario's modes are those of its own vehicle
+    # (built here, not by the scenario machinery), and the cold one's are higher
+    from mountopt.modes.mount_system import mount_system_modes
+    from mountopt.physics.model import PlanarModel
+    D = r.x["mounts.*.D"]
+    by_name = {s.name: {c.name.split(".")[-1]: c.value for c in s.constraints}
+               for s in r.scenarios}
+    for name, T in (("nominal", None), ("cold", 253.15)):
+        veh = dataclasses.replace(preset, mounts=tuple(
+            dataclasses.replace(mt, D=D, temperature=T) for mt in preset.mounts))
+        f = np.sort(mount_system_modes(PlanarModel(veh, "chain", 2), "storage").frequencies)
+        assert by_name[name]["lowest"] == pytest.approx(f[0], rel=1e-6), name
+        assert by_name[name]["highest"] == pytest.approx(f[-1], rel=1e-6), name
+    assert by_name["cold"]["lowest"] > 1.3 * by_name["nominal"]["lowest"]
+    assert by_name["nominal"]["lowest"] == pytest.approx(5.0, rel=1e-6)     # the active bound
 
 
 # ------------------------------------------------------------------ the yield check
@@ -265,6 +280,19 @@ def test_band_peak_worst_case_shares_one_epigraph_with_a_nominal_only_constraint
     assert f"{worst.name}:peak_force" in active
     f_peak = worst.result.peak_checks["grid.objective0.peak_force"].f_peak
     assert min(abs(np.array(active[f"{worst.name}:peak_force"]) - f_peak)) < 60.0
+    # each scenario's peak is that of its own vehicle (mounts at -20 / 60 °C, built here):
+    # with the temperatures ignored both would be the nominal peak
+    from mountopt.physics.model import PlanarModel
+    peak = PeakForce(band=(1000.0, 3000.0), n_frequencies=40, excitation="powertrain_fy")
+    by, temps = {}, {"cold": 253.15, "hot": 333.15}
+    for sc in r.scenarios:
+        veh = dataclasses.replace(preset, mounts=tuple(dataclasses.replace(
+            mt, D=r.x["mounts.*.D"], h=r.x["mounts.*.h"], temperature=temps[sc.name])
+            for mt in preset.mounts))
+        m = PlanarModel(veh, "chain", 4)
+        by[sc.name] = peak.numeric(m, m.p0)
+        assert sc.objective == pytest.approx(by[sc.name], rel=2e-3), sc.name
+    assert abs(by["cold"] / by["hot"] - 1) > 0.05
 
 
 def test_a_relative_constraint_follows_the_sample(preset):
@@ -349,3 +377,54 @@ def test_the_compiled_robust_solve_takes_the_interpreted_path(preset):
     assert b.nit == a.nit
     assert b.fun == pytest.approx(a.fun, rel=1e-9)
     assert b.x["mounts.*.h"] == pytest.approx(a.x["mounts.*.h"], rel=1e-8)
+
+
+def _oracle_ride_comfort(vehicle, speed=20.0, G0=256e-6):
+    """a_w [m/s²], ISO 2631-1 Wk on an ISO 8608 road (class C: G_d(n0) = 256e-6 m³),
+    0.5-80 Hz, from the oracle's rod; weighting and road PSD written here (MODEL.md 6)."""
+    import math
+
+    import oracle
+    f = np.geomspace(0.5, 80.0, 800)
+    p = 2j * np.pi * f
+    w1, w2, w3, w4, w5, w6 = (2 * np.pi * x for x in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
+    W = (1 / (1 + math.sqrt(2) * w1 / p + (w1 / p) ** 2)
+         / (1 + math.sqrt(2) * p / w2 + (p / w2) ** 2)
+         * (1 + p / w3) / (1 + p / (0.63 * w4) + (p / w4) ** 2)
+         * (1 + p / (0.91 * w5) + (p / w5) ** 2) / (1 + p / (0.91 * w6) + (p / w6) ** 2)
+         * (w5 / w6) ** 2)
+    G = G0 * (f / speed / 0.1) ** -2.0 / speed
+    x = oracle.response(vehicle, f, speed, "road", "rod")["x"][:, 0]
+    return math.sqrt(np.trapezoid(np.abs(W * (2 * np.pi * f) ** 2 * x) ** 2 * G, f))
+
+
+def test_each_scenario_is_evaluated_at_its_own_temperature_and_part_tolerance(preset):
+    """evaluate_scenarios against references outside the scenario machinery: a_w of the
+    cold scenario from the oracle at τ shifted by a_T (WLF by hand, −20 °C), and the sag
+    of the tall part (h × 1.2 on the linearly scaled design variable h) from a vehicle
+    built with h = 1.2 × 40 mm (sag 3.55 → 4.26 mm)."""
+    from mountopt.design import evaluate_scenarios
+    from mountopt.metrics import RideComfort
+    from mountopt.physics.model import PlanarModel
+
+    prob = DesignProblem(preset, [DV("mounts.*.h", 0.02, 0.06, scale="linear")], MountMass(),
+                         [at_most(StaticSag(), 1.0),
+                          at_most(RideComfort(road="C", speeds=20.0), 100.0)], n_elements=2,
+                         scenarios=[Scenario("nominal"), Scenario("cold", temperature=253.15),
+                                    Scenario("tall", scale={"mounts.*.h": 1.2})])
+    rep = {s.name: {c.name: c.value for c in s.constraints}
+           for s in evaluate_scenarios(prob, {"mounts.*.h": 0.04})}
+    aT = 10 ** (-6.2 * (253.15 - 296.15) / (145.0 + 253.15 - 296.15))
+    cold = dataclasses.replace(preset, mounts=tuple(
+        dataclasses.replace(mt, material=dataclasses.replace(mt.material,
+                                                             tau=aT * mt.material.tau))
+        for mt in preset.mounts))
+    assert rep["cold"]["ride_comfort"] == pytest.approx(_oracle_ride_comfort(cold), rel=5e-3)
+    assert rep["nominal"]["ride_comfort"] == pytest.approx(_oracle_ride_comfort(preset),
+                                                           rel=5e-3)
+    tall = dataclasses.replace(preset, mounts=tuple(dataclasses.replace(mt, h=0.048)
+                                                    for mt in preset.mounts))
+    m = PlanarModel(tall, "chain", 2)
+    assert rep["tall"]["static_sag"] == pytest.approx(StaticSag().numeric(m, m.p0), rel=1e-9)
+    assert rep["tall"]["static_sag"] == pytest.approx(4.26e-3, abs=0.01e-3)
+    assert rep["nominal"]["static_sag"] == pytest.approx(3.55e-3, abs=0.01e-3)

@@ -27,20 +27,59 @@ def _oracle_H(veh, f, V, N=N_SMALL):
             for c in ("powertrain_fx", "powertrain_fy", "powertrain_moment")}
 
 
+def _torque(n, load=1.0):
+    """λ·T(n) of the preset motor by hand from MODEL.md section 10's literals:
+    110 N·m up to n_base, 40 kW/Ω above."""
+    omega = 2 * math.pi * np.asarray(n, dtype=float) / 60
+    return load * np.minimum(110.0, 40e3 / omega)
+
+
 def _amplitudes(motor, k, n, load=1.0):
+    """(a_x, a_y, a_M) of order k at speeds n, written here from MODEL.md section 10 (not
+    the package's channel_weights): a_M = r·λ·T(n)·e^{iφ}; a_x = U·Ω²·e^{iφ},
+    a_y = −i·U·Ω²·e^{iφ} (a rotating force, independent of the load)."""
     n = np.asarray(n, dtype=float)
-    re, im = channel_weights(motor, k, n, load)
-    return [np.broadcast_to(np.asarray(r) + 1j * np.asarray(i), n.shape) for r, i in zip(re, im)]
+    omega = 2 * math.pi * n / 60
+    T = load * np.minimum(motor.T_max, motor.P_max / omega)
+    a = [np.zeros(n.shape, complex) for _ in range(3)]
+    for term in motor.orders:
+        if term.order != k:
+            continue
+        e = np.exp(1j * term.phase)
+        if term.channel == "moment":
+            a[2] = a[2] + term.ratio * T * e
+        else:
+            a[0] = a[0] + term.unbalance * omega**2 * e
+            a[1] = a[1] - 1j * term.unbalance * omega**2 * e
+    return a
 
 
-@pytest.mark.parametrize("order", [1.0, 24.0, 96.0])
-def test_each_order_is_the_frequency_response_times_the_amplitudes_oracle(preset, order):
+def test_the_hand_amplitudes_are_the_package_weights():
+    """The two routes agree at full and part load, below and above n_base (the hand one
+    has the literals of MODEL.md section 10 in _torque)."""
+    m = paper_motor()
+    n = np.array([1500.0, 5000.0])
+    for load in (1.0, 0.5, 0.2):
+        assert np.allclose(_amplitudes(m, 24.0, n, load)[2], 0.02 * _torque(n, load),
+                           rtol=1e-14)
+        for k in (1.0, 24.0, 96.0):
+            re, im = channel_weights(m, k, n, load)
+            pkg = [np.asarray(r) + 1j * np.asarray(i) for r, i in zip(re, im)]
+            for x, y in zip(pkg, _amplitudes(m, k, n, load)):
+                assert np.allclose(x, y, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("order, load", [(1.0, 1.0), (24.0, 1.0), (96.0, 1.0), (24.0, 0.5),
+                                         (1.0, 0.3)])
+def test_each_order_is_the_frequency_response_times_the_amplitudes_oracle(preset, order,
+                                                                           load):
     model = PlanarModel(preset, n_elements=N_SMALL)
     n = np.array([1200.0, 3000.0, 5500.0])
-    res = model.order_response(rpm=n, orders=[order])
+    res = model.order_response(rpm=n, orders=[order], load=load)
     motor = preset.motor
     f = order * n / 60
-    a = _amplitudes(motor, order, n)
+    a = _amplitudes(motor, order, n, load)
+    assert res.torque == pytest.approx(_torque(n, load), rel=1e-14)
     for j in range(n.size):                      # V from the speed tie, one oracle call each
         H = _oracle_H(preset, f[j], motor.road_speed(n[j]))
         parts = [H[c] for c in ("powertrain_fx", "powertrain_fy", "powertrain_moment")]
@@ -104,9 +143,59 @@ def test_ripple_moment_reaches_the_frame_as_a_couple(preset):
     for j, nj in enumerate(n):
         o = oracle.response(preset, 48 * nj / 60, motor.road_speed(nj), "powertrain_moment",
                             "chain", 80)
-        a = 0.01 * float(motor.torque(nj))
+        a = 0.01 * float(_torque(nj))
         MT = sum(arms[m] * a * o["mount_force"][m][0] for m in arms)
         assert res.net_moment[0, j] == pytest.approx(MT, rel=1e-7)
+
+
+def _tilted_frame_points(veh):
+    """The vehicle with every frame point S_i off the x axis (S_y of a few centimetres) and
+    the mounts turned by 20°: each arm's S_y·cos term matters (on the preset S_y = 0)."""
+    mounts = []
+    for mt, dy in zip(veh.mounts, (0.04, -0.03, 0.05, -0.06)):
+        mounts.append(dataclasses.replace(
+            mt, angle=mt.angle + math.radians(20.0),
+            on_frame=dataclasses.replace(mt.on_frame, y=mt.on_frame.y + dy)))
+    return dataclasses.replace(veh, mounts=tuple(mounts))
+
+
+def test_net_moment_is_the_cross_product_of_frame_points_and_forces_oracle(preset):
+    """M_T = Σ_i (S_i × F_S,i e_i)_z = S_x·F_y − S_y·F_x (MODEL.md section 10) on a vehicle
+    with S_y ≠ 0, the forces from the oracle, at part load."""
+    veh = _tilted_frame_points(preset)
+    model = PlanarModel(veh, n_elements=N_SMALL)
+    motor = dataclasses.replace(paper_motor(), orders=(MotorOrder(order=48, ratio=0.01),))
+    n = np.array([1500.0, 4500.0])
+    res = model.order_response(motor, n, load=0.7)
+    for j, nj in enumerate(n):
+        o = oracle.response(veh, 48 * nj / 60, motor.road_speed(nj), "powertrain_moment",
+                            "chain", N_SMALL)
+        a = 0.01 * _torque(nj, 0.7)
+        MT = 0.0
+        for mt in veh.mounts:
+            F = a * o["mount_force"][mt.name][0] * np.array([math.cos(mt.angle),
+                                                              math.sin(mt.angle)])
+            MT += mt.on_frame.x * F[1] - mt.on_frame.y * F[0]      # (S × F)_z
+        assert res.net_moment[0, j] == pytest.approx(MT, rel=1e-8)
+        # and the net force is the vector sum of the same mount forces
+        FT = sum(a * o["mount_force"][mt.name][0] * np.array([math.cos(mt.angle),
+                                                              math.sin(mt.angle)])
+                 for mt in veh.mounts)
+        assert np.allclose(res.net_force[0, j], FT, rtol=1e-8, atol=1e-10 * np.abs(FT).max())
+
+
+def test_the_preset_motor_is_model_md_section_10():
+    """Every value of the preset motor against the literals of MODEL.md section 10 (not
+    against the shipped TOML, which is written from the same Python preset)."""
+    m = paper_2025().motor
+    assert (m.pole_pairs, m.slots) == (4, 48)
+    assert (m.T_max, m.P_max, m.n_max) == (110.0, 40e3, 6000.0)
+    assert (m.reduction, m.rolling_radius) == (4.5, 0.32)
+    got = sorted((k.order, k.channel, k.ratio, k.unbalance, k.phase) for k in m.orders)
+    assert got == [(1.0, "unbalance", 0.0, 4e-5, 0.0), (24.0, "moment", 0.02, 0.0, 0.0),
+                   (48.0, "moment", 0.01, 0.0, 0.0), (96.0, "moment", 0.003, 0.0, 0.0)]
+    assert m.n_base == pytest.approx(3472, abs=0.5)             # "n_base ≈ 3472 rpm"
+    assert m.road_speed(6000.0) == pytest.approx(44.7, abs=0.05)   # "V ≈ 44.7 m/s"
 
 
 def test_traction_curve_speed_tie_and_unbalance():
@@ -158,7 +247,7 @@ def test_order_force_gradient_against_oracle_finite_differences(preset):
         vals = []
         for x, s in zip(n, seg):
             o = oracle.response(veh, 24 * x / 60, 1.0, "powertrain_moment", "chain", N_SMALL)
-            a = 0.02 * float(preset.motor.torque(x))
+            a = 0.02 * float(_torque(x))
             vals.append(abs(a * o["mount_force"][names[lay.mounts[s]]][0]))
         return max(vals)
 

@@ -119,13 +119,14 @@ def test_ramp_ends_raised_with_zero_deflection(preset):
     model = PlanarModel(preset, mount_model="spring")
     H = 0.1
     r = model.transient(Ramp(height=H, length=0.2), V)
-    scale = max(np.max(np.abs(v)) for v in r.dofs.values())
-    tol = 10 * r.tolerance * scale
+    # fixed absolute tolerances (not the package's reported one): 10 µm on a 100 mm kerb
+    # (measured: 1.9e-7 m on y_f), 1e-6 rad on the angles
     for d, v in r.dofs.items():
         assert abs(v[0]) < 1e-12
-        assert v[-1] == pytest.approx(H if d in ("y", "y_f", "y_r", "y_p") else 0.0, abs=tol), d
+        assert v[-1] == pytest.approx(H if d in ("y", "y_f", "y_r", "y_p") else 0.0,
+                                      abs=1e-6 if d in ("theta", "gamma") else 1e-5), d
     for v in r.deflections.values():
-        assert abs(v[-1]) <= 10 * r.tolerance * np.max(np.abs(v))
+        assert abs(v[-1]) <= 1e-3 * np.max(np.abs(v))
     assert r.road[0, -1] == H and r.road[1, -1] == H
 
 
@@ -306,6 +307,53 @@ def test_events_and_records_are_validated(tmp_path, preset):
         MeasuredProfile.from_csv(csv)
 
 
+def _wk(f):
+    """|W_k| of ISO 2631-1 written here from MODEL.md section 6 (complex, with phase)."""
+    p = 2j * np.pi * np.asarray(f, dtype=float)
+    w = {k: 2 * np.pi * v for k, v in dict(f1=0.4, f2=100.0, f3=12.5, f4=12.5, f5=2.37,
+                                             f6=3.35).items()}
+    hh = 1 / (1 + math.sqrt(2) * w["f1"] / p + (w["f1"] / p) ** 2)
+    hl = 1 / (1 + math.sqrt(2) * p / w["f2"] + (p / w["f2"]) ** 2)
+    ht = (1 + p / w["f3"]) / (1 + p / (0.63 * w["f4"]) + (p / w["f4"]) ** 2)
+    hs = ((1 + p / (0.91 * w["f5"]) + (p / w["f5"]) ** 2)
+          / (1 + p / (0.91 * w["f6"]) + (p / w["f6"]) ** 2) * (w["f5"] / w["f6"]) ** 2)
+    return hh * hl * ht * hs
+
+
+def test_the_test_weighting_is_the_standards():
+    # MODEL.md section 6: |W_k| ≈ 0.48 at 1 Hz, 1.05 at 6.3 Hz, 0.77 at 16 Hz
+    assert np.abs(_wk([1.0, 6.3, 16.0])) == pytest.approx([0.48, 1.05, 0.77], abs=0.01)
+
+
+def test_seat_acceleration_and_shock_metrics_against_the_oracle(preset):
+    """a_seat = ÿ + seat_x·θ̈ at seat_x = 0.4 m, Wk-weighted, VDV and MTVV (1 s window),
+    each from the oracle's road response, a textbook half-sine transform, the weighting of
+    MODEL.md section 6 and a Fourier sum, all written here."""
+    model = PlanarModel(preset, mount_model="spring")
+    H, L, seat_x = 0.03, 1.0, 0.4
+    r = model.transient(Bump(height=H, length=L), V, duration=2.5, dt=1 / 600, seat_x=seat_x,
+                        check=False)
+    f, T = r.record.frequencies, r.record.duration
+    x = oracle.response(preset, f, V, "road", mount_model="spring")["x"]
+    acc = -(2 * np.pi * f) ** 2 * (x[:, 0] + seat_x * x[:, 1])
+    Z = -_halfsine_ft(f, H, L, V)                              # a bump: −(pothole of −H)
+    ph = 2 * np.pi * np.outer(r.time, f)
+
+    def series(Y):
+        return (2 / T) * (np.cos(ph) @ Y.real - np.sin(ph) @ Y.imag)
+
+    a = series(acc * Z)
+    aw = series(_wk(f) * acc * Z)
+    assert np.max(np.abs(r.seat_acceleration - a)) <= 1e-7 * np.max(np.abs(a))
+    assert np.max(np.abs(r.weighted_seat_acceleration - aw)) <= 1e-7 * np.max(np.abs(aw))
+    dt = r.dt
+    assert r.vdv() == pytest.approx(np.trapezoid(aw**4, dx=dt) ** 0.25, rel=1e-6)
+    n = int(round(1.0 / dt))                                   # ISO 2631-1: τ = 1 s
+    cum = np.concatenate([[0.0], np.cumsum((aw[1:] ** 2 + aw[:-1] ** 2) / 2) * dt])
+    run = np.sqrt((cum - np.concatenate([np.zeros(n), cum[:-n]])) / 1.0)
+    assert r.mtvv() == pytest.approx(run.max(), rel=1e-6)
+
+
 def test_piecewise_linear_spectrum_of_a_ramp_equals_the_ramp():
     r = Ramp(height=0.1, length=0.3)
     m = MeasuredProfile(distance=[0.0, 0.3, 2.0], height=[0.0, 0.1, 0.1])
@@ -316,3 +364,8 @@ def test_piecewise_linear_spectrum_of_a_ramp_equals_the_ramp():
     num = np.trapezoid(r.profile(V * tt) * np.exp(-2j * np.pi * fk * tt), tt)
     num += 0.1 * np.exp(-2j * np.pi * fk * tt[-1]) / (2j * np.pi * fk)    # the step's tail
     assert r.spectrum(fk, V) == pytest.approx(num, rel=1e-8)
+    # closed form of both: Z = Ż/(iω), Ż = (H/τ)(1 − e^{−iωτ})/(iω), τ = L/V
+    w, tau = 2 * np.pi * f, 0.3 / V
+    closed = -0.1 * (1 - np.exp(-1j * w * tau)) / (tau * w**2)
+    assert np.allclose(r.spectrum(f, V), closed, rtol=1e-10, atol=0)
+    assert np.allclose(m.spectrum(f, V), closed, rtol=1e-10, atol=0)
