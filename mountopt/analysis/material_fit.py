@@ -35,9 +35,10 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from mountopt.errors import ParameterError
+from mountopt.errors import FitError, ParameterError
 from mountopt.physics.material import law_modulus, wlf_shift
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, PRESET_WLF, Material
+from mountopt.vehicle.validation import FIELD_RANGES, check_choice, check_int, check_range
 
 __all__ = ["COLUMNS", "MaterialFit", "fit", "read_dma", "SYNTHETIC_DMA"]
 
@@ -50,6 +51,10 @@ _K0 = 273.15
 _UNITS = {"E0": "Pa", "E_alpha": "Pa", "E_beta": "Pa", "E_inf": "Pa", "tau": "s",
           "alpha": "-", "beta": "-", "C1": "-", "C2": "K"}
 _SHIFTS = ("wlf", "none")
+CORRELATION_LIMIT = 0.9999
+"""|correlation| of two fitted parameters above which the fit is flagged (success False)."""
+FALLING_STORAGE = -0.02
+"""Slope d ln E'/d ln f below which the storage modulus falls with frequency (no passive law)."""
 
 
 def read_dma(data: Any) -> pd.DataFrame:
@@ -93,6 +98,27 @@ def read_dma(data: Any) -> pd.DataFrame:
                                  f"finite number > {lo:g} {unit}; got {_plain(data[c].iloc[i])!r}.")
         out[c] = col
     return pd.DataFrame(out, index=data.index)
+
+
+def _check_passive(d: pd.DataFrame) -> None:
+    """FitError if the storage modulus falls with frequency at some temperature.
+
+    Every passive linear viscoelastic law has a storage modulus that does not
+    fall with frequency (its relaxation spectrum is non-negative); a least-squares
+    slope of ln E' over ln f below :data:`FALLING_STORAGE` at one temperature (three
+    or more frequencies) is data that no passive law fits.
+    """
+    for Tc, g in d.groupby("temperature_c"):
+        f = g["frequency_hz"].to_numpy()
+        if np.unique(f).size < 3:
+            continue
+        slope = float(np.polyfit(np.log(f), np.log(g["storage_pa"].to_numpy()), 1)[0])
+        if slope < FALLING_STORAGE:
+            raise FitError(
+                f"fit: DMA data: column 'storage_pa' falls with frequency at {Tc:g} °C "
+                f"(slope d ln E'/d ln f = {slope:.3g}): no passive law fits a storage modulus "
+                "that falls with frequency; are the columns storage_pa and loss_pa swapped, "
+                "or the frequencies reversed?")
 
 
 def _plain(v: Any) -> Any:
@@ -228,7 +254,8 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
         ``"wlf"``: fit (or hold) C1, C2 on data at two or more temperatures;
         ``"none"``: no temperature shift, data at one temperature.
     T_ref : float, optional
-        Reference temperature [K]; default the measured temperature nearest
+        Reference temperature [K] (>= 150 K: a value below is taken for °C given
+        by mistake and refused); default the measured temperature nearest
         23 °C. Held (it only fixes where a_T = 1).
     C1, C2 : float, optional
         Hold the WLF constants at these values ([-], [K]); both or neither.
@@ -247,17 +274,33 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
     Returns
     -------
     MaterialFit
+        ``success`` is False (and ``extra["notes"]`` says why) when IPOPT failed or the
+        data do not determine a parameter: a standard error above its value, a
+        correlation above :data:`CORRELATION_LIMIT` or a nearly singular Jacobian.
+
+    Raises
+    ------
+    FitError
+        Fewer numbers (2 per row) than fitted parameters, or a storage modulus that
+        falls with frequency (no passive law fits it).
     """
-    if law not in LAWS:
-        raise ParameterError(f"fit: law must be one of {LAWS}; got {law!r}.")
-    if shift not in _SHIFTS:
-        raise ParameterError(f"fit: shift must be one of {_SHIFTS}; got {shift!r}.")
+    check_choice("fit: law", law, LAWS)
+    check_choice("fit: shift", shift, _SHIFTS)
     if (C1 is None) != (C2 is None):
         raise ParameterError("fit: give both C1 and C2 to hold the WLF constants, or neither "
                              f"to fit them; got C1={C1!r}, C2={C2!r}.")
-    if not (isinstance(starts, int) and starts >= 1):
-        raise ParameterError(f"fit: starts must be an integer >= 1; got {starts!r}.")
+    if C1 is not None:
+        C1 = check_range("fit: C1", C1, FIELD_RANGES["Material.C1"])
+        C2 = check_range("fit: C2", C2, FIELD_RANGES["Material.C2"])
+    starts = check_int("fit: starts", starts, 1, 50)
+    max_iter = check_int("fit: max_iter", max_iter, 1, 100000)
+    tol = check_range("fit: tol", tol, FIELD_RANGES["fit.tol"])
+    tau = check_range("fit: tau", tau, FIELD_RANGES["fit.tau"])
+    rho = check_range("fit: rho", rho, FIELD_RANGES["Material.rho"])
+    if T_ref is not None:
+        T_ref = check_range("fit: T_ref", T_ref, FIELD_RANGES["fit.T_ref"])
     d = read_dma(data)
+    _check_passive(d)
     temps = np.unique(d["temperature_c"].to_numpy())
     wlf = shift == "wlf"
     hold_wlf = C1 is not None
@@ -281,6 +324,12 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
                                  f"column 'temperature_c' has {float(np.min(T) - _K0):g} °C.")
     hold_tau = law == "two_fractional"
     names = _free_names(law, hold_tau, wlf, hold_wlf)
+    if 2 * len(d) <= len(names):
+        raise FitError(f"fit: {len(d)} row(s) give {2 * len(d)} numbers (E', E'') for "
+                       f"{len(names)} parameters ({', '.join(names)}) of law {law!r}: a fit "
+                       f"needs more numbers than parameters; give at least "
+                       f"{len(names) // 2 + 1} rows, or hold parameters (C1=, C2=).")
+
     fixed = dict(T_ref=T_ref, C1=C1 if hold_wlf else 0.0, C2=C2 if hold_wlf else 1.0)
     if hold_tau:
         fixed["tau"] = float(tau)
@@ -387,6 +436,18 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
     se = np.sqrt(np.abs(np.diag(cov)))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(se, se)
+    # parameters the data cannot resolve: the fit is flagged (success=False), not hidden
+    unresolved = [k for k, v, e in zip(names, tvals, se) if not (e <= abs(v))]
+    if unresolved:
+        notes.append("standard error above the value of " + ", ".join(unresolved)
+                     + ": the data do not determine them")
+    off = np.abs(np.nan_to_num(corr, nan=1.0)) - np.eye(p)
+    i, j = np.unravel_index(int(np.argmax(off)), off.shape) if p > 1 else (0, 0)
+    if p > 1 and off[i, j] > CORRELATION_LIMIT:
+        notes.append(f"correlation of {names[i]} and {names[j]} is {corr[i, j]:.6g} (|r| > "
+                     f"{CORRELATION_LIMIT:g}): the data determine only a combination of them")
+    if unresolved or (p > 1 and off[i, j] > CORRELATION_LIMIT) or not cond < 1e6:
+        success = False
     values = {k: float(allp[k]) if k in fixed else values_free[k]
               for k in (*LAW_FIELDS[law], *(("C1", "C2") if wlf else ()))}
     values.update(values_free)
@@ -394,8 +455,14 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
     std = {k: (float(se[names.index(k)]) if k in names else 0.0) for k in values}
     wlf_vals = ({"C1": values["C1"], "C2": values["C2"]} if wlf
                 else {"C1": 0.0, "C2": PRESET_WLF["C2"]})
-    material = Material(law=law, rho=rho, T_ref=T_ref, **wlf_vals,
-                        **{k: values[k] for k in LAW_FIELDS[law]})
+    try:
+        material = Material(law=law, rho=rho, T_ref=T_ref, **wlf_vals,
+                            **{k: values[k] for k in LAW_FIELDS[law]})
+    except ParameterError as err:
+        raise FitError(f"fit: the best fit of law {law!r} to the data is no plausible "
+                       f"material ({err}); the data fit no passive {law} law: check the "
+                       "columns (storage_pa, loss_pa, units in Pa) or try the other law.") \
+            from None
     half = n // 2
     residuals = pd.DataFrame({"log_storage": rv[:half], "log_loss": rv[half:]}, index=d.index)
     return MaterialFit(material=material, values=values, std_errors=std, held=held,

@@ -158,7 +158,9 @@ def _cmd_fit_material(args: argparse.Namespace) -> int:
 
     from mountopt.analysis.material_fit import fit
     from mountopt.io.vehicle_file import dump_material
-    T_ref = None if args.t_ref is None else args.t_ref + 273.15
+    if args.t_ref is not None and args.t_ref_c is not None:
+        raise flag_error("--t-ref", "give --t-ref [K] or --t-ref-c [°C], not both")
+    T_ref = args.t_ref if args.t_ref_c is None else args.t_ref_c + 273.15
     held = {} if args.c1 is None and args.c2 is None else {"C1": args.c1, "C2": args.c2}
     res = fit(args.data, law=args.law, shift=args.shift, T_ref=T_ref, starts=args.starts,
               rho=args.rho, **held)
@@ -286,8 +288,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--law", default="two_fractional", choices=["two_fractional",
                                                                "fractional_zener"])
     p.add_argument("--shift", default="wlf", choices=["wlf", "none"])
-    p.add_argument("--t-ref", type=real(-273.15, 700.0, "°C"), default=None,
-                   help="reference temperature [°C] (default: the measured one nearest 23)")
+    p.add_argument("--t-ref", type=in_range(FIELD_RANGES["fit.T_ref"]), default=None,
+                   help="reference temperature [K], as the API's T_ref (default: the "
+                        "measured one nearest 23 °C)")
+    p.add_argument("--t-ref-c", type=real(FIELD_RANGES["fit.T_ref"].lo - 273.15, 700.0, "°C",
+                                          lo_open=False), default=None,
+                   help="reference temperature [°C] (instead of --t-ref)")
     p.add_argument("--c1", type=in_range(FIELD_RANGES["Material.C1"]), default=None,
                    help="hold C1 [-] (with --c2)")
     p.add_argument("--c2", type=in_range(FIELD_RANGES["Material.C2"]), default=None,
