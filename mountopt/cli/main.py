@@ -123,6 +123,9 @@ def _cmd_robust_check(args: argparse.Namespace) -> int:
     from mountopt.io.archive import load_result
     from mountopt.studies.robust import parse_distribution, robust_check, scenario_distributions
     saved = load_result(args.result)
+    if saved.vehicle is None:
+        raise ValueError(f"{args.result}: the result holds no design (its solve failed: "
+                         f"{getattr(saved, 'status', '?')}); there is nothing to check.")
     if saved.problem is None:
         raise ValueError(f"{args.result}: the archive holds no readable problem "
                          f"({saved.problem_reason}).")
@@ -130,8 +133,14 @@ def _cmd_robust_check(args: argparse.Namespace) -> int:
         saved.problem)
     if not dists:
         raise ValueError("the problem has no scenarios to sample from; give --dist.")
+    from pathlib import Path
+    store = None if args.no_store else Path(args.store or Path(args.result).with_suffix(
+        ".robust_check.jsonl"))
     chk = robust_check(saved, dists, n=args.samples, seed=args.seed,
-                       executor="serial" if args.workers == 1 else args.workers)
+                       executor="serial" if args.workers == 1 else args.workers,
+                       store=store, resume=not args.restart)
+    if store is not None:
+        print(f"journal {store} ({chk.resumed} chunk(s) resumed)")
     print(f"robust check of {args.result}: " + ", ".join(
         f"{k} ~ {d.kind}({d.a:g}, {d.b:g}{'' if d.relative else ', absolute'})"
         for k, d in dists.items()))
@@ -270,6 +279,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a distribution, e.g. 'mounts.*.material.E0=normal:1:0.05' (a factor) "
                         "or 'mounts.*.temperature=uniform:253.15:333.15:abs' [SI]")
     p.add_argument("--out", help="directory for the histograms (robust_check.png)")
+    p.add_argument("--store", default=None, metavar="JOURNAL.jsonl",
+                   help="journal of the finished chunks; an interrupted check resumes from it "
+                        "(default RESULT.robust_check.jsonl beside the result)")
+    p.add_argument("--no-store", action="store_true", help="keep no journal")
+    p.add_argument("--restart", action="store_true", help="start the journal afresh")
     p.set_defaults(func=_cmd_robust_check)
 
     add_studies_parsers(sub)

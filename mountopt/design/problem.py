@@ -31,6 +31,15 @@ from mountopt.vehicle.params import Vehicle
 __all__ = ["DesignProblem"]
 
 
+def _sequence_of(name: str, value: Any, kind: type) -> tuple:
+    """A sequence (tuple) of ``kind``; a lone item, a string or None is a DesignError."""
+    if value is None or isinstance(value, (kind, str, bytes, Mapping)) \
+            or not hasattr(value, "__iter__"):
+        raise DesignError(f"DesignProblem: {name} must be a sequence of {kind.__name__} "
+                          f"(e.g. [{kind.__name__}(...)] or ()); got {value!r:.80}.")
+    return tuple(value)
+
+
 @dataclass
 class DesignProblem:
     """A mount design problem on a vehicle.
@@ -119,8 +128,8 @@ class DesignProblem:
         self._check_scenarios()
 
     def _check_scenarios(self) -> None:
-        self.scenarios = tuple(self.scenarios)
-        self.nominal_only = tuple(str(n) for n in self.nominal_only)
+        self.scenarios = _sequence_of("scenarios", self.scenarios, Scenario)
+        self.nominal_only = _sequence_of("nominal_only", self.nominal_only, str)
         seen: set[str] = set()
         for sc in self.scenarios:
             if not isinstance(sc, Scenario):

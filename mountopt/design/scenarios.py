@@ -31,7 +31,7 @@ import numpy as np
 
 from mountopt.errors import DesignError, ParameterError
 from mountopt.vehicle.parameters import close_names_hint, match_paths
-from mountopt.vehicle.validation import SPEED_RANGE, check_parameter, check_range
+from mountopt.vehicle.validation import FIELD_RANGES, SPEED_RANGE, check_parameter, check_range
 
 __all__ = ["Scenario", "ResolvedScenario", "TEMPERATURE_PATH", "resolve_scenario",
            "temperature_scenarios", "tolerance_corners", "scenario_product"]
@@ -93,11 +93,9 @@ class Scenario:
             clean = {str(k): _real(self.name, what, str(k), v) for k, v in given.items()}
             object.__setattr__(self, what, clean)
         if self.temperature is not None:
-            t = _real(self.name, "the temperature", "temperature", self.temperature)
-            if t <= 0:
-                raise ParameterError(f"scenario {self.name!r}: temperature = {t!r} K must be "
-                                     "> 0 K (kelvin; 23 °C is 296.15 K).")
-            object.__setattr__(self, "temperature", t)
+            object.__setattr__(self, "temperature", check_range(
+                f"scenario {self.name!r}: temperature", self.temperature,
+                FIELD_RANGES["Scenario.temperature"]))
         if self.speed is not None:
             object.__setattr__(self, "speed", check_range(
                 f"scenario {self.name!r}: speed", self.speed, SPEED_RANGE))

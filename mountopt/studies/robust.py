@@ -13,9 +13,12 @@ fixed chunks of them, so the numbers are identical on every executor.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,11 +27,12 @@ from mountopt.design.nlp_instance import instance
 from mountopt.design.problem import DesignProblem
 from mountopt.design.report import FEASIBILITY_RTOL
 from mountopt.design.result import OptimizationResult
-from mountopt.errors import DesignError
+from mountopt.errors import DesignError, ParameterError, SweepError
 from mountopt.studies.executors import chunks, run_tasks
+from mountopt.studies.journal import end_broken_line
 from mountopt.vehicle.parameters import flatten, match_paths
 from mountopt.vehicle.params import Vehicle
-from mountopt.vehicle.validation import check_parameter
+from mountopt.vehicle.validation import check_int, check_parameter
 
 __all__ = ["Distribution", "RobustCheck", "robust_check", "wilson_interval", "CHUNK",
            "scenario_distributions", "parse_distribution"]
@@ -64,8 +68,13 @@ class Distribution:
             raise DesignError(f"Distribution: kind must be one of {KINDS}; got {self.kind!r}.")
         for nm in ("a", "b"):
             v = getattr(self, nm)
-            if not (isinstance(v, (int, float)) and math.isfinite(v)):
+            if isinstance(v, bool) or not (isinstance(v, (int, float, np.integer, np.floating))
+                                           and math.isfinite(v)):
                 raise DesignError(f"Distribution: {nm} must be a finite number; got {v!r}.")
+            object.__setattr__(self, nm, float(v))
+        if not isinstance(self.relative, (bool, np.bool_)):
+            raise DesignError(f"Distribution: relative must be True or False; got "
+                              f"{self.relative!r}.")
         if self.kind in ("normal", "lognormal") and self.b < 0:
             raise DesignError(f"Distribution {self.kind}: the spread b must be >= 0; got "
                               f"{self.b!r}.")
@@ -125,6 +134,8 @@ class RobustCheck:
         (then the largest objective), worst first (at most 10).
     pass_rates : dict of str to float
         Share of samples meeting each constraint.
+    resumed : int
+        Chunks read back from the journal (``store=``) instead of computed.
 
     Constraints named in the problem's ``nominal_only`` are specifications at
     the nominal vehicle and are not checked under the sampled parameters.
@@ -142,6 +153,7 @@ class RobustCheck:
     interval: tuple[float, float]
     worst: list[int] = field(default_factory=list)
     pass_rates: dict[str, float] = field(default_factory=dict)
+    resumed: int = 0
 
     def worst_objective(self) -> float:
         """The largest value of the (first) objective metric over the samples."""
@@ -207,7 +219,8 @@ def _evaluate(problem: DesignProblem, p_design: np.ndarray, index: list[list[int
 
 def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[str, Distribution],
                  n: int = 1000, executor: Any = "serial", seed: int = 0,
-                 problem: DesignProblem | None = None, progress: bool = False) -> RobustCheck:
+                 problem: DesignProblem | None = None, progress: bool = False,
+                 store: str | Path | None = None, resume: bool = True) -> RobustCheck:
     """The yield of a design under random fixed parameters.
 
     Parameters
@@ -225,7 +238,13 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
     executor
         As :func:`mountopt.studies.executors.run_tasks` (default ``"serial"``).
     seed : int
-        Seed of ``numpy.random.default_rng``.
+        Seed of ``numpy.random.default_rng`` (an integer >= 0).
+    store : path, optional
+        A JSON-lines journal of the finished chunks (as a sweep's): an
+        interrupted or killed check given the same ``store`` resumes, computing
+        only the chunks missing; the numbers are those of an uninterrupted run.
+    resume : bool
+        False: start the journal afresh.
 
     Raises
     ------
@@ -248,8 +267,21 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
     if not isinstance(problem, DesignProblem):
         raise DesignError("robust_check: give problem= (whose objective and constraints are "
                           "checked) with a vehicle.")
-    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-        raise DesignError(f"robust_check: n must be an integer >= 1; got {n!r}.")
+    try:
+        n = check_int("robust_check: n", n, 1, 10**7)
+        seed = check_int("robust_check: seed", seed, 0, 2**63 - 1)
+    except ParameterError as err:
+        raise DesignError(str(err)) from None
+    if not isinstance(progress, (bool, np.bool_)):
+        raise DesignError(f"robust_check: progress must be True or False; got {progress!r}.")
+    if not isinstance(distributions, Mapping):
+        raise DesignError(f"robust_check: distributions must be a mapping {{path: "
+                          f"Distribution}}; got {type(distributions).__name__} "
+                          f"{distributions!r:.80}.")
+    if not distributions:
+        raise DesignError("robust_check: distributions is empty: every sample would be the "
+                          "design itself (a yield of n identical evaluations); give "
+                          "{path: Distribution} (or scenario_distributions(problem)).")
     names, p_design = flatten(vehicle)
     if list(names) != list(problem.names):
         raise DesignError("robust_check: the vehicle has other parameters than the problem's.")
@@ -278,8 +310,26 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
     bases = [inst.baselines[ci] for ci in keep]
     tasks = [(problem, p_design, index, dists, draws[list(c)], bases, cons)
              for c in chunks(range(n), CHUNK)]
-    parts = run_tasks(_evaluate, tasks, executor, progress=progress,
-                      units=[len(t[4]) for t in tasks], description="robust_check")
+    done: dict[int, dict] = {}
+    journal = None
+    if store is not None:
+        journal = Path(store)
+        sig = _signature(problem, p_design, paths, dists, n, seed)
+        if resume and journal.is_file() and journal.stat().st_size:
+            done = _read_journal(journal, sig)
+            end_broken_line(journal)
+        else:
+            _start_journal(journal, sig)
+    todo = [i for i in range(len(tasks)) if i not in done]
+
+    def save(i: int, part: dict) -> None:
+        if journal is not None:
+            _append(journal, todo[i], part)
+    fresh = run_tasks(_evaluate, [tasks[i] for i in todo], executor, progress=progress,
+                      units=[len(tasks[i][4]) for i in todo], description="robust_check",
+                      on_result=save)
+    done.update(zip(todo, fresh))
+    parts = [done[i] for i in range(len(tasks))]
     metrics = {k: np.concatenate([pt[k] for pt in parts]) for k in parts[0]}
     bounds = {k: metrics.pop(k) for k in list(metrics) if "|" in k}
     limits: dict[str, tuple[float | None, float | None]] = {}
@@ -299,6 +349,7 @@ def robust_check(design: OptimizationResult | Vehicle, distributions: Mapping[st
     order = np.lexsort((-metrics[objective[0]], -viol))
     k = int(feasible.sum())
     return RobustCheck(n=n, seed=int(seed), paths=paths, draws=draws, metrics=metrics,
+                       resumed=len(tasks) - len(todo),
                        limits=limits, objective=objective, feasible=feasible,
                        yield_=k / n, interval=wilson_interval(k, n),
                        worst=[int(i) for i in order[:10]], pass_rates=pass_rates)
@@ -344,3 +395,58 @@ def parse_distribution(text: str) -> tuple[str, Distribution]:
     except ValueError:
         raise DesignError(f"distribution {text!r}: A and B must be numbers.") from None
     return path, Distribution(parts[0], a, b, relative=len(parts) == 3)
+
+
+_JOURNAL_KIND = "mountopt-robust-check"
+
+
+def _signature(problem: DesignProblem, p: np.ndarray, paths: list[str],
+               dists: list[Distribution], n: int, seed: int) -> str:
+    from mountopt.version import __version__
+    desc = repr((problem.vehicle, problem.variables, problem.objective, problem.constraints,
+                 problem.scenarios, problem.mount_model, problem.n_elements))
+    blob = json.dumps({"problem": desc, "p": np.asarray(p, dtype=float).tolist(),
+                       "paths": paths, "dists": [repr(d) for d in dists], "n": n,
+                       "seed": seed, "chunk": CHUNK, "version": __version__}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def _start_journal(path: Path, sig: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"kind": _JOURNAL_KIND, "signature": sig}) + "\n")
+
+
+def _append(path: Path, chunk: int, part: dict) -> None:
+    rec = {"chunk": chunk, "metrics": {k: [None if not math.isfinite(x) else x
+                                            for x in np.asarray(v, dtype=float).tolist()]
+                                        for k, v in part.items()}}
+    with path.open("a") as fh:
+        fh.write(json.dumps(rec) + "\n")
+
+
+def _read_journal(path: Path, sig: str) -> dict[int, dict]:
+    from mountopt.io.files import read_text
+    lines = read_text(path, "robust-check journal").splitlines()
+    try:
+        head = json.loads(lines[0])
+    except (json.JSONDecodeError, IndexError):
+        head = None
+    if not isinstance(head, dict) or head.get("kind") != _JOURNAL_KIND:
+        raise SweepError(f"{str(path)}:1: not a mountopt robust-check journal; give another "
+                         "store, or resume=False to overwrite it.")
+    if head.get("signature") != sig:
+        raise SweepError(f"store {str(path)!r} holds another robust check (signature "
+                         f"{head.get('signature')} != {sig}); give a new path, or "
+                         "resume=False to overwrite it.")
+    done: dict[int, dict] = {}
+    for line in lines[1:]:
+        try:
+            rec = json.loads(line)
+        except json.JSONDecodeError:                 # a line cut by the interruption
+            continue
+        if isinstance(rec, dict) and isinstance(rec.get("chunk"), int) \
+                and isinstance(rec.get("metrics"), dict):
+            done[rec["chunk"]] = {k: np.array([math.nan if x is None else x for x in v],
+                                              dtype=float)
+                                  for k, v in rec["metrics"].items()}
+    return done
