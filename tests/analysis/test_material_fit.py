@@ -23,13 +23,30 @@ TWO = dict(E0=5.5e6, E_alpha=0.23e6, E_beta=331e6, tau=1e-9, alpha=0.1, beta=0.3
 TEMPS = (-20.0, 0.0, 23.0, 40.0, 60.0)
 
 
+def _modulus(law, truth, omega):
+    """E(ω) of MODEL.md sections 3 and 11 in numpy complex arithmetic, written here (not
+    the package's law functions): the principal branch (iωτ)^α of numpy's power."""
+    z = 1j * omega * truth["tau"]
+    if law == "fractional_zener":
+        za = z ** truth["alpha"]
+        return (truth["E0"] + truth["E_inf"] * za) / (1 + za)
+    return (truth["E0"] + truth["E_alpha"] * z ** truth["alpha"]
+            + truth["E_beta"] * z ** truth["beta"])
+
+
+def _shift(Tc):
+    """a_T of the WLF form log10 a_T = −C1·(T − T_ref)/(C2 + T − T_ref), by hand."""
+    dT = Tc + 273.15 - WLF["T_ref"]
+    return 10.0 ** (-WLF["C1"] * dT / (WLF["C2"] + dT))
+
+
 def dma(law, truth, noise=0.0, seed=0, temps=TEMPS, n_f=40):
     rng = np.random.default_rng(seed)
     f = np.logspace(-1, 2, n_f)
     rows = []
     for Tc in temps:
-        aT = wlf_shift(Tc + 273.15, **WLF)
-        re, im = law_modulus(law, truth, 2 * math.pi * aT * f)
+        E = _modulus(law, truth, 2 * math.pi * _shift(Tc) * f)
+        re, im = E.real, E.imag
         e = np.exp(noise * rng.standard_normal((2, f.size)))
         rows.append(pd.DataFrame(dict(frequency_hz=f, temperature_c=Tc,
                                       storage_pa=re * e[0], loss_pa=im * e[1])))
@@ -47,17 +64,43 @@ def test_noiseless_data_recovered(law, truth):
     assert ("tau" in res.held) == (law == "two_fractional")   # see the module notes
 
 
-def test_noisy_fits_cover_the_truth_within_three_standard_errors():
-    hits = total = 0
+def test_the_data_maker_is_the_package_law():
+    """The test's own formulas (_modulus, _shift) agree with the package's to round-off, so
+    a shared formula error could not cancel between the data and the fit."""
+    w = np.logspace(0, 7, 8)
+    for law, truth in (("fractional_zener", ZENER), ("two_fractional", TWO)):
+        re, im = law_modulus(law, truth, w)
+        assert np.allclose(_modulus(law, truth, w), np.asarray(re) + 1j * np.asarray(im),
+                           rtol=1e-13, atol=0)
+    for Tc in TEMPS:
+        assert _shift(Tc) == pytest.approx(wlf_shift(Tc + 273.15, **WLF), rel=1e-13)
+
+
+def test_noisy_fits_cover_the_truth_as_their_standard_errors_say():
+    """Two-sided: the standard errors are neither too small nor too large. Over 20 noisy
+    sets × 6 parameters (measured: mean z² 1.01, 68.3 % within 1 SE, spread/SE 0.88-1.16),
+    z = (estimate − truth)/SE must have mean z² in [0.7, 1.4] and 58-78 % within one SE
+    (normal: 68.3 %); the spread of the estimates over the sets must match the mean SE."""
+    names = {**ZENER, "C1": WLF["C1"], "C2": WLF["C2"]}
+    z = {k: [] for k in names}
+    est = {k: [] for k in names}
+    se = {k: [] for k in names}
     for seed in range(20):
         res = mo.material.fit(dma("fractional_zener", ZENER, noise=0.02, seed=seed, n_f=20),
                               law="fractional_zener", starts=2)
         assert res.success
-        for k, v in {**ZENER, "C1": WLF["C1"], "C2": WLF["C2"]}.items():
-            total += 1
-            hits += abs(res.values[k] - v) <= 3 * res.std_errors[k]
-        assert res.rms == pytest.approx(0.02, rel=0.3)       # the scatter put in
-    assert hits / total >= 0.95
+        for k, v in names.items():
+            z[k].append((res.values[k] - v) / res.std_errors[k])
+            est[k].append(res.values[k])
+            se[k].append(res.std_errors[k])
+        # the scatter put in: 2 % on each of E' and E'' (log residuals)
+        assert res.rms == pytest.approx(0.02, rel=0.15)
+    zz = np.concatenate([np.asarray(v) for v in z.values()])
+    assert 0.7 <= np.mean(zz**2) <= 1.4
+    assert 0.58 <= np.mean(np.abs(zz) <= 1.0) <= 0.78
+    assert np.mean(np.abs(zz) <= 3.0) >= 0.95
+    ratio = [np.std(est[k], ddof=1) / np.mean(se[k]) for k in names]
+    assert 0.8 <= math.sqrt(np.mean(np.square(ratio))) <= 1.25
 
 
 def test_held_wlf_constants_and_correlations():

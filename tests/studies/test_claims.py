@@ -135,3 +135,134 @@ def test_table_and_csv(tmp_path):
     assert lines[0] == "key,claim,source,quantity,value,verdict" and len(lines) == 17
     with pytest.raises(ValueError, match="verdict"):
         cl.ClaimResult("k", "maybe", "")
+
+
+# ------------------------------------------------------------------ both sides of each threshold
+# Each claim's threshold (studies/claims.py) with one case just inside and one just outside,
+# breaking one condition at a time; the numbers are the readings of the module notes:
+# "near f" = [f/√2, f·√2], a peak has >= 1 dB prominence, 5 % for the force claims.
+R2 = math.sqrt(2.0)
+
+
+def _hop(dof, fn):
+    tr = dict(inputs().transmissibility)
+    for V in cl.SPEEDS:
+        tr[dof, V] = sdof(F, fn, 0.3)            # |T| = 1 at fn·√2 exactly
+    return inputs(transmissibility=tr)
+
+
+@pytest.mark.parametrize("dof", ["y_f", "y_r"])
+@pytest.mark.parametrize("edge, verdict", [(28.0, "holds"), (28.6, "does not hold"),
+                                           (14.3, "holds"), (14.0, "does not hold"),
+                                           (25.0 * R2, "does not hold")])
+def test_hop_band_on_both_sides_of_half_an_octave(dof, edge, verdict):
+    r = cl.hop_band(dof)(_hop(dof, edge / R2))
+    assert r.numbers["edge_V10"] == pytest.approx(edge, rel=1e-3)
+    assert r.verdict == verdict
+
+
+@pytest.mark.parametrize("edge, verdict", [(2.8, "holds"), (2.86, "does not hold"),
+                                           (1.43, "holds"), (1.40, "does not hold")])
+def test_bounce_band_on_both_sides_of_half_an_octave(edge, verdict):
+    tr = dict(inputs().transmissibility)
+    for V in cl.SPEEDS:
+        tr["y", V] = sdof(F, edge / R2, 0.3)
+    r = cl.bounce_band(inputs(transmissibility=tr))
+    assert r.numbers["edge_V20"] == pytest.approx(edge, rel=1e-3)
+    assert r.verdict == verdict
+
+
+@pytest.mark.parametrize("gain, verdict", [(0.995, "holds"), (1.005, "does not hold")])
+def test_speed_order_on_both_sides_of_equal_peaks(gain, verdict):
+    g30 = 1.10 / 0.95 * gain                     # 10 m/s peak over the 30 m/s one: 1/gain
+    r = cl.hop_speed_order("y_r")(inputs(transmissibility=_scale_speed("y_r", {30.0: g30})))
+    assert r.numbers["ratio_min"] == pytest.approx(1 / gain, rel=1e-9)
+    assert r.verdict == verdict
+
+
+def _bump(f, f0, db, width=0.08):
+    """A flat 1 with a smooth bump of height ``db`` dB at f0 (its prominence)."""
+    return 10 ** (db / 20 * np.exp(-(np.log(f / f0) / width) ** 2))
+
+
+@pytest.mark.parametrize("f0, db, verdict", [(2.0, 1.1, "holds"), (2.0, 0.9, "does not hold"),
+                                             (2.75, 6.0, "holds"),
+                                             (2.92, 6.0, "does not hold"),
+                                             (1.46, 6.0, "holds"),
+                                             (1.37, 6.0, "does not hold")])
+def test_acceleration_peak_on_both_sides_of_1db_and_the_band(f0, db, verdict):
+    r = cl.bounce_acceleration_peak(inputs(bounce_acceleration=_bump(F, f0, db)))
+    assert r.verdict == verdict
+
+
+@pytest.mark.parametrize("f0, db, verdict", [(20.0, 1.1, "holds"), (20.0, 0.9, "does not hold"),
+                                             (27.5, 6.0, "holds"),
+                                             (29.2, 6.0, "does not hold"),
+                                             (14.6, 6.0, "holds"),
+                                             (13.7, 6.0, "does not hold")])
+def test_rear_psd_peak_on_both_sides_of_1db_and_the_band(f0, db, verdict):
+    psd = dict(inputs().psd)
+    psd["y_r", "good"] = _bump(FPSD, f0, db) * 1e-6
+    psd["y_r", "average"] = 4 * psd["y_r", "good"]
+    assert cl.rear_psd_peak(inputs(psd=psd)).verdict == verdict
+
+
+@pytest.mark.parametrize("rise, verdict", [(0.3, "holds"), (0.0, "does not hold")])
+def test_second_peak_must_rise_with_speed(rise, verdict):
+    tr = dict(inputs().transmissibility)
+    for V in cl.SPEEDS:            # the second peak at 6 Hz, + rise·V/10 Hz
+        tr["y", V] = sdof(F, 1.5, 0.3) + 0.05 * sdof(F, 6.0 + rise * V / 10, 0.05)
+    assert cl.second_peak_moves(inputs(transmissibility=tr)).verdict == verdict
+
+
+@pytest.mark.parametrize("factor, verdict", [(1.049, "holds"), (1.051, "does not hold"),
+                                             (0.951, "holds"), (0.949, "does not hold")])
+def test_force_claims_on_both_sides_of_5_percent(factor, verdict):
+    d0 = inputs()
+    spring = dict(d0.force, spring=d0.force["chain"] * factor)
+    r = cl.spring_low_peaks(inputs(force=spring))
+    assert r.numbers["max_deviation"] == pytest.approx(abs(factor - 1), rel=1e-6)
+    assert r.verdict == verdict
+    rod = dict(d0.hf_force, rod=d0.hf_force["chain"] / factor)    # max|c − r| / max r
+    r = cl.n80_converged(inputs(hf_force=rod))
+    assert r.numbers["deviation"] == pytest.approx(abs(factor - 1), rel=1e-6)
+    assert r.verdict == verdict
+
+
+@pytest.mark.parametrize("db, verdict", [(1.1, "holds"), (1.3, "does not hold")])
+def test_hf_peaks_on_both_sides_of_a_1db_spring_peak(db, verdict):
+    # on the falling 1/f curve a bump of 1.1 (1.3) dB has a prominence of 0.91 (1.10) dB
+    d0 = inputs()
+    spring = d0.hf_force["spring"] * _bump(FHF, 3000.0, db, width=0.01)
+    prom = cl.band_prominence_db(FHF, spring, (1000.0, 5000.0))[1]
+    assert 0.9 < prom < 1.0 if verdict == "holds" else 1.0 < prom < 1.15
+    r = cl.chain_only_hf_peaks(inputs(hf_force=dict(d0.hf_force, spring=spring)))
+    assert r.verdict == verdict
+
+
+@pytest.mark.parametrize("n_elements, n_dof, verdict", [(80, 328, "holds"),
+                                                        (80, 329, "does not hold"),
+                                                        (81, 332, "does not hold")])
+def test_dof_count_on_both_sides(n_elements, n_dof, verdict):
+    assert cl.dof_count(inputs(n_elements=n_elements, n_dof=n_dof)).verdict == verdict
+
+
+def test_average_above_good_needs_both_the_peak_and_the_bandwidth():
+    d0 = inputs()
+    g = d0.psd["theta", "good"]
+    i = int(np.argmax(g))
+    # higher peak (a spike at the peak), the same band above 10 % of the good peak
+    spike = g.copy()
+    spike[i] *= 1.5
+    # wider band (4 x good, clipped at the good peak), the same peak
+    wide = np.minimum(4.0 * g, g.max())
+    for a, pk, bw in ((spike, 1.5, 1.0), (wide, 1.0, None)):
+        r = cl.average_above_good(inputs(psd=dict(d0.psd) | {("theta", "average"): a}))
+        assert r.numbers["peak_ratio_min"] == pytest.approx(pk, rel=1e-12)
+        if bw is not None:
+            assert r.numbers["bandwidth_ratio_min"] == pytest.approx(bw, rel=1e-12)
+        else:
+            assert r.numbers["bandwidth_ratio_min"] > 1.1
+        assert r.verdict == "does not hold"
+    both = dict(d0.psd) | {("theta", "average"): np.maximum(wide, spike)}
+    assert cl.average_above_good(inputs(psd=both)).verdict == "holds"
