@@ -193,8 +193,8 @@ def test_cli_explore_refuses_a_missing_vehicle_file(tmp_path, capsys):
 
 
 def test_the_temperature_slider_heats_every_mount(state):
-    if state.temperature_control is None:
-        pytest.skip("this vehicle has no temperature parameter")
+    # the preset's mounts have a temperature: a missing control is a lost control, not a skip
+    assert state.temperature_control is not None, "the explorer lost its temperature control"
     t0 = state.temperature
     cold = state.snapshot()
     state.set("temperature", 313.15)                      # 40 °C
@@ -216,8 +216,8 @@ def test_the_temperature_slider_heats_every_mount(state):
 
 def test_optimise_at_a_temperature_is_solve_with_it_fixed(preset):
     state = ExplorerState(problem=_small_problem(preset))
-    if state.temperature_control is None:
-        pytest.skip("this vehicle has no temperature parameter")
+    # the preset's mounts have a temperature: a missing control is a lost control, not a skip
+    assert state.temperature_control is not None, "the explorer lost its temperature control"
     state.set("temperature", 303.15)
     start = dict(state.values)
     result = state.optimise()
@@ -228,9 +228,8 @@ def test_optimise_at_a_temperature_is_solve_with_it_fixed(preset):
 
 
 def test_the_campbell_view_is_the_order_response_of_the_explored_vehicle(state):
-    if getattr(state.problem.vehicle, "motor", None) is None or \
-            not hasattr(PlanarModel, "order_response"):
-        pytest.skip("this vehicle has no motor orders")
+    # the preset has a motor: a missing Campbell view is a lost control, not a skip
+    assert state.problem.vehicle.motor is not None and hasattr(PlanarModel, "order_response")
     from mountopt.explore.app import format_value, numbers_html
     state.set("h_vertical", 0.03)
     try:
@@ -251,8 +250,8 @@ def test_the_campbell_view_is_the_order_response_of_the_explored_vehicle(state):
 
 
 def test_the_app_shows_the_temperature_in_celsius_and_sets_kelvin(state):
-    if state.temperature_control is None:
-        pytest.skip("this vehicle has no temperature parameter")
+    # the preset's mounts have a temperature: a missing control is a lost control, not a skip
+    assert state.temperature_control is not None, "the explorer lost its temperature control"
     from mountopt.explore.app import ExplorerApp
     app = ExplorerApp(state)
     t0 = state.temperature

@@ -116,6 +116,28 @@ def test_changes_are_assumed_values_within_their_ranges():
         assert len(CALIBRATED_CHANGES[listed[0]][2]) > 20
 
 
+def test_the_calibrated_values_are_the_frozen_study_result_literally():
+    """The six calibrated values written out (not read back from CALIBRATED_CHANGES, from
+    which the preset is built), and the mount stiffnesses A·E0/h that their reasons quote
+    (272 and 297 kN/m), by hand."""
+    v = paper_2025_calibrated()
+    mounts = {m.name: m for m in v.mounts}
+    assert v.c_f == 800.0
+    assert [m.material.beta for m in v.mounts] == [0.372] * 4
+    assert (mounts["front_vertical"].D, mounts["front_vertical"].h) == (0.048, 0.0365)
+    assert (mounts["rear_vertical"].D, mounts["rear_vertical"].h) == (0.0497, 0.0359)
+    for name in ("front_horizontal", "rear_horizontal"):
+        assert (mounts[name].D, mounts[name].h) == (0.04, 0.04)
+    assert v.c_r == 1.4e3 and v.phi == pytest.approx(math.radians(10))
+
+    def k(m):
+        return math.pi * m.D**2 / 4 * m.material.E0 / m.h
+
+    assert k(mounts["front_vertical"]) == pytest.approx(272e3, rel=3e-3)
+    assert k(mounts["rear_vertical"]) == pytest.approx(297e3, rel=3e-3)
+    assert k(mounts["front_horizontal"]) == pytest.approx(173e3, rel=3e-3)
+
+
 def test_values_the_paper_gives_are_untouched():
     # MODEL.md section 7, "From the paper", and the mount layout
     for v in (paper_2025(), paper_2025_calibrated()):

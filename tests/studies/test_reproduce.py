@@ -113,3 +113,91 @@ def test_bump_in_time(result):
     assert data["time_s"][0] == 0.0 and abs(data["y"][0]) < 1e-12
     assert np.max(data["road_front"]) == pytest.approx(0.03, rel=1e-3)
     assert "VDV" in (out / "bump_transient.txt").read_text()
+
+
+def _wk(f):
+    """W_k of ISO 2631-1 (complex), written here from MODEL.md section 6."""
+    import math
+    p = 2j * np.pi * np.asarray(f, dtype=float)
+    w1, w2, w3, w4, w5, w6 = (2 * np.pi * x for x in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
+    return (1 / (1 + math.sqrt(2) * w1 / p + (w1 / p) ** 2)
+            / (1 + math.sqrt(2) * p / w2 + (p / w2) ** 2)
+            * (1 + p / w3) / (1 + p / (0.63 * w4) + (p / w4) ** 2)
+            * (1 + p / (0.91 * w5) + (p / w5) ** 2) / (1 + p / (0.91 * w6) + (p / w6) ** 2)
+            * (w5 / w6) ** 2)
+
+
+def test_bump_transient_numbers_against_the_oracle(result):
+    """The written bump transient (30 mm half-sine of 1 m at 30 m/s): y(t) and a_w(t) of the
+    CSV from the oracle's rod road response (below 100 Hz the rod stands for the chain
+    N = 80 to ppm), the textbook half-sine transform and a Fourier sum; the VDV and MTVV
+    of bump_transient.txt from the CSV's a_w by the formulas of ISO 2631-1."""
+    import math
+    import re
+
+    import oracle
+
+    from mountopt import paper_2025
+    _, out = result
+    data = np.genfromtxt(out / "fig_bump_transient.csv", delimiter=",", names=True)
+    text = (out / "bump_transient.txt").read_text()
+    f_max = float(re.search(r"f_max ([0-9.eE+-]+) Hz", text).group(1))
+    t = data["time_s"]
+    dt = t[1] - t[0]
+    T = t.size * dt
+    f = np.arange(1, int(f_max * T) + 1) / T
+    f = f[f <= 150.0]                       # the bump's content above is far below 1e-4
+    H, L, V = 0.03, 1.0, 30.0
+    x = oracle.response(paper_2025(), f, V, "road", mount_model="rod")["x"]
+    w, tau = 2 * np.pi * f, L / V
+    a = np.pi / tau
+    Z = H * a * (1 + np.exp(-1j * w * tau)) / (a**2 - w**2)
+    sel = slice(0, t.size, 7)
+    ph = 2 * np.pi * np.outer(t[sel], f)
+
+    def series(Y, from_rest):
+        return (2 / T) * ((np.cos(ph) - from_rest) @ Y.real - np.sin(ph) @ Y.imag)
+
+    y = series(x[:, 0] * Z, 1.0)
+    assert np.max(np.abs(data["y"][sel] - y)) <= 2e-3 * np.max(np.abs(y))
+    aw = series(_wk(f) * -(w**2) * x[:, 0] * Z, 0.0)
+    assert np.max(np.abs(data["a_w"][sel] - aw)) <= 2e-3 * np.max(np.abs(aw))
+    # the metrics table from the CSV's a_w: VDV = (∫a_w⁴)^¼, MTVV = max 1 s running RMS
+    a_w = data["a_w"]
+    vdv = np.trapezoid(a_w**4, dx=dt) ** 0.25
+    n = int(round(1.0 / dt))
+    cum = np.concatenate([[0.0], np.cumsum((a_w[1:] ** 2 + a_w[:-1] ** 2) / 2) * dt])
+    mtvv = math.sqrt(np.max(cum - np.concatenate([np.zeros(n), cum[:-n]])))
+    got = {k: float(v) for k, v in re.findall(r"(VDV|MTVV) \[[^\]]*\]\s+([0-9.eE+-]+)", text)}
+    assert got["VDV"] == pytest.approx(vdv, rel=1e-4)
+    assert got["MTVV"] == pytest.approx(mtvv, rel=1e-4)
+
+
+def test_campbell_crossings_against_the_oracle(result):
+    """The three worst crossings of campbell/crossings.csv: frequency k·n/60, road speed
+    2πn/60·r_w/i, and the largest mount force |r_k·T(n)·H| from the oracle's chain N = 80,
+    T(n) = min(110 N·m, 40 kW/Ω) (MODEL.md section 10's literals)."""
+    import math
+
+    import oracle
+
+    from mountopt import paper_2025
+    _, out = result
+    lines = (out / "campbell" / "crossings.csv").read_text().splitlines()
+    head = lines[0].split(",")
+    rows = [dict(zip(head, ln.split(","))) for ln in lines[1:4]]
+    ratio = {24.0: 0.02, 48.0: 0.01, 96.0: 0.003}
+    veh = paper_2025()
+    for r in rows:
+        k, n = float(r["order"]), float(r["rpm"])
+        omega = 2 * math.pi * n / 60
+        assert float(r["frequency_hz"]) == pytest.approx(k * n / 60, rel=1e-12)
+        assert float(r["road_speed"]) == pytest.approx(omega * 0.32 / 4.5, rel=1e-12)
+        o = oracle.response(veh, k * n / 60, omega * 0.32 / 4.5, "powertrain_moment", "chain",
+                            80)
+        amp = ratio[k] * min(110.0, 40e3 / omega)
+        level = abs(amp * o["mount_force"][r["mount"]][0])
+        assert level == pytest.approx(max(abs(amp * v[0]) for v in o["mount_force"].values()),
+                                      rel=1e-12)
+        assert float(r["level"]) == pytest.approx(level, rel=1e-6)
+        assert float(r["level_db"]) == pytest.approx(20 * math.log10(level), abs=1e-4)
