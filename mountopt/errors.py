@@ -22,6 +22,8 @@ __all__ = [
     "NonFiniteError",
     "BudgetError",
     "FitError",
+    "MountoptWarning",
+    "ShapeFactorWarning",
 ]
 
 
@@ -99,3 +101,13 @@ class BudgetError(ParameterError):
 
 class FitError(ParameterError):
     """Data that the model cannot be fitted to (too few points, no passive law fits)."""
+
+
+class MountoptWarning(UserWarning):
+    """Base class of the warnings of mountopt: a value is accepted, but outside the range
+    where the model is known to hold (the message says which and why)."""
+
+
+class ShapeFactorWarning(MountoptWarning):
+    """A bonded block's shape factor S = D/(4h) lies outside 0.1 <= S <= 2, the range of
+    the Gent–Lindley apparent modulus (MODEL.md section 13)."""

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from mountopt.physics.bonded_block import shear_factor
 from mountopt.physics.elements import rod_2x2
 from mountopt.physics.material import material_modulus
 from mountopt.physics.topology import MountData
@@ -50,7 +51,7 @@ def add_rod_ritz(Mb: SystemBuilder, gb: SystemBuilder, tP: dict[int, float], tS:
         Mb.link({int(i): 1.0}, {}, me / 2)
         Mb.cross(tP, int(i), c_P)
         Mb.cross(tS, int(i), c_S)
-        gb.link({int(i): 1.0}, {}, mt.A / mt.h * (j * math.pi) ** 2 / 2)
+        gb.link({int(i): 1.0}, {}, mt.apparent(mt.A / mt.h) * (j * math.pi) ** 2 / 2)
 
 
 def exact_rod_ends(A: float, h: float, rho: float, E: complex, lam: complex
@@ -71,11 +72,14 @@ def exact_rod_ends(A: float, h: float, rho: float, E: complex, lam: complex
 def default_rod_modes(rods: Iterable[Mount], f_top: float) -> int:
     """Clamped modes to keep per rod: those up to ``f_top`` [Hz], plus one (>= 1).
 
-    Clamped-clamped rod: f_n = n/(2h)·sqrt(Re E/ρ), E at f_top.
+    Clamped-clamped rod: f_n = n/(2h)·sqrt(Re E/ρ), E at f_top; for a bonded block
+    the apparent shear modulus (E/3)·c_b, its lower one (MODEL.md section 13).
     """
     n = 1
     for mt in rods:
         E = mount_modulus(mt.material, 2 * math.pi * f_top, mt.temperature)
+        if mt.block:
+            E = E * shear_factor(mt.D, mt.h, mt.material.shape_k)
         f1 = math.sqrt(E.real / mt.material.rho) / (2 * mt.h)
         n = max(n, math.ceil(f_top / f1) + 1)
     return n

@@ -50,7 +50,10 @@ class ModalSystem:
     K_s : scipy.sparse.csr_matrix
         Real stiffness of suspension, tyres and swing arm [N/m].
     G : dict of str to scipy.sparse.csr_matrix
-        Per mount, its stiffness per unit modulus [m] (K gets E_i(ω)·G_i).
+        Per mount element, its stiffness per unit modulus [m] (K gets E_i(ω)·G_i;
+        a bonded block's two elements, ``"<mount>"`` and ``"<mount>.shear"``,
+        carry their apparent-modulus factors, MODEL.md section 13). The other
+        per-mount dicts are keyed the same way.
     materials : dict of str to Material
         Per mount, its material.
     temperatures : dict of str to float
@@ -213,6 +216,11 @@ def assemble_system(vehicle_or_model: Vehicle | PlanarModel, mount_model: Any = 
         raise ParameterError(f"rod_modes must be an integer >= 1; got {rod_modes!r}.")
     vehicle, mounts = mounts_of(vehicle_or_model, mount_model, n_elements)
     mounts = {k: (rep, rod_modes if rep == "rod" else N) for k, (rep, N) in mounts.items()}
+    P = NumericParameters(*flatten(vehicle))
+    els = elements(P, vehicle.mount_names)
+    # A bonded block's shear element is a mount element of its own ("<mount>.shear"),
+    # with the mount's representation and N (MODEL.md section 13).
+    mounts = {el.name: mounts[el.mount.name] for el in els if el.kind == "mount"}
     dofs = list(DOFS)
     internal: dict[str, np.ndarray] = {}
     for name, (rep, N) in mounts.items():
@@ -221,16 +229,16 @@ def assemble_system(vehicle_or_model: Vehicle | PlanarModel, mount_model: Any = 
         sym = "eta" if rep == "rod" else "z"
         dofs += [f"{name}.{sym}{j}" for j in range(1, len(internal[name]) + 1)]
     n = len(dofs)
-    P = NumericParameters(*flatten(vehicle))
     Mb, Ks, Cb = SystemBuilder(), SystemBuilder(), SystemBuilder()
     for i, mi in enumerate(masses(P)):
         Mb.link({i: 1.0}, {}, mi)
     G: dict[str, sp.csr_matrix] = {}
     materials: dict[str, Material] = {}
+    temperatures: dict[str, float] = {}
     rods: dict[str, Any] = {}
     ends: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     # The elements of physics.topology: springs into K_s and C, mounts per unit modulus.
-    for el in elements(P, vehicle.mount_names):
+    for el in els:
         if el.kind != "mount":
             Ks.link(el.g1, el.g2, el.k)
             if el.damped:
@@ -240,24 +248,25 @@ def assemble_system(vehicle_or_model: Vehicle | PlanarModel, mount_model: Any = 
         m, tP, tS = el.mount, el.g1, el.g2
         gb = SystemBuilder()
         idx = internal[el.name]
+        # per unit material modulus: a block's element carries its factor (m.apparent)
         if rep == "chain" and N > 0:
             nodes = [tP] + [{int(i): 1.0} for i in idx] + [tS]
             for j in range(len(nodes) - 1):
-                gb.link(nodes[j], nodes[j + 1], (N + 1) * m.A / m.h)
+                gb.link(nodes[j], nodes[j + 1], m.apparent((N + 1) * m.A / m.h))
             for i in idx:
                 Mb.link({int(i): 1.0}, {}, m.mass / N)
         else:
-            gb.link(tP, tS, m.A / m.h)
+            gb.link(tP, tS, m.apparent(m.A / m.h))
         if rep == "rod":
             add_rod_ritz(Mb, gb, tP, tS, idx, m)
             rods[el.name] = m
         G[el.name] = gb.matrix(n)
-        materials[el.name] = vehicle.mount(el.name).material
+        materials[el.name] = vehicle.mount(el.mount.name).material
+        temperatures[el.name] = vehicle.mount(el.mount.name).temperature
         ends[el.name] = (_dense(tP, n), _dense(tS, n))
     return ModalSystem(dofs=tuple(dofs), M=Mb.matrix(n), C=Cb.matrix(n), K_s=Ks.matrix(n),
                        G=G, materials=materials, internal=internal, mounts=mounts,
-                       rods=rods, ends=ends,
-                       temperatures={mt.name: mt.temperature for mt in vehicle.mounts})
+                       rods=rods, ends=ends, temperatures=temperatures)
 
 
 def _dense(t: dict[int, float], n: int) -> np.ndarray:

@@ -30,7 +30,7 @@ from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.linsolve import solve_symmetric
 from mountopt.physics.response import FrequencyResponse
-from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses, mount_data
+from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses, mount_data, shear_name
 from mountopt.vehicle.parameters import (
     ParameterView,
     flatten,
@@ -46,7 +46,11 @@ from mountopt.vehicle.validation import (
     check_range,
 )
 
-__all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble"]
+__all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "SHEAR_OUTPUTS", "assemble"]
+
+SHEAR_OUTPUTS = ("Fsh_re", "Fsh_im", "qPsh_re", "qPsh_im", "qSsh_re", "qSsh_im")
+"""The outputs of a model with bonded blocks: force on the frame and end displacements
+along each block's shear direction t (rows: :attr:`PlanarModel.blocks`)."""
 
 EXCITATIONS = ("road", "powertrain_fx", "powertrain_fy", "powertrain_moment")
 """Excitation names; the input vector u has one weight for each."""
@@ -103,7 +107,8 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
     rhs : list of (re, im)
         The load vector of x' (= b − u_road·K·t).
     blocks : dict
-        Per mount: (D11, D12, Dsum, gP, gS, ex, ey) for the force recovery.
+        Per mount element (a block's shear element as ``"<mount>.shear"``):
+        (D11, D12, Dsum, gP, gS, ex, ey) for the force recovery.
     """
     zero = (0.0, 0.0)
     K = [[zero] * _N_DOF for _ in range(_N_DOF)]
@@ -139,8 +144,8 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
             # Condensed to its 2×2 block; under t both ends move by e_y along e, which
             # loads them with their own inertia, Dsum = D11 + D12.
             m = el.mount                 # its law, WLF-shifted to its temperature: m.modulus
-            D11, D12, Dsum = mount_2x2(mounts[el.name][0], m.A, m.h, m.rho, m.modulus(omega),
-                                       omega, mounts[el.name][1])
+            rep, N = mounts[m.name]      # a block's two elements share the mount's
+            D11, D12, Dsum = mount_2x2(rep, m.A, m.h, m.rho, m.modulus(omega), omega, N)
             _add_element(K, el.g1, el.g2, D11, D12, D11)
             load = cc.scale(-ua * m.ey, Dsum)
             for g in (el.g1, el.g2):
@@ -220,7 +225,12 @@ class PlanarModel:
     Attributes
     ----------
     frf_1 : casadi.Function
-        The per-frequency SX Function (p, f [Hz], V [m/s], u) -> responses.
+        The per-frequency SX Function (p, f [Hz], V [m/s], u) -> responses:
+        ``FS``, ``qP``, ``qS`` along each mount's axis (a block's compression),
+        and, when some mounts are bonded blocks, :data:`SHEAR_OUTPUTS` across
+        the axis of each block (rows in the order of :attr:`blocks`).
+    blocks : tuple of str
+        The mounts that are bonded blocks (MODEL.md section 13).
     parameter_names : list of str
         Names of the entries of p.
     p0 : numpy.ndarray
@@ -236,6 +246,7 @@ class PlanarModel:
         ns = per_mount_values(vehicle, n_elements, "n_elements", check_n_elements)
         self.mounts = {n: (models[n], int(ns[n]) if models[n] == "chain" else 0)
                        for n in vehicle.mount_names}
+        self.blocks = tuple(mt.name for mt in vehicle.mounts if mt.block)
         self.parameter_names, self.p0 = flatten(vehicle)
         self.jit = jit
         self._opts = _jit_options(jit)
@@ -259,16 +270,18 @@ class PlanarModel:
         xr = xr_rel + ua * t
         FT = [(0.0, 0.0), (0.0, 0.0)]
         FS, qPs, qSs = [], [], []
-        for name in self.mounts:
+        Fsh, qPsh, qSsh = [], [], []
+        for name in (*self.mounts, *(shear_name(b) for b in self.blocks)):
             D11, D12, Dsum, gP, gS, ex, ey = blocks[name]
             qP, qS = _dot(gP, (xr_rel, xi)), _dot(gS, (xr_rel, xi))
             # F_S = −(D21 q_P + D22 q_S) with q = q' + u_road·e_y at both ends
             F = cc.sub(cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS))),
                        cc.scale(ua * ey, Dsum))
             FT = [cc.add(FT[0], cc.scale(ex, F)), cc.add(FT[1], cc.scale(ey, F))]
-            FS.append(F)
-            qPs.append((qP[0] + ua * ey, qP[1]))
-            qSs.append((qS[0] + ua * ey, qS[1]))
+            into = (FS, qPs, qSs) if name in self.mounts else (Fsh, qPsh, qSsh)
+            into[0].append(F)
+            into[1].append((qP[0] + ua * ey, qP[1]))
+            into[2].append((qS[0] + ua * ey, qS[1]))
 
         def col(pairs: list[cc.C], k: int) -> ca.SX:
             return ca.vertcat(*[z[k] for z in pairs]) if pairs else ca.SX(0, 1)
@@ -277,6 +290,10 @@ class PlanarModel:
                 col(qPs, 0), col(qPs, 1), col(qSs, 0), col(qSs, 1)]
         onames = ["X_re", "X_im", "FT_re", "FT_im", "FS_re", "FS_im",
                   "qP_re", "qP_im", "qS_re", "qS_im"]
+        if self.blocks:             # the shear elements' rows (a pad model has none)
+            outs += [col(Fsh, 0), col(Fsh, 1), col(qPsh, 0), col(qPsh, 1),
+                     col(qSsh, 0), col(qSsh, 1)]
+            onames += list(SHEAR_OUTPUTS)
         return ca.Function("frf_1", [p, f, V, u], outs, ["p", "f", "V", "u"], onames,
                            dict(self._opts))
 
@@ -438,9 +455,13 @@ class PlanarModel:
         FT = (o["FT_re"] + 1j * o["FT_im"]).T
         FS = (o["FS_re"] + 1j * o["FS_im"]).T
         names = list(self.mounts)
+        forces = {n: FS[:, i] for i, n in enumerate(names)}
+        if self.blocks:
+            Fsh = (o["Fsh_re"] + 1j * o["Fsh_im"]).T
+            forces.update({shear_name(n): Fsh[:, i] for i, n in enumerate(self.blocks)})
         return FrequencyResponse(
             frequency=f, responses={d: X[:, i] for i, d in enumerate(DOFS)},
-            transmitted_force=FT, mount_forces={n: FS[:, i] for i, n in enumerate(names)},
+            transmitted_force=FT, mount_forces=forces,
             excitation=excitation, speed=float(speed),
             mount_model={n: self.mounts[n][0] for n in names})
 

@@ -3,13 +3,14 @@
 Static model (a modelling choice, stated here once)
 ---------------------------------------------------
 The powertrain is a rigid body with the three DOFs (x_p, y_p, γ) on its
-mounts, the sprung mass (frame) held. Each mount is an axial spring of
-stiffness k_i = A_i·E/h_i along e_i, E = E0 (static) or Re E(ω) (storage
-modulus at a frequency); the mounts' own mass (≈ 0.06 kg each in the preset)
-is neglected. The swing arm is left out: it is a pin-jointed two-force link
-whose other end, the rear axle, has no horizontal restraint but the link itself
-(MODEL.md section 2), so it carries no static force and adds no static
-stiffness. The 3×3 stiffness is
+mounts, the sprung mass (frame) held. Each mount element is an axial spring of
+stiffness k_i = A_i·E/h_i along its direction (e_i; a bonded block adds its
+shear element along t_i, each with its apparent modulus, MODEL.md section 13),
+E = E0 (static) or Re E(ω) (storage modulus at a frequency); the mounts' own
+mass (≈ 0.06 kg each in the preset) is neglected. The swing arm is left out:
+it is a pin-jointed two-force link whose other end, the rear axle, has no
+horizontal restraint but the link itself (MODEL.md section 2), so it carries
+no static force and adds no static stiffness. The 3×3 stiffness is
 
     K = Σ_i k_i g_i g_iᵀ,   g_i = (e_x, e_y, a_i e_y − b_i e_x),
 
@@ -62,7 +63,7 @@ from mountopt.physics.topology import (
     POWERTRAIN_DOFS,
     MountData,
     masses,
-    mount_element,
+    mount_elements,
     projection,
 )
 from mountopt.vehicle.parameters import NumericParameters
@@ -88,9 +89,10 @@ def _lib(*xs: Any) -> Any:
 
 
 def mount_stiffness(mount: MountData, modulus: str, f_hz: float | None) -> Any:
-    """Axial stiffness A·E/h of a mount [N/m]: E = E0 (``"static"``) or Re E(2π f_hz)."""
+    """Stiffness A·E/h of a mount element [N/m]: E = E0 (``"static"``) or Re E(2π f_hz),
+    times a block element's apparent-modulus factor (MODEL.md section 13)."""
     if modulus == "static":
-        E = mount.law[0]
+        E = mount.static_modulus                # E0 (pad), E0 times a block's factor
     elif modulus == "storage":
         if f_hz is None or not f_hz > 0:
             raise ParameterError("modulus='storage' needs a frequency f_hz > 0 [Hz].")
@@ -124,8 +126,7 @@ def powertrain_stiffness(P: Any, mounts: Sequence[str], modulus: str = "static",
         K [N/m, N/rad, N m/rad], entries MX or float.
     """
     K: list[list[Any]] = [[0.0] * 3 for _ in range(3)]
-    for name in mounts:
-        el = mount_element(P, name)
+    for el in (el for name in mounts for el in mount_elements(P, name)):
         g = projection(el.g1, POWERTRAIN_DOFS)
         k = mount_stiffness(el.mount, modulus, f_hz)
         for i in range(3):

@@ -10,8 +10,8 @@ projections q_1 = g_1·X and q_2 = g_2·X of the 8 rigid DOFs X
 
 with (D11, D12, D22) = (k, −k, k) for a spring of complex stiffness
 k + iωc and the condensed 2×2 block of :mod:`mountopt.physics.elements` for a
-mount. A tyre's second end is the road (g_2 = {}); its road input is the
-front one delayed by :attr:`Element.road_lag`/V.
+mount (two for a bonded block, MODEL.md section 13). A tyre's second end is
+the road (g_2 = {}); its road input is the front one delayed by :attr:`Element.road_lag`/V.
 
 :func:`elements` returns that declaration for a parameter view ``P`` (anything
 read by name: :class:`~mountopt.vehicle.parameters.ParameterView`, a numeric one, or
@@ -32,11 +32,13 @@ from typing import Any
 import casadi as ca
 
 from mountopt.physics import complex_pairs as cc
+from mountopt.physics.bonded_block import modulus_factor
 from mountopt.physics.material import law_modulus, wlf_shift
-from mountopt.vehicle.params import LAW_FIELDS, material_law
+from mountopt.vehicle.params import LAW_FIELDS, material_law, mount_is_block
 
-__all__ = ["DOFS", "DOF_INDEX", "POWERTRAIN_DOFS", "ELEMENT_KINDS", "MountData", "Element",
-           "masses", "mount_data", "mount_element", "elements", "projection"]
+__all__ = ["DOFS", "DOF_INDEX", "POWERTRAIN_DOFS", "ELEMENT_KINDS", "SHEAR_SUFFIX", "MountData",
+           "Element", "masses", "mount_data", "mount_element", "mount_elements", "elements",
+           "projection", "shear_name"]
 
 DOFS = ("y", "theta", "y_f", "x_r", "y_r", "x_p", "y_p", "gamma")
 """The 8 rigid DOFs, in the order of MODEL.md section 1."""
@@ -45,6 +47,14 @@ DOF_INDEX = {name: i for i, name in enumerate(DOFS)}
 POWERTRAIN_DOFS = ("x_p", "y_p", "gamma")
 """The powertrain's rigid DOFs (the mount system of the statics)."""
 ELEMENT_KINDS = ("suspension", "tyre", "swing_arm", "mount")
+SHEAR_SUFFIX = ".shear"
+"""A bonded block's shear element is named ``"<mount>.shear"``; its compression element
+keeps the mount's name (MODEL.md section 13)."""
+
+
+def shear_name(mount: str) -> str:
+    """The name of the shear element (and of its outputs) of block ``mount``."""
+    return mount + SHEAR_SUFFIX
 
 _I = DOF_INDEX
 
@@ -63,7 +73,8 @@ class MountData:
     name : str
         The mount's name.
     ex, ey : float or casadi
-        Its axis e = (cos angle, sin angle).
+        The element's direction: the axis e = (cos angle, sin angle) for the
+        ``axial`` and ``compression`` parts, t = (−e_y, e_x) for ``shear``.
     on_powertrain, on_frame : (float or casadi, float or casadi)
         Attachment points (a, b) on the powertrain and on the sprung mass,
         from each body's centre of mass [m].
@@ -80,6 +91,13 @@ class MountData:
         ``"two_fractional"`` or ``"fractional_zener"``.
     shift : float or casadi
         WLF shift factor a_T at the mount's temperature (1 at T_ref).
+    part : str
+        ``"axial"`` (the paper's pad), or ``"compression"`` / ``"shear"`` for
+        the two elements of a bonded block
+        (:data:`~mountopt.physics.bonded_block.BLOCK_PARTS`).
+    scale : float or casadi or None
+        The block's apparent-modulus factor (1 + 2k_S·S², or c_b/3), None for
+        a pad (its modulus is E itself, with not even a factor 1 on the graph).
     """
 
     name: str
@@ -93,16 +111,31 @@ class MountData:
     law: tuple[Any, ...]
     law_name: str = "two_fractional"
     shift: Any = 1.0
+    part: str = "axial"
+    scale: Any = None
 
     @property
     def mass(self) -> Any:
-        """m_e = ρ·A·h [kg]."""
+        """m_e = ρ·A·h [kg] (the same for both elements of a block: one part)."""
         return self.rho * self.A * self.h
 
+    def apparent(self, E: Any) -> Any:
+        """The element's modulus for a material modulus E (real, or a casadi scalar) [Pa]."""
+        return E if self.scale is None else self.scale * E
+
     def modulus(self, omega: Any) -> cc.C:
-        """E(ω, T) = E_law(a_T·ω) as an (re, im) pair [Pa] (MODEL.md sections 3, 11)."""
+        """The element's E(ω, T) = E_law(a_T·ω), times a block's factor, as a pair [Pa].
+
+        MODEL.md sections 3, 11 and 13.
+        """
         values = dict(zip(LAW_FIELDS[self.law_name], self.law))
-        return law_modulus(self.law_name, values, self.shift * omega)
+        E = law_modulus(self.law_name, values, self.shift * omega)
+        return E if self.scale is None else cc.scale(self.scale, E)
+
+    @property
+    def static_modulus(self) -> Any:
+        """The element's modulus at ω → 0: E0, times a block's factor [Pa]."""
+        return self.apparent(self.law[0])
 
     def axial_stiffness(self, E: Any) -> Any:
         """A·E/h [N/m] for a modulus E (real, e.g. E0 or Re E(ω)) [Pa]."""
@@ -133,7 +166,10 @@ class Element:
         Tyres: the distance [m] behind the front contact where this tyre meets
         the road (0 front, wheelbase p rear); None otherwise.
     mount : MountData, optional
-        The mount's data (mounts only).
+        The mount's data (mounts only). A bonded block has two elements, its
+        compression one named as the mount and its shear one
+        ``"<mount>.shear"`` (:func:`shear_name`); ``mount.name`` is the
+        mount's name for both.
     """
 
     name: str
@@ -155,28 +191,55 @@ class Element:
         return (self.k, omega * self.c) if self.damped else (self.k, 0.0)
 
 
-def mount_data(P: Any, name: str) -> MountData:
-    """The :class:`MountData` of mount ``name``."""
+def mount_data(P: Any, name: str, part: str | None = None) -> MountData:
+    """The :class:`MountData` of mount ``name``'s element ``part``.
+
+    ``part`` defaults to the element along the axis: ``"axial"`` for a pad,
+    ``"compression"`` for a block (:func:`~mountopt.vehicle.params.mount_is_block`);
+    ``"shear"`` is a block's element across it.
+    """
     pre = f"mounts.{name}."
     ang = P[pre + "angle"]
     D = P[pre + "D"]
+    h = P[pre + "h"]
     law = material_law(P.names, name)
     mat = pre + "material."
+    block = mount_is_block(P.names, name)
+    if part is None:
+        part = "compression" if block else "axial"
+    if (part != "axial") != block:
+        raise KeyError(f"mount {name!r} is {'a block' if block else 'a pad'}; it has no "
+                       f"{part!r} element")
+    scale = None if part == "axial" else modulus_factor(part, D, h, P[mat + "shape_k"])
+    ex, ey = ca.cos(ang), ca.sin(ang)
+    if part == "shear":                         # t = e turned by +90°
+        ex, ey = -ey, ex
     shift = wlf_shift(P[pre + "temperature"], P[mat + "T_ref"], P[mat + "C1"], P[mat + "C2"])
-    return MountData(name=name, ex=ca.cos(ang), ey=ca.sin(ang),
+    return MountData(name=name, ex=ex, ey=ey,
                      on_powertrain=(P[pre + "on_powertrain.x"], P[pre + "on_powertrain.y"]),
                      on_frame=(P[pre + "on_frame.x"], P[pre + "on_frame.y"]),
-                     A=math.pi / 4 * D * D, h=P[pre + "h"], rho=P[pre + "material.rho"],
-                     law=tuple(P[mat + k] for k in LAW_FIELDS[law]), law_name=law, shift=shift)
+                     A=math.pi / 4 * D * D, h=h, rho=P[pre + "material.rho"],
+                     law=tuple(P[mat + k] for k in LAW_FIELDS[law]), law_name=law, shift=shift,
+                     part=part, scale=scale)
 
 
-def mount_element(P: Any, name: str) -> Element:
-    """Mount ``name``: q_P = e·u(P) on the powertrain, q_S = e·u(S) on the sprung mass."""
-    m = mount_data(P, name)
+def mount_element(P: Any, name: str, part: str | None = None) -> Element:
+    """Mount ``name``'s element ``part``: q_P = d·u(P) on the powertrain, q_S = d·u(S) on
+    the sprung mass, d its direction (:func:`mount_data`)."""
+    m = mount_data(P, name, part)
     (a, b), (aS, bS) = m.on_powertrain, m.on_frame
     gP = {_I["x_p"]: m.ex, _I["y_p"]: m.ey, _I["gamma"]: a * m.ey - b * m.ex}
     gS = {_I["y"]: m.ey, _I["theta"]: aS * m.ey - bS * m.ex}
-    return Element(name=name, kind="mount", g1=gP, g2=gS, mount=m)
+    return Element(name=shear_name(name) if m.part == "shear" else name, kind="mount",
+                   g1=gP, g2=gS, mount=m)
+
+
+def mount_elements(P: Any, name: str) -> list[Element]:
+    """The elements of mount ``name``: its axial one (a pad), or its compression and its
+    shear element (a bonded block, MODEL.md section 13)."""
+    if mount_is_block(P.names, name):
+        return [mount_element(P, name, "compression"), mount_element(P, name, "shear")]
+    return [mount_element(P, name)]
 
 
 def elements(P: Any, mounts: Iterable[str]) -> list[Element]:
@@ -206,7 +269,8 @@ def elements(P: Any, mounts: Iterable[str]) -> list[Element]:
                        g2={_I["x_p"]: cphi, _I["y_p"]: sphi,
                            _I["gamma"]: P["y_sa"] * cphi - P["x_sa"] * sphi},
                        k=P["k_sa"]))
-    out += [mount_element(P, name) for name in mounts]
+    for name in mounts:
+        out += mount_elements(P, name)
     return out
 
 

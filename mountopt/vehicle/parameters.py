@@ -54,9 +54,11 @@ def mount_fields(mount: Mount) -> tuple[str, ...]:
     """The flat-vector fields of ``mount`` (relative to ``"mounts.<name>."``), in order.
 
     Geometry, then the fields of its material's law (:func:`material_fields`),
-    then the operating temperature.
+    a bonded block's ``material.shape_k`` (pads have none: it would not act on
+    the model), then the operating temperature.
     """
-    return (*_GEOMETRY_FIELDS, *(f"material.{f}" for f in mount.material.fields),
+    block = ("material.shape_k",) if mount.block else ()
+    return (*_GEOMETRY_FIELDS, *(f"material.{f}" for f in mount.material.fields), *block,
             "temperature")
 
 
@@ -118,8 +120,8 @@ def unflatten(template: Vehicle, values: Any) -> Vehicle:
     mounts = []
     for mt in template.mounts:
         g = {f: val[f"mounts.{mt.name}.{f}"] for f in mount_fields(mt)}
-        mat = dataclasses.replace(mt.material,
-                                  **{f: g[f"material.{f}"] for f in mt.material.fields})
+        fields = (*mt.material.fields, *(("shape_k",) if mt.block else ()))
+        mat = dataclasses.replace(mt.material, **{f: g[f"material.{f}"] for f in fields})
         mounts.append(dataclasses.replace(
             mt, angle=g["angle"], D=g["D"], h=g["h"], material=mat, temperature=g["temperature"],
             on_powertrain=dataclasses.replace(mt.on_powertrain, x=g["on_powertrain.x"],

@@ -12,13 +12,14 @@ The numeric fields are also exposed as one flat, named parameter vector: see
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from mountopt.errors import ParameterError
+from mountopt.errors import ParameterError, ShapeFactorWarning
 from mountopt.vehicle.motor import Motor
 from mountopt.vehicle.parameters import VEHICLE_SCALARS
 from mountopt.vehicle.validation import check_field, check_plausible
@@ -33,7 +34,10 @@ __all__ = [
     "PRESET_WLF",
     "material_fields",
     "material_law",
+    "mount_is_block",
     "check_temperature",
+    "SOLID_LAWS",
+    "SHAPE_K_DEFAULT",
 ]
 
 
@@ -79,6 +83,14 @@ LAW_FIELDS: dict[str, tuple[str, ...]] = {
 }
 """The numeric fields of each law, in the order of the flat vector."""
 _COMMON_MATERIAL_FIELDS = ("rho", "T_ref", "C1", "C2")
+SOLID_LAWS = ("two_fractional", "fractional_zener")
+"""The laws of a solid (a static modulus E0 > 0 and a shape): the laws a bonded block
+(:attr:`Mount.block`) may use. A law added later that is not a solid's (a measured
+stiffness without a geometry) must stay out of this tuple."""
+SHAPE_K_DEFAULT = 1.0
+"""ASSUMED compound constant k_S of the shape factor (MODEL.md section 13): 1 for the
+ideal incompressible, bonded, non-slipping block (Gent & Lindley 1959); about 0.9 for
+soft to 0.5 for hard compounds."""
 _OPTIONAL_LAW_FIELDS = ("E_alpha", "E_beta", "beta", "E_inf")
 
 PRESET_WLF = {"T_ref": 296.15, "C1": 6.2, "C2": 145.0}
@@ -128,6 +140,11 @@ class Material:
         WLF constant [-], >= 0 (default 6.2, assumed).
     C2 : float
         WLF constant [K], > 0 (default 145 K, assumed).
+    shape_k : float
+        Compound constant k_S of a bonded block's shape factor, 0 < k_S <= 2
+        (default 1.0, assumed: the ideal bonded block of Gent & Lindley; about
+        0.9 for soft and 0.5 for hard compounds). Read only by mounts with
+        ``block = True`` (MODEL.md section 13).
     """
 
     E0: float
@@ -142,6 +159,7 @@ class Material:
     T_ref: float = PRESET_WLF["T_ref"]
     C1: float = PRESET_WLF["C1"]
     C2: float = PRESET_WLF["C2"]
+    shape_k: float = SHAPE_K_DEFAULT
 
     def __post_init__(self) -> None:
         if self.law not in LAWS:
@@ -156,7 +174,7 @@ class Material:
                 raise ParameterError(f"Material: {name} is not a field of law {self.law!r} "
                                      f"(fields {list(used)}); got {getattr(self, name)!r}. "
                                      "Leave it None.")
-        for name in (*used, *_COMMON_MATERIAL_FIELDS):
+        for name in (*used, *_COMMON_MATERIAL_FIELDS, "shape_k"):
             object.__setattr__(self, name, check_field("Material", name, getattr(self, name)))
         if self.law == "fractional_zener" and not self.E_inf > self.E0:
             raise ParameterError(f"Material: E_inf must be > E0 = {self.E0:g} Pa (a passive "
@@ -177,6 +195,12 @@ def material_law(names: Sequence[str], mount: str) -> str:
     """The law of mount ``mount``'s material, read from flat parameter ``names``."""
     return ("fractional_zener" if f"mounts.{mount}.material.E_inf" in names
             else "two_fractional")
+
+
+def mount_is_block(names: Sequence[str], mount: str) -> bool:
+    """Whether mount ``mount`` is a bonded block, read from flat parameter ``names``
+    (a block's ``material.shape_k`` is in the vector, a pad's is not)."""
+    return f"mounts.{mount}.material.shape_k" in names
 
 
 def check_temperature(material: Material, temperature: Any, owner: str = "Mount") -> float:
@@ -225,6 +249,7 @@ class Mount:
     h: float
     material: Material
     temperature: float | None = None
+    block: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -241,6 +266,24 @@ class Mount:
             raise ParameterError(f"{o}: material must be a Material; got {self.material!r}.")
         T = self.material.T_ref if self.temperature is None else self.temperature
         object.__setattr__(self, "temperature", check_temperature(self.material, T, o))
+        self._check_block(o)
+
+    def _check_block(self, o: str) -> None:
+        if not isinstance(self.block, (bool, np.bool_)):
+            raise ParameterError(f"{o}: block must be True (a bonded rubber block) or False "
+                                 f"(the paper's pad); got {self.block!r}.")
+        object.__setattr__(self, "block", bool(self.block))
+        if not self.block:
+            return
+        if self.material.law not in SOLID_LAWS:
+            raise ParameterError(f"{o}: block = True needs a solid's modulus law, one of "
+                                 f"{SOLID_LAWS}; got law {self.material.law!r}.")
+        S = self.D / (4.0 * self.h)
+        if not 0.1 <= S <= 2.0:
+            warnings.warn(f"{o}: the block's shape factor S = D/(4h) = {S:.3g} is outside "
+                          "0.1 <= S <= 2, where the Gent–Lindley apparent modulus "
+                          "E(1 + 2k_S S^2) holds (MODEL.md section 13); its numbers are "
+                          "an extrapolation.", ShapeFactorWarning, stacklevel=4)
 
     @property
     def area(self) -> float:
@@ -254,8 +297,23 @@ class Mount:
 
     @property
     def static_stiffness(self) -> float:
-        """Static axial stiffness A·E0/h [N/m]."""
-        return self.area * self.material.E0 / self.h
+        """Static stiffness along e [N/m]: A·E0/h (pad), A·E0·(1 + 2k_S·S²)/h (block)."""
+        k = self.area * self.material.E0 / self.h
+        if self.block:
+            S = self.D / (4.0 * self.h)
+            k = k * (1.0 + 2.0 * self.material.shape_k * S * S)
+        return k
+
+    @property
+    def static_shear_stiffness(self) -> float:
+        """Static stiffness across e [N/m]: 0 (pad), A·(E0/3)·c_b/h (block)."""
+        if not self.block:
+            return 0.0
+        S = self.D / (4.0 * self.h)
+        r = self.h / self.D
+        c_b = 1.0 / (1.0 + (4.0 / 9.0) * r * r / (1.0 + (2.0 / 3.0) * self.material.shape_k
+                                                 * S * S))
+        return self.area * self.material.E0 / 3.0 * c_b / self.h
 
     @property
     def direction(self) -> tuple[float, float]:
@@ -351,7 +409,8 @@ class Vehicle:
         (MODEL.md section 2, :mod:`mountopt.physics.statics`). A layout the
         mounts alone do not restrain is a mechanism with a 0 Hz mode.
         """
-        if not any(abs(math.sin(mt.angle)) > 1e-6 for mt in self.mounts):
+        if not any(abs(math.sin(mt.angle)) > 1e-6 or (mt.block and abs(math.cos(mt.angle)) > 1e-6)
+                   for mt in self.mounts):
             raise ParameterError(
                 "Vehicle: mounts: no vertical load path for the powertrain: no mount has a "
                 "vertical component (|sin(angle)| > 0), so the swing arm alone would carry "
@@ -363,6 +422,9 @@ class Vehicle:
             a, bb = mt.on_powertrain.x, mt.on_powertrain.y
             rows.append((ex, ey, a * ey - bb * ex))
             weights.append(mt.static_stiffness)
+            if mt.block:                    # its shear element, along t = (−e_y, e_x)
+                rows.append((-ey, ex, a * ex + bb * ey))
+                weights.append(mt.static_shear_stiffness)
         G = np.array(rows)
         # Scale the rotation column by a body length so the rank test is unit-free.
         L = max(1e-3, float(np.max(np.abs(G[:, 2]))))

@@ -136,6 +136,8 @@ FIELD_RANGES: dict[str, Range] = {
     "Material.C2": Range("K", 0.0, 1000.0, why="a WLF constant beyond any polymer"),
     "Mount.temperature": _T,
     "Material.rho": Range("kg/m^3", 0.0, 22600.0, why="osmium, the densest element"),
+    "Material.shape_k": Range("", 0.0, 2.0, why="twice the ideal bonded block's constant "
+                              "(Gent & Lindley: 1; real compounds 0.5 to 0.9)"),
 }
 """``"<Class>.<field>"`` -> :class:`Range` of every numeric field of the vehicle layer."""
 

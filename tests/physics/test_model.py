@@ -6,6 +6,7 @@ import casadi as ca
 import numpy as np
 import oracle
 import pytest
+from oracle_compare import compare_with_oracle
 from vehicles import perturbed_vehicle
 
 from mountopt import ParameterError, paper_2025, unflatten
@@ -15,19 +16,7 @@ TOL = 1e-9
 
 
 def _compare(veh, mount_model, N, excitation, V, f):
-    model = PlanarModel(veh, mount_model, N)
-    fr = model.frequency_response(f, speed=V, excitation=excitation)
-    o = oracle.response(veh, f, V, excitation, mount_model, N)
-    X = np.column_stack([fr[d] for d in DOFS])
-    # per DOF relative, with a floor of 1 % of the largest response at that frequency
-    # (a DOF 1000x smaller than the rest is fixed by the rest only to round-off x cond)
-    scale = np.maximum(np.abs(o["x"]), 1e-2 * np.abs(o["x"]).max(axis=1, keepdims=True))
-    assert np.max(np.abs(X - o["x"]) / scale) < TOL
-    # forces relative to the sum of the mount force magnitudes at each frequency
-    ref = sum(np.abs(v) for v in o["mount_force"].values())
-    assert np.max(np.abs(fr.transmitted_force - o["F_T"]).max(axis=1) / ref) < TOL
-    for name, F in o["mount_force"].items():
-        assert np.max(np.abs(fr.mount_forces[name] - F) / ref) < TOL
+    compare_with_oracle(veh, mount_model, N, excitation, V, f, TOL)
 
 
 @pytest.mark.parametrize("mount_model,N", [("chain", 1), ("chain", 5), ("chain", 30),

@@ -44,6 +44,14 @@ Mount models (MODEL.md section 4), chosen per mount:
 - ``"rod"``: the continuous rod, exact 2×2 end stiffness
   D11 = D22 = A·E·κ·cot(κh), D12 = D21 = −A·E·κ/sin(κh), κ = ω·sqrt(ρ/E).
 
+Bonded blocks (MODEL.md section 13): a mount with ``block`` true is two
+independent elements of the kind above between the same two points, each with
+its own N interior masses ρAh/N: compression along e_i with the modulus
+E·(1 + 2·k_S·S²), S = D/(4h), and shear along t_i = (−e_y, e_x) with
+(E/3)·c_b, c_b = 1/(1 + (4/9)(h/D)²/(1 + (2/3)k_S·S²)), k_S =
+``material.shape_k``. Its compression element carries the mount's name, its
+shear element ``"<name>.shear"`` (in ``info`` and in the responses).
+
 Force on the sprung mass from mount i, along e_i: ``F_S,i = k·(z_N − q_S)``
 for a chain (``k·(q_P − q_S)`` for N = 0), ``F_S,i = −(D21·q_P + D22·q_S)``
 for a spring or a rod. Transmitted force ``F_T = Σ_i F_S,i·e_i``.
@@ -364,12 +372,28 @@ def assemble(vehicle: Any, f_hz: float, speed: float,
         else:
             counts[nm] = 0
 
-    # ---- DOF bookkeeping: rigid first, then each chain's interior in mount order
+    # ---- the mount elements: (element name, mount, direction, modulus factor)
+    parts: list[tuple[str, Any, tuple[float, float], float]] = []
+    for mt, nm in zip(mounts, names, strict=True):
+        ang = float(mt.angle)
+        e = (math.cos(ang), math.sin(ang))
+        if getattr(mt, "block", False):
+            D, h, kS = float(mt.D), float(mt.h), float(mt.material.shape_k)
+            shape = D / (4.0 * h)
+            c_b = 1.0 / (1.0 + (4.0 / 9.0) * (h / D) ** 2 / (1.0 + (2.0 / 3.0) * kS * shape ** 2))
+            parts.append((nm, mt, e, 1.0 + 2.0 * kS * shape ** 2))
+            parts.append((nm + ".shear", mt, (-e[1], e[0]), c_b / 3.0))
+        else:
+            parts.append((nm, mt, e, 1.0))
+    for el, mt, _, _ in parts:
+        models[el], counts[el] = models[str(mt.name)], counts[str(mt.name)]
+
+    # ---- DOF bookkeeping: rigid first, then each chain's interior in element order
     internal: dict[str, np.ndarray] = {}
     n = _N_RIGID
-    for nm in names:
-        internal[nm] = np.arange(n, n + counts[nm])
-        n += counts[nm]
+    for el, _, _, _ in parts:
+        internal[el] = np.arange(n, n + counts[el])
+        n += counts[el]
 
     S = np.zeros((n, n), dtype=complex)
     M = np.zeros((n, n), dtype=float)
@@ -415,14 +439,12 @@ def assemble(vehicle: Any, f_hz: float, speed: float,
     info_tP: dict[str, np.ndarray] = {}
     info_tS: dict[str, np.ndarray] = {}
     info_e: dict[str, tuple[float, float]] = {}
-    for mt, nm in zip(mounts, names, strict=True):
-        ang = float(mt.angle)
-        e = (math.cos(ang), math.sin(ang))
+    for nm, mt, e, factor in parts:
         tP = _powertrain_row(n, float(mt.on_powertrain.x), float(mt.on_powertrain.y), e)
         tS = _sprung_row(n, float(mt.on_frame.x), float(mt.on_frame.y), e)
         A, h = _area(mt), float(mt.h)
         rho = float(mt.material.rho)
-        E = complex(modulus(mt.material, f_hz))
+        E = factor * complex(modulus(mt.material, f_hz))
         info_E[nm], info_tP[nm], info_tS[nm], info_e[nm] = E, tP, tS, e
 
         if models[nm] == "spring":
@@ -518,6 +540,7 @@ def response(vehicle: Any, f_hz: Any, speed: float, excitation: str,
     freqs = np.atleast_1d(np.asarray(f_hz, dtype=float)).ravel()
     n_f = freqs.size
     names = [str(mt.name) for mt in vehicle.mounts]
+    names += [str(mt.name) + ".shear" for mt in vehicle.mounts if getattr(mt, "block", False)]
 
     x_out = np.zeros((n_f, _N_RIGID), dtype=complex)
     F_T = np.zeros((n_f, 2), dtype=complex)

@@ -175,7 +175,9 @@ def test_public_face_names_resolve():
 def test_every_error_derives_from_the_base():
     from mountopt import errors
     for name in errors.__all__:
-        assert issubclass(getattr(errors, name), errors.MountoptError), name
+        cls = getattr(errors, name)
+        base = errors.MountoptWarning if issubclass(cls, Warning) else errors.MountoptError
+        assert issubclass(cls, base), name
 
 
 def test_modes_and_explore_are_callable_whatever_was_imported_first():
