@@ -436,10 +436,14 @@ class Vehicle:
                 "Vehicle: mounts: the mounts do not restrain the powertrain in all of x_p, y_p "
                 "and gamma (singular static stiffness; the swing arm carries no static load, "
                 "its axle being free horizontally); add or move a mount.")
-        check_plausible("Vehicle", m_p=self.m_p, I_p=self.I_p, m=self.m, I=self.I, mounts=[
-            (mt.name, mt.static_stiffness, mt.h, mt.mass, *mt.direction,
-             mt.on_powertrain.x * mt.direction[1] - mt.on_powertrain.y * mt.direction[0])
-            for mt in self.mounts])
+        rows = []
+        for mt in self.mounts:
+            (ex, ey), (a, bb) = mt.direction, (mt.on_powertrain.x, mt.on_powertrain.y)
+            rows.append((mt.name, mt.static_stiffness, mt.h, mt.mass, ex, ey, a * ey - bb * ex))
+            if mt.block:            # its shear element along t = (−e_y, e_x); its mass once
+                rows.append((f"{mt.name}.shear", mt.static_shear_stiffness, mt.h, 0.0, -ey, ex,
+                             a * ex + bb * ey))
+        check_plausible("Vehicle", m_p=self.m_p, I_p=self.I_p, m=self.m, I=self.I, mounts=rows)
 
     def mount(self, name: str) -> Mount:
         """Return the mount called ``name`` (KeyError naming the known ones otherwise)."""
