@@ -36,6 +36,7 @@ from mountopt.errors import ParameterError
 from mountopt.metrics.base import BandPeak, GraphContext, PeakCheck, local_maxima
 from mountopt.physics.order_response import ORDER_BAND, QUANTITIES
 from mountopt.physics.orders import combine, frame_moment_arms, order_columns, points_function
+from mountopt.physics.response import MOUNT_COMPONENTS
 from mountopt.vehicle.motor import Motor, check_load
 from mountopt.vehicle.parameters import ParameterView
 from mountopt.vehicle.validation import (
@@ -98,6 +99,10 @@ class OrderForce(BandPeak):
         Order numbers to include (default all of the motor's).
     quantity : {"mount", "net", "moment"}
         Largest mount force |F_S,i| [N], net force |F_T| [N], net moment |M_T| [N m].
+    component : {"norm", "compression", "shear"}
+        For ``"mount"``: a bonded block's |F_S,i| as the norm sqrt(|F_c|² + |F_s|²)
+        (default; a pad's only component), or its compression or shear component
+        alone (``"shear"`` counts the blocks only; MODEL.md section 13).
     aggregate : {"peak", "rms"}
         Maximum over the run-up, or its RMS over the rpm range.
     n_speeds : int
@@ -118,6 +123,7 @@ class OrderForce(BandPeak):
     load: float = 1.0
     name: str = "order_force"
     spacing: str = "linear"
+    component: str = "norm"
 
     field_units = {"rpm": ("rpm", "rpm"), "band": ("Hz", "Hz")}
 
@@ -135,6 +141,7 @@ class OrderForce(BandPeak):
                 "OrderForce: orders", seq, FIELD_RANGES["MotorOrder.order"])))
         check_choice("OrderForce: quantity", self.quantity, QUANTITIES)
         check_choice("OrderForce: aggregate", self.aggregate, ("peak", "rms"))
+        check_choice("OrderForce: component", self.component, MOUNT_COMPONENTS)
         object.__setattr__(self, "n_speeds", check_int("OrderForce: n_speeds", self.n_speeds,
                                                        3, 10000))
         object.__setattr__(self, "load", check_load(self.load))
@@ -176,11 +183,17 @@ class OrderForce(BandPeak):
     def layout(self, model: Any) -> OrderLayout:
         """The segments and default grid on ``model`` (cached per model structure)."""
         motor = self.motor_of(model)
-        key = (motor, tuple(model.mounts))     # a frozen Motor hashes by value
+        blocks = tuple(getattr(model, "blocks", ()))
+        key = (motor, tuple(model.mounts), blocks)     # a frozen Motor hashes by value
         cache = self.__dict__.setdefault("_layouts", {})
         if key not in cache:
             segs = self._segments(motor)
             n_m = len(model.mounts)
+            if self.quantity == "mount" and self.component == "shear":
+                if not blocks:
+                    raise ParameterError("OrderForce: component='shear' needs bonded blocks "
+                                         "(Mount(block=True)); this model's mounts are pads.")
+                n_m = len(blocks)               # one row per block's shear element
             mounts = range(n_m) if self.quantity == "mount" else [-1]
             rows = [(k, i, a, b) for (k, a, b) in segs for i in mounts]
             m = self.n_speeds
@@ -252,22 +265,35 @@ class OrderForce(BandPeak):
         if not isinstance(p, ca.MX):
             pr = {k: (ca.DM(a), ca.DM(b)) for k, (a, b) in pr.items()}
         names = list(model.mounts)
+        blocks = list(getattr(model, "blocks", ()))
         if self.quantity == "net":
             re, im = pr["FT"]
             sq = ca.sum1(re * re) + ca.sum1(im * im)
         elif self.quantity == "moment":
-            arms = ca.vertcat(*frame_moment_arms(ParameterView(model.parameter_names, p),
-                                                 names))
+            P = ParameterView(model.parameter_names, p)
+            arms = ca.vertcat(*frame_moment_arms(P, names))
             re, im = pr["FS"]
             mr, mi = ca.mtimes(arms.T, re), ca.mtimes(arms.T, im)
+            if blocks:                                  # the blocks' shear along t_i
+                arms_t = ca.vertcat(*frame_moment_arms(P, blocks, "shear"))
+                rs, is_ = pr["Fsh"]
+                mr, mi = mr + ca.mtimes(arms_t.T, rs), mi + ca.mtimes(arms_t.T, is_)
             sq = mr * mr + mi * mi
+        elif self.component == "shear":
+            re, im = pr["Fsh"]
+            sq = re * re + im * im                      # n_blocks × points
         else:
             re, im = pr["FS"]
             sq = re * re + im * im                      # n_m × points
+            if blocks and self.component == "norm":     # |F_c|² + |F_s|² of each block
+                rs, is_ = pr["Fsh"]
+                B = np.zeros((len(names), len(blocks)))
+                B[[names.index(b) for b in blocks], range(len(blocks))] = 1.0
+                sq = sq + ca.mtimes(ca.DM(B), rs * rs + is_ * is_)
         if weights is not None:                         # |Y|²/2: amplitude -> mean square
             return ca.mtimes(sq, ca.DM(weights[:, None] / 2.0))
         if self.quantity == "mount":
-            mask = np.zeros((len(names), len(mts)))
+            mask = np.zeros((sq.shape[0], len(mts)))
             mask[mts, range(len(mts))] = 1.0
             sq = ca.sum1(sq * ca.DM(mask))
         return ca.vec(sq)

@@ -40,6 +40,7 @@ from mountopt.metrics.base import BandPeak, GraphContext, Metric, PeakCheck, ref
 from mountopt.physics import iso2631
 from mountopt.physics.iso2631 import weighting
 from mountopt.physics.model import PlanarModel
+from mountopt.physics.response import MOUNT_COMPONENTS
 from mountopt.physics.road_events import EVENT_KINDS, Bump, Pothole, Ramp, RoadEvent, road_event
 from mountopt.physics.transient import (
     Record,
@@ -48,6 +49,7 @@ from mountopt.physics.transient import (
     time_samples,
     wheelbase,
 )
+from mountopt.vehicle.validation import check_choice
 
 __all__ = ["Excursion", "ShockVDV"]
 
@@ -148,6 +150,10 @@ class Excursion(_RecordMixin, BandPeak):
         Default ``"excursion.<mount>"``.
     height, length : float, optional
         Height (a pothole's depth) and length [m] of an event given by its kind.
+    component : {"norm", "compression", "shear"}
+        For a bonded block: the norm sqrt(δ_c² + δ_s²) of its deflection along
+        and across its axis (default), or one component (MODEL.md sections 12,
+        13); a pad has its axial deflection only.
     """
 
     event: Any = "pothole"
@@ -163,6 +169,7 @@ class Excursion(_RecordMixin, BandPeak):
     name: str = ""
     unit: str = "m"
     spacing: str = "linear"
+    component: str = "norm"
     _records: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     road_event: RoadEvent = field(default=None, init=False, repr=False,  # type: ignore
                                   compare=False)
@@ -185,6 +192,7 @@ class Excursion(_RecordMixin, BandPeak):
                                  f"{self.window!r}.")
         if self.record is not None and not isinstance(self.record, Record):
             raise ParameterError(f"Excursion: record must be a Record; got {self.record!r}.")
+        check_choice("Excursion: component", self.component, MOUNT_COMPONENTS)
         if not self.name:
             object.__setattr__(self, "name", f"excursion.{self.mount}")
 
@@ -208,38 +216,60 @@ class Excursion(_RecordMixin, BandPeak):
                                  f"vehicle; mounts are {names}.")
         return names.index(self.mount)
 
+    def _parts(self, model: PlanarModel) -> list[tuple[str, int]]:
+        """(output prefix, row) of each deflection component the metric reads."""
+        i = self._index(model)
+        blocks = list(getattr(model, "blocks", ()))
+        if self.mount not in blocks:
+            if self.component == "shear":
+                raise ParameterError(f"Excursion: component='shear' needs a bonded block; "
+                                     f"mount {self.mount!r} is a pad (Mount(block=False)).")
+            return [("", i)]
+        j = blocks.index(self.mount)
+        return {"norm": [("", i), ("sh", j)], "compression": [("", i)],
+                "shear": [("sh", j)]}[self.component]
+
     def samples(self, ctx: GraphContext, f: Any) -> ca.MX:
         rec = self.record_for(ctx.model)
-        i = self._index(ctx.model)
         fk = rec.frequencies
         o = ctx.response(fk, ca.MX(self.speed), "road")     # the event's speed, fixed
-        dr = o["qP_re"][i, :] - o["qS_re"][i, :]
-        di = o["qP_im"][i, :] - o["qS_im"][i, :]
         Z = self.road_event.spectrum(fk, self.speed)
         zr, zi = ca.DM(Z.real[None, :]), ca.DM(Z.imag[None, :])
-        y = time_samples(f, fk, (zr * dr - zi * di).T, (zr * di + zi * dr).T, rec.duration)
-        return y * y
+        out = 0
+        for sfx, i in self._parts(ctx.model):      # δ² summed over the components
+            dr = o[f"qP{sfx}_re"][i, :] - o[f"qS{sfx}_re"][i, :]
+            di = o[f"qP{sfx}_im"][i, :] - o[f"qS{sfx}_im"][i, :]
+            y = time_samples(f, fk, (zr * dr - zi * di).T, (zr * di + zi * dr).T,
+                             rec.duration)
+            out = y * y if isinstance(out, int) else out + y * y
+        return out
 
-    def _spectrum(self, model: PlanarModel, p: np.ndarray) -> np.ndarray:
+    def _spectrum(self, model: PlanarModel, p: np.ndarray) -> list[np.ndarray]:
         key = (id(model), np.asarray(p, dtype=float).tobytes())
         cache = self._records.setdefault("spectra", {})
         if key not in cache:
             rec = self.record_for(model)
             fk = rec.frequencies
             o = model.outputs(fk, self.speed, "road", p)
-            i = self._index(model)
-            d = (o["qP_re"][i] - o["qS_re"][i]) + 1j * (o["qP_im"][i] - o["qS_im"][i])
+            Z = self.road_event.spectrum(fk, self.speed)
+            parts = []
+            for sfx, i in self._parts(model):
+                d = ((o[f"qP{sfx}_re"][i] - o[f"qS{sfx}_re"][i])
+                     + 1j * (o[f"qP{sfx}_im"][i] - o[f"qS{sfx}_im"][i]))
+                parts.append(d * Z)
             if len(cache) > 16:
                 cache.clear()
-            cache[key] = d * self.road_event.spectrum(fk, self.speed)
+            cache[key] = parts
         return cache[key]
 
     def numeric_samples(self, model: PlanarModel, p: np.ndarray, f: np.ndarray) -> np.ndarray:
         rec = self.record_for(model)
-        zh = self._spectrum(model, p)
-        y = time_samples(np.asarray(f, dtype=float), rec.frequencies, zh.real, zh.imag,
-                         rec.duration)
-        return y * y
+        out = 0
+        for zh in self._spectrum(model, p):
+            y = time_samples(np.asarray(f, dtype=float), rec.frequencies, zh.real, zh.imag,
+                             rec.duration)
+            out = y * y if isinstance(out, int) else out + y * y
+        return out
 
     def time_grid(self, model: PlanarModel) -> np.ndarray:
         """The epigraph's time grid [s]: ``n_times`` points over the record."""
@@ -278,7 +308,7 @@ class Excursion(_RecordMixin, BandPeak):
         rec = self.record_for(model)
         twin = Excursion(event=self.road_event, speed=self.speed, mount=self.mount,
                          n_times=2 * self.n_times, window=self._span(rec), tol=self.tol,
-                         record=rec.doubled())
+                         record=rec.doubled(), component=self.component)
         t = refined_grid(self.time_grid(model), 4, False)
         a = self.numeric(model, p, t)
         b = twin.numeric(model, p, t)

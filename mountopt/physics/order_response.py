@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import ParameterError
+from mountopt.physics.response import mount_component, mount_force_norms
 from mountopt.vehicle.validation import FIELD_RANGES, check_int, check_interval, check_real
 
 __all__ = ["OrderResponse", "QUANTITIES", "ORDER_BAND"]
@@ -43,7 +44,8 @@ class OrderResponse:
     responses : dict
         Complex displacement of each rigid DOF [m or rad], (K, n) each.
     mount_forces : dict
-        Complex force of each mount on the frame along e_i, F_S,i [N], (K, n) each.
+        Complex force of each mount on the frame along e_i, F_S,i [N], (K, n) each;
+        a bonded block's shear component along t_i as ``"<mount>.shear"``.
     net_force : numpy.ndarray
         F_T = Σ F_S,i·e_i [N], shape (K, n, 2) (x, y).
     net_moment : numpy.ndarray
@@ -83,18 +85,24 @@ class OrderResponse:
         """|quantity| per order and speed, shape (K, n).
 
         ``"mount"``: the largest |F_S,i| over the mounts [N]; ``"net"``: |F_T| [N];
-        ``"moment"``: |M_T| [N m]; a mount name: that mount's |F_S,i| [N].
+        ``"moment"``: |M_T| [N m]; a mount name: that mount's |F_S,i| [N]. A
+        bonded block's |F_S,i| is the norm sqrt(|F_c|² + |F_s|²); its components
+        are ``"<mount>.compression"`` and ``"<mount>.shear"`` (MODEL.md section 13).
         """
         if quantity == "mount":
-            return np.max(np.abs(np.stack(list(self.mount_forces.values()))), axis=0)
+            return np.max(np.stack(list(mount_force_norms(self.mount_forces).values())), axis=0)
         if quantity == "net":
             return self.net_force_norm
         if quantity == "moment":
             return np.abs(self.net_moment)
-        if isinstance(quantity, str) and quantity in self.mount_forces:
-            return np.abs(self.mount_forces[quantity])
+        if isinstance(quantity, str):
+            base, _, part = quantity.partition(".")
+            if base in self.mount_forces and part in ("", "compression", "shear"):
+                return mount_component(self.mount_forces, base, part or "norm")
         raise ParameterError(f"OrderResponse: quantity must be one of {QUANTITIES} or a mount "
-                             f"name {list(self.mount_forces)}; got {quantity!r}.")
+                             f"name {list(mount_force_norms(self.mount_forces))} (a block's "
+                             f"components '<mount>.compression', '<mount>.shear'); got "
+                             f"{quantity!r}.")
 
     def overall_level(self, quantity: str = "mount") -> np.ndarray:
         """The power sum over orders sqrt(Σ_k |Y_k|²) per speed, shape (n,).
@@ -103,8 +111,8 @@ class OrderResponse:
         mounts (the overall level of the worst transfer path).
         """
         if quantity == "mount":
-            return np.max([np.sqrt(np.sum(np.abs(z) ** 2, axis=0))
-                           for z in self.mount_forces.values()], axis=0)
+            return np.max([np.sqrt(np.sum(z ** 2, axis=0))
+                           for z in mount_force_norms(self.mount_forces).values()], axis=0)
         return np.sqrt(np.sum(self.level(quantity) ** 2, axis=0))
 
     def order_cut(self, order: float, quantity: str = "mount", ax: Any = None,
@@ -151,8 +159,9 @@ class OrderResponse:
                                  "increasing (order_response sorts them); got "
                                  f"{self.rpm.tolist()[:6]}...")
         L = self.level(quantity)
-        names = list(self.mount_forces)
-        which = (np.argmax(np.abs(np.stack([self.mount_forces[m] for m in names])), axis=0)
+        norms = mount_force_norms(self.mount_forces)
+        names = list(norms)
+        which = (np.argmax(np.stack([norms[m] for m in names]), axis=0)
                  if quantity == "mount" else None)
         rows = []
         for i, k in enumerate(self.orders):

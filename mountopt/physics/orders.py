@@ -27,6 +27,7 @@ import numpy as np
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.material import mount_modulus
 from mountopt.physics.order_response import OrderResponse
+from mountopt.physics.topology import mount_data, shear_name
 from mountopt.vehicle.motor import Motor, channel_weights, check_load
 from mountopt.vehicle.parameters import NumericParameters, ParameterView
 from mountopt.vehicle.validation import FIELD_RANGES, check_sequence
@@ -115,7 +116,7 @@ def combine(out: dict[str, Any], re_idx: list[int], im_idx: list[int]) -> dict[s
     if sym and has_im:           # sparse selection: imaginary column i adds to point has_im[i]
         S = ca.DM.triplet(list(range(len(has_im))), has_im, ca.DM.ones(len(has_im)),
                           len(has_im), len(re_idx))
-    for name in _OUTPUTS:
+    for name in (*_OUTPUTS, *(("Fsh",) if "Fsh_re" in out else ())):   # blocks' shear
         yr, yi = out[name + "_re"], out[name + "_im"]
         if not sym:
             yr, yi = np.asarray(yr), np.asarray(yi)
@@ -131,13 +132,21 @@ def combine(out: dict[str, Any], re_idx: list[int], im_idx: list[int]) -> dict[s
     return res
 
 
-def frame_moment_arms(P: ParameterView, mounts: Sequence[str]) -> list[Any]:
-    """(S_i × e_i)_z = S_x·sin(angle) − S_y·cos(angle) of each mount [m]: M_T = Σ arm_i·F_S,i."""
+def frame_moment_arms(P: ParameterView, mounts: Sequence[str], part: str = "axial"
+                      ) -> list[Any]:
+    """(S_i × e_i)_z = S_x·sin(angle) − S_y·cos(angle) of each mount [m]: M_T = Σ arm_i·F_S,i.
+
+    ``part="shear"``: the arm (S_i × t_i)_z = S_x·cos(angle) + S_y·sin(angle) of a bonded
+    block's shear force along t_i (MODEL.md section 13).
+    """
     out = []
     for name in mounts:
         pre = f"mounts.{name}."
         ang = P[pre + "angle"]
-        out.append(P[pre + "on_frame.x"] * ca.sin(ang) - P[pre + "on_frame.y"] * ca.cos(ang))
+        if part == "shear":
+            out.append(P[pre + "on_frame.x"] * ca.cos(ang) + P[pre + "on_frame.y"] * ca.sin(ang))
+        else:
+            out.append(P[pre + "on_frame.x"] * ca.sin(ang) - P[pre + "on_frame.y"] * ca.cos(ang))
     return out
 
 
@@ -198,14 +207,21 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
     names = list(model.mounts)
     P = ParameterView(model.parameter_names, p)
     arms = np.array([float(a) for a in frame_moment_arms(P, names)])
+    forces = {m: FS[i] for i, m in enumerate(names)}
+    moment = sum(a * z for a, z in zip(arms, FS))
+    blocks = tuple(getattr(model, "blocks", ()))
+    if blocks:                          # bonded blocks: their shear along t_i
+        Fsh = cplx("Fsh")
+        forces.update({shear_name(m): Fsh[i] for i, m in enumerate(blocks)})
+        arms_t = [float(a) for a in frame_moment_arms(P, blocks, "shear")]
+        moment = moment + sum(a * z for a, z in zip(arms_t, Fsh))
     dofs = _dof_names(model)
     return OrderResponse(
         rpm=n, orders=np.array(ks), load=lam, motor=motor,
         frequency=np.outer(ks, n) / 60.0, road_speed=np.asarray(motor.road_speed(n)),
         torque=np.asarray(motor.torque(n, lam)),
         responses={d: X[i] for i, d in enumerate(dofs)},
-        mount_forces={m: FS[i] for i, m in enumerate(names)},
-        net_force=np.moveaxis(FT, 0, -1), net_moment=sum(a * z for a, z in zip(arms, FS)),
+        mount_forces=forces, net_force=np.moveaxis(FT, 0, -1), net_moment=moment,
         resonances=internal_resonances(model, p))
 
 
@@ -239,13 +255,18 @@ def internal_resonances(model: Any, p: np.ndarray, f_max: float = 2e4,
     f = np.geomspace(1.0, f_max, 2000)
     w = 2 * np.pi * f
     out: dict[str, tuple[float, ...]] = {}
-    for name, (rep, N) in model.mounts.items():
+    elements = [(name, name, None) for name in model.mounts]
+    elements += [(shear_name(b), b, "shear") for b in getattr(model, "blocks", ())]
+    for name, mount, part in elements:
+        rep, N = model.mounts[mount]
         if rep == "spring" or (rep == "chain" and N == 0):
             out[name] = ()
             continue
-        pre = f"mounts.{name}."
+        pre = f"mounts.{mount}."
         h, rho = float(P[pre + "h"]), float(P[pre + "material.rho"])
-        re, im = mount_modulus(P, name, w)          # the mount's law at its temperature
+        # the element's modulus at its temperature (a block's apparent E_c or G_a)
+        re, im = (mount_modulus(P, mount, w) if mount not in getattr(model, "blocks", ())
+                  else mount_data(P, mount, part).modulus(w))
         phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real / np.pi
         found = []
         for j in range(1, n_modes + 1):

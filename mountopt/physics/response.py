@@ -2,12 +2,54 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-__all__ = ["FrequencyResponse"]
+from mountopt.errors import ParameterError
+
+__all__ = ["FrequencyResponse", "MOUNT_COMPONENTS", "mount_force_norms", "mount_component"]
+
+MOUNT_COMPONENTS = ("norm", "compression", "shear")
+"""What one number per mount means: the vector norm |F_S,i| = sqrt(|F_c|² + |F_s|²) of a
+bonded block's force (its only component for a pad), or one of its components
+(MODEL.md section 13)."""
+SHEAR = ".shear"
+
+
+def mount_force_norms(forces: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """|F_S,i| of each mount from a ``mount_forces`` dict (complex, or real signals).
+
+    A bonded block appears there as ``"<mount>"`` (compression, along e_i) and
+    ``"<mount>.shear"`` (along t_i); its norm is sqrt(|F_c|² + |F_s|²). A pad's
+    norm is |F|, the numbers of a model without blocks unchanged.
+    """
+    out = {}
+    for name, F in forces.items():
+        if name.endswith(SHEAR):
+            continue
+        shear = forces.get(name + SHEAR)
+        out[name] = np.abs(F) if shear is None else np.sqrt(np.abs(F) ** 2 + np.abs(shear) ** 2)
+    return out
+
+
+def mount_component(forces: Mapping[str, np.ndarray], mount: str, component: str = "norm"
+                    ) -> np.ndarray:
+    """|one mount's force|: its norm, or its compression or shear component (0 for a pad's
+    shear); ``forces`` a ``mount_forces`` dict."""
+    if component not in MOUNT_COMPONENTS:
+        raise ParameterError(f"component must be one of {MOUNT_COMPONENTS}; got {component!r}.")
+    if mount not in forces or mount.endswith(SHEAR):
+        raise ParameterError(f"no mount {mount!r}; mounts are "
+                             f"{[m for m in forces if not m.endswith(SHEAR)]}.")
+    if component == "norm":
+        return mount_force_norms({k: v for k, v in forces.items()
+                                  if k in (mount, mount + SHEAR)})[mount]
+    if component == "compression":
+        return np.abs(forces[mount])
+    return np.abs(forces.get(mount + SHEAR, np.zeros_like(forces[mount])))
 
 _UNITS_ROAD = {"theta": "rad/m", "gamma": "rad/m"}
 _ROT = ("theta", "gamma")
@@ -29,7 +71,10 @@ class FrequencyResponse:
         Complex force vector on the sprung mass through all mounts,
         shape (n, 2): (x, y) [N per unit input].
     mount_forces : dict of str to numpy.ndarray
-        Complex force on the sprung mass along each mount's axis [N per unit input].
+        Complex force on the sprung mass along each mount's axis [N per unit input];
+        a bonded block (MODEL.md section 13) has its compression component under
+        its name (along e_i) and its shear component as ``"<mount>.shear"``
+        (along t_i); :meth:`mount_force_norm` gives |F_S,i|.
     excitation : str
         The excitation.
     speed : float
@@ -79,6 +124,19 @@ class FrequencyResponse:
     def point_acceleration(self, x: float, y: float = 0.0, direction: str = "y") -> np.ndarray:
         """Acceleration −ω²·u of a sprung-mass point, e.g. the rider's seat at x = x_seat."""
         return -(self.omega**2) * self.point_displacement(x, y, direction)
+
+    def mount_force_norm(self, mount: str | None = None, component: str = "norm"
+                         ) -> Any:
+        """|F_S,i| per unit input: a dict by mount (``mount=None``), or one mount's.
+
+        ``component``: ``"norm"`` sqrt(|F_c|² + |F_s|²), ``"compression"`` or ``"shear"``.
+        """
+        if mount is None:
+            if component == "norm":
+                return mount_force_norms(self.mount_forces)
+            return {m: mount_component(self.mount_forces, m, component)
+                    for m in mount_force_norms(self.mount_forces)}
+        return mount_component(self.mount_forces, mount, component)
 
     @property
     def transmitted_force_norm(self) -> np.ndarray:

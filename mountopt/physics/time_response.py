@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.physics import iso2631
+from mountopt.physics.response import mount_component, mount_force_norms
 
 __all__ = ["TimeResponse"]
 
@@ -26,9 +27,12 @@ class TimeResponse:
         Each rigid DOF [m or rad] from the static position.
     deflections : dict of str to numpy.ndarray
         δ_i = q_P − q_S of each mount along its axis e_i [m] (the powertrain's
-        excursion at the mount: the snubber clearance quantity).
+        excursion at the mount: the snubber clearance quantity); a bonded
+        block's shear deflection along t_i as ``"<mount>.shear"``
+        (:meth:`deflection_norm` gives sqrt(δ_c² + δ_s²), MODEL.md section 13).
     mount_forces : dict of str to numpy.ndarray
-        Dynamic force of each mount on the sprung mass along e_i [N].
+        Dynamic force of each mount on the sprung mass along e_i [N]; a
+        block's shear component as ``"<mount>.shear"``.
     transmitted_force : numpy.ndarray
         F_T = Σ F_S,i·e_i on the sprung mass [N], shape (n, 2): (x, y).
     seat_acceleration, weighted_seat_acceleration : numpy.ndarray
@@ -91,9 +95,22 @@ class TimeResponse:
         i = int(np.argmax(np.abs(y)))
         return float(abs(y[i])), float(self.time[i])
 
-    def peak_deflections(self) -> dict[str, tuple[float, float]]:
-        """Per mount: (max |δ_i| [m], its time [s])."""
-        return {n: self._peak(v) for n, v in self.deflections.items()}
+    def deflection_norm(self, mount: str, component: str = "norm") -> np.ndarray:
+        """|δ| of one mount over time [m]: sqrt(δ_c² + δ_s²) of a block (``"norm"``), or
+        its ``"compression"`` or ``"shear"`` component; a pad's |δ|."""
+        return mount_component(self.deflections, mount, component)
+
+    def mount_force_norm(self, mount: str, component: str = "norm") -> np.ndarray:
+        """|F_S,i| of one mount over time [N], as :meth:`deflection_norm`."""
+        return mount_component(self.mount_forces, mount, component)
+
+    def peak_deflections(self, component: str | None = None) -> dict[str, tuple[float, float]]:
+        """(max |δ| [m], its time [s]): per deflection signal (a block's two components by
+        name), or per mount of ``component`` (``"norm"``, ``"compression"``, ``"shear"``)."""
+        if component is None:
+            return {n: self._peak(v) for n, v in self.deflections.items()}
+        return {n: self._peak(self.deflection_norm(n, component))
+                for n in mount_force_norms(self.deflections)}
 
     def peak_transmitted_force(self) -> tuple[float, float]:
         """(max |F_T| [N], its time [s])."""

@@ -129,8 +129,9 @@ def road_channels(model: Any, f: np.ndarray, speed: float, params: Any,
     """Complex road responses at ``f`` per unit front-road input, by channel (rows × n_f).
 
     ``"X"`` the 8 DOFs, ``"delta"`` q_P − q_S and ``"FS"`` the force of each
-    mount, ``"FT"`` (x, y), ``"acc"`` the seat's vertical acceleration
-    −ω²(y + seat_x·θ), ``"acc_w"`` the same, Wk-weighted (ISO 2631-1).
+    mount (then of each bonded block's shear element, :func:`element_names`),
+    ``"FT"`` (x, y), ``"acc"`` the seat's vertical acceleration −ω²(y + seat_x·θ),
+    ``"acc_w"`` the same, Wk-weighted (ISO 2631-1).
     """
     o = model.outputs(f, speed, "road", params)
 
@@ -139,8 +140,18 @@ def road_channels(model: Any, f: np.ndarray, speed: float, params: Any,
 
     X = z("X")
     acc = -(2 * np.pi * f) ** 2 * (X[0] + seat_x * X[1])
-    return {"X": X, "delta": z("qP") - z("qS"), "FS": z("FS"), "FT": z("FT"),
+    delta, FS = z("qP") - z("qS"), z("FS")
+    if getattr(model, "blocks", ()):        # the blocks' shear rows after the mounts' rows
+        delta = np.vstack([delta, z("qPsh") - z("qSsh")])
+        FS = np.vstack([FS, z("Fsh")])
+    return {"X": X, "delta": delta, "FS": FS, "FT": z("FT"),
             "acc": acc[None, :], "acc_w": (weighting("Wk", f) * acc)[None, :]}
+
+
+def element_names(model: Any) -> list[str]:
+    """Rows of the ``"delta"`` and ``"FS"`` channels: the mounts (a block's compression),
+    then ``"<block>.shear"`` of each bonded block (MODEL.md section 13)."""
+    return [*model.mounts, *(f"{b}.shear" for b in getattr(model, "blocks", ()))]
 
 
 def static_limit(n_dofs: int, translation: tuple[int, ...]) -> dict[str, np.ndarray]:
@@ -366,13 +377,13 @@ def transient_response(model: Any, event: RoadEvent, speed: float, *,
         if not check:
             break
         ref = _signals(model, ev, speed, record.doubled(), params, seat_x, static)
-        tols = _changes(s, ref, record.n_samples, dofs, list(model.mounts))
+        tols = _changes(s, ref, record.n_samples, dofs, element_names(model))
         if max(tols.values()) <= tol or not auto or k == MAX_EXTENSIONS:
             break
         # the automatic choice fell short: the doubled record is the better result
         record, s = record.doubled(), ref
     t = record.time
-    names = list(model.mounts)
+    names = element_names(model)
     return TimeResponse(
         time=t, road=np.vstack([event.profile(speed * t), event.profile(speed * t - p)]),
         dofs={d: s["X"][i] for i, d in enumerate(dofs)},
