@@ -56,7 +56,7 @@ _NAMES = {
     "mountopt.modes": ("ModalResult", "mount_system_modes"),
     "mountopt.metrics": ("Metric", "BandPeak", "PeakForce", "RideComfort", "StaticSag",
                          "MountMass", "ParameterCombination", "ParameterExpression",
-                         "ResponseMagnitude", "Excursion", "ShockVDV"),
+                         "ResponseMagnitude", "Excursion", "ShockVDV", "Decoupling"),
     "mountopt.design": ("DesignVariable", "DesignProblem", "solve", "Constraint",
                         "MountSystemModeBounds", "at_most", "at_least", "not_worse_than",
                         "OptimizationResult", "kkt_check", "optimum_sensitivity", "Scenario",

@@ -88,6 +88,9 @@ class Constraint:
         if isinstance(self.metric, BandPeak) and self.lower is not None:
             raise ParameterError(f"Constraint {self.label!r}: a band peak admits only an "
                                  "upper bound.")
+        hook = getattr(self.metric, "check_bounds", None)   # a metric's own bound range
+        if hook is not None:
+            hook(self.lower, self.upper, self.relative)
 
     @property
     def label(self) -> str:

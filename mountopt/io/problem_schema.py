@@ -53,6 +53,7 @@ def _subclasses(cls: type) -> list[type]:
 def metric_types() -> dict[str, type]:
     """Metric classes a problem file can name by class name: every imported dataclass
     subclass of :class:`~mountopt.metrics.base.Metric` that has no callable field."""
+    from mountopt.metrics.decoupling import Decoupling
     from mountopt.metrics.force import PeakForce
     from mountopt.metrics.orders import OrderForce
     from mountopt.metrics.parameters import MountMass, ParameterCombination, StaticSag
@@ -60,7 +61,8 @@ def metric_types() -> dict[str, type]:
     from mountopt.metrics.transient import Excursion, ShockVDV
     out: dict[str, type] = {c.__name__: c for c in (PeakForce, RideComfort, StaticSag,
                                                     MountMass, ParameterCombination,
-                                                    OrderForce, Excursion, ShockVDV)}
+                                                    OrderForce, Excursion, ShockVDV,
+                                                    Decoupling)}
     for c in _subclasses(Metric):
         if (dataclasses.is_dataclass(c) and not c.__name__.startswith("_")
                 and c.__name__ not in _ABSTRACT

@@ -8,7 +8,8 @@ sensitivity target or sweep column, with the same defaults everywhere.
 - :mod:`~mountopt.metrics.parameters`: static sag, mount mass, parameter combinations;
 - :mod:`~mountopt.metrics.response`: |X| of a DOF or |F_T| at one frequency;
 - :mod:`~mountopt.metrics.transient`: a mount's excursion and the shock VDV through a
-  road event.
+  road event;
+- :mod:`~mountopt.metrics.decoupling`: the mount system's coupling coefficients.
 """
 
 from mountopt.metrics import comfort, road
@@ -20,6 +21,7 @@ from mountopt.metrics.base import (
     PeakCheck,
     local_maxima,
 )
+from mountopt.metrics.decoupling import Decoupling
 from mountopt.metrics.force import PeakForce
 from mountopt.metrics.orders import OrderForce
 from mountopt.metrics.parameters import (
@@ -36,4 +38,5 @@ from mountopt.metrics.transient import Excursion, ShockVDV
 __all__ = ["Metric", "BandPeak", "GraphContext", "NumericParameters", "PeakCheck",
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
            "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",
-           "Excursion", "ShockVDV", "comfort", "road", "OrderForce"]
+           "Excursion", "ShockVDV", "comfort", "road", "OrderForce",
+           "Decoupling"]

@@ -22,7 +22,7 @@ which gives the frequencies: the table and the constraint read one function.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -31,7 +31,13 @@ import scipy.linalg
 from mountopt.errors import ParameterError
 from mountopt.modes.result import ModeTable
 from mountopt.physics.model import PlanarModel
-from mountopt.physics.statics import mode_frequencies, powertrain_mass, powertrain_stiffness
+from mountopt.physics.statics import (
+    coupling_coefficients,
+    elastic_centre,
+    mode_frequencies,
+    powertrain_mass,
+    powertrain_stiffness,
+)
 from mountopt.physics.topology import POWERTRAIN_DOFS
 from mountopt.vehicle.parameters import NumericParameters, flatten
 from mountopt.vehicle.params import Vehicle
@@ -41,6 +47,8 @@ __all__ = ["MOUNT_SYSTEM_LABELS", "MountSystemMode", "MountSystemModes", "mount_
 MOUNT_SYSTEM_LABELS = {"x_p": "powertrain fore-aft", "y_p": "powertrain bounce",
                        "gamma": "powertrain pitch"}
 """Label of the held-frame mode dominated by each powertrain DOF."""
+DECOUPLED_SHARE = 0.9
+"""A mode is decoupled when one DOF holds at least this kinetic-energy fraction (MODEL.md 16)."""
 
 
 @dataclass(frozen=True)
@@ -66,6 +74,11 @@ class MountSystemMode:
     energy: dict[str, float]
     shape: np.ndarray
 
+    @property
+    def dominant_share(self) -> float:
+        """The largest kinetic-energy fraction [-] (decoupled: >= 0.9)."""
+        return max(self.energy.values())
+
 
 @dataclass(frozen=True)
 class MountSystemModes(ModeTable):
@@ -76,19 +89,45 @@ class MountSystemModes(ModeTable):
     modes : tuple of MountSystemMode
     modulus : {"storage", "static"}
         Mount modulus: Re E at each mode's own frequency, or E0.
+    coupling : dict of str to float
+        The coupling coefficients c_xy, c_xγ, c_yγ of the static K_p (E0; MODEL.md
+        section 16), keys ``"xy"``, ``"xgamma"``, ``"ygamma"``.
+    elastic_centre : (float, float)
+        (a_e, b_e) = (K_yγ/K_yy, −K_xγ/K_xx) from the powertrain's centre of mass [m].
     """
 
     modes: tuple[MountSystemMode, ...]
     modulus: str
+    coupling: dict[str, float] = field(default_factory=dict)
+    elastic_centre: tuple[float, float] = (math.nan, math.nan)
+
+    @property
+    def energy_table(self) -> np.ndarray:
+        """The modal kinetic-energy distribution (Jeong & Singh 2000): row r = mode r,
+        columns x_p, y_p, γ, m_k·ψ_rk²/Σ_l m_l·ψ_rl² (each row sums to 1)."""
+        return np.array([[m.energy[d] for d in POWERTRAIN_DOFS] for m in self.modes])
+
+    @property
+    def decoupled(self) -> list[bool]:
+        """Per mode: its largest kinetic-energy fraction is at least 0.9 (MODEL.md 16)."""
+        return [m.dominant_share >= DECOUPLED_SHARE for m in self.modes]
 
     def table(self) -> str:
-        """Plain-text table: frequency, label and kinetic-energy shares."""
+        """Plain-text table: frequency, label and kinetic-energy shares; the coupling
+        coefficients and the elastic centre of the static K_p (MODEL.md section 16)."""
         E = "Re E(own frequency)" if self.modulus == "storage" else "E0"
         lines = [f"Mount-system modes (powertrain on its mounts, frame held; E = {E})",
                  f"{'#':>3} {'f [Hz]':>10}  {'label':<20}  KE share x_p / y_p / gamma"]
-        for k, m in enumerate(self.modes, 1):
+        for k, (m, ok) in enumerate(zip(self.modes, self.decoupled, strict=True), 1):
             shares = " / ".join(f"{100 * m.energy[d]:.0f} %" for d in POWERTRAIN_DOFS)
-            lines.append(f"{k:>3} {m.frequency:>10.4g}  {m.label:<20}  {shares}")
+            mark = "  decoupled" if ok else ""
+            lines.append(f"{k:>3} {m.frequency:>10.4g}  {m.label:<20}  {shares}{mark}")
+        if self.coupling:
+            c = self.coupling
+            a, b = self.elastic_centre
+            lines.append(f"Coupling (static K_p): c_xy = {c['xy']:+.3f}, c_xgamma = "
+                         f"{c['xgamma']:+.3f}, c_ygamma = {c['ygamma']:+.3f}; elastic centre "
+                         f"a_e = {1e3 * a:+.1f} mm, b_e = {1e3 * b:+.1f} mm")
         return "\n".join(lines)
 
     def __str__(self) -> str:
@@ -144,4 +183,7 @@ def mount_system_modes(vehicle_or_model: Vehicle | PlanarModel, modulus: str = "
     if not all(math.isfinite(m.frequency) for m in out):
         raise ParameterError("mount_system_modes: a mode frequency is not finite (is every "
                              "mount stiffness > 0?).")
-    return MountSystemModes(modes=tuple(out), modulus=modulus)
+    coupling = {k: float(v) for k, v in coupling_coefficients(P, P.mount_names).items()}
+    centre = tuple(float(v) for v in elastic_centre(P, P.mount_names))
+    return MountSystemModes(modes=tuple(out), modulus=modulus, coupling=coupling,
+                            elastic_centre=centre)

@@ -78,6 +78,9 @@ __all__ = [
     "mode_matrix",
     "mode_frequencies",
     "mode_invariants",
+    "COUPLINGS",
+    "coupling_coefficients",
+    "elastic_centre",
 ]
 
 GRAVITY = 9.80665
@@ -133,6 +136,32 @@ def powertrain_stiffness(P: Any, mounts: Sequence[str], modulus: str = "static",
             for j in range(3):
                 K[i][j] = K[i][j] + k * g[i] * g[j]
     return K
+
+
+COUPLINGS = ("xy", "xgamma", "ygamma")
+"""The coupling coefficients of the mount system (MODEL.md section 16), by DOF pair."""
+_PAIRS = {"xy": (0, 1), "xgamma": (0, 2), "ygamma": (1, 2)}
+
+
+def coupling_coefficients(P: Any, mounts: Sequence[str]) -> dict[str, Any]:
+    """c_ab = K_ab/sqrt(K_aa·K_bb) of the static K_p (E0), each in (−1, 1) (MODEL.md 16).
+
+    ``"xy"``, ``"xgamma"``, ``"ygamma"`` (:data:`COUPLINGS`); all zero when the mount
+    system is decoupled (the torque then moves γ alone). Smooth in the design: floats or
+    casadi scalars, no eigenvectors.
+    """
+    K = powertrain_stiffness(P, mounts, "static")
+    lib = _lib(*(K[i][i] for i in range(3)))
+    return {c: K[i][j] / lib.sqrt(K[i][i] * K[j][j]) for c, (i, j) in _PAIRS.items()}
+
+
+def elastic_centre(P: Any, mounts: Sequence[str]) -> tuple[Any, Any]:
+    """(a_e, b_e) = (K_yγ/K_yy, −K_xγ/K_xx) [m] from the powertrain's centre of mass.
+
+    With K_xy = 0 the point where a force causes no rotation (MODEL.md section 16).
+    """
+    K = powertrain_stiffness(P, mounts, "static")
+    return K[1][2] / K[1][1], -K[0][2] / K[0][0]
 
 
 def powertrain_mass(P: Any) -> list[Any]:

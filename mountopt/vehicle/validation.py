@@ -136,6 +136,7 @@ FIELD_RANGES: dict[str, Range] = {
     "Material.C2": Range("K", 0.0, 1000.0, why="a WLF constant beyond any polymer"),
     "Mount.temperature": _T,
     "Material.rho": Range("kg/m^3", 0.0, 22600.0, why="osmium, the densest element"),
+    "Decoupling.bound": Range("", 0.0, 1.0, hi_open=True),
     "Material.shape_k": Range("", 0.0, 2.0, why="twice the ideal bonded block's constant "
                               "(Gent & Lindley: 1; real compounds 0.5 to 0.9)"),
 }
