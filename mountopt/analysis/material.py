@@ -2,8 +2,9 @@
 
 The public face of everything about the mount material in one place:
 the laws and the WLF shift of :mod:`mountopt.physics.material` (re-exported)
-and the fit of a law to measured DMA data of
-:mod:`mountopt.analysis.material_fit`::
+the fit of a law to measured DMA data of
+:mod:`mountopt.analysis.material_fit`, and the fit of a part's material to its
+measured ISO 10846 blocked transfer stiffness of :mod:`mountopt.analysis.mount_fit`::
 
     import mountopt as mo
     fit = mo.material.fit(mo.material.SYNTHETIC_DMA, law="fractional_zener")
@@ -14,6 +15,7 @@ a colder mount is stiffer dynamically, not statically, in this model.
 """
 
 from mountopt.analysis.material_fit import COLUMNS, SYNTHETIC_DMA, MaterialFit, fit, read_dma
+from mountopt.analysis.mount_fit import MountFit, first_resonance, fit_mount, mount_stiffness
 from mountopt.physics.material import (
     LAWS,
     complex_modulus,
@@ -26,5 +28,6 @@ from mountopt.physics.material import (
 )
 
 __all__ = ["LAWS", "COLUMNS", "SYNTHETIC_DMA", "MaterialFit", "fit", "read_dma",
+           "MountFit", "fit_mount", "mount_stiffness", "first_resonance",
            "complex_modulus", "zener_modulus", "law_modulus", "material_modulus",
            "loss_factor", "static_modulus", "wlf_shift"]

@@ -33,7 +33,7 @@ from typing import Any
 from mountopt.physics import complex_pairs as cc
 
 __all__ = ["MOUNT_MODELS", "spring_2x2", "chain_2x2", "rod_2x2", "mount_2x2",
-           "chain_mu", "chain_profile"]
+           "chain_mu", "chain_profile", "blocked_stiffness"]
 
 MOUNT_MODELS = ("spring", "chain", "rod")
 
@@ -115,6 +115,19 @@ def mount_2x2(model: str, A: Any, h: Any, rho: Any, E: cc.C, omega: Any,
     if model == "rod":
         return rod_2x2(A, h, rho, E, omega)
     raise ValueError(f"mount model must be one of {MOUNT_MODELS}; got {model!r}.")
+
+
+def blocked_stiffness(model: str, A: Any, h: Any, rho: Any, E: cc.C, omega: Any,
+                      N: int = 0) -> tuple[cc.C, cc.C]:
+    """Driving-point and blocked transfer stiffness of a mount (MODEL.md section 15).
+
+    ISO 10846-1: k_11 = F_1/u_1 and k_21 = F_2/u_1 with the output side
+    blocked (u_2 = 0), F_2 the force on the blocked side. From the mount's
+    2×2 end stiffness, k_11 = D11 and k_21 = −D21 = −D12: spring A·E/h,
+    chain k/U_N(x), rod A·E·κ/sin(κh). Returns (k_11, k_21) as (re, im) pairs [N/m].
+    """
+    D11, D12, _ = mount_2x2(model, A, h, rho, E, omega, N)
+    return D11, cc.neg(D12)
 
 
 def chain_profile(A: Any, h: Any, rho: Any, E: cc.C, omega: Any, N: int,

@@ -454,16 +454,23 @@ class PlanarModel:
         X = (o["X_re"] + 1j * o["X_im"]).T
         FT = (o["FT_re"] + 1j * o["FT_im"]).T
         FS = (o["FS_re"] + 1j * o["FS_im"]).T
+        qP = (o["qP_re"] + 1j * o["qP_im"]).T
+        qS = (o["qS_re"] + 1j * o["qS_im"]).T
         names = list(self.mounts)
         forces = {n: FS[:, i] for i, n in enumerate(names)}
         if self.blocks:
             Fsh = (o["Fsh_re"] + 1j * o["Fsh_im"]).T
             forces.update({shear_name(n): Fsh[:, i] for i, n in enumerate(self.blocks)})
+        p = self.parameters(params)
+        angle = {n: float(p[self.parameter_names.index(f"mounts.{n}.angle")]) for n in names}
         return FrequencyResponse(
             frequency=f, responses={d: X[:, i] for i, d in enumerate(DOFS)},
             transmitted_force=FT, mount_forces=forces,
             excitation=excitation, speed=float(speed),
-            mount_model={n: self.mounts[n][0] for n in names})
+            mount_model={n: self.mounts[n][0] for n in names},
+            mount_displacements={n: np.column_stack([qP[:, i], qS[:, i]])
+                                 for i, n in enumerate(names)},
+            mount_angles=angle)
 
     def mount_profile(self, mount: str, f_hz: Any, speed: float = 30.0,
                       excitation: str = "road", params: Any = None) -> np.ndarray:

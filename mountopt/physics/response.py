@@ -81,6 +81,11 @@ class FrequencyResponse:
         Forward speed [m/s].
     mount_model : dict
         Mount representation by mount name.
+    mount_displacements : dict of str to numpy.ndarray
+        Complex motion of each mount's powertrain end (column 0, q_P) and frame
+        end (column 1, q_S) along its axis e_i, shape (n, 2) [m per unit input].
+    mount_angles : dict of str to float
+        Direction of each mount's axis from +x [rad] (labels the UFF records).
     """
 
     frequency: np.ndarray
@@ -90,6 +95,8 @@ class FrequencyResponse:
     excitation: str = "road"
     speed: float = 30.0
     mount_model: dict[str, str] = field(default_factory=dict)
+    mount_displacements: dict[str, np.ndarray] = field(default_factory=dict)
+    mount_angles: dict[str, float] = field(default_factory=dict)
 
     def __getitem__(self, name: str) -> np.ndarray:
         try:
@@ -176,6 +183,102 @@ class FrequencyResponse:
         header = ",".join(cols)
         np.savetxt(path, np.column_stack(list(cols.values())), delimiter=",",
                    header=header, comments="")
+
+    def channels(self, quantity: str = "displacement",
+                 include: Any = ("dofs", "mount_ends", "mount_forces", "F_T")) -> list[Any]:
+        """The labelled channels of this response
+        (:func:`mountopt.physics.uff_export.frf_channels`)."""
+        from mountopt.physics.uff_export import frf_channels
+        return frf_channels(self, quantity, tuple(include))
+
+    def channel(self, name: str, quantity: str = "displacement") -> np.ndarray:
+        """One output by its channel name (a DOF, ``F_Tx``, ``F_Ty``, ``<mount>.P``,
+        ``<mount>.S``, ``<mount>.force``) as ``quantity`` ("displacement",
+        "acceleration" or, for forces, "force") per unit input."""
+        from mountopt.errors import ParameterError
+        mount, _, end = name.rpartition(".")
+        if name in ("F_Tx", "F_Ty"):
+            z, motion = self.transmitted_force[:, 0 if name == "F_Tx" else 1], False
+        elif end == "force" and mount in self.mount_forces:
+            z, motion = self.mount_forces[mount], False
+        elif end in ("P", "S") and mount in self.mount_displacements:
+            z, motion = self.mount_displacements[mount][:, 0 if end == "P" else 1], True
+        elif name in self.responses:
+            z, motion = self.responses[name], True
+        else:
+            raise ParameterError(f"no channel {name!r}: channels are the DOFs {self.dofs}, "
+                                 "'F_Tx', 'F_Ty' and '<mount>.P', '<mount>.S', "
+                                 f"'<mount>.force' of the mounts {list(self.mount_forces)}.")
+        if not motion:
+            if quantity != "force":
+                raise ParameterError(f"channel {name!r} is a force; quantity must be 'force'; "
+                                     f"got {quantity!r}.")
+            return z
+        if quantity == "displacement":
+            return z
+        if quantity == "acceleration":
+            return -(self.omega ** 2) * z
+        raise ParameterError(f"channel {name!r} is a motion; quantity must be 'displacement' "
+                             f"or 'acceleration'; got {quantity!r}.")
+
+    def to_uff(self, path: Any, quantity: str = "displacement",
+               include: Any = ("dofs", "mount_ends", "mount_forces", "F_T")) -> Any:
+        """Write UFF dataset 58 records, one per output (MODEL.md section 15).
+
+        One record per DOF, per mount end (P, S along its axis), per mount force
+        and per component of F_T, each per unit of this response's excitation:
+        SI units, abscissa in Hz, response and reference DOFs labelled by the
+        node table of :mod:`mountopt.physics.uff_export`, function type 4 (FRF),
+        binary double precision (an exact round trip through
+        :func:`mountopt.io.read_frf`).
+
+        Parameters
+        ----------
+        path : path
+            The file (overwritten).
+        quantity : {"displacement", "acceleration"}
+            Of the motions; forces are always forces.
+        include : sequence of str
+            Groups to write (default all): ``"dofs"``, ``"mount_ends"``,
+            ``"mount_forces"``, ``"F_T"``.
+
+        Returns
+        -------
+        pathlib.Path
+        """
+        from mountopt.physics.uff_export import write_uff58
+        return write_uff58(path, self.frequency, self.channels(quantity, include),
+                           id2=f"mountopt model response, speed {self.speed:g} m/s")
+
+    def compare(self, measured: Any, ax: Any = None, weight: str = "coherence") -> Any:
+        """Misfit per measured channel and an overlay plot (model against measurement).
+
+        Parameters
+        ----------
+        measured : MeasuredFRF
+            Measured channels (:func:`mountopt.io.read_frf`) of this response's
+            excitation, on this response's frequency grid (compute the model at
+            ``measured.frequency``).
+        ax : matplotlib Axes or array of two, optional
+            Draw magnitude and phase there (None: no plot is drawn unless
+            ``ax="new"``).
+        weight : {"coherence", "none"}
+            Weight of each frequency in the misfit (the coherence where given).
+
+        Returns
+        -------
+        dict
+            ``{"misfit": {label: rms of the log-magnitude and phase residuals},
+            "axes": the Axes or None}`` (see
+            :func:`mountopt.physics.uff_export.channel_misfit`).
+        """
+        from mountopt.physics.uff_export import channel_misfit
+        mis = channel_misfit(self, measured, weight=weight)
+        axes = None
+        if ax is not None:
+            from mountopt.plotting.response import plot_comparison
+            axes = plot_comparison(self, measured, mis, ax=None if ax == "new" else ax)
+        return {"misfit": mis, "axes": axes}
 
     def plot(self, names: Any = None, quantity: str = "displacement", ax: Any = None,
              **kwargs: Any) -> Any:

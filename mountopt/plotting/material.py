@@ -1,4 +1,5 @@
-"""Drawings of a material fit: the master curve and the WLF shift factors."""
+"""Drawings of a material fit: the master curve and the WLF shift factors; a mount's
+measured and fitted blocked transfer stiffness."""
 
 from __future__ import annotations
 
@@ -6,7 +7,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["plot_material_fit", "plot_modulus_curves", "plot_force_by_temperature"]
+__all__ = ["plot_material_fit", "plot_modulus_curves", "plot_force_by_temperature",
+           "plot_mount_fit"]
 
 
 def plot_material_fit(fit: Any, ax: Any = None, quantity: str = "moduli") -> Any:
@@ -122,4 +124,44 @@ def plot_force_by_temperature(f_hz: Any, curves: dict[float, Any], ax: Any = Non
     ax.set_title("Transmitted force above 1 kHz at mount temperatures")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
+    return ax
+
+
+def plot_mount_fit(fit: Any, ax: Any = None) -> Any:
+    """|k_21| and its phase over frequency: the measurement, the fit, the resonances marked.
+
+    Parameters
+    ----------
+    fit : MountFit
+        Anything with ``frequency``, ``measured``, ``model_stiffness(f)`` and
+        ``resonances()``.
+    ax : pair of matplotlib Axes, optional
+        (magnitude, phase); default a new figure with both.
+
+    Returns
+    -------
+    numpy.ndarray of two Axes
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax = np.asarray(ax).ravel()
+    f = fit.frequency
+    fine = np.geomspace(f[0], f[-1], 2000)
+    k = fit.model_stiffness(fine)
+    ax[0].loglog(f, np.abs(fit.measured), ".", ms=3, label="measured")
+    ax[0].loglog(fine, np.abs(k), "-", label=f"fit ({fit.representation})")
+    ax[1].semilogx(f, np.degrees(np.angle(fit.measured)), ".", ms=3, label="measured")
+    ax[1].semilogx(fine, np.degrees(np.angle(k)), "-", label="fit")
+    for i, fr in enumerate(fit.resonances()):
+        for a in ax:
+            a.axvline(fr, color="grey", ls=":", lw=1,
+                      label="internal resonance" if (i == 0 and a is ax[0]) else None)
+    ax[0].set_ylabel("|k_21| [N/m]")
+    ax[1].set_ylabel("phase of k_21 [deg]")
+    ax[1].set_xlabel("frequency [Hz]")
+    for a in ax:
+        a.grid(True, which="both", alpha=0.3)
+    ax[0].legend()
     return ax

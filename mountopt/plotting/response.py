@@ -8,7 +8,7 @@ import numpy as np
 
 from mountopt.plotting.axes import LABELS, axes, unit
 
-__all__ = ["plot_frf", "plot_transmitted_force"]
+__all__ = ["plot_frf", "plot_transmitted_force", "plot_comparison"]
 
 
 def plot_frf(fr: Any, names: Any = None, quantity: str = "displacement", ax: Any = None,
@@ -57,4 +57,45 @@ def plot_transmitted_force(fr: Any, ax: Any = None, label: str | None = None,
     ax.set_ylabel(f"|F_T| [N/{per}]" if scale == 1.0 else "|F_T| [N]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
+    return ax
+
+
+def plot_comparison(fr: Any, measured: Any, misfit: dict[str, float], ax: Any = None) -> Any:
+    """Model against measurement: magnitude and phase of each measured channel.
+
+    Parameters
+    ----------
+    fr : FrequencyResponse
+        The model, on the measured frequencies (``fr.channel(name, quantity)``).
+    measured : MeasuredFRF
+    misfit : dict
+        Misfit per channel label (shown in the legend).
+    ax : pair of matplotlib Axes, optional
+        (magnitude, phase); default a new figure.
+
+    Returns
+    -------
+    numpy.ndarray of two Axes
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    ax = np.asarray(ax).ravel()
+    f = measured.frequency
+    for k, ch in enumerate(measured.channels):
+        colour = f"C{k % 10}"
+        z = fr.channel(ch.name, ch.quantity)
+        lab = f"{ch.name} ({ch.quantity}), misfit {misfit.get(ch.label, float('nan')):.3g}"
+        ax[0].loglog(f, np.abs(ch.values), ".", ms=2, color=colour)
+        ax[0].loglog(f, np.abs(z), "-", color=colour, label=lab)
+        ax[1].semilogx(f, np.degrees(np.angle(ch.values)), ".", ms=2, color=colour)
+        ax[1].semilogx(f, np.degrees(np.angle(z)), "-", color=colour)
+    ax[0].set_ylabel(f"|H| per unit {fr.excitation} [SI]")
+    ax[1].set_ylabel("phase [deg]")
+    ax[1].set_xlabel("frequency [Hz]")
+    ax[0].set_title("model (lines) against measurement (dots)")
+    for a in ax:
+        a.grid(True, which="both", alpha=0.3)
+    ax[0].legend(fontsize="small")
     return ax
