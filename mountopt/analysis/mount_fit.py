@@ -43,7 +43,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from mountopt.errors import ParameterError
+from mountopt.errors import FitError, ParameterError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, blocked_stiffness
 from mountopt.physics.material import law_modulus
@@ -279,7 +279,9 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
     Raises
     ------
     ParameterError
-        For bad data, fewer data (2 per frequency) than free parameters, a
+        For bad data and arguments.
+    FitError
+        For fewer data (2 per frequency) than free parameters, a
         parameter that is not a field of the law, and ρ freed on a band that
         ends below the first internal resonance (ρ is not identifiable there).
     """
@@ -320,7 +322,7 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
     f, k_data, coherence, source = _stiffness_data(data, channel)
     n, p = 2 * f.size, len(names)
     if n < p:
-        raise ParameterError(f"fit_mount: {f.size} frequencies give {n} residuals (magnitude "
+        raise FitError(f"fit_mount: {f.size} frequencies give {n} residuals (magnitude "
                              f"and phase) for {p} free parameters {names}; give at least "
                              f"{math.ceil(p / 2)} frequencies.")
     # the start material: the part's own, re-based to the law asked for
@@ -335,7 +337,7 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
                 k: v for k, v in start_list[0].items() if k in fields}))
         f1 = first_resonance(ref, f[-1])
         if f[-1] < f1:
-            raise ParameterError(
+            raise FitError(
                 f"fit_mount: rho is not identifiable from this band: it ends at {f[-1]:g} Hz, "
                 f"below the part's first internal resonance f_1 ≈ {f1:.4g} Hz (sqrt(|E|/rho)"
                 "/(2h)), where the density changes k_21 by less than (f/f_1)²; hold rho (drop "
@@ -402,7 +404,7 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
             best = (obj, np.asarray(sol["x"]).ravel(), str(st["return_status"]),
                     bool(st["success"]))
     if best is None:
-        raise ParameterError("fit_mount: every start gave a non-finite objective; check the "
+        raise FitError("fit_mount: every start gave a non-finite objective; check the "
                              "data (units N/m, phase in degrees).")
     obj, zopt, status, success = best
     tv = np.asarray(to_theta(zopt)).ravel()
