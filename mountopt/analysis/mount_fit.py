@@ -8,7 +8,8 @@ k_21 = −D21 of the chosen representation, the rod by default (the peaks of
 |k_21| above 1 kHz are the part's internal resonances, which a massless
 spring has not), with the cross-section A = πD²/4, height h and density ρ of
 the part and E(ω) of the material law (MODEL.md sections 3 and 11) at the
-part's reference temperature.
+part's reference temperature; for a bonded block (MODEL.md section 13) its
+compression or shear element, with the apparent modulus of that direction.
 
 The fit is nonlinear least squares on the logarithm of k_21,
 
@@ -45,16 +46,18 @@ import pandas as pd
 
 from mountopt.errors import FitError, ParameterError
 from mountopt.physics import complex_pairs as cc
+from mountopt.physics.bonded_block import modulus_factor
 from mountopt.physics.elements import MOUNT_MODELS, blocked_stiffness
 from mountopt.physics.material import law_modulus
 from mountopt.physics.measured_frf import MeasuredFRF, read_frf
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, Material, Mount
 
-__all__ = ["MountFit", "fit_mount", "DIRECTIONS", "mount_stiffness", "first_resonance"]
+__all__ = ["MountFit", "fit_mount", "DIRECTIONS", "mount_stiffness", "first_resonance",
+           "element_part"]
 
-DIRECTIONS = ("compression",)
-"""Directions a part can be fitted in. ``"shear"`` needs the bonded block of
-MODEL.md section 13 (its apparent shear modulus along t_i), not yet in the model."""
+DIRECTIONS = ("compression", "shear")
+"""Directions of a measurement: along the part's axis, or across it (a bonded block's
+shear, MODEL.md section 13)."""
 _GEOMETRY = ("rho", "h", "D")
 _LOG_BOUNDS = {k: (math.log(1e3), math.log(2.1e11)) for k in ("E0", "E_alpha", "E_beta",
                                                                 "E_inf")}
@@ -65,29 +68,45 @@ _UNITS = {"E0": "Pa", "E_alpha": "Pa", "E_beta": "Pa", "E_inf": "Pa", "tau": "s"
           "alpha": "-", "beta": "-", "rho": "kg/m^3", "h": "m", "D": "m"}
 
 
+def element_part(mount: Mount, direction: str) -> str:
+    """The element of ``mount`` a measurement in ``direction`` loads: ``"axial"`` for
+    the paper's pad, ``"compression"`` / ``"shear"`` for a bonded block (MODEL.md 13)."""
+    if direction not in DIRECTIONS:
+        raise ParameterError(f"direction must be one of {DIRECTIONS}; got {direction!r}.")
+    if direction == "shear":
+        if not mount.block:
+            raise ParameterError(f"Mount {mount.name!r}: a shear stiffness is that of a bonded "
+                                 "block; give the mount with block=True (MODEL.md section 13).")
+        return "shear"
+    return "compression" if mount.block else "axial"
+
+
 def mount_stiffness(mount: Mount, f_hz: Any, representation: str = "rod",
-                    n_elements: int = 80) -> np.ndarray:
+                    n_elements: int = 80, direction: str = "compression") -> np.ndarray:
     """The model's blocked transfer stiffness k_21(f) of ``mount`` [N/m], complex.
 
-    The same k_21 the planar model uses (MODEL.md section 15), at the mount's
-    reference temperature (no WLF shift).
+    The same k_21 the planar model uses (MODEL.md section 15): the paper's pad
+    along its axis, or a bonded block's compression or shear element (its
+    apparent modulus, MODEL.md section 13), at the reference temperature.
     """
     f = np.asarray(f_hz, dtype=float)
     w = 2 * math.pi * f
     m = mount.material
-    E = law_modulus(m.law, {k: getattr(m, k) for k in LAW_FIELDS[m.law]}, w)
+    factor = modulus_factor(element_part(mount, direction), mount.D, mount.h, m.shape_k)
+    E = cc.scale(factor, law_modulus(m.law, {k: getattr(m, k) for k in LAW_FIELDS[m.law]}, w))
     A = math.pi * mount.D ** 2 / 4
     _, k21 = blocked_stiffness(representation, A, mount.h, m.rho, E, w, n_elements)
     return cc.to_complex(k21)
 
 
-def first_resonance(mount: Mount, f_hz: float) -> float:
-    """f_1 = sqrt(|E(f)|/ρ)/(2h) [Hz]: the first internal resonance of the part
-    held at both ends, with the modulus at ``f_hz``."""
+def first_resonance(mount: Mount, f_hz: float, direction: str = "compression") -> float:
+    """f_1 = sqrt(|E_a(f)|/ρ)/(2h) [Hz]: the first internal resonance of the part
+    held at both ends, with the apparent modulus of ``direction`` at ``f_hz``."""
     m = mount.material
     re, im = law_modulus(m.law, {k: getattr(m, k) for k in LAW_FIELDS[m.law]},
                          2 * math.pi * float(f_hz))
-    return math.sqrt(math.hypot(float(re), float(im)) / m.rho) / (2 * mount.h)
+    factor = modulus_factor(element_part(mount, direction), mount.D, mount.h, m.shape_k)
+    return math.sqrt(factor * math.hypot(float(re), float(im)) / m.rho) / (2 * mount.h)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -165,7 +184,8 @@ class MountFit:
     def model_stiffness(self, f_hz: Any = None) -> np.ndarray:
         """The fitted k_21 [N/m] at ``f_hz`` (default the measured frequencies)."""
         f = self.frequency if f_hz is None else np.asarray(f_hz, dtype=float)
-        return mount_stiffness(self.mount, f, self.representation, self.n_elements)
+        return mount_stiffness(self.mount, f, self.representation, self.n_elements,
+                               self.direction)
 
     def resonances(self) -> np.ndarray:
         """Frequencies [Hz] of the fitted part's internal resonances in the band: the
@@ -254,8 +274,11 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
         the first start when it has the law ``law``.
     law : {"two_fractional", "fractional_zener"}, optional
         Default the mount's material's law.
-    direction : {"compression"}
-        The loading direction of the measurement (see :data:`DIRECTIONS`).
+    direction : {"compression", "shear"}
+        The loading direction of the measurement: along the axis (the pad's
+        element, or a block's compression with its apparent modulus
+        E·(1 + 2k_S·S²)), or a bonded block's shear (G_a = (E/3)·c_b; needs
+        ``mount.block``). The shape constant k_S (``material.shape_k``) is held.
     free : sequence of str, optional
         The fitted parameters: any of the law's fields and ``"rho"``, ``"h"``,
         ``"D"``. Default the law's fields (without ``tau`` for the
@@ -291,10 +314,10 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
     law = mount.material.law if law is None else law
     if law not in LAWS:
         raise ParameterError(f"fit_mount: law must be one of {LAWS}; got {law!r}.")
-    if direction != "compression":
-        raise ParameterError(f"fit_mount: direction must be one of {DIRECTIONS}; got "
-                             f"{direction!r} (shear needs the bonded block of MODEL.md section "
-                             "13, not yet in the model).")
+    try:
+        part_kind = element_part(mount, direction)
+    except ParameterError as err:
+        raise ParameterError(f"fit_mount: {err}") from None
     if representation not in MOUNT_MODELS:
         raise ParameterError(f"fit_mount: representation must be one of {MOUNT_MODELS}; got "
                              f"{representation!r}.")
@@ -335,7 +358,7 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
         ref = mount if base.law == law else dataclasses.replace(
             mount, material=Material(law=law, rho=base.rho, **{
                 k: v for k, v in start_list[0].items() if k in fields}))
-        f1 = first_resonance(ref, f[-1])
+        f1 = first_resonance(ref, f[-1], direction)
         if f[-1] < f1:
             raise FitError(
                 f"fit_mount: rho is not identifiable from this band: it ends at {f[-1]:g} Hz, "
@@ -356,7 +379,8 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
     allp = {**fixed, **{k: getattr(base, k) for k in fields if base.law == law},
             **dict(zip(names, ca.vertsplit(th1)))}
     w1 = 2 * math.pi * f1
-    E = law_modulus(law, allp, w1)
+    factor = modulus_factor(part_kind, allp["D"], allp["h"], base.shape_k)
+    E = cc.scale(factor, law_modulus(law, allp, w1))
     _, k21 = blocked_stiffness(representation, math.pi * allp["D"] ** 2 / 4, allp["h"],
                                allp["rho"], E, w1, int(n_elements))
     r_mag = 0.5 * ca.log(k21[0] ** 2 + k21[1] ** 2) - 0.5 * ca.log(kre ** 2 + kim ** 2)
@@ -434,7 +458,7 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
     geom = {k: fitted.get(k, fixed[k]) for k in _GEOMETRY}
     try:
         material = Material(law=law, rho=geom["rho"], T_ref=base.T_ref, C1=base.C1, C2=base.C2,
-                            **law_vals)
+                            shape_k=base.shape_k, **law_vals)
         part = dataclasses.replace(mount, material=material, h=geom["h"], D=geom["D"])
     except ParameterError as err:
         raise ParameterError(f"fit_mount: the fitted values are no valid material: {err}") \

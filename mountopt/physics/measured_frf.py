@@ -222,7 +222,8 @@ def _node_name(node: int, direction: int, force: bool) -> str:
         return _FORCE_BY_NODE[key]
     if not force and key in _DOF_BY_NODE:
         return _DOF_BY_NODE[key]
-    for base, end in ((NODES["mount_force"], "force"), (NODES["mount_S"], "S"),
+    for base, end in ((NODES["mount_shear_force"], "shear_force"),
+                      (NODES["mount_force"], "force"), (NODES["mount_S"], "S"),
                       (NODES["mount_P"], "P")):
         if base < node < base + 100:
             return f"mount{node - base}.{end}"

@@ -201,6 +201,8 @@ class FrequencyResponse:
             z, motion = self.transmitted_force[:, 0 if name == "F_Tx" else 1], False
         elif end == "force" and mount in self.mount_forces:
             z, motion = self.mount_forces[mount], False
+        elif end == "shear_force" and f"{mount}.shear" in self.mount_forces:
+            z, motion = self.mount_forces[f"{mount}.shear"], False
         elif end in ("P", "S") and mount in self.mount_displacements:
             z, motion = self.mount_displacements[mount][:, 0 if end == "P" else 1], True
         elif name in self.responses:
@@ -208,7 +210,8 @@ class FrequencyResponse:
         else:
             raise ParameterError(f"no channel {name!r}: channels are the DOFs {self.dofs}, "
                                  "'F_Tx', 'F_Ty' and '<mount>.P', '<mount>.S', "
-                                 f"'<mount>.force' of the mounts {list(self.mount_forces)}.")
+                                 "'<mount>.force' (a block's '<mount>.shear_force') of the "
+                                 f"mounts {list(self.mount_displacements)}.")
         if not motion:
             if quantity != "force":
                 raise ParameterError(f"channel {name!r} is a force; quantity must be 'force'; "

@@ -4,8 +4,9 @@ A *channel* is one complex function of frequency with its labels: the
 model's name of the response (a DOF of section 1, ``F_Tx`` / ``F_Ty`` of the
 transmitted force, ``<mount>.force`` along a mount's axis, ``<mount>.P`` /
 ``<mount>.S`` for the motion of a mount's powertrain / frame attachment along
-its axis), the quantity (displacement, acceleration or force), the excitation
-it is per unit of, and its SI units.
+its axis, ``<mount>.shear_force`` across it for a bonded block), the quantity
+(displacement, acceleration or force), the excitation it is per unit of, and
+its SI units.
 
 UFF dataset 58 ("function at nodal DOF") labels a function by a response and a
 reference node and direction. The node table of mountopt (:data:`NODES`; the
@@ -24,6 +25,7 @@ transmitted force F_T   1 (on the sprung mass)      F_Tx: +X, F_Ty: +Y (force)
 mount i (1-based)       100 + i (P), 200 + i (S),   along e_i: +X for a
                         300 + i (its force)         horizontal, +Y for a vertical
                                                     mount, 0 (scalar) otherwise
+bonded block i          400 + i (its shear force)   along t_i (e_i turned +90°)
 ======================  ==========================  ==========================
 
 The reference of a channel is its excitation: the road (node 5, +Y,
@@ -55,13 +57,14 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import MissingDependencyError, ParameterError
+from mountopt.physics.topology import SHEAR_SUFFIX
 
 __all__ = ["Channel", "NODES", "DIRECTIONS", "SPEC_TYPES", "QUANTITIES", "EXCITATION_REFERENCE",
            "response_node", "reference_of", "channel_unit", "split_unit", "frf_channels",
            "write_uff58", "uff58_record", "frequency_weights", "log_residuals", "channel_misfit"]
 
 NODES = {"sprung": 1, "front_axle": 2, "rear_axle": 3, "powertrain": 4, "road": 5,
-         "mount_P": 100, "mount_S": 200, "mount_force": 300}
+         "mount_P": 100, "mount_S": 200, "mount_force": 300, "mount_shear_force": 400}
 """UFF node numbers of the bodies and points (mount nodes: base + 1-based mount index)."""
 DIRECTIONS = {0: "scalar", 1: "+X", 2: "+Y", 3: "+Z", 4: "+Xrot", 5: "+Yrot", 6: "+Zrot",
               -1: "-X", -2: "-Y", -3: "-Z", -4: "-Xrot", -5: "-Yrot", -6: "-Zrot"}
@@ -156,10 +159,14 @@ def response_node(name: str, mounts: Sequence[str], angles: dict[str, float] | N
     if name in _DOF_NODES:
         return _DOF_NODES[name]
     mount, _, end = name.rpartition(".")
-    if mount in mounts and end in ("P", "S", "force"):
+    if mount in mounts and end in ("P", "S", "force", "shear_force"):
         i = list(mounts).index(mount) + 1
-        base = {"P": NODES["mount_P"], "S": NODES["mount_S"], "force": NODES["mount_force"]}[end]
-        return base + i, _axis_direction((angles or {}).get(mount))
+        base = {"P": NODES["mount_P"], "S": NODES["mount_S"], "force": NODES["mount_force"],
+                "shear_force": NODES["mount_shear_force"]}[end]
+        angle = (angles or {}).get(mount)
+        if end == "shear_force" and angle is not None:
+            angle = angle + math.pi / 2
+        return base + i, _axis_direction(angle)
     raise ParameterError(f"response {name!r} is no output of the model: the names are the DOFs "
                          f"{list(_DOF_NODES)[:8]}, 'F_Tx', 'F_Ty' and '<mount>.P', "
                          f"'<mount>.S', '<mount>.force' of the mounts {list(mounts)}.")
@@ -196,7 +203,7 @@ def frf_channels(fr: Any, quantity: str = "displacement",
     if bad:
         raise ParameterError(f"include: unknown group(s) {bad}; groups are {list(groups)}.")
     exc = fr.excitation
-    mounts = list(fr.mount_forces)
+    mounts = [m for m in fr.mount_forces if not m.endswith(SHEAR_SUFFIX)]
     w2 = fr.omega ** 2
     out = []
 
@@ -217,7 +224,10 @@ def frf_channels(fr: Any, quantity: str = "displacement",
             add(f"{m}.S", quantity, motion(q[:, 1]))
     if "mount_forces" in include:
         for m, F in fr.mount_forces.items():
-            add(f"{m}.force", "force", F)
+            if m.endswith(SHEAR_SUFFIX):
+                add(f"{m[: -len(SHEAR_SUFFIX)]}.shear_force", "force", F)
+            else:
+                add(f"{m}.force", "force", F)
     if "F_T" in include:
         add("F_Tx", "force", fr.transmitted_force[:, 0])
         add("F_Ty", "force", fr.transmitted_force[:, 1])

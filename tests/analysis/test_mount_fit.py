@@ -124,3 +124,23 @@ def test_a_csv_and_a_uff_file_fit_alike(part, tmp_path):
     for k in FREE:
         assert a.values[k] == pytest.approx(b.values[k], rel=1e-9)
         assert a.values[k] == pytest.approx(getattr(TRUTH, k), rel=1e-6)
+
+
+@pytest.mark.parametrize("direction", ["compression", "shear"])
+def test_a_bonded_blocks_directions_are_fitted_through_their_apparent_moduli(part, direction):
+    from mountopt.physics.bonded_block import block_k21
+    block = dataclasses.replace(part, block=True)
+    f = np.geomspace(50, 5000, 100)
+    k = mo.material.mount_stiffness(block, f, direction=direction)
+    # the same k_21 as the block's own (MODEL.md 13, representation rod)
+    assert np.allclose(k, block_k21(TRUTH, part.D, part.h, f, direction=direction,
+                                    representation="rod"), rtol=1e-12, atol=0)
+    fit = mo.material.fit_mount(_data(f, k), dataclasses.replace(_start(part), block=True),
+                                direction=direction, free=FREE)
+    for n in FREE:
+        assert fit.values[n] == pytest.approx(getattr(TRUTH, n), rel=1e-6)
+    if direction == "shear":
+        # the shear waves resonate first, below the compression resonance (MODEL.md 13)
+        assert fit.resonances()[0] < 800.0
+    with pytest.raises(ParameterError, match=r"a shear stiffness is that of a bonded block"):
+        mo.material.fit_mount(_data(f, k), part, direction="shear")

@@ -192,3 +192,18 @@ def test_compare_gives_zero_misfit_against_itself_and_the_misfit_of_a_known_erro
                                                           * np.exp(-0.05j)) for c in chans))
     mis = response.compare(off)["misfit"]
     assert mis[chans[0].label] == pytest.approx(np.hypot(np.log(1.1), 0.05), rel=1e-12)
+
+
+def test_a_blocks_shear_force_is_its_own_record(tmp_path):
+    from dataclasses import replace
+    v = mo.paper_2025()
+    v = replace(v, mounts=tuple(replace(m, block=True) for m in v.mounts))
+    model = mo.PlanarModel(v, mount_model="spring")
+    fr = model.frequency_response(F[:5], excitation="powertrain_fy")
+    back = mo.io.read_frf(fr.to_uff(tmp_path / "blocks.uff", include=("mount_forces",)))
+    ch = back["front_vertical.shear_force:force/powertrain_fy"]
+    # node 400 + 1, along t = e turned by +90°: -X for a vertical block
+    assert ch.response == (401, -1)
+    assert np.array_equal(ch.values, fr.mount_forces["front_vertical.shear"])
+    assert np.array_equal(fr.channel("front_horizontal.shear_force", "force"),
+                          fr.mount_forces["front_horizontal.shear"])
