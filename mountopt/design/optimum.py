@@ -70,7 +70,7 @@ class ResolveCheck:
     steps : numpy.ndarray
         h [unit of θ].
     rel_error : numpy.ndarray
-        |fd − predicted| / max(|predicted|, atol·|J*/θ|) (``atol`` of :meth:`check_resolve`).
+        |fd − predicted| / max(|predicted|, atol·|J*/θ|) (``atol`` of :meth:`OptimumSensitivity.check_resolve`).
     nit : numpy.ndarray
         IPOPT iterations of the two re-solves (sum).
     success : numpy.ndarray

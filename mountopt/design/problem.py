@@ -192,7 +192,7 @@ class DesignProblem:
                    base: np.ndarray | None = None) -> np.ndarray:
         """Full flat parameter vector for design values (dict by name, or array in order).
 
-        ``base`` is the vector of the non-design entries (default :attr:`p0`;
+        ``base`` is the vector of the non-design entries (default ``p0``;
         :attr:`NLPInstance.p0` for a solve with ``fixed=`` overrides)."""
         if not isinstance(values, dict):
             values = dict(zip(self.variable_names, np.asarray(values, dtype=float).ravel()))

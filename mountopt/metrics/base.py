@@ -63,7 +63,7 @@ class GraphContext:
     Run-time inputs stay NLP *parameters*, never numbers baked into the graph:
     the grid of a band peak (:meth:`parameter`), the forward speed of a metric
     (:meth:`speed`) and the excitation weights u (registered by
-    :meth:`response`). The optimiser collects them in :attr:`nlp_parameters`
+    :meth:`response`). The optimiser collects them in ``nlp_parameters``
     and sets their values at solve time, so one built (and compiled) NLP serves
     every speed. The speed and the excitation of a metric are registered under
     the current :meth:`scope` (one per objective term or constraint), so two
