@@ -302,10 +302,22 @@ def write_api(face: PublicFace, api_dir: Path = API_DIR) -> set[Path]:
 # --------------------------------------------------------------------------------------------
 
 def _has_field(cls: Any, attr: str) -> bool:
-    """A dataclass field or annotated attribute that has no class-level value."""
-    return inspect.isclass(cls) and any(
-        attr in getattr(k, "__dataclass_fields__", {}) or attr in k.__dict__.get(
-            "__annotations__", {}) for k in cls.__mro__)
+    """An attribute without a class-level value: a dataclass field, an annotated name, one
+    that the class's docstring lists (``attr : type``) or that its code sets (``self.attr``)."""
+    if not inspect.isclass(cls):
+        return False
+    for k in cls.__mro__:
+        if attr in getattr(k, "__dataclass_fields__", {}) or attr in k.__dict__.get(
+                "__annotations__", {}):
+            return True
+        if re.search(rf"^\s*{re.escape(attr)}\s*:", inspect.getdoc(k) or "", re.M):
+            return True
+        try:
+            if re.search(rf"\bself\.{re.escape(attr)}\s*[:=]", inspect.getsource(k)):
+                return True
+        except (OSError, TypeError):
+            pass
+    return False
 
 
 def _locate(target: str, contexts: list[str]) -> tuple[Any, str, str] | None:
