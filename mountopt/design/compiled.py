@@ -10,24 +10,32 @@ given the external, finds those Functions in the library by name
 (``External::factory``), so nothing is differentiated or compiled at run time.
 
 A derivative Function can be given in place of CasADi's own (``overrides``; the
-robust NLP's Jacobian assembled scenario by scenario).
+robust NLP's Jacobian assembled scenario by scenario), or a recipe that makes it
+from the NLP (a :func:`functools.partial` of a function of the NLP, e.g.
+:func:`~mountopt.design.jacobian.constraint_jacobian`): a recipe is called only
+when the library is compiled, so a cache hit neither builds nor serialises the
+derivative graph (``hf_force``: 0.7 s to build it, 0.4 s to serialise it).
 
 The library is keyed by a SHA-256 of the serialised NLP Function (the whole
-graph, constants included) and of any override, the Hessian mode, the CasADi
-version and the compiler flags; a cache hit costs one ``dlopen``. The cache directory is
+graph, constants included), of each override (a Function by its serialisation,
+a recipe by its name and the source of the module that defines it), the
+Hessian mode, the CasADi version and the compiler flags; a cache hit costs one
+``dlopen``. The cache directory is
 ``$MOUNTOPT_CACHE_DIR``, else ``$XDG_CACHE_HOME/mountopt``, else
 ``~/.cache/mountopt``.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
+import inspect
 import os
 import shutil
 import subprocess
 import tempfile
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -55,21 +63,39 @@ def cache_directory(cache_dir: str | os.PathLike | None = None) -> Path:
     return path
 
 
+Override = ca.Function | Callable[[], ca.Function]
+"""A derivative Function, or a recipe: a zero-argument callable that makes it."""
+
+
+def _recipe_key(recipe: Callable[[], ca.Function]) -> bytes:
+    """What a recipe's Function depends on besides the NLP: the function it calls (a
+    ``partial`` is unwrapped) by name and by the source of the module defining it."""
+    fn = recipe.func if isinstance(recipe, functools.partial) else recipe
+    try:
+        source = Path(inspect.getsourcefile(fn) or "").read_bytes()
+    except (TypeError, OSError):
+        source = b""
+    return (f"{getattr(fn, '__module__', '')}.{getattr(fn, '__qualname__', repr(fn))}\0"
+            .encode() + hashlib.sha256(source).digest())
+
+
 def _key(nlp: ca.Function, hessian: str, compiler: str,
-         overrides: Mapping[str, ca.Function]) -> str:
+         overrides: Mapping[str, Override]) -> str:
     h = hashlib.sha256()
     for part in (ca.__version__, compiler, " ".join(FLAGS), hessian):
         h.update(part.encode())
         h.update(b"\0")
     h.update(nlp.serialize().encode())
     for name in sorted(overrides):
-        h.update(name.encode() + b"\0" + overrides[name].serialize().encode())
+        f = overrides[name]
+        h.update(name.encode() + b"\0" + (f.serialize().encode() if isinstance(f, ca.Function)
+                                           else b"recipe\0" + _recipe_key(f)))
     return h.hexdigest()[:24]
 
 
 def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory",
                  cache_dir: str | os.PathLike | None = None, compiler: str = "gcc",
-                 verbose: bool = False, overrides: Mapping[str, ca.Function] | None = None
+                 verbose: bool = False, overrides: Mapping[str, Override] | None = None
                  ) -> tuple[ca.Function, dict[str, Any]]:
     """The NLP as a compiled external Function with its derivatives, from the cache.
 
@@ -88,8 +114,10 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
     overrides : dict, optional
         Derivative Functions to compile in place of CasADi's own, by IPOPT's name
         (e.g. ``{"nlp_jac_g": f}`` with the signature of ``nlp_jac_g``: the robust
-        NLP's Jacobian assembled scenario by scenario). They must compute the same
-        derivatives; they are part of the cache key.
+        NLP's Jacobian assembled scenario by scenario), or recipes making them (a
+        ``functools.partial`` of a function of ``nlp``; called on a compile only, so
+        the recipe must depend on nothing but ``nlp`` and its module's code). They
+        must compute the same derivatives; they are part of the cache key.
 
     Returns
     -------
@@ -101,8 +129,11 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
         raise ValueError(f"compiled_nlp: the NLP Function must be named 'nlp'; got {nlp.name()!r}.")
     overrides = dict(overrides or {})
     for name, f in overrides.items():
-        if f.name() != name:
+        if isinstance(f, ca.Function) and f.name() != name:
             raise ValueError(f"compiled_nlp: the override for {name!r} is named {f.name()!r}.")
+        if not isinstance(f, ca.Function) and not callable(f):
+            raise ValueError(f"compiled_nlp: the override for {name!r} must be a Function or "
+                             f"a callable making one; got {f!r}.")
     directory = cache_directory(cache_dir)
     key = _key(nlp, hessian_approximation, compiler, overrides)
     so = directory / f"mountopt_nlp_{key}.so"
@@ -121,7 +152,13 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
             cg = ca.CodeGenerator(cname, {"with_header": False})
             cg.add(nlp)
             for n in names:
-                cg.add(overrides[n] if n in overrides else probe.get_function(n))
+                f = overrides.get(n)
+                if f is not None and not isinstance(f, ca.Function):
+                    f = f()
+                    if f.name() != n:
+                        raise ValueError(f"compiled_nlp: the override made for {n!r} is "
+                                         f"named {f.name()!r}.")
+                cg.add(probe.get_function(n) if f is None else f)
             cg.generate(tmp + os.sep)
             out = Path(tmp) / (so.name + ".part")
             cmd = [compiler, *FLAGS, str(Path(tmp) / cname), "-o", str(out), "-lm"]

@@ -37,6 +37,7 @@ import os
 import re
 import time
 from collections.abc import Mapping
+from functools import partial
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -245,7 +246,7 @@ def _new_solver(problem: DesignProblem, nlp: NLP, opts: dict[str, Any], jit: boo
     if jit:
         fun, info = compiled_nlp(nlp.fun, str(opts.get("hessian_approximation", "exact")),
                                  cache_dir=cache_dir, verbose=not quiet,
-                                 overrides={"nlp_jac_g": constraint_jacobian(nlp)})
+                                 overrides={"nlp_jac_g": partial(constraint_jacobian, nlp)})
         problem.cache["nlp_compiled"] = fun        # (x, p) -> (f, g), for the start check
     sopts = {"ipopt." + k: v for k, v in opts.items()}
     sopts["print_time"] = not quiet
