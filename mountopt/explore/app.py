@@ -6,12 +6,17 @@ widget) and the numbers (an ``HTML`` table; each value sits in an element
 ``<span class="mo-value" data-name="...">``, which the browser test reads).
 Sliders report on release (``continuous_update=False``): the kernel handles
 one message at a time, so reporting every pixel of a drag would queue redraws.
+"Optimise from here" runs in a worker process
+(:meth:`~mountopt.explore.state.ExplorerState.optimise_in_background`): the
+kernel stays free for the sliders, IPOPT's progress streams into the progress
+bar, "cancel" stops the solve, and the optimum is applied when it arrives.
 """
 
 from __future__ import annotations
 
 import html
 import math
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -19,6 +24,7 @@ from typing import Any
 import ipywidgets as W
 
 from mountopt.design.solver_options import DEFAULT_IPOPT_OPTIONS
+from mountopt.explore.background import BackgroundSolve
 from mountopt.explore.state import Control, ExplorerState, Snapshot
 from mountopt.plotting.explore import ExplorerFigure
 
@@ -84,6 +90,8 @@ class ExplorerApp:
                                       layout=W.Layout(width="390px", visibility="hidden"))
         self.optimise_button = W.Button(description="optimise from here", icon="play",
                                         button_style="primary")
+        self.cancel_button = W.Button(description="cancel", icon="stop", disabled=True,
+                                      layout=W.Layout(visibility="hidden"))
         self.save_path = W.Text(value=str(save_path), description="file",
                                 layout=W.Layout(width="300px"))
         self.save_button = W.Button(description="save design", icon="save")
@@ -96,14 +104,18 @@ class ExplorerApp:
             t.observe(lambda ch: self._on_other("temperature", t, ch["new"]), names="value")
         self.mount_model.observe(lambda ch: self._on_mount_model(ch["new"]), names="value")
         self.optimise_button.on_click(lambda _: self.optimise())
+        self.cancel_button.on_click(lambda _: self.cancel())
         self.save_button.on_click(lambda _: self.save())
         controls = W.VBox([W.HTML("<b>design variables</b>"), *self.sliders.values(),
                            W.HTML("<b>operating point</b>"), *extra, self.mount_model,
-                           W.HTML("<b>actions</b>"), self.optimise_button, self.progress,
+                           W.HTML("<b>actions</b>"),
+                           W.HBox([self.optimise_button, self.cancel_button]), self.progress,
                            W.HBox([self.save_path, self.save_button]), self.status])
         self.root = W.HBox([controls, W.VBox([self.image, self.numbers])])
         self.redraw_time = math.nan
         self._syncing = False
+        self._draw_lock = threading.RLock()    # a slider's redraw, or a result's, not both
+        self.job: BackgroundSolve | None = None
         self.snapshot: Snapshot = self.redraw()
 
     def _repr_mimebundle_(self, **kw: Any) -> Any:
@@ -133,14 +145,15 @@ class ExplorerApp:
     # ------------------------------------------------------------------ views
     def redraw(self) -> Snapshot:
         """Evaluate the state and redraw the figure and the numbers."""
-        t0 = time.perf_counter()
-        snap = self.state.snapshot()
-        if not snap.error:
-            self.image.value = self.figure.draw(snap)
-        self.numbers.value = numbers_html(snap)
-        self.redraw_time = time.perf_counter() - t0
-        self.snapshot = snap
-        return snap
+        with self._draw_lock:
+            t0 = time.perf_counter()
+            snap = self.state.snapshot()
+            if not snap.error:
+                self.image.value = self.figure.draw(snap)
+            self.numbers.value = numbers_html(snap)
+            self.redraw_time = time.perf_counter() - t0
+            self.snapshot = snap
+            return snap
 
     def _sync_sliders(self) -> None:
         """Move the sliders to the state's values (one redraw afterwards)."""
@@ -151,13 +164,20 @@ class ExplorerApp:
         finally:
             self._syncing = False
 
-    def optimise(self) -> Any:
-        """Run "optimise from here"; move the sliders to the optimum on success."""
+    def optimise(self) -> BackgroundSolve | None:
+        """Start "optimise from here" in a worker process; returns the job at once
+        (``job.wait()`` gives the result once it has been applied: sliders moved to
+        the optimum on success)."""
+        if self.job is not None and self.job.running:
+            return self.job
         self.optimise_button.disabled = True
+        self.cancel_button.disabled = False
+        self.cancel_button.layout.visibility = "visible"
         self.progress.layout.visibility = "visible"
         self.progress.max = int(DEFAULT_IPOPT_OPTIONS["max_iter"])
         self.progress.value = 0
-        self._say("building and solving the NLP ...")
+        self._say("building and solving the NLP in a worker process (the sliders stay "
+                  "live) ...")
 
         def report(it: int, obj: float) -> None:
             self.progress.value = min(it, self.progress.max)
@@ -165,22 +185,44 @@ class ExplorerApp:
                       "problem's baseline)")
 
         try:
-            result = self.state.optimise(progress=report)
+            self.job = self.state.optimise_in_background(progress=report,
+                                                         on_done=self._finished)
         except Exception as err:                 # shown in the app, not a traceback
+            self._idle()
             self._say(f"optimise failed: {err}", error=True)
             return None
-        finally:
-            self.optimise_button.disabled = False
-            self.progress.layout.visibility = "hidden"
-        if result.success:
-            self._sync_sliders()
-            self._say(f"optimum: {result.status}, {result.nit} iterations, objective "
-                      f"{format_value(result.objective_before)} -> "
-                      f"{format_value(result.objective_after)}")
-        else:
-            self._say(f"no optimum: {result.message}", error=True)
-        self.redraw()
-        return result
+        return self.job
+
+    def cancel(self) -> None:
+        """Stop a running "optimise from here" (the design stays where it is)."""
+        if self.job is not None:
+            self.job.cancel()
+
+    def _idle(self) -> None:
+        self.optimise_button.disabled = False
+        self.cancel_button.disabled = True
+        self.cancel_button.layout.visibility = "hidden"
+        self.progress.layout.visibility = "hidden"
+
+    def _finished(self, job: BackgroundSolve) -> None:
+        """The end of a background solve (its result already applied to the state)."""
+        with self._draw_lock:
+            self._idle()
+            result = job.result
+            if job.cancelled:
+                self._say("optimise cancelled; the design is unchanged")
+                return
+            if result is None:
+                self._say(f"optimise failed: {job.error}", error=True)
+                return
+            if result.success:
+                self._sync_sliders()
+                self._say(f"optimum: {result.status}, {result.nit} iterations, objective "
+                          f"{format_value(result.objective_before)} -> "
+                          f"{format_value(result.objective_after)}")
+            else:
+                self._say(f"no optimum: {result.message}", error=True)
+            self.redraw()
 
     def save(self) -> Path | None:
         """Write the current design to the file named in the text box."""

@@ -10,7 +10,10 @@ app displays can be checked without a browser.
 One :class:`~mountopt.physics.model.PlanarModel` per mount model is built once
 (compiled with gcc when it is there: a few seconds at start, about four times
 faster per move) and evaluated with ``params=``: moving a control never
-rebuilds a graph. "Optimise" solves the problem on its own (uncompiled) model.
+rebuilds a graph. "Optimise" solves the problem on its own model:
+:meth:`ExplorerState.optimise` in this process, :meth:`ExplorerState.optimise_in_background`
+in a worker process (:mod:`mountopt.explore.background`; the app's button), compiled
+when gcc is there, while the controls stay live.
 
 All values SI; :class:`Control` carries the display unit of a slider.
 """
@@ -21,6 +24,7 @@ import dataclasses
 import math
 import shutil
 import tempfile
+import threading
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -34,6 +38,7 @@ from mountopt.design.problem import DesignProblem
 from mountopt.design.result import OptimizationResult
 from mountopt.design.solve import solve
 from mountopt.errors import DesignError, ParameterError
+from mountopt.explore.background import BackgroundSolve
 from mountopt.explore.campbell import campbell_view
 from mountopt.explore.progress import IpoptProgress
 from mountopt.io.vehicle_file import save_vehicle
@@ -209,7 +214,8 @@ class ExplorerState:
         temperature that no design variable drives to one value (shown: the
         first such mount's).
     jit : bool or "auto"
-        Compile the view models with gcc ("auto": when gcc is on PATH).
+        Compile the view models, and the NLP of :meth:`optimise_in_background`, with
+        gcc ("auto": when gcc is on PATH).
     """
 
     def __init__(self, vehicle: Vehicle | None = None, problem: DesignProblem | None = None, *,
@@ -251,6 +257,8 @@ class ExplorerState:
         self.jit = shutil.which("gcc") is not None if jit == "auto" else bool(jit)
         self._baselines: dict[Any, list[float]] = {}
         self.last_result: OptimizationResult | None = None
+        self.job: BackgroundSolve | None = None       # the latest background solve
+        self._lock = threading.RLock()     # the controls, against a result applied by a thread
         log_dir = tempfile.TemporaryDirectory(prefix="mountopt-explore-")
         weakref.finalize(self, log_dir.cleanup)
         self._log_path = Path(log_dir.name) / "ipopt.log"   # one path: solve reuses its solver
@@ -277,6 +285,10 @@ class ExplorerState:
         """Set a control [SI]: a design variable, ``"temperature"``, ``"speed"`` or
         ``"mount_model"``. Raises ParameterError for an unknown name or a value
         outside the control's range."""
+        with self._lock:
+            self._set(name, value)
+
+    def _set(self, name: str, value: Any) -> None:
         if name == "mount_model":
             if value not in self.mount_models:
                 raise ParameterError(f"explore: mount_model must be one of "
@@ -308,7 +320,8 @@ class ExplorerState:
 
     def parameters(self) -> np.ndarray:
         """The flat parameter vector of the current state."""
-        return self.problem.parameters(self.values, base=self._base())
+        with self._lock:
+            return self.problem.parameters(self.values, base=self._base())
 
     def vehicle(self) -> Vehicle:
         """The validated Vehicle of the current state (ParameterError if invalid)."""
@@ -378,9 +391,10 @@ class ExplorerState:
 
     def snapshot(self) -> Snapshot:
         """Every number and curve of the current state."""
-        head = dict(values=dict(self.values), temperature=self.temperature, speed=self.speed,
-                    mount_model=self.mount_model)
-        p = self.parameters()
+        with self._lock:                    # one consistent state, however long the evaluation
+            head = dict(values=dict(self.values), temperature=self.temperature,
+                        speed=self.speed, mount_model=self.mount_model)
+            p = self.parameters()
         try:
             unflatten(self.problem.vehicle, p)
         except ParameterError as err:
@@ -426,9 +440,30 @@ class ExplorerState:
             constraints=reports, campbell=campbell_view(model, p, self.speed, pf.band))
 
     # ------------------------------------------------------------------ actions
+    def _solve_arguments(self, options: Mapping[str, Any] | None, kw: Mapping[str, Any]
+                         ) -> tuple[DesignProblem, dict[str, Any]]:
+        """The problem and the ``solve`` arguments of "optimise from here"."""
+        with self._lock:
+            problem = self.problem_for(self.mount_model)
+            base = dict(zip(problem.names, problem.p0))
+            fixed = {k: v for k, v in self.fixed().items() if v != base[k]} or None
+            args = dict(x0=dict(self.values), fixed=fixed, options=dict(options or {}),
+                        quiet=True)
+        args.update(kw)
+        return problem, args
+
+    def apply(self, result: OptimizationResult) -> None:
+        """Take a solve's result: on success the design values move to its optimum."""
+        with self._lock:
+            self.last_result = result
+            if result.success:
+                for k, v in result.x.items():
+                    c = self.controls[k]
+                    self.values[k] = float(np.clip(v, c.lower, c.upper))
+
     def optimise(self, progress: Callable[[int, float], None] | None = None,
                  options: Mapping[str, Any] | None = None, **kw: Any) -> OptimizationResult:
-        """Solve the problem from the current design ("optimise from here").
+        """Solve the problem from the current design ("optimise from here"), in this process.
 
         Runs :func:`mountopt.design.solve.solve` with ``x0`` = the current
         design values and ``fixed`` = the current temperature, on the problem
@@ -436,20 +471,44 @@ class ExplorerState:
         called as IPOPT iterates (read from its log file). On success the
         design values move to the optimum; a failed solve leaves them.
         """
-        problem = self.problem_for(self.mount_model)
-        fixed = self.fixed()
-        base = dict(zip(problem.names, problem.p0))
-        fixed = {k: v for k, v in fixed.items() if v != base[k]} or None
+        problem, args = self._solve_arguments(options, kw)
         with IpoptProgress(progress, path=self._log_path) as tail:
-            opts = {**(options or {}), **tail.options}
-            result = solve(problem, x0=dict(self.values), fixed=fixed, options=opts,
-                           quiet=True, **kw)
-        self.last_result = result
-        if result.success:
-            for k, v in result.x.items():
-                c = self.controls[k]
-                self.values[k] = float(np.clip(v, c.lower, c.upper))
+            args["options"] = {**args["options"], **tail.options}
+            result = solve(problem, **args)
+        self.apply(result)
         return result
+
+    def optimise_in_background(self, progress: Callable[[int, float], None] | None = None,
+                               on_done: Callable[[BackgroundSolve], None] | None = None,
+                               options: Mapping[str, Any] | None = None, **kw: Any
+                               ) -> BackgroundSolve:
+        """:meth:`optimise` in a worker process; returns at once.
+
+        The same ``solve`` call as :meth:`optimise` (compiled when :attr:`jit`,
+        unless ``jit=`` is given) runs in a
+        :class:`~mountopt.explore.background.BackgroundSolve`; the controls can be
+        set and evaluated meanwhile. When it ends, its result is applied
+        (:meth:`apply`: the design values move to the optimum) and then
+        ``on_done(job)`` is called, from a thread of this process; a cancelled
+        solve (``job.cancel()``) changes nothing. One background solve at a time.
+
+        Raises
+        ------
+        DesignError
+            A background solve is still running.
+        """
+        if self.job is not None and self.job.running:
+            raise DesignError("explore: a solve is running; cancel it or wait for it.")
+        problem, args = self._solve_arguments(options, {"jit": self.jit, **kw})
+
+        def finished(job: BackgroundSolve) -> None:
+            if job.result is not None:
+                self.apply(job.result)
+            if on_done is not None:
+                on_done(job)
+
+        self.job = BackgroundSolve(problem, args, progress=progress, on_done=finished)
+        return self.job
 
     def save(self, path: str | Path) -> Path:
         """Write the current design as a vehicle TOML file; returns the path."""

@@ -375,6 +375,51 @@ def test_compiled_nlp_is_cached_on_disk_and_gives_the_same_optimum(tmp_path):
     assert r2.x["mounts.fv.D"] == pytest.approx(r_int.x["mounts.fv.D"], rel=1e-10)
 
 
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
+def test_a_recipe_override_is_made_on_a_compile_only(tmp_path, monkeypatch):
+    # the block Jacobian is handed to compiled_nlp as a recipe: a cache hit must not
+    # build it (that was most of a cached solve's build time), and the library compiled
+    # from the recipe must be the one a Function override gives
+    import functools
+
+    from mountopt.design import compiled_nlp
+    from mountopt.design import jacobian as jacobian_module
+    v = decoupled()
+    prob = DesignProblem(v, [DV("mounts.fv.D", 0.02, 0.1, ties=("mounts.rv.D",))],
+                         MountMass(), [at_most(StaticSag(), 4e-3)], n_elements=2)
+    nlp = build_nlp(prob)
+    made = []
+
+    def recipe(n):
+        made.append(n)
+        return jacobian_module.rows_jacobian(n)
+
+    r = functools.partial(recipe, nlp)
+    f1, info1 = compiled_nlp(nlp.fun, cache_dir=tmp_path, overrides={"nlp_jac_g": r})
+    f2, info2 = compiled_nlp(nlp.fun, cache_dir=tmp_path, overrides={"nlp_jac_g": r})
+    assert not info1["cached"] and info2["cached"] and made == [nlp]   # made once
+    assert info1["path"] == info2["path"]
+    # the same derivatives as the Function override (another key: its own library)
+    f3, info3 = compiled_nlp(nlp.fun, cache_dir=tmp_path,
+                             overrides={"nlp_jac_g": jacobian_module.rows_jacobian(nlp)})
+    assert info3["path"] != info1["path"]
+    x = nlp.x0 + 0.1
+    p = nlp.param_vector()
+    jac1 = ca.external("nlp_jac_g", info1["path"])(x, p)[1]
+    jac3 = ca.external("nlp_jac_g", info3["path"])(x, p)[1]
+    np.testing.assert_array_equal(np.array(ca.densify(jac1)), np.array(ca.densify(jac3)))
+    # solve() hands over a recipe: its second solve builds no Jacobian
+    calls = []
+    original = jacobian_module.rows_jacobian
+    monkeypatch.setattr(jacobian_module, "rows_jacobian",
+                        lambda *a, **k: calls.append(1) or original(*a, **k))
+    for _ in range(2):
+        fresh = DesignProblem(v, [DV("mounts.fv.D", 0.02, 0.1, ties=("mounts.rv.D",))],
+                              MountMass(), [at_most(StaticSag(), 4e-3)], n_elements=2)
+        assert solve(fresh, quiet=True, jit=True, cache_dir=tmp_path / "solve").success
+    assert calls == [1]
+
+
 def test_the_compiled_jacobian_assembled_block_by_block_is_casadis_jacobian(preset):
     # the compiled NLP differentiates the multi-row blocks forward and the one-row blocks
     # in reverse, each on the graph cut to its rows: it must be the Jacobian of g that

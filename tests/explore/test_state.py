@@ -156,11 +156,15 @@ def test_optimise_from_here_is_solve_from_here(preset):
 
 def test_the_app_moves_its_sliders_to_the_optimum(preset):
     from mountopt.explore.app import ExplorerApp
-    app = ExplorerApp(ExplorerState(problem=_small_problem(preset)))
+    app = ExplorerApp(ExplorerState(problem=_small_problem(preset), jit=False))
     app.sliders["E0"].value = 9.0                         # MPa, as shown
     assert app.state.values["E0"] == pytest.approx(9e6)
-    result = app.optimise()
-    assert result.success
+    start = dict(app.state.values)
+    job = app.optimise()                                  # a worker process; returns at once
+    result = job.wait(timeout=600)                        # applied before wait returns
+    assert result is not None and result.success
+    reference = solve(_small_problem(preset), x0=start, quiet=True)
+    assert result.x["E0"] == pytest.approx(reference.x["E0"], rel=1e-9)
     assert app.sliders["E0"].value == pytest.approx(result.x["E0"] / 1e6)
     assert app.snapshot.objective == pytest.approx(result.objective_after, rel=1e-6)
     assert "optimum" in app.status.value
