@@ -46,7 +46,8 @@ _MODULES = {"comfort": "mountopt.metrics.comfort", "road": "mountopt.metrics.roa
             "units": "mountopt.vehicle.units", "presets": "mountopt.vehicle.presets"}
 _NAMES = {
     "mountopt.vehicle": ("Material", "Mount", "Point", "Vehicle", "flatten", "unflatten",
-                         "parameter_names", "paper_2025", "paper_2025_calibrated"),
+                         "parameter_names", "paper_2025", "paper_2025_calibrated",
+                         "paper_2025_blocks"),
     "mountopt.physics": ("PlanarModel", "DOFS", "EXCITATIONS", "FrequencyResponse",
                          "complex_modulus", "static_deflection", "mode_frequencies", "GRAVITY",
                          "Bump", "Pothole", "Ramp", "MeasuredProfile", "TimeResponse"),

@@ -21,14 +21,10 @@ def _load(text: str) -> float:
 def _run(args: argparse.Namespace) -> int:
     import matplotlib
     matplotlib.use("Agg")
+    from mountopt.cli.common import vehicle_from_args
     from mountopt.errors import ParameterError
     from mountopt.studies.campbell import campbell_report, parse_rpm_range
-    if args.vehicle:
-        from mountopt.io.vehicle_file import load_vehicle
-        vehicle = load_vehicle(args.vehicle)
-    else:
-        from mountopt.vehicle.presets import paper_2025
-        vehicle = paper_2025()
+    vehicle = vehicle_from_args(args)
     if not 0 < args.f_min < args.f_max:
         raise ParameterError(f"--f-min/--f-max must satisfy 0 < f_min < f_max [Hz]; got "
                              f"{args.f_min:g}, {args.f_max:g}.")

@@ -8,7 +8,9 @@ import argparse
 from mountopt.studies.arguments import flag_error, in_range, integer, real
 from mountopt.vehicle.validation import SPEED_RANGE
 
-__all__ = ["HZ", "N_ELEMENTS", "SPEED", "check_band", "vehicle_from_args", "add_common",
+__all__ = ["HZ", "N_ELEMENTS", "SPEED", "PRESETS", "preset_label", "vehicle_file_from_args",
+           "check_band",
+           "vehicle_from_args", "add_common",
            "save_plot", "out_dir"]
 
 HZ = real(0.0, 1e6, "Hz")                   # a frequency: > 0, at most 1 MHz
@@ -22,20 +24,57 @@ def check_band(lo_flag: str, hi_flag: str, lo: float, hi: float) -> None:
         raise flag_error(lo_flag, f"must be below {hi_flag} = {hi:g} Hz; got {lo:g} Hz")
 
 
+PRESETS = {"paper": "paper_2025", "calibrated": "paper_2025_calibrated",
+           "blocks": "paper_2025_blocks"}
+"""``--preset`` choices and the preset function each names (:mod:`mountopt.vehicle.presets`)."""
+
+
 def vehicle_from_args(args: argparse.Namespace):
-    """The vehicle of ``--vehicle FILE.toml``, else the paper_2025 preset."""
-    from mountopt.vehicle.presets import paper_2025
+    """The vehicle of ``--vehicle FILE.toml``, else the ``--preset`` (default paper_2025)."""
+    from mountopt.vehicle import presets
     path = getattr(args, "vehicle", None)
+    preset = getattr(args, "preset", None)
     if path:
+        if preset not in (None, "paper"):
+            raise flag_error("--preset", f"{preset} cannot be combined with --vehicle")
         from mountopt.io.vehicle_file import load_vehicle
         return load_vehicle(path)
-    return paper_2025()
+    return getattr(presets, PRESETS[preset or "paper"])()
+
+
+def vehicle_file_from_args(args: argparse.Namespace) -> str | None:
+    """``--vehicle``, or the vehicle file of ``--preset`` (for commands that take a file);
+    None for the default preset. A preset without a shipped file is a flag error."""
+    preset = getattr(args, "preset", None)
+    if preset in (None, "paper"):
+        return getattr(args, "vehicle", None)
+    if getattr(args, "vehicle", None):
+        raise flag_error("--preset", f"{preset} cannot be combined with --vehicle")
+    from mountopt.io.vehicle_file import preset_path
+    try:
+        return str(preset_path(PRESETS[preset]))
+    except KeyError:
+        raise flag_error("--preset", f"{preset} has no vehicle file for this command; save "
+                         "it with mountopt.io.save_vehicle and pass --vehicle") from None
+
+
+def preset_label(args: argparse.Namespace) -> str:
+    """``"Preset: paper_2025_blocks"`` for a preset other than the paper's, else ``""``."""
+    preset = getattr(args, "preset", None)
+    if getattr(args, "vehicle", None) or preset in (None, "paper"):
+        return ""
+    return f"Preset: {PRESETS[preset]}"
 
 
 def add_common(p: argparse.ArgumentParser, out_default: str | None = None) -> None:
-    """``--vehicle``, ``--out`` and ``--jit``."""
+    """``--vehicle``, ``--preset``, ``--out`` and ``--jit``."""
     p.add_argument("--vehicle", metavar="FILE.toml",
                    help="vehicle description (default: the paper_2025 preset)")
+    p.add_argument("--preset", choices=tuple(PRESETS), default=None,
+                   help="paper_2025 (paper, the default), paper_2025_calibrated (calibrated: "
+                        "assumed values moved until every testable claim of the paper holds) "
+                        "or paper_2025_blocks (blocks: the mounts as bonded rubber blocks, "
+                        "compression and shear)")
     p.add_argument("--out", default=out_default, metavar="DIR", help="output directory")
     p.add_argument("--jit", action="store_true", default=None,
                    help="compile with gcc (studies and optimisations: the default when "

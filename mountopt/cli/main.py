@@ -16,6 +16,8 @@ from mountopt.cli.common import (
     add_common,
     check_band,
     out_dir,
+    preset_label,
+    vehicle_file_from_args,
     vehicle_from_args,
 )
 from mountopt.cli.studies import add_studies_parsers
@@ -30,13 +32,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     import matplotlib
     matplotlib.use("Agg")
     from mountopt.studies.reproduce import reproduce
-    if args.preset == "calibrated":
-        if getattr(args, "vehicle", None):
-            raise flag_error("--preset", "calibrated cannot be combined with --vehicle")
-        from mountopt.vehicle.presets import paper_2025_calibrated
-        vehicle, label = paper_2025_calibrated(), "Preset: paper_2025_calibrated"
-    else:
-        vehicle, label = vehicle_from_args(args), ""
+    vehicle, label = vehicle_from_args(args), preset_label(args)
     reproduce(args.out, vehicle=vehicle, n_elements=args.n_elements, jit=bool(args.jit),
               label=label)
     return 0
@@ -110,8 +106,9 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 def _cmd_optimize(args: argparse.Namespace) -> int:
     from mountopt.studies.runner import run_problem
     argv = list(args.problem_args)
-    if args.vehicle:
-        argv += ["--vehicle", args.vehicle]
+    vehicle = vehicle_file_from_args(args)
+    if vehicle:
+        argv += ["--vehicle", vehicle]
     if args.out:
         argv += ["--out", args.out]
     if args.jit:
@@ -157,9 +154,10 @@ def _cmd_robust_check(args: argparse.Namespace) -> int:
 
 def _cmd_explore(args: argparse.Namespace) -> int:
     from mountopt.explore.server import serve
-    if args.vehicle:
+    vehicle = vehicle_file_from_args(args)
+    if vehicle:
         vehicle_from_args(args)                      # a bad file fails here, in one line
-    return serve(args.vehicle, port=args.port, save_path=args.save)
+    return serve(vehicle, port=args.port, save_path=args.save)
 
 
 def _cmd_fit_material(args: argparse.Namespace) -> int:
@@ -209,9 +207,6 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="the paper's figures 3-7 as PNG + CSV, and a summary")
     add_common(p, "reproduce_out")
     p.add_argument("--n-elements", type=N_ELEMENTS, default=80, help="N of chain mounts (80)")
-    p.add_argument("--preset", choices=("paper", "calibrated"), default="paper",
-                   help="paper_2025 (default) or paper_2025_calibrated (assumed values moved "
-                        "until every testable claim of the paper holds)")
     p.set_defaults(func=_cmd_reproduce)
 
     from mountopt.cli.campbell import add_campbell_parser
@@ -291,6 +286,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("explore", help="serve the design explorer (sliders, live views, "
                                        "optimise from here) as a page on localhost (Voilà)")
     p.add_argument("--vehicle", default=None, help="vehicle TOML file (default the preset)")
+    p.add_argument("--preset", choices=("paper", "blocks"), default=None,
+                   help="paper_2025 (paper, the default) or paper_2025_blocks (blocks)")
     p.add_argument("--port", type=int, default=8866, help="port on localhost (8866)")
     p.add_argument("--save", default="explored_vehicle.toml",
                    help="file the page's 'save design' writes (explored_vehicle.toml)")

@@ -103,7 +103,7 @@ def _problem(args: argparse.Namespace):
         from mountopt.io.problem_file import load_problem_file
         spec = load_problem_file(find_problem_file(name))
         problem = spec.problem
-        if args.vehicle:
+        if args.vehicle or getattr(args, "preset", None) not in (None, "paper"):
             problem = dataclasses.replace(problem, vehicle=vehicle_from_args(args))
         return problem, dict(spec.solve_options)
     mod = load_problem(name)

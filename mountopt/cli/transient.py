@@ -30,12 +30,8 @@ def _run(args: argparse.Namespace) -> int:
             raise ParameterError(f"--event {args.event} needs --height [m] (a pothole's "
                                  "depth) and --length [m].")
         event = road_event(args.event, args.height, args.length)
-    if args.vehicle:
-        from mountopt.io.vehicle_file import load_vehicle
-        vehicle = load_vehicle(args.vehicle)
-    else:
-        from mountopt.vehicle.presets import paper_2025
-        vehicle = paper_2025()
+    from mountopt.cli.common import vehicle_from_args
+    vehicle = vehicle_from_args(args)
     model = PlanarModel(vehicle, args.mount_model, args.n_elements, jit=bool(args.jit))
     res = model.transient(event, args.speed, duration=args.duration, dt=args.dt,
                           seat_x=args.seat_x, tol=args.tol)

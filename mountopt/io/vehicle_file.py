@@ -64,6 +64,7 @@ from mountopt.vehicle.motor import Motor, MotorOrder
 from mountopt.vehicle.params import (
     LAWS,
     PRESET_WLF,
+    SHAPE_K_DEFAULT,
     Material,
     Mount,
     Point,
@@ -97,6 +98,7 @@ MATERIAL_UNITS: dict[str, tuple[str, str]] = {
     "E0": ("Pa", "MPa"), "E_alpha": ("Pa", "MPa"), "E_beta": ("Pa", "MPa"),
     "tau": ("s", "s"), "alpha": ("", ""), "beta": ("", ""), "rho": ("kg/m^3", "kg/m^3"),
     "E_inf": ("Pa", "MPa"), "T_ref": ("K", "K"), "C1": ("", ""), "C2": ("K", "K"),
+    "shape_k": ("", ""),
 }
 ABSOLUTE_TEMPERATURES = ("T_ref", "temperature")
 """Fields that are absolute temperatures: "23 degC" / "-20 °C" / "253.15 K" all read
@@ -212,8 +214,9 @@ class TableReader:
                               **self.scalars(mt, MOTOR_UNITS, key))
 
     def mount(self, raw: Any, key: str) -> Mount:
-        self.known_keys(raw, key, [*_MOUNT_KEYS, "temperature"])
-        mt = self.table({k: v for k, v in raw.items() if k != "temperature"}, key, _MOUNT_KEYS)
+        self.known_keys(raw, key, [*_MOUNT_KEYS, "temperature", "block"])
+        mt = self.table({k: v for k, v in raw.items() if k not in ("temperature", "block")},
+                        key, _MOUNT_KEYS)
         points = {}
         for side in ("on_powertrain", "on_frame"):
             pt = self.table(mt[side], f"{key}.{side}", list(POINT_UNITS))
@@ -223,6 +226,11 @@ class TableReader:
         extra = {}
         if "temperature" in raw:                       # optional; default the material's T_ref
             extra["temperature"] = self.quantity(raw, "temperature", key, "K")
+        if "block" in raw:                             # optional; default the paper's pad
+            if not isinstance(raw["block"], bool):
+                raise self.error(f"{key}.block", "must be true (a bonded rubber block, "
+                                 f"MODEL.md section 13) or false (a pad); got {raw['block']!r}.")
+            extra["block"] = raw["block"]
         return self.validated(key, Mount, name=mt["name"], material=material, **points,
                               **self.scalars(mt, MOUNT_UNITS, key), **extra)
 
@@ -233,11 +241,12 @@ class TableReader:
         if law not in LAWS:
             raise self.error(f"{key}.law", f"must be one of {list(LAWS)}; got {law!r}.")
         fields = material_fields(law)
-        self.known_keys(raw, key, ["law", *fields])
+        self.known_keys(raw, key, ["law", *fields, "shape_k"])
         for f in fields:
             if f not in raw and f not in PRESET_WLF:
                 raise self.error(f"{key}.{f}", f"missing field of law {law!r} ({_example(f)}).")
-        vals = {f: self.quantity(raw, f, key, MATERIAL_UNITS[f][0]) for f in fields if f in raw}
+        vals = {f: self.quantity(raw, f, key, MATERIAL_UNITS[f][0])
+                for f in (*fields, "shape_k") if f in raw}     # shape_k: optional, assumed 1
         return self.validated(key, Material, law=law, **vals)
 
 
@@ -453,8 +462,10 @@ def _point(pt: Point) -> str:
 
 
 def _material_lines(material: Material) -> list[str]:
+    k = ([f"shape_k = {quantity_str(material.shape_k, '', '')}"]
+         if material.shape_k != SHAPE_K_DEFAULT else [])       # a pad's files unchanged
     return [f'law = "{material.law}"',
-            *_lines(material, {f: MATERIAL_UNITS[f] for f in material.fields})]
+            *_lines(material, {f: MATERIAL_UNITS[f] for f in material.fields}), *k]
 
 
 def dump_material(material: Material, comment: str = "") -> str:
@@ -482,6 +493,7 @@ def dump_vehicle(vehicle: Vehicle) -> str:
                 f"D = {quantity_str(mt.D, *MOUNT_UNITS['D'])}",
                 f"h = {quantity_str(mt.h, *MOUNT_UNITS['h'])}",
                 f"temperature = {quantity_str(mt.temperature, 'K', 'K')}",
+                *(["block = true"] if mt.block else []),
                 "", "[vehicle.mounts.material]", *_material_lines(mt.material)]
     if vehicle.motor is not None:
         mo = vehicle.motor

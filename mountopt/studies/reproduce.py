@@ -7,7 +7,9 @@ course at 30 m/s; and |F_T| at 30 m/s for the spring, chain (N = 80) and rod
 mounts, with the band above 1 kHz shaded. Figures 8–10: PSD of rear hop,
 sprung bounce and pitch at 10 m/s on the good (ISO 8608 B) and average (C)
 roads. Tables: peaks, the ISO 2631-1 weighted seat acceleration at 10, 20,
-30 m/s on classes A–D with its comfort label, and the natural modes.
+30 m/s on classes A–D with its comfort label, and the natural modes. A vehicle with
+bonded blocks (``--preset blocks``) adds the pads-against-blocks table and figure
+(:mod:`mountopt.studies.block_comparison`).
 """
 
 from __future__ import annotations
@@ -50,6 +52,7 @@ class ReproduceResult:
     temperature: Any = None
     title: str = ""
     campbell: str = ""
+    blocks: Any = None
 
     def summary(self) -> str:
         """The printed table: peaks of each curve, and chain/rod against spring above 1 kHz."""
@@ -80,6 +83,8 @@ class ReproduceResult:
         if self.claims:
             from mountopt.studies.claims import claims_table
             lines += ["", claims_table(self.claims)]
+        if self.blocks is not None:
+            lines += ["", self.blocks.table()]
         if self.campbell:
             lines += ["", "Worst motor-order crossings in 1-5 kHz (largest mount force on the "
                       "frame, full load; campbell/)", "-" * 72, self.campbell]
@@ -203,6 +208,8 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
         res.files.append(out / "modes.txt")
         res.modes_time = time.perf_counter() - t_m
     res.temperature = _temperature(chain, out, res, plt)
+    if any(mt.block for mt in vehicle.mounts):   # bonded blocks: against the paper's pads
+        res.blocks = _pads_vs_blocks(vehicle, out, res, plt, n_elements, jit)
     if vehicle.motor is not None:             # the motor's run-up (MODEL.md section 10)
         from mountopt.studies.campbell import campbell_report
         _, res.campbell = campbell_report(vehicle, out / "campbell", model=chain)
@@ -248,6 +255,30 @@ def _temperature(chain: PlanarModel, out: Path, res: ReproduceResult, plt: Any) 
     cols = {"frequency_hz": f, **{f"F_T_per_N_{T:g}C": v for T, v in curves.items()}}
     res.files += _finish(fig_, ax, out / "fig_temperature_transmitted_force", cols, plt)
     return table
+
+
+def _pads_vs_blocks(vehicle: Vehicle, out: Path, res: ReproduceResult, plt: Any,
+                    n_elements: int, jit: bool) -> Any:
+    """The vehicle's mounts as pads and as blocks (:mod:`mountopt.studies.block_comparison`):
+    |F_T| and the largest mount force per unit F_y, figure and CSV; the table for the summary."""
+    from mountopt.studies.block_comparison import compare_pads_blocks
+
+    cmp = compare_pads_blocks(vehicle, n_elements=n_elements, jit=jit)
+    fig_, ax = plt.subplots(figsize=(7, 4.5))
+    cols = {"frequency_hz": cmp.frequency}
+    for key, ls in (("pads", "--"), ("blocks", "-")):
+        ax.semilogy(cmp.frequency, cmp.force[key], ls=ls, color="C0", label=f"|F_T| {key}")
+        ax.semilogy(cmp.frequency, cmp.mount_force[key], ls=ls, color="C3",
+                    label=f"max |F_S,i| {key}")
+        cols[f"F_T_{key}"] = cmp.force[key]
+        cols[f"F_S_max_{key}"] = cmp.mount_force[key]
+    ax.axvspan(*HF_BAND, color="0.93", zorder=0)
+    ax.set(xlabel="frequency [Hz]", ylabel="force per unit vertical powertrain force [N/N]",
+           title="Pads against bonded blocks (compression + shear)")
+    res.files += _finish(fig_, ax, out / "fig_pads_vs_blocks", cols, plt)
+    (out / "pads_vs_blocks.txt").write_text(cmp.table() + "\n")
+    res.files.append(out / "pads_vs_blocks.txt")
+    return cmp
 
 
 def _finish(fig: Any, ax: Any, stem: Path, columns: dict[str, np.ndarray],

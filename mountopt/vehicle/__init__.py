@@ -6,8 +6,15 @@ The lowest layer: it imports nothing else of mountopt but :mod:`mountopt.errors`
 from mountopt.vehicle.motor import Motor, MotorOrder, paper_motor
 from mountopt.vehicle.parameters import flatten, parameter_names, unflatten
 from mountopt.vehicle.params import Material, Mount, Point, Vehicle
-from mountopt.vehicle.presets import PRESET_DIR, paper_2025, paper_2025_calibrated, paper_material
+from mountopt.vehicle.presets import (
+    PRESET_DIR,
+    paper_2025,
+    paper_2025_blocks,
+    paper_2025_calibrated,
+    paper_material,
+)
 
 __all__ = ["Material", "Mount", "Point", "Vehicle", "flatten", "unflatten", "parameter_names",
-           "paper_2025", "paper_2025_calibrated", "paper_material", "PRESET_DIR", "Motor",
+           "paper_2025", "paper_2025_calibrated", "paper_2025_blocks", "paper_material",
+           "PRESET_DIR", "Motor",
            "MotorOrder", "paper_motor"]

@@ -9,8 +9,8 @@ from mountopt.vehicle.motor import paper_motor
 from mountopt.vehicle.params import Material, Mount, Point, Vehicle
 from mountopt.vehicle.units import MPa, deg, kN_per_m, mm
 
-__all__ = ["paper_2025", "paper_2025_calibrated", "CALIBRATED_CHANGES", "paper_material",
-           "PRESET_DIR"]
+__all__ = ["paper_2025", "paper_2025_calibrated", "paper_2025_blocks", "CALIBRATED_CHANGES",
+           "paper_material", "PRESET_DIR"]
 
 PRESET_DIR = Path(__file__).parent / "data"
 """The folder of the vehicle files shipped with the package (``paper_2025.toml``, ...)."""
@@ -133,3 +133,20 @@ def paper_2025_calibrated() -> Vehicle:
         mounts.append(dataclasses.replace(mnt, D=D, h=h,
                                           material=dataclasses.replace(mnt.material, beta=beta)))
     return dataclasses.replace(base, c_f=CALIBRATED_CHANGES["c_f"][1], mounts=tuple(mounts))
+
+
+def paper_2025_blocks() -> Vehicle:
+    """:func:`paper_2025` with its four mounts as bonded rubber blocks, nothing else changed.
+
+    MODEL.md section 13: each mount adds a compression element along its axis
+    (E·(1 + 2k_S·S²), S = D/(4h) = 0.25 for D = h = 40 mm, so 1.125·E) and a shear
+    element across it ((E/3)·c_b = 0.234·E). k_S = ``Material.shape_k`` = 1.0 is
+    *assumed* (the ideal bonded block of Gent & Lindley; about 0.9 for soft and 0.5
+    for hard compounds). The horizontal blocks now carry load in shear: the static
+    sag falls from 3.5 mm to 2.6 mm, and the shear waves resonate first near 0.63 kHz.
+    """
+    import dataclasses
+
+    base = paper_2025()
+    return dataclasses.replace(base, mounts=tuple(dataclasses.replace(mt, block=True)
+                                                  for mt in base.mounts))
