@@ -45,10 +45,11 @@ from mountopt.metrics import (
 )
 
 try:
-    from mountopt.problems import hf_force, ride_comfort
+    from mountopt.problems import hf_force, hf_force_blocks, ride_comfort
 except ImportError:  # mountopt.problems not installed: register the problems/ folder
     from mountopt.studies import load_problem
-    hf_force, ride_comfort = (load_problem(n) for n in ("hf_force", "ride_comfort"))
+    hf_force, ride_comfort, hf_force_blocks = (
+        load_problem(n) for n in ("hf_force", "ride_comfort", "hf_force_blocks"))
 
 SMALL = """\
 name = "small"
@@ -127,7 +128,8 @@ def line_of(text: str, snippet: str) -> int:
 
 # --------------------------------------------------------------------------- shipped files
 
-@pytest.mark.parametrize("module", [hf_force, ride_comfort], ids=["hf_force", "ride_comfort"])
+@pytest.mark.parametrize("module", [hf_force, ride_comfort, hf_force_blocks],
+                         ids=["hf_force", "ride_comfort", "hf_force_blocks"])
 def test_shipped_file_is_the_python_problem(module):
     stem = module.__name__.rsplit(".", 1)[-1]
     spec = load_problem_file(shipped_problem_files()[stem])
@@ -137,7 +139,7 @@ def test_shipped_file_is_the_python_problem(module):
         assert (b_file.var.lower, b_file.var.upper) == (b_ref.var.lower, b_ref.var.upper)
         assert b_file.index == b_ref.index and b_file.coef == b_ref.coef
     assert_same_nlp(spec.problem, ref)
-    n_t = 1 if stem == "hf_force" else 0                  # the epigraph variable of the peak
+    n_t = 1 if stem.startswith("hf_force") else 0         # the epigraph variable of the peak
     assert build_nlp(spec.problem).x0.size == 10 + n_t + 12    # z, t, two 3x3 mode factors
     assert set(spec.solve_options) == {"jit", "refine"}
 
