@@ -480,6 +480,13 @@ def comfort_label(a_w: float) -> str:
     Annex C gives approximate, overlapping ranges (< 0.315, 0.315-0.63,
     0.5-1, 0.8-1.6, 1.25-2.5, > 2 m/s²) and no rule to pick one label where
     two apply; so both are named. Each range is taken as lower <= a_w < upper.
+
+    Examples
+    --------
+    >>> comfort_label(0.2)
+    'not uncomfortable'
+    >>> comfort_label(0.9)
+    'fairly uncomfortable or uncomfortable'
     """
     if isinstance(a_w, bool) or not isinstance(a_w, (int, float, np.integer, np.floating)):
         raise ParameterError(f"a_w must be a real number >= 0 [m/s^2]; got {a_w!r}.")

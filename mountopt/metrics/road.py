@@ -198,6 +198,14 @@ def psd(f_hz: ArrayLike, speed: float | ArrayLike | Symbolic, road: str | float 
     -----
     Written as G(f) = G_d(n0) n0^w f^(-w) V^(w-1): the numeric part is
     evaluated in numpy, and only V^(w-1) is symbolic.
+
+    Examples
+    --------
+    At 20 m/s, 2 Hz is the spatial frequency n0 = 0.1 cycle/m, where class C has
+    G_d(n0) = 256e-6 m^3, so G = 256e-6 / 20:
+
+    >>> f"{float(psd(2.0, 20.0, 'C')):.3g}"
+    '1.28e-05'
     """
     gd0 = road_roughness(road)
     n0 = _positive_scalar("n0", n0, "cycle/m")

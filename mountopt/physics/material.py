@@ -139,6 +139,16 @@ def wlf_shift(T: Any, T_ref: Any, C1: Any, C2: Any) -> Any:
     ParameterError
         For numeric input with T <= T_ref − C2 (the WLF form has its pole
         there and means nothing below it).
+
+    Examples
+    --------
+    The preset's constants (T_ref = 23 °C, C1 = 6.2, C2 = 145 K): no shift at the
+    reference, a ≈ 400 times slower rubber at −20 °C.
+
+    >>> float(wlf_shift(296.15, 296.15, 6.2, 145.0))
+    1.0
+    >>> round(float(wlf_shift(253.15, 296.15, 6.2, 145.0)))
+    411
     """
     lib = _lib(T, T_ref, C1, C2)
     if lib is np:
