@@ -49,7 +49,14 @@ from mountopt.physics.transient import (
     time_samples,
     wheelbase,
 )
-from mountopt.vehicle.validation import check_choice
+from mountopt.vehicle.validation import (
+    FIELD_RANGES,
+    check_choice,
+    check_field,
+    check_int,
+    check_range,
+    check_real,
+)
 
 __all__ = ["Excursion", "ShockVDV"]
 
@@ -66,6 +73,14 @@ def _normalise_event(owner: str, m: Any) -> None:
     elif isinstance(ev, RoadEvent):
         obj = ev
         kind = {Bump: "bump", Pothole: "pothole", Ramp: "ramp"}.get(type(ev))
+        own = (ev.depth if kind == "pothole" else ev.height, ev.length) if kind else None
+        for what, given, i in (("height", m.height, 0), ("length", m.length, 1)):
+            if given is not None and (own is None or check_real(
+                    f"{owner}: {what}", given, "m") != own[i]):
+                raise ParameterError(
+                    f"{owner}: {what} = {given!r} m contradicts the event {ev!r} "
+                    f"({f'its {what} is {own[i]:g} m' if own else 'no such field'}); give "
+                    f"{what}= only with an event kind (a string), or change the event.")
         if kind is not None:
             object.__setattr__(m, "event", kind)
             object.__setattr__(m, "height", ev.depth if kind == "pothole" else ev.height)
@@ -77,16 +92,8 @@ def _normalise_event(owner: str, m: Any) -> None:
 
 
 def _check_common(owner: str, speed: Any, tol: Any) -> float:
-    try:
-        V = float(speed)
-    except (TypeError, ValueError):
-        V = math.nan
-    if not (math.isfinite(V) and V > 0):
-        raise ParameterError(f"{owner}: speed must be finite and > 0 m/s; got {speed!r}.")
-    if not (isinstance(tol, (int, float)) and 0 < tol < 1):
-        raise ParameterError(f"{owner}: tol must be a relative tolerance in (0, 1); "
-                             f"got {tol!r}.")
-    return V
+    check_range(f"{owner}: tol", tol, FIELD_RANGES["transient.tol"])
+    return check_range(f"{owner}: speed", speed, FIELD_RANGES["transient.speed"])
 
 
 class _RecordMixin:
@@ -179,17 +186,13 @@ class Excursion(_RecordMixin, BandPeak):
         object.__setattr__(self, "speed", _check_common("Excursion", self.speed, self.tol))
         if not isinstance(self.mount, str) or not self.mount:
             raise ParameterError(f"Excursion: mount must be a mount name; got {self.mount!r}.")
-        if self.clearance is not None and not (math.isfinite(self.clearance)
-                                               and self.clearance > 0):
-            raise ParameterError(f"Excursion: clearance must be finite and > 0 m; got "
-                                 f"{self.clearance!r}.")
-        if isinstance(self.n_times, bool) or int(self.n_times) != self.n_times \
-                or self.n_times < 8:
-            raise ParameterError(f"Excursion: n_times must be an integer >= 8; got "
-                                 f"{self.n_times!r}.")
-        if self.window is not None and not (math.isfinite(self.window) and self.window > 0):
-            raise ParameterError(f"Excursion: window must be finite and > 0 s; got "
-                                 f"{self.window!r}.")
+        if self.clearance is not None:
+            object.__setattr__(self, "clearance", check_field("Excursion", "clearance",
+                                                              self.clearance))
+        object.__setattr__(self, "n_times", check_int("Excursion: n_times", self.n_times, 8,
+                                                      100000))
+        if self.window is not None:
+            object.__setattr__(self, "window", check_field("Excursion", "window", self.window))
         if self.record is not None and not isinstance(self.record, Record):
             raise ParameterError(f"Excursion: record must be a Record; got {self.record!r}.")
         check_choice("Excursion: component", self.component, MOUNT_COMPONENTS)
@@ -360,9 +363,10 @@ class ShockVDV(_RecordMixin, Metric):
     def __post_init__(self) -> None:
         _normalise_event("ShockVDV", self)
         object.__setattr__(self, "speed", _check_common("ShockVDV", self.speed, self.tol))
-        if not (isinstance(self.seat_x, (int, float)) and math.isfinite(self.seat_x)):
-            raise ParameterError(f"ShockVDV: seat_x must be a finite number [m]; got "
-                                 f"{self.seat_x!r}.")
+        object.__setattr__(self, "seat_x", check_range("ShockVDV: seat_x", self.seat_x,
+                                                       FIELD_RANGES["transient.seat_x"]))
+        if self.record is not None and not isinstance(self.record, Record):
+            raise ParameterError(f"ShockVDV: record must be a Record; got {self.record!r}.")
 
     def _grid(self, model: PlanarModel) -> tuple[Record, np.ndarray, np.ndarray]:
         rec = self.record_for(model)

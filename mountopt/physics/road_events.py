@@ -24,6 +24,14 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import ParameterError
+from mountopt.vehicle.validation import (
+    EVENT_HEIGHT_MAX,
+    FIELD_RANGES,
+    Range,
+    check_budget,
+    check_range,
+    check_sequence,
+)
 
 __all__ = ["RoadEvent", "Bump", "Pothole", "Ramp", "MeasuredProfile", "road_event",
            "EVENT_KINDS"]
@@ -33,16 +41,9 @@ EVENT_KINDS = ("bump", "pothole", "ramp", "kerb")
 
 
 def _positive(owner: str, name: str, value: Any, unit: str) -> float:
-    if isinstance(value, bool):
-        raise ParameterError(f"{owner}: {name} must be a number > 0 {unit}; got {value!r}.")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{owner}: {name} must be a number > 0 {unit}; "
-                             f"got {value!r}.") from None
-    if not (math.isfinite(v) and v > 0):
-        raise ParameterError(f"{owner}: {name} must be finite and > 0 {unit}; got {v!r}.")
-    return v
+    """A field checked against the one range table (``<owner>.<name>``; else > 0 [unit])."""
+    rng = FIELD_RANGES.get(f"{owner}.{name}", Range(unit, 0.0))
+    return check_range(f"{owner}: {name}", value, rng)
 
 
 def _sinc(u: np.ndarray) -> np.ndarray:
@@ -185,6 +186,9 @@ class _PiecewiseLinear(RoadEvent):
         t = xs / float(speed)
         dz, dt, mid = np.diff(zs), np.diff(t), 0.5 * (t[1:] + t[:-1])
         w = 2 * np.pi * np.atleast_1d(np.asarray(f_hz, dtype=float))
+        check_budget(f"the spectrum of the {self.describe()} at {w.size} frequencies",
+                     seconds=3e-8 * w.size * dz.size,
+                     reduce="resample the profile (MeasuredProfile.resampled(dx)) or cut it")
         out = np.zeros(w.shape, dtype=complex)
         step = max(1, 2_000_000 // max(dz.size, 1))
         for s in range(0, w.size, step):
@@ -209,11 +213,10 @@ class Ramp(_PiecewiseLinear):
     length: float
 
     def __post_init__(self) -> None:
-        h = self.height
-        ok = not isinstance(h, bool) and isinstance(h, (int, float, np.integer, np.floating))
-        if not ok or not math.isfinite(float(h)) or float(h) == 0:
+        h = check_range("Ramp: height", self.height, FIELD_RANGES["Ramp.height"])
+        if h == 0:
             raise ParameterError(f"Ramp: height must be a finite number != 0 m; got {h!r}.")
-        object.__setattr__(self, "height", float(h))
+        object.__setattr__(self, "height", h)
         object.__setattr__(self, "length", _positive("Ramp", "length", self.length, "m"))
 
     def nodes(self) -> tuple[np.ndarray, np.ndarray]:
@@ -245,23 +248,23 @@ class MeasuredProfile(_PiecewiseLinear):
     name: str = "measured profile"
 
     def __post_init__(self) -> None:
-        x = np.asarray(self.distance, dtype=float).ravel()
-        z = np.asarray(self.height, dtype=float).ravel()
         where = f"MeasuredProfile {self.name!r}"
-        if x.size < 2 or x.size != z.size:
-            raise ParameterError(f"{where}: needs at least 2 (distance, height) pairs of equal "
-                                 f"length; got {x.size} distances and {z.size} heights.")
-        for label, v in (("distance", x), ("height", z)):
-            bad = ~np.isfinite(v)
-            if bad.any():
-                i = int(np.argmax(bad))
-                raise ParameterError(f"{where}: {label} must be finite [m]; got {v[i]!r} at "
-                                     f"point {i}.")
-        steps = np.diff(x)
-        if np.any(steps <= 0):
-            i = int(np.argmax(steps <= 0))
-            raise ParameterError(f"{where}: distance must be strictly increasing (sorted) [m]; "
-                                 f"got x[{i}] = {x[i]!r} >= x[{i + 1}] = {x[i + 1]!r}.")
+        x = check_sequence(f"{where}: distance", self.distance,
+                           FIELD_RANGES["MeasuredProfile.distance"], min_len=2,
+                           order="increasing")
+        z = check_sequence(f"{where}: height", self.height,
+                           FIELD_RANGES["MeasuredProfile.height"], min_len=2)
+        if x.size != z.size:
+            raise ParameterError(f"{where}: needs (distance, height) pairs of equal length; got "
+                                 f"{x.size} distances and {z.size} heights.")
+        step = np.abs(np.diff(z))
+        if step.size and float(step.max()) > EVENT_HEIGHT_MAX:
+            i = int(np.argmax(step))
+            raise ParameterError(
+                f"{where}: height jumps by {step[i]:g} m between points {i} and {i + 1} "
+                f"(x = {x[i]:g} … {x[i + 1]:g} m), above {EVENT_HEIGHT_MAX:g} m, about a "
+                "wheel's rolling radius: a motorcycle cannot ride it (heights in mm instead "
+                "of m?).")
         x, z = x - x[0], z - z[0]
         x.flags.writeable = False
         z.flags.writeable = False
@@ -325,7 +328,10 @@ class MeasuredProfile(_PiecewiseLinear):
 def road_event(kind: str, height: float, length: float) -> RoadEvent:
     """A named event: ``"bump"`` (height H), ``"pothole"`` (depth = height), ``"ramp"``
     or ``"kerb"`` (rise = height); ``length`` [m]."""
-    k = str(kind).strip().lower()
+    if not isinstance(kind, str):
+        raise ParameterError(f"road event must be one of {EVENT_KINDS} (or a profile CSV); got "
+                             f"{kind!r}.")
+    k = kind.strip().lower()
     if k == "bump":
         return Bump(height=height, length=length)
     if k == "pothole":

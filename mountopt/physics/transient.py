@@ -49,6 +49,7 @@ from mountopt.errors import ParameterError
 from mountopt.physics.iso2631 import weighting
 from mountopt.physics.road_events import MeasuredProfile, RoadEvent
 from mountopt.physics.time_response import TimeResponse
+from mountopt.vehicle.validation import FIELD_RANGES, check_budget, check_field, check_range
 
 __all__ = ["Record", "choose_record", "check_record", "event_time", "time_samples",
            "synthesize", "road_channels", "static_limit", "transient_response", "wheelbase",
@@ -80,13 +81,8 @@ class Record:
     dt: float
 
     def __post_init__(self) -> None:
-        for name, unit in (("duration", "s"), ("f_max", "Hz"), ("dt", "s")):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
-                    or not (math.isfinite(v) and v > 0):
-                raise ParameterError(f"Record: {name} must be finite and > 0 {unit}; "
-                                     f"got {v!r}.")
-            object.__setattr__(self, name, float(v))
+        for name in ("duration", "f_max", "dt"):
+            object.__setattr__(self, name, check_field("Record", name, getattr(self, name)))
         n = self.n_samples
         object.__setattr__(self, "dt", self.duration / n)
         if self.n_frequencies < 1:
@@ -257,6 +253,10 @@ def choose_record(model: Any, event: RoadEvent, speed: float, params: Any = None
     A ``duration`` or ``dt`` of the user replaces the choice (``dt`` then caps
     ``f_max`` below its Nyquist frequency).
     """
+    if duration is not None:          # checked before the scan, so a bad one costs nothing
+        duration = check_range("duration", duration, FIELD_RANGES["Record.duration"])
+    if dt is not None:
+        dt = check_range("dt", dt, FIELD_RANGES["Record.dt"])
     # the group delay needs the fine scan; the spectral tail alone a third of it
     f = np.geomspace(*_SCAN[:2], int(_SCAN[2]) if duration is None else int(_SCAN[2]) // 3)
     ch = road_channels(model, f, speed, params, seat_x)
@@ -271,17 +271,16 @@ def choose_record(model: Any, event: RoadEvent, speed: float, params: Any = None
         sigma_inv = max(_slowest_decay(f, H, mag), 0.05)
         duration = t_ev + math.log(1.0 / tol) * sigma_inv
         duration = 0.25 * math.ceil(duration / 0.25)
-    elif not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
-        raise ParameterError(f"duration must be finite and > 0 s; got {duration!r}.")
+    else:
+        duration = check_range("duration", duration, FIELD_RANGES["Record.duration"])
     if duration <= t_ev:
         raise ParameterError(f"duration = {duration:g} s is shorter than the event: the rear "
                              f"tyre leaves the {event.describe()} at {t_ev:.4g} s at "
                              f"{speed:g} m/s; give a longer record.")
     if dt is None:
         dt = 1.0 / (10.0 * f_hi)
-    elif not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
-        raise ParameterError(f"dt must be finite and > 0 s; got {dt!r}.")
     else:
+        dt = check_range("dt", dt, FIELD_RANGES["Record.dt"])
         f_hi = min(f_hi, 0.49 / dt)
     f_hi = max(f_hi, 1.0 / duration)
     return Record(duration=float(duration), f_max=float(f_hi), dt=float(dt))
@@ -300,6 +299,29 @@ def check_record(event: RoadEvent, speed: float, record: Record, p: float) -> No
         raise ParameterError(f"the {event.describe()} lasts {t_ev:.4g} s at {speed:g} m/s "
                              f"(front and rear tyre), longer than the record of "
                              f"{record.duration:g} s; give a longer duration.")
+
+
+BYTES_PER_FREQUENCY = 4096
+"""Bytes a transient holds per record frequency (the model's channels and their products with
+the event's spectrum); with 32 bytes per signal and sample it over-estimates the peak: the
+preset at N = 10, 20 m/s, dt = 1/2000 s, no check, grew its peak resident memory by 4.2 kB per
+frequency (20 s and 80 s records), the estimate says 7.2 kB."""
+
+
+def record_bytes(record: Record, rows: int) -> float:
+    """Estimated peak memory [bytes] of a transient on ``record`` with ``rows`` signals."""
+    return (BYTES_PER_FREQUENCY * record.n_frequencies
+            + 8.0 * 4 * rows * record.n_samples)
+
+
+def check_record_budget(record: Record, rows: int, doublings: int) -> None:
+    """BudgetError before the work if the record (and its doublings, for the check) would
+    allocate more than the memory budget (:func:`mountopt.vehicle.validation.check_budget`)."""
+    total = sum(record_bytes(record, rows) * 2 ** k for k in range(doublings + 1))
+    check_budget(f"the transient on a record of {record.duration:g} s at dt = {record.dt:.3g} s "
+                 f"({record.n_samples} samples, {record.n_frequencies} frequencies"
+                 f"{', doubled for the check' if doublings else ''})", nbytes=total,
+                 reduce="give a shorter duration or a larger dt (or check=False)")
 
 
 def prepared_event(event: RoadEvent, speed: float, f_max: float) -> RoadEvent:
@@ -358,21 +380,26 @@ def transient_response(model: Any, event: RoadEvent, speed: float, *,
     if not isinstance(event, RoadEvent):
         raise ParameterError(f"event must be a RoadEvent (Bump, Pothole, Ramp, "
                              f"MeasuredProfile); got {event!r}.")
-    if not (isinstance(tol, (int, float)) and 0 < tol < 1):
-        raise ParameterError(f"tol must be a relative tolerance in (0, 1); got {tol!r}.")
-    if not (isinstance(seat_x, (int, float)) and math.isfinite(seat_x)):
-        raise ParameterError(f"seat_x must be a finite number [m]; got {seat_x!r}.")
+    speed = check_range("speed", speed, FIELD_RANGES["transient.speed"])
+    tol = check_range("tol", tol, FIELD_RANGES["transient.tol"])
+    seat_x = check_range("seat_x", seat_x, FIELD_RANGES["transient.seat_x"])
+    if not isinstance(check, (bool, np.bool_)):
+        raise ParameterError(f"check must be True or False; got {check!r}.")
+    if record is not None and not isinstance(record, Record):
+        raise ParameterError(f"record must be a Record or None; got {record!r}.")
     given = record
     if record is None:
         record = choose_record(model, event, speed, params, tol, seat_x=seat_x,
                                duration=duration, dt=dt)
     p = wheelbase(model, params)
     check_record(event, speed, record, p)
+    auto = duration is None and dt is None and given is None
+    check_record_budget(record, len(dofs) + 2 * len(model.mounts) + 6,
+                        (1 + MAX_EXTENSIONS if auto else 1) if check else 0)
     ev = prepared_event(event, speed, 2 * record.f_max)
     static = static_limit(len(dofs), translation)["X"]
     s = _signals(model, ev, speed, record, params, seat_x, static)
     tols: dict[str, float] = {}
-    auto = duration is None and dt is None and given is None
     for k in range(MAX_EXTENSIONS + 1):
         if not check:
             break

@@ -298,7 +298,9 @@ FIELD_RANGES.update({
     "Pothole.length": _EVENT_L,
     "Ramp.height": Range("m", -EVENT_HEIGHT_MAX, EVENT_HEIGHT_MAX, lo_open=False,
                          why="about a wheel's rolling radius; a motorcycle cannot ride it "
-                             "(did you give mm?)"),
+                             "(did you give mm?)",
+                         lo_why="a step down deeper than a wheel's rolling radius; did you "
+                                "give mm?"),
     "Ramp.length": _EVENT_L,
     "MeasuredProfile.unevenness": _EVENT_H,
     "MeasuredProfile.distance": Range("m", -1e6, 1e6, lo_open=False, why="1000 km"),
@@ -413,8 +415,8 @@ def check_sequence(where: str, value: Any, rng: Range | None = None, *, min_len:
         if bad.size:
             i = int(bad[0]) + 1
             raise ParameterError(f"{where} must be strictly increasing (sorted) "
-                                 f"[{u or 'dimensionless'}]; entry {i} = {out[i]!r} follows "
-                                 f"{out[i - 1]!r}.")
+                                 f"[{u or 'dimensionless'}]; entry {i} = {float(out[i])!r} follows "
+                                 f"{float(out[i - 1])!r}.")
     elif order == "sort":
         out = np.unique(out)
     return out
