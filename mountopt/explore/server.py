@@ -9,6 +9,7 @@ the app; :func:`serve` starts Voilà on it and prints the address.
 
 from __future__ import annotations
 
+import os
 import shutil
 import signal
 import socket
@@ -20,7 +21,7 @@ import urllib.error
 import urllib.request
 from pathlib import Path
 
-from mountopt.errors import ConfigError
+from mountopt.errors import ConfigError, ParameterError
 
 __all__ = ["app_notebook", "voila_command", "serve", "wait_until_serving"]
 
@@ -87,10 +88,26 @@ def serve(vehicle_file: str | Path | None = None, port: int = 8866,
         except OSError:
             raise ConfigError(f"--port {port}: the port is in use on localhost; give "
                               "another one.") from None
+    from mountopt.explore.state import writable_path
+    from mountopt.studies.lifeline import die_with_parent, reap_stale, record_group
+    try:
+        writable_path("--save", save_path)
+    except ParameterError as err:
+        raise ConfigError(str(err)) from None
+    tag = f"explore-{int(port)}"
+    if reap_stale(tag):                     # a server (and kernel) left by a killed start
+        print(f"mountopt explore: stopped a server left running on port {port}",
+              file=sys.stderr)
     tmp = Path(tempfile.mkdtemp(prefix="mountopt-explore-"))
     try:
         nb = app_notebook(tmp / "explore.ipynb", vehicle_file, save_path)
-        proc = subprocess.Popen(voila_command(nb, port), cwd=tmp)
+        parent = os.getpid()
+        # its own process group (Voilà and its kernels), killed with us: a SIGKILLed
+        # explore takes the server along (PDEATHSIG), and the group file lets the next
+        # start stop a kernel that outlived it
+        proc = subprocess.Popen(voila_command(nb, port), cwd=tmp, start_new_session=True,
+                                preexec_fn=lambda: die_with_parent(parent))
+        record_group(tag, proc.pid)
         url = f"http://localhost:{int(port)}/"
 
         def stop(signum: int, frame: object) -> None:
@@ -112,6 +129,7 @@ def serve(vehicle_file: str | Path | None = None, port: int = 8866,
                     proc.wait(timeout=10)
                 except subprocess.TimeoutExpired:
                     proc.kill()
+            reap_stale(tag, timeout=2.0)          # the kernels of the group, if any is left
         return 0
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -51,6 +51,7 @@ from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import mode_frequencies
 from mountopt.vehicle.parameters import unflatten
 from mountopt.vehicle.params import Vehicle
+from mountopt.vehicle.validation import FIELD_RANGES, Range, check_interval, check_range
 
 __all__ = ["Control", "Snapshot", "ExplorerState", "MOUNT_MODELS", "display_unit",
            "KELVIN"]
@@ -188,6 +189,35 @@ def mode_window_report(c: Any, modes: np.ndarray) -> list[ReportEntry]:
     return out
 
 
+def writable_path(where: str, path: Any) -> Path:
+    """``path`` as a Path whose directory exists and is writable (ParameterError naming
+    ``where`` otherwise); checked before a server starts, not when the user saves."""
+    import os
+    if not isinstance(path, (str, Path)) or not str(path).strip():
+        raise ParameterError(f"{where}: the path must be a file name; got {path!r}.")
+    p = Path(path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if p.is_dir():
+        raise ParameterError(f"{where}: {str(p)!r} is a directory; give a file name.")
+    if not parent.is_dir():
+        raise ParameterError(f"{where}: the directory {str(parent)!r} of {str(p)!r} does not "
+                             "exist.")
+    if not os.access(parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise ParameterError(f"{where}: {str(p)!r} is not writable.")
+    if str(p.resolve()).startswith(("/proc/", "/sys/", "/dev/")):
+        raise ParameterError(f"{where}: {str(p)!r} is no place for a vehicle file.")
+    return p
+
+
+def _check_solve_arguments(progress: Any, options: Any) -> None:
+    if progress is not None and not callable(progress):
+        raise ParameterError(f"explore: optimise: progress must be a callable "
+                             f"progress(iteration, objective) or None; got {progress!r}.")
+    if options is not None and not isinstance(options, Mapping):
+        raise ParameterError(f"explore: optimise: options must be a mapping of IPOPT "
+                             f"options or None; got {options!r}.")
+
+
 def _default_problem(vehicle: Vehicle | None) -> DesignProblem:
     from mountopt.problems import hf_force
     return hf_force.make_problem(vehicle)
@@ -224,6 +254,8 @@ class ExplorerState:
                  jit: bool | str = "auto") -> None:
         if vehicle is not None and not isinstance(vehicle, Vehicle):
             raise ParameterError(f"explore: vehicle must be a Vehicle; got {vehicle!r}.")
+        if not (jit == "auto" or isinstance(jit, (bool, np.bool_))):
+            raise ParameterError(f"explore: jit must be True, False or 'auto'; got {jit!r}.")
         if problem is None:
             problem = _default_problem(vehicle)
         elif not isinstance(problem, DesignProblem):
@@ -236,7 +268,8 @@ class ExplorerState:
                                               *display_unit(b.var.path), path=b.var.path)
                          for b in problem.bound}
         self.values = dict(problem.initial_values())
-        lo, hi = (float(v) for v in speed_range)
+        lo, hi = check_interval("explore: speed_range", speed_range,
+                                FIELD_RANGES["ExplorerState.speed"])
         self.speed_control = Control("speed", lo, hi, "m/s", 1.0)
         self.speed = self._checked(self.speed_control, speed)
         driven = {i for b in problem.bound for i in b.index}
@@ -246,7 +279,8 @@ class ExplorerState:
         self.temperature_control: Control | None = None
         if self.temperature_paths:
             t0 = float(problem.p0[self.names.index(self.temperature_paths[0])])
-            lo, hi = (float(v) for v in temperature_range)
+            lo, hi = check_interval("explore: temperature_range", temperature_range,
+                                    FIELD_RANGES["ExplorerState.temperature"])
             self.temperature_control = Control("temperature", min(lo, t0), max(hi, t0), "°C",
                                                1.0, path="mounts.*.temperature")
             self.temperature = t0
@@ -266,15 +300,9 @@ class ExplorerState:
     # ------------------------------------------------------------------ controls
     @staticmethod
     def _checked(c: Control, value: Any) -> float:
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise ParameterError(f"explore: {c.name} must be a number [SI]; got "
-                                 f"{value!r}.") from None
-        if not (math.isfinite(v) and c.lower <= v <= c.upper):
-            raise ParameterError(f"explore: {c.name} must be within [{c.lower:g}, "
-                                 f"{c.upper:g}] (SI); got {v!r}.")
-        return v
+        unit = {"°C": "K"}.get(c.unit, c.unit) if c.factor == 1.0 else "SI"
+        return check_range(f"explore: {c.name}", value,
+                           Range(unit, c.lower, c.upper, lo_open=False))
 
     @property
     def mount_models(self) -> tuple[str, ...]:
@@ -471,6 +499,7 @@ class ExplorerState:
         called as IPOPT iterates (read from its log file). On success the
         design values move to the optimum; a failed solve leaves them.
         """
+        _check_solve_arguments(progress, options)
         problem, args = self._solve_arguments(options, kw)
         with IpoptProgress(progress, path=self._log_path) as tail:
             args["options"] = {**args["options"], **tail.options}
@@ -497,6 +526,7 @@ class ExplorerState:
         DesignError
             A background solve is still running.
         """
+        _check_solve_arguments(progress, options)
         if self.job is not None and self.job.running:
             raise DesignError("explore: a solve is running; cancel it or wait for it.")
         problem, args = self._solve_arguments(options, {"jit": self.jit, **kw})
@@ -512,6 +542,6 @@ class ExplorerState:
 
     def save(self, path: str | Path) -> Path:
         """Write the current design as a vehicle TOML file; returns the path."""
-        path = Path(path)
+        path = writable_path("explore: save", path)
         save_vehicle(self.vehicle(), path)
         return path

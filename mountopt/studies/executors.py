@@ -51,8 +51,10 @@ class SerialExecutor(cf.Executor):
 
 
 def _process_pool(n: int | None) -> cf.Executor:
+    from mountopt.studies.lifeline import die_with_parent
     n = n or os.cpu_count() or 1
-    return cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"))
+    return cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
+                                  initializer=die_with_parent, initargs=(os.getpid(),))
 
 
 def resolve_executor(executor: Any) -> tuple[cf.Executor, bool]:
