@@ -202,6 +202,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="mountopt",
         description="Planar dynamics of an electric motorcycle with discretized engine "
                     "mounts, and mount design optimisation (CasADi + IPOPT).")
+    from mountopt.version import __version__
+    parser.add_argument("--version", action="version", version=f"mountopt {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("reproduce", help="the paper's figures 3-7 as PNG + CSV, and a summary")
@@ -318,6 +320,13 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _interrupted(command: str) -> int:
+    from mountopt.console import INTERRUPTED, interrupt_taken
+    interrupt_taken()
+    print(f"mountopt {command}: interrupted", file=sys.stderr)
+    return INTERRUPTED
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     parser = build_parser()
@@ -330,10 +339,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:                # a problem script's own parser (one line, too)
         return exc.code if isinstance(exc.code, int) else 2
     except KeyboardInterrupt:
-        print(f"mountopt {args.command}: interrupted", file=sys.stderr)
-        return 130
-    except (MountoptError, ValueError, KeyError, OSError, RuntimeError, ArithmeticError,
-            TypeError, ImportError) as err:      # bad input: one line, no traceback
+        return _interrupted(args.command)
+    except Exception as err:
+        from mountopt.console import caused_by_interrupt
+        if caused_by_interrupt(err):        # a C extension that saw the Ctrl-C first
+            return _interrupted(args.command)
+        if not isinstance(err, (MountoptError, ValueError, KeyError, OSError, RuntimeError,
+                                ArithmeticError, TypeError, ImportError)):
+            raise
+        # bad input: one line, no traceback
         text = err.args[0] if isinstance(err, KeyError) and err.args else str(err)
         line = " ".join(str(text).split()) or type(err).__name__
         print(f"mountopt {args.command}: error: {line}", file=sys.stderr)

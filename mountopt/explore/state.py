@@ -51,7 +51,13 @@ from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import mode_frequencies
 from mountopt.vehicle.parameters import unflatten
 from mountopt.vehicle.params import Vehicle
-from mountopt.vehicle.validation import FIELD_RANGES, Range, check_interval, check_range
+from mountopt.vehicle.validation import (
+    FIELD_RANGES,
+    Range,
+    check_interval,
+    check_range,
+    parameter_range,
+)
 
 __all__ = ["Control", "Snapshot", "ExplorerState", "MOUNT_MODELS", "display_unit",
            "KELVIN"]
@@ -301,6 +307,11 @@ class ExplorerState:
     @staticmethod
     def _checked(c: Control, value: Any) -> float:
         unit = {"°C": "K"}.get(c.unit, c.unit) if c.factor == 1.0 else "SI"
+        if c.path:
+            try:
+                unit = parameter_range(c.path).unit
+            except KeyError:
+                pass
         return check_range(f"explore: {c.name}", value,
                            Range(unit, c.lower, c.upper, lo_open=False))
 

@@ -123,11 +123,20 @@ def evaluate_chain(target: Evaluate, points: list[dict]) -> list[dict]:
                     raise FloatingPointError(f"metric {name!r} is {v!r}")
                 rec[name] = v
             rec.update(success=True, status="evaluated", message="")
-        except (ArithmeticError, ValueError, RuntimeError) as err:
+        except (ArithmeticError, ValueError, RuntimeError, SystemError) as err:
+            _reraise_interrupt(err)
             rec.update(success=False, status="error", message=f"{type(err).__name__}: {err}")
         rec["time"] = time.perf_counter() - t0
         out.append(rec)
     return out
+
+
+def _reraise_interrupt(err: BaseException) -> None:
+    """A point's error that is a Ctrl-C (seen first by CasADi) stops the sweep instead of
+    being journaled as a failed point (which a resume would not recompute)."""
+    from mountopt.console import caused_by_interrupt
+    if caused_by_interrupt(err):
+        raise KeyboardInterrupt from err
 
 
 def optimise_chain(problem: Any, points: list[dict], solve_kwargs: dict,
@@ -162,12 +171,15 @@ def optimise_chain(problem: Any, points: list[dict], solve_kwargs: dict,
                 extra_nit = r.nit                      # a failed warm start: retry cold
                 r = solve(prob, fixed=fixed or None, **solve_kwargs)
                 start = "initial design (after a failed warm start)"
-        except (ArithmeticError, ValueError, RuntimeError) as err:
+        except (ArithmeticError, ValueError, RuntimeError, SystemError) as err:
+            _reraise_interrupt(err)
             rec.update(success=False, status="error", message=f"{type(err).__name__}: {err}",
                        time=time.perf_counter() - t0)
             out.append(rec)
             prev = None
             continue
+        if r.status == "User_Requested_Stop":          # CasADi saw a Ctrl-C in the solve:
+            raise KeyboardInterrupt(f"point {pt['index']}")  # not a result to journal
         rec.update(result_record(r))
         rec["nit"] += extra_nit
         rec["start"] = start

@@ -116,7 +116,8 @@ def test_a_violated_constraint_is_shown_as_such(state):
 
 
 def test_bad_control_values_are_refused(state):
-    with pytest.raises(ParameterError, match=r"D_vertical must be within \[0.02, 0.08\]"):
+    with pytest.raises(ParameterError,
+                       match=r"D_vertical must be >= 0.02 and <= 0.08 m; got 0.2"):
         state.set("D_vertical", 0.2)
     with pytest.raises(ParameterError, match="no control 'nonexistent'"):
         state.set("nonexistent", 1.0)
