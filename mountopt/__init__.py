@@ -66,10 +66,10 @@ _NAMES = {
     "mountopt.analysis": ("elasticities", "frequency_sensitivity", "convergence", "peaks"),
     "mountopt.io": ("load_vehicle", "loads_vehicle", "save_vehicle", "dump_vehicle",
                     "load_problem_file", "save_result", "load_result", "save_table",
-                    "load_table"),
+                    "load_table", "read_frf", "MeasuredFRF"),
     "mountopt.studies": ("sweep", "Evaluate", "pareto_front", "multistart", "reproduce",
                          "load_sweep", "load_front", "load_problem", "robust_check",
-                         "Distribution"),
+                         "Distribution", "update_model"),
     "mountopt.explore": ("ExplorerState",),
 }
 _WHERE = {name: mod for mod, names in _NAMES.items() for name in names}

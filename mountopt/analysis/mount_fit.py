@@ -390,21 +390,36 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
     mapped = one.map(f.size)
     args = [ca.DM(f[None, :]), ca.DM(k_data.real[None, :]), ca.DM(k_data.imag[None, :])]
 
-    def residuals(t: Any) -> tuple[Any, Any]:
-        rm, rp = mapped(t, *args)
+    def residuals(t: Any, sel: np.ndarray | None = None) -> tuple[Any, Any]:
+        if sel is None:
+            rm, rp = mapped(t, *args)
+            wsel = sw
+        else:
+            rm, rp = one.map(int(sel.size))(t, *[a[:, sel.tolist()] for a in args])
+            wsel = sw[sel]
         ru = ca.vertcat(rm.T, rp.T)
-        return ru * ca.DM(np.r_[sw, sw]), ru
+        return ru * ca.DM(np.r_[wsel, wsel]), ru
 
     zm = ca.MX.sym("z", p)
     thm = ca.vertcat(*[ca.exp(zm[i]) if k not in ("alpha", "beta") else zm[i]
                        for i, k in enumerate(names)])
     if "E_inf" in names and "E0" in names:
         thm[names.index("E_inf")] = thm[names.index("E0")] + ca.exp(zm[names.index("E_inf")])
+    ipopt = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": tol,
+             "ipopt.max_iter": max_iter, "ipopt.mu_strategy": "adaptive",
+             "ipopt.honor_original_bounds": "yes", "ipopt.sb": "yes"}
     rz, _ = residuals(thm)
-    solver = ca.nlpsol("mount_fit", "ipopt", {"x": zm, "f": 0.5 * ca.dot(rz, rz)},
-                       {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": tol,
-                        "ipopt.max_iter": max_iter, "ipopt.mu_strategy": "adaptive",
-                        "ipopt.sb": "yes"})
+    solver = ca.nlpsol("mount_fit", "ipopt", {"x": zm, "f": 0.5 * ca.dot(rz, rz)}, ipopt)
+    # Stage 1 of every start: the band below the first resonance of the data (where |k_21|
+    # has not yet doubled), density and geometry held. There the phase varies slowly and a
+    # start far from the law cannot lock the model's resonances onto the wrong peaks.
+    low = np.flatnonzero(np.abs(k_data) <= 2.0 * np.abs(k_data[0]))
+    low = low[: int(np.argmax(np.diff(np.r_[low, -1]) != 1)) + 1]   # the first run only
+    staged = f.size > low.size >= p + 2
+    if staged:
+        rl, _ = residuals(thm, low)
+        pre_solver = ca.nlpsol("mount_fit_low", "ipopt", {"x": zm, "f": 0.5 * ca.dot(rl, rl)},
+                               ipopt)
     phys = ca.MX.sym("theta", p)
     rw, ru = residuals(phys)
     res_fun = ca.Function("r", [phys], [rw, ca.jacobian(rw, phys), ru])
@@ -421,6 +436,11 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
                 z0.append(math.log(max(s0["E_inf"] - s0["E0"], 1e-3 * s0["E0"])))
             else:
                 z0.append(math.log(s0[k]))
+        if staged:
+            hold = [k in _GEOMETRY for k in names]
+            lo1 = [z0[i] if hold[i] else lbz[i] for i in range(p)]
+            hi1 = [z0[i] if hold[i] else ubz[i] for i in range(p)]
+            z0 = np.asarray(pre_solver(x0=z0, lbx=lo1, ubx=hi1)["x"]).ravel().tolist()
         sol = solver(x0=z0, lbx=lbz, ubx=ubz)
         st = solver.stats()
         obj = float(sol["f"])
@@ -429,7 +449,7 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
                     bool(st["success"]))
     if best is None:
         raise FitError("fit_mount: every start gave a non-finite objective; check the "
-                             "data (units N/m, phase in degrees).")
+                       "data (units N/m, phase in degrees).")
     obj, zopt, status, success = best
     tv = np.asarray(to_theta(zopt)).ravel()
     rv, J, ru = (np.asarray(x) for x in res_fun(tv))

@@ -29,11 +29,11 @@ from mountopt.io.vehicle_file import (
     preset_path,
     save_vehicle,
 )
-from mountopt.physics.measured_frf import MeasuredFRF, check_measured, read_frf
+from mountopt.physics.measured_frf import SYNTHETIC, MeasuredFRF, check_measured, read_frf
 
 __all__ = ["load_vehicle", "loads_vehicle", "dump_vehicle", "save_vehicle", "preset_path",
            "ProblemSpec", "load_problem_file", "loads_problem", "dump_problem",
            "save_problem_file", "problems_equal", "shipped_problem_files", "find_problem_file",
            "is_problem_file", "SavedResult", "save_result", "load_result", "save_table",
-           "load_table", "MeasuredFRF", "read_frf", "check_measured", "save_json", "load_json",
-           "version_metadata", "FORMAT_VERSION"]
+           "load_table", "MeasuredFRF", "read_frf", "check_measured", "SYNTHETIC", "save_json",
+           "load_json", "version_metadata", "FORMAT_VERSION"]

@@ -7,6 +7,7 @@ sensitivity target or sweep column, with the same defaults everywhere.
   (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.metrics.road`);
 - :mod:`~mountopt.metrics.parameters`: static sag, mount mass, parameter combinations;
 - :mod:`~mountopt.metrics.response`: |X| of a DOF or |F_T| at one frequency;
+- :mod:`~mountopt.metrics.frf_misfit`: the misfit of measured FRFs (model updating);
 - :mod:`~mountopt.metrics.transient`: a mount's excursion and the shock VDV through a
   road event;
 - :mod:`~mountopt.metrics.decoupling`: the mount system's coupling coefficients.
@@ -23,6 +24,7 @@ from mountopt.metrics.base import (
 )
 from mountopt.metrics.decoupling import Decoupling
 from mountopt.metrics.force import PeakForce
+from mountopt.metrics.frf_misfit import FRFMisfit
 from mountopt.metrics.orders import OrderForce
 from mountopt.metrics.parameters import (
     MountMass,
@@ -39,4 +41,4 @@ __all__ = ["Metric", "BandPeak", "GraphContext", "NumericParameters", "PeakCheck
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
            "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",
            "Excursion", "ShockVDV", "comfort", "road", "OrderForce",
-           "Decoupling"]
+           "Decoupling", "FRFMisfit"]

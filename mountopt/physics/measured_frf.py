@@ -60,8 +60,16 @@ from mountopt.physics.uff_export import (
     write_uff58,
 )
 
-__all__ = ["MeasuredFRF", "read_frf", "check_measured", "SI_NUMERATORS", "SI_DENOMINATORS"]
+__all__ = ["MeasuredFRF", "read_frf", "check_measured", "SYNTHETIC", "SI_NUMERATORS",
+           "SI_DENOMINATORS"]
 
+_DATA = Path(__file__).resolve().parents[1] / "vehicle" / "data"
+SYNTHETIC = {"synthetic_block_compression": _DATA / "synthetic_block_compression.csv",
+             "synthetic_block_shear": _DATA / "synthetic_block_shear.csv",
+             "synthetic_vehicle_frf": _DATA / "synthetic_vehicle_frf.uff"}
+"""The shipped SYNTHETIC measurement sets (not measurements: their headers and
+scripts/make_synthetic_measurements.py state their parameters, noise and seeds),
+by the name :func:`read_frf` also accepts."""
 SI_NUMERATORS = ("m", "rad", "m/s^2", "rad/s^2", "N", "N m")
 """SI unit labels accepted for a channel's ordinate (numerator)."""
 SI_DENOMINATORS = ("m", "N", "N m", "rad")
@@ -146,7 +154,8 @@ def read_frf(path: Any, *, phase_check: bool = True) -> MeasuredFRF:
     Parameters
     ----------
     path : path
-        The file; ``.csv`` is read as CSV, anything else as UFF.
+        The file; ``.csv`` is read as CSV, anything else as UFF. A name of
+        :data:`SYNTHETIC` (not an existing file) is the shipped set.
     phase_check : bool
         Reject a CSV ``_phase_deg`` column that reads like radians (module notes).
 
@@ -160,6 +169,8 @@ def read_frf(path: Any, *, phase_check: bool = True) -> MeasuredFRF:
         Naming the file, the record or line, and the field of the first bad entry.
     """
     p = Path(path)
+    if not p.is_file() and str(path) in SYNTHETIC:
+        p = SYNTHETIC[str(path)]                       # the shipped set, by its name
     if not p.is_file():
         raise ConfigError("no such file", path=str(p))
     if p.suffix.lower() == ".csv":
