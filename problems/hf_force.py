@@ -16,6 +16,9 @@ the mounts' internal (standing-wave) resonances carry force into the frame.
   mounts), the x position of each vertical mount and the y position of each
   horizontal mount (powertrain and frame points moved together).
 
+- IPOPT: the adaptive barrier with the quality-function oracle
+  (:data:`IPOPT_OPTIONS`) instead of the package's probing default.
+
 Run: ``mountopt optimize hf_force --out results/`` or ``python problems/hf_force.py``.
 """
 
@@ -35,6 +38,16 @@ from mountopt.metrics import MountMass, ParameterCombination, PeakForce, RideCom
 from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle, paper_2025
 from mountopt.vehicle.units import MPa, mm
+
+IPOPT_OPTIONS = {"mu_oracle": "quality-function"}
+"""IPOPT options of this problem's script and file (over the package's defaults).
+
+Measured (issue 21; compiled, N = 80, 500 frequencies, from the preset, a feasible start):
+the probing oracle of the defaults takes 112 iterations, this one 50, to the same optimum
+(objective equal to 11 digits, on the fine grid too). It is no package default: on
+``ride_comfort`` it takes 147 iterations against 50, and on ``motor_orders`` its path ends
+where the band peaks are not resolved after three grid refinements.
+"""
 
 
 def design_variables() -> list[DesignVariable]:
@@ -82,7 +95,8 @@ def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Solve, print the before/after table and the KKT check, write the plots."""
-    return solve_and_report(make_problem, argv, __doc__.splitlines()[0], "hf_force")
+    return solve_and_report(make_problem, argv, __doc__.splitlines()[0], "hf_force",
+                            options=IPOPT_OPTIONS)
 
 
 if __name__ == "__main__":

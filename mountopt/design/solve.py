@@ -37,8 +37,8 @@ import os
 import re
 import time
 from collections.abc import Mapping
-from functools import partial
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import casadi as ca

@@ -22,6 +22,7 @@ the same arguments: the same optimum.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import threading
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -33,9 +34,12 @@ from mountopt.explore.progress import IpoptProgress
 __all__ = ["BackgroundSolve"]
 
 
-def _worker(conn: Any, problem: DesignProblem, kwargs: dict[str, Any]) -> None:
-    """The worker process: one solve, its result (or error message) sent back."""
+def _worker(conn: Any, problem: DesignProblem, kwargs: dict[str, Any], parent: int) -> None:
+    """The worker process: one solve, its result (or error message) sent back; it dies
+    with the kernel that started it."""
     from mountopt.design.solve import solve
+    from mountopt.studies.lifeline import die_with_parent
+    die_with_parent(parent)
     try:
         out: tuple[str, Any] = ("result", solve(problem, **kwargs))
     except Exception as err:                 # the parent shows it; no traceback on a page
@@ -87,7 +91,7 @@ class BackgroundSolve:
         kwargs["options"] = {**(kwargs.get("options") or {}), **self._tail.options}
         ctx = multiprocessing.get_context("spawn")
         self._conn, child = ctx.Pipe(duplex=False)
-        self._process = ctx.Process(target=_worker, args=(child, problem, kwargs),
+        self._process = ctx.Process(target=_worker, args=(child, problem, kwargs, os.getpid()),
                                     name="mountopt-explore-solve", daemon=True)
         self._tail.__enter__()
         self._process.start()

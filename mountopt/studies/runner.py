@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -176,15 +176,18 @@ def report_and_plot(result: OptimizationResult, out: str | None, stem: str,
 
 
 def solve_and_report(make_problem: Any, argv: Sequence[str] | None, description: str,
-                     stem: str) -> int:
+                     stem: str, options: Mapping[str, Any] | None = None) -> int:
     """The ``main`` of a one-problem script: parse :func:`problem_arguments`, build
-    ``make_problem(vehicle, n_elements=, n_frequencies=)``, solve, print the table and
-    the KKT check, write the plots and (with ``--out``) ``result.json``, as a problem
-    file does; 0 on success, 1 if the solve failed."""
+    ``make_problem(vehicle, n_elements=, n_frequencies=)``, solve (with the script's
+    IPOPT ``options``; ``--max-iter`` over them), print the table and the KKT check,
+    write the plots and (with ``--out``) ``result.json``, as a problem file does; 0 on
+    success, 1 if the solve failed."""
     from mountopt.design.solve import solve
     from mountopt.io.archive import save_result
     args = problem_arguments(description).parse_args(argv)
-    options = {} if args.max_iter is None else {"max_iter": args.max_iter}
+    options = dict(options or {})
+    if args.max_iter is not None:
+        options["max_iter"] = args.max_iter
     problem = make_problem(vehicle_argument(args), n_elements=args.n_elements,
                            n_frequencies=args.n_frequencies)
     result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)

@@ -141,6 +141,8 @@ def test_shipped_file_is_the_python_problem(module):
     assert_same_nlp(spec.problem, ref)
     n_t = 1 if stem.startswith("hf_force") else 0         # the epigraph variable of the peak
     assert build_nlp(spec.problem).x0.size == 10 + n_t + 12    # z, t, two 3x3 mode factors
+    # the file solves as the script does: its IPOPT options are the script's
+    assert spec.solve_options.pop("options", {}) == getattr(module, "IPOPT_OPTIONS", {})
     assert set(spec.solve_options) == {"jit", "refine"}
 
 

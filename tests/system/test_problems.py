@@ -91,6 +91,16 @@ def test_full_problem_optimum(name, min_reduction):
     r = solve(mod.make_problem(), quiet=True, jit=JIT)
     check_optimum(r, objective_rtol=1e-3)
     assert r.fun <= (1 - min_reduction) * r.objective_before
+    options = getattr(mod, "IPOPT_OPTIONS", None)
+    if options:        # the script's IPOPT options (fewer iterations): the same optimum
+        rs = solve(mod.make_problem(), quiet=True, jit=JIT, options=options)
+        check_optimum(rs, objective_rtol=1e-3)
+        assert rs.fun == pytest.approx(r.fun, rel=1e-6)
+        assert rs.objective_fine == pytest.approx(r.objective_fine, rel=1e-6)
+        # the design to 1e-4: two IPOPT paths to tol 1e-8 leave its weakly determined
+        # directions (h_horizontal, the vertical mounts' x) 1e-5 apart (measured)
+        for k, v in r.x.items():
+            assert rs.x[k] == pytest.approx(v, rel=1e-4, abs=1e-9), k
 
 
 @pytest.mark.slow
