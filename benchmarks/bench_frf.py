@@ -5,7 +5,10 @@ log-spaced frequencies from 0.1 Hz to 5 kHz and N = 0, 10, 80, 320, 1000,
 4000: a value evaluation (all 8 DOFs and F_T, road input) and a value +
 gradient of J = Σ|F_T|² with respect to 10 parameters, interpreted and with
 JIT (gcc -O1), the dense oracle of ``tests/`` at N = 80, and the peak memory
-of a value + gradient evaluation at N = 80 (in a fresh process).
+of a value + gradient evaluation at N = 80 (in a fresh process). The blocks row:
+the same at N = 80 with all four mounts bonded blocks (MODEL.md section 13: a
+compression and a shear element per mount, twice the elements), against the pads
+(``--blocks-only`` prints just these two rows).
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from mountopt import paper_2025
+from mountopt import paper_2025, paper_2025_blocks
 from mountopt.physics import PlanarModel
 
 F = np.logspace(-1, np.log10(5000), 1000)
@@ -71,30 +74,50 @@ def dense_oracle_time(n_freq: int) -> float:
     return (time.perf_counter() - t) * F.size / f.size
 
 
+def timing_row(vehicle, N: int, jits: tuple[bool, ...], repeat: int) -> dict:
+    """Build, value and value + gradient times [s] of ``vehicle`` at N, per JIT setting."""
+    row: dict = {"N": N}
+    for jit in jits:
+        t = time.perf_counter()
+        model = PlanarModel(vehicle, "chain", N, jit=jit)
+        value, grad, x0 = functions(model)
+        value(x0)
+        grad(x0)
+        tag = "jit" if jit else "interp"
+        row[f"build_{tag}"] = time.perf_counter() - t
+        row[f"value_{tag}"] = best_of(value, x0, repeat)
+        row[f"grad_{tag}"] = best_of(grad, x0, repeat)
+    return row
+
+
+def blocks_rows(jits: tuple[bool, ...], repeat: int) -> None:
+    """Pads and bonded blocks at N = 80, and their ratio."""
+    pads, blocks = (timing_row(v, 80, jits, repeat) for v in (paper_2025(), paper_2025_blocks()))
+    cols = [k for k in pads if k != "N"]
+    print(f"\nN = 80, times in ms (best of {repeat}): pads against bonded blocks "
+          "(compression + shear per mount)")
+    print(f"{'':>8}" + "".join(f"{c:>16}" for c in cols))
+    for name, r in (("pads", pads), ("blocks", blocks)):
+        print(f"{name:>8}" + "".join(f"{1e3 * r[c]:>16.1f}" for c in cols))
+    print(f"{'ratio':>8}" + "".join(f"{blocks[c] / pads[c]:>16.2f}" for c in cols))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="no JIT, fewer repeats")
+    ap.add_argument("--blocks-only", action="store_true",
+                    help="only the pads and bonded-blocks rows at N = 80")
     ap.add_argument("--memory-probe", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.memory_probe:
         memory_probe()
         return
     repeat = 3 if args.quick else 7
-    rows = []
-    for N in (0, 10, 80, 320, 1000, 4000):
-        row = {"N": N}
-        for jit in ((False,) if args.quick else (False, True)):
-            t = time.perf_counter()
-            model = PlanarModel(paper_2025(), "chain", N, jit=jit)
-            value, grad, x0 = functions(model)
-            value(x0)
-            grad(x0)
-            build = time.perf_counter() - t
-            tag = "jit" if jit else "interp"
-            row[f"build_{tag}"] = build
-            row[f"value_{tag}"] = best_of(value, x0, repeat)
-            row[f"grad_{tag}"] = best_of(grad, x0, repeat)
-        rows.append(row)
+    jits = (False,) if args.quick else (False, True)
+    if args.blocks_only:
+        blocks_rows(jits, repeat)
+        return
+    rows = [timing_row(paper_2025(), N, jits, repeat) for N in (0, 10, 80, 320, 1000, 4000)]
     cols = [k for k in rows[0] if k != "N"]
     print(f"1000 log-spaced frequencies 0.1 Hz - 5 kHz, road input; times in ms "
           f"(best of {repeat}); gradient w.r.t. {len(PARAMS)} parameters")
@@ -113,6 +136,7 @@ def main() -> None:
                          text=True, check=True)
     mem = json.loads(out.stdout.strip().splitlines()[-1])["maxrss_mb"]
     print(f"peak memory of a process doing a value + gradient at N = 80: {mem:.0f} MB")
+    blocks_rows(jits, repeat)
 
 
 if __name__ == "__main__":

@@ -31,6 +31,7 @@ NOTEBOOKS = [
     "07_robust_design",
     "08_transients",
     "09_explore",
+    "10_bonded_blocks",
 ]
 CELL_TIMEOUT = 600
 """Seconds per cell (the optimisation cells compile the NLP on a fresh machine)."""
