@@ -133,3 +133,28 @@ def test_bad_input():
         Decoupling(coefficient="xz")
     mat = Material(E0=5e6, E_alpha=0.0, E_beta=1e7, tau=1e-9, alpha=0.1, beta=0.3, rho=1100.0)
     assert mat.shape_k == 1.0
+
+
+def test_sensitivity_target_and_sweep_column():
+    """Decoupling as an elasticity target (one reverse gradient) and as a sweep column, on
+    blocks: both against the hand route."""
+    from mountopt import elasticities, sweep
+    from mountopt.studies import Evaluate
+
+    v = skewed(True)
+    model = PlanarModel(v, n_elements=2)
+    name = "mounts.a.on_powertrain.x"
+    res = elasticities(model, Decoupling(coefficient="ygamma"), params=[name])
+    x0 = v.mount("a").on_powertrain.x
+    h = 1e-6
+
+    def c(x):
+        return abs(hand_coefficients(unflatten(v, {name: x}))[0]["ygamma"])
+    fd = (c(x0 + h) - c(x0 - h)) / (2 * h)
+    assert res.derivative[list(res.names).index(name)] == pytest.approx(fd, rel=1e-5)
+    xs = [0.25, 0.3, 0.35]
+    sw = sweep(Evaluate(v, {"c": Decoupling()}, n_elements=2), {name: xs},
+               executor="serial", progress=False)
+    ref = [max(abs(x) for x in hand_coefficients(unflatten(v, {name: x}))[0].values())
+           for x in xs]
+    np.testing.assert_allclose(sw.values("c"), ref, rtol=1e-12)
