@@ -11,6 +11,8 @@ h set both, and its shear waves resonate from about 0.65 kHz (MODEL.md section 1
 - Added: the mount system decoupled, max(|c_xy|, |c_xγ|, |c_yγ|) <= 0.05
   (MODEL.md section 16, :class:`~mountopt.metrics.decoupling.Decoupling`: three
   smooth rows c² <= 0.05², no eigenvectors).
+- IPOPT: :data:`hf_force.IPOPT_OPTIONS` (the quality-function barrier oracle), as
+  :mod:`hf_force`.
 
 Run: ``mountopt optimize hf_force_blocks --out results/`` or
 ``python problems/hf_force_blocks.py``.
@@ -20,12 +22,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from mountopt.problems.hf_force import design_variables, engineering_constraints
+from mountopt.problems.hf_force import IPOPT_OPTIONS, design_variables, engineering_constraints
 
 from mountopt.design import DesignProblem, at_most, not_worse_than
 from mountopt.metrics import Decoupling, PeakForce, RideComfort
 from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle, paper_2025_blocks
+
+__all__ = ["IPOPT_OPTIONS", "MAX_COUPLING", "make_problem", "main"]
 
 MAX_COUPLING = 0.05
 """The bound on every coupling coefficient of the mount system [-]."""
@@ -47,7 +51,8 @@ def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Solve, print the before/after table and the KKT check, write the plots."""
-    return solve_and_report(make_problem, argv, __doc__.splitlines()[0], "hf_force_blocks")
+    return solve_and_report(make_problem, argv, __doc__.splitlines()[0], "hf_force_blocks",
+                            options=IPOPT_OPTIONS)
 
 
 if __name__ == "__main__":
