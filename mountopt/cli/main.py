@@ -1,5 +1,6 @@
 """The ``mountopt`` command: ``reproduce | frf | converge | modes | optimize | sensitivity |
-sweep | pareto | explore | fit-material | transient``."""
+sweep | pareto | explore | fit-material | transient | export-uff | fit-mount |
+update-model``."""
 
 from __future__ import annotations
 
@@ -216,6 +217,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     from mountopt.cli.transient import add_transient_parser
     add_transient_parser(sub, add_common)
+
+    from mountopt.cli.measured import add_measured_parsers
+    add_measured_parsers(sub, add_common)
 
     p = sub.add_parser("frf", help="print a frequency response table")
     add_common(p)

@@ -15,7 +15,7 @@ from mountopt.metrics import RideComfort, StaticSag
 from mountopt.physics import PlanarModel
 
 COMMANDS = ["reproduce", "frf", "converge", "modes", "optimize", "sensitivity", "sweep",
-            "pareto", "campbell", "transient"]
+            "pareto", "campbell", "transient", "export-uff", "fit-mount", "update-model"]
 
 
 @pytest.mark.parametrize("command", COMMANDS)
