@@ -31,7 +31,14 @@ import numpy as np
 
 from mountopt.errors import DesignError, ParameterError
 from mountopt.vehicle.parameters import close_names_hint, match_paths
-from mountopt.vehicle.validation import FIELD_RANGES, SPEED_RANGE, check_parameter, check_range
+from mountopt.vehicle.validation import (
+    FIELD_RANGES,
+    SPEED_RANGE,
+    Range,
+    check_parameter,
+    check_range,
+    check_sequence,
+)
 
 __all__ = ["Scenario", "ResolvedScenario", "TEMPERATURE_PATH", "resolve_scenario",
            "temperature_scenarios", "tolerance_corners", "scenario_product"]
@@ -241,8 +248,11 @@ def temperature_scenarios(temperatures: Sequence[float], unit: str = "degC") -> 
     """
     if unit not in ("degC", "K"):
         raise DesignError(f"temperature_scenarios: unit must be 'degC' or 'K'; got {unit!r}.")
+    lo = FIELD_RANGES["Scenario.temperature"]
+    rng = lo if unit == "K" else Range("degC", lo.lo - ZERO_CELSIUS, lo.hi - ZERO_CELSIUS,
+                                       lo_open=False, lo_why=lo.lo_why)
     out = []
-    for t in temperatures:
+    for t in check_sequence("temperature_scenarios: temperatures", temperatures, rng):
         t = float(t)
         kelvin = round(t + ZERO_CELSIUS, 9) if unit == "degC" else t   # -20 °C: 253.15 K
         label = f"T={t:g}C" if unit == "degC" else f"T={t:g}K"

@@ -63,6 +63,9 @@ class DesignVariable:
     name: str | None = None
 
     def __post_init__(self) -> None:
+        if not isinstance(self.path, str) or not self.path.strip():
+            raise DesignError(f"DesignVariable: path must be a parameter path (a string, "
+                              f"e.g. 'mounts.*.D'); got {self.path!r}.")
         object.__setattr__(self, "ties", tuple(self.ties))
         try:
             si = "SI unit of the field"

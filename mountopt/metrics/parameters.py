@@ -91,7 +91,8 @@ class MountMass(ParameterMetric):
 
     def __post_init__(self) -> None:
         if self.mounts is not None:
-            if isinstance(self.mounts, str) or not all(isinstance(m, str) for m in self.mounts):
+            if isinstance(self.mounts, str) or not hasattr(self.mounts, "__iter__") \
+                    or not all(isinstance(m, str) for m in self.mounts):
                 raise ParameterError(f"MountMass: mounts must be a sequence of mount names; "
                                      f"got {self.mounts!r}.")
             object.__setattr__(self, "mounts", tuple(self.mounts))

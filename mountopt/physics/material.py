@@ -30,6 +30,7 @@ import numpy as np
 
 from mountopt.errors import ParameterError
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, material_law
+from mountopt.vehicle.validation import FIELD_RANGES, check_array
 
 __all__ = ["LAWS", "complex_modulus", "zener_modulus", "law_modulus", "wlf_shift",
            "material_modulus", "mount_modulus", "loss_factor", "static_modulus"]
@@ -170,6 +171,10 @@ def material_modulus(material: Any, omega: Any, temperature: float | None = None
     """
     law = material.law
     values = {k: getattr(material, k) for k in LAW_FIELDS[law]}
+    if _lib(omega) is np:
+        omega = check_array("omega", omega, FIELD_RANGES["law.omega"])
+    if temperature is not None and _lib(temperature) is np:
+        temperature = check_array("temperature", temperature, FIELD_RANGES["Mount.temperature"])
     if temperature is None:
         return law_modulus(law, values, omega)
     aT = wlf_shift(temperature, material.T_ref, material.C1, material.C2)
@@ -207,5 +212,7 @@ def static_modulus(material: Any) -> float:
 
 def loss_factor(material: Any, f_hz: Any, temperature: float | None = None) -> Any:
     """Loss factor Im E / Re E of a Material at ``f_hz`` [Hz] and ``temperature`` [K]."""
+    if _lib(f_hz) is np:
+        f_hz = check_array("f_hz", f_hz, FIELD_RANGES["law.f_hz"])
     re, im = material_modulus(material, 2 * math.pi * f_hz, temperature)
     return im / re

@@ -40,6 +40,7 @@ from mountopt.vehicle.parameters import (
 )
 from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.validation import (
+    FIELD_RANGES,
     SPEED_RANGE,
     check_parameter,
     check_parameters,
@@ -518,6 +519,11 @@ def _check_frequencies(f_hz: Any) -> np.ndarray:
     if bad.any():
         raise ParameterError(f"f_hz must be finite and > 0 Hz; got {float(f[bad][0])!r} "
                              f"(at index {int(np.argmax(bad))}).")
+    top = FIELD_RANGES["f_hz"].hi
+    if float(f.max()) > top:
+        i = int(np.argmax(f))
+        raise ParameterError(f"f_hz must be <= {top:g} Hz, {FIELD_RANGES['f_hz'].why}; got "
+                             f"{float(f[i])!r} (at index {i}).")
     return f
 
 

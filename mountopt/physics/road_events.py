@@ -328,9 +328,9 @@ class MeasuredProfile(_PiecewiseLinear):
 def road_event(kind: str, height: float, length: float) -> RoadEvent:
     """A named event: ``"bump"`` (height H), ``"pothole"`` (depth = height), ``"ramp"``
     or ``"kerb"`` (rise = height); ``length`` [m]."""
-    if not isinstance(kind, str):
-        raise ParameterError(f"road event must be one of {EVENT_KINDS} (or a profile CSV); got "
-                             f"{kind!r}.")
+    if not isinstance(kind, str) or kind.strip().lower() not in EVENT_KINDS:
+        raise ParameterError(f"road event kind must be one of {EVENT_KINDS} (or a profile "
+                             f"CSV); got {kind!r}.")
     k = kind.strip().lower()
     if k == "bump":
         return Bump(height=height, length=length)
@@ -338,5 +338,5 @@ def road_event(kind: str, height: float, length: float) -> RoadEvent:
         return Pothole(depth=height, length=length)
     if k in ("ramp", "kerb"):
         return Ramp(height=height, length=length)
-    raise ParameterError(f"road event must be one of {EVENT_KINDS} (or a profile CSV); got "
-                         f"{kind!r}.")
+    raise ParameterError(f"road event kind must be one of {EVENT_KINDS} (or a profile CSV); "
+                         f"got {kind!r}.")

@@ -113,9 +113,9 @@ def unflatten(template: Vehicle, values: Any) -> Vehicle:
         for k, v in values.items():
             if k not in index:
                 raise KeyError(f"unknown parameter {k!r}; known: {names}")
-            vec[index[k]] = check_parameter(k, v, "unflatten")
+            vec[index[k]] = check_parameter(k, v, "unflatten: values")
     else:
-        vec = check_parameters(names, values, "unflatten")
+        vec = check_parameters(names, values, "unflatten: values")
     val = dict(zip(names, vec.tolist()))
     mounts = []
     for mt in template.mounts:

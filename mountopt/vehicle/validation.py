@@ -37,7 +37,8 @@ from mountopt.errors import ParameterError
 __all__ = ["Range", "FIELD_RANGES", "GRAVITY_RANGE", "SPEED_RANGE", "PLAUSIBILITY",
            "T_MIN", "check_range", "check_field", "check_parameter", "check_parameters",
            "check_real", "field_key", "parameter_range", "check_int", "check_choice",
-           "check_sequence", "check_interval", "check_budget", "MEMORY_BUDGET", "TIME_BUDGET"]
+           "check_sequence", "check_interval", "check_budget", "MEMORY_BUDGET", "TIME_BUDGET",
+           "check_array"]
 
 
 @dataclass(frozen=True)
@@ -308,6 +309,10 @@ FIELD_RANGES.update({
     "Record.duration": Range("s", 0.0, 3600.0, why="an hour"),
     "Record.f_max": Range("Hz", 0.0, 1e5, why="the model's validity"),
     "Record.dt": Range("s", 0.0, 60.0, why="a minute"),
+    "f_hz": Range("Hz", 0.0, 1e6, why="a MHz is beyond any mount model (the law of an "
+                                      "elastomer was never measured there)"),
+    "law.omega": Range("rad/s", 0.0),
+    "law.f_hz": Range("Hz", 0.0),
     "transient.speed": Range("m/s", 0.0, 150.0, why="540 km/h"),
     "transient.tol": Range("", 0.0, 1.0, hi_open=True),
     "transient.seat_x": Range("m", -10.0, 10.0, lo_open=False, why="10 m from a centre of mass"),
@@ -435,6 +440,24 @@ def _fast_floats(value: Any, rng: Range | None) -> np.ndarray | None:
         if rng.hi is not None:
             ok &= (x < rng.hi) if rng.hi_open else (x <= rng.hi)
     return x if ok.all() else None
+
+
+def check_array(where: str, value: Any, rng: Range) -> np.ndarray:
+    """A number or an array of numbers, each in ``rng``, as a float array of the same shape
+    (0-d for a number); a string, an empty array or a bad entry is a ParameterError naming
+    ``where``, the first bad entry, the range and the unit."""
+    if isinstance(value, (str, bytes)) or (np.ndim(value) > 0 and np.size(value) == 0):
+        raise ParameterError(f"{where} must be a number or an array of numbers "
+                             f"[{rng.unit or 'dimensionless'}]; got {value!r:.80}.")
+    if np.ndim(value) == 0:
+        return np.asarray(check_range(where, value, rng))
+    fast = _fast_floats(value, rng)
+    if fast is not None:
+        return fast.reshape(np.shape(value))
+    flat = np.asarray(value, dtype=object).ravel()
+    for i, v in enumerate(flat):
+        check_range(f"{where}[{i}]", v, rng)
+    return np.asarray(value, dtype=float)          # pragma: no cover - a failing entry raised
 
 
 def check_interval(where: str, value: Any, rng: Range | None = None,
