@@ -259,7 +259,8 @@ _exempt(_RESULT, "mountopt.FrequencyResponse", "mountopt.ModalResult",
         "mountopt.design.Active", "mountopt.design.KKTReport",
         "mountopt.design.OptimumSensitivity", "mountopt.design.ReportEntry",
         "mountopt.design.ResolveCheck", "mountopt.design.ScenarioReport",
-        "mountopt.explore.Control", "mountopt.explore.Snapshot", "mountopt.io.MeasuredFRF",
+        "mountopt.explore.Control", "mountopt.explore.Snapshot", "mountopt.MeasuredFRF",
+        "mountopt.studies.ModelUpdate",
         "mountopt.io.ProblemSpec", "mountopt.io.SavedResult", "mountopt.metrics.PeakCheck",
         "mountopt.modes.Mode", "mountopt.modes.MountSystemMode",
         "mountopt.modes.MountSystemModes", "mountopt.studies.MultiStartResult",
@@ -301,6 +302,7 @@ _exempt(_SOLVE, "mountopt.design.solve", "mountopt.multistart", "mountopt.pareto
         "mountopt.analysis.frequency_sensitivity", "mountopt.modes.modes",
         "mountopt.modes.mount_system_modes", "mountopt.analysis.material.fit_mount",
         "mountopt.Evaluate", "mountopt.studies.start_points", "mountopt.explore.explore",
+        "mountopt.studies.update_model",
         "mountopt.design.tolerance_corners", "mountopt.design.scenario_product")
 _exempt(_FILE, "mountopt.dump_vehicle", "mountopt.io.dump_problem",
         "mountopt.io.find_problem_file", "mountopt.io.is_problem_file", "mountopt.io.load_json",
@@ -321,6 +323,8 @@ _exempt(_INFRA, "mountopt.design.cache_directory", "mountopt.design.compiled_nlp
 _exempt(_BASE, "mountopt.BandPeak", "mountopt.Metric", "mountopt.metrics.ParameterMetric",
         "mountopt.physics.RoadEvent", "mountopt.Constraint")
 _exempt(_CLI, "mountopt.cli.main")
+_exempt("a metric against measured data: needs a MeasuredFRF read from a file (bad files "
+        "and fields in the measured-data tests)", "mountopt.metrics.FRFMisfit")
 _exempt(_MODEL, "mountopt.PlanarModel", "mountopt.DesignProblem", "mountopt.Mount",
         "mountopt.Vehicle", "mountopt.Decoupling", "mountopt.ResponseMagnitude",
         "mountopt.ParameterCombination", "mountopt.ParameterExpression",
