@@ -558,7 +558,7 @@ class ReproduceDirective(SphinxDirective):
             self.env.note_dependency(str(png))
             lines += [f".. figure:: {rel}/{png.name}", "   :width: 90%", "",
                       f"   ``{png.name}`` (with its data in ``{png.stem}.csv``)", ""]
-        lines += ["The end of ``summary.txt``, as this build wrote it:", "",
+        lines += ["``summary.txt``, as this build wrote it:", "",
                   ".. code-block:: text", ""]
         summary = (out / "summary.txt").read_text(encoding="utf-8").splitlines()
         lines += ["   " + s if s else "" for s in summary] + [""]
