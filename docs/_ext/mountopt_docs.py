@@ -173,9 +173,10 @@ def _stub(full: str, kind: str, obj: Any) -> str:
     if kind == "module":
         lines += [f".. automodule:: {full}", "   :members:", "   :show-inheritance:", ""]
     elif kind in ("class", "exception"):
-        lines += [f".. currentmodule:: {module}", "",
-                  f".. auto{kind}:: {name}", "   :members:", "   :show-inheritance:",
-                  "   :inherited-members: Exception" if kind == "exception" else "", ""]
+        lines += [f".. currentmodule:: {module}", "", f".. auto{kind}:: {name}", "   :members:"]
+        if obj.__bases__ != (object,):
+            lines.append("   :show-inheritance:")
+        lines.append("")
     elif kind == "function":
         lines += [f".. currentmodule:: {module}", "", f".. autofunction:: {name}", ""]
     else:
@@ -556,7 +557,7 @@ class ReproduceDirective(SphinxDirective):
         lines = []
         for png in sorted(out.glob("*.png"), key=lambda p: _fig_key(p.name)):
             self.env.note_dependency(str(png))
-            lines += [f".. figure:: {rel}/{png.name}", "   :width: 90%", "",
+            lines += [f".. figure:: {rel}/{png.name}", "   :width: 75%", "",
                       f"   ``{png.name}`` (with its data in ``{png.stem}.csv``)", ""]
         lines += ["``summary.txt``, as this build wrote it:", "",
                   ".. code-block:: text", ""]
