@@ -32,6 +32,7 @@ NOTEBOOKS = [
     "08_transients",
     "09_explore",
     "10_bonded_blocks",
+    "11_measured_data",
 ]
 CELL_TIMEOUT = 600
 """Seconds per cell (the optimisation cells compile the NLP on a fresh machine)."""
