@@ -87,3 +87,19 @@ def test_pages_are_in_the_api_index(documented):
     _, _, pages = documented
     assert "index.rst" in pages and "mountopt.rst" in pages
     assert {"mountopt.physics.rst", "mountopt.design.rst"} <= pages
+
+
+def test_the_cli_reference_has_every_command_with_its_flags():
+    import argparse
+
+    import mountopt_docs
+
+    from mountopt.cli.main import build_parser
+    text = mountopt_docs.cli_text()
+    sub = next(a for a in build_parser()._actions
+               if isinstance(a, argparse._SubParsersAction))
+    for name, parser in sub.choices.items():
+        assert f"``mountopt {name}``" in text, name
+        for action in parser._actions:
+            for flag in action.option_strings:
+                assert flag in text, f"mountopt {name} {flag}"
