@@ -51,6 +51,7 @@ from mountopt.physics.elements import MOUNT_MODELS, blocked_stiffness
 from mountopt.physics.material import law_modulus
 from mountopt.physics.measured_frf import MeasuredFRF, read_frf
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, Material, Mount
+from mountopt.vehicle.validation import Range, check_range
 
 __all__ = ["MountFit", "fit_mount", "DIRECTIONS", "mount_stiffness", "first_resonance",
            "element_part"]
@@ -64,6 +65,7 @@ _LOG_BOUNDS = {k: (math.log(1e3), math.log(2.1e11)) for k in ("E0", "E_alpha", "
 _LOG_BOUNDS.update(tau=(math.log(1e-15), math.log(1e6)), rho=(math.log(1.0), math.log(22600.0)),
                    h=(math.log(1e-4), 0.0), D=(math.log(1e-4), 0.0), alpha=(1e-3, 1.0),
                    beta=(1e-3, 1.0))
+_TOL_RANGE = Range("", 0.0, 1e-2, why="a tolerance that would end the fit before it starts")
 _UNITS = {"E0": "Pa", "E_alpha": "Pa", "E_beta": "Pa", "E_inf": "Pa", "tau": "s",
           "alpha": "-", "beta": "-", "rho": "kg/m^3", "h": "m", "D": "m"}
 
@@ -327,6 +329,10 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
                              f"{n_elements!r}.")
     if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
         raise ParameterError(f"fit_mount: starts must be an integer >= 1; got {starts!r}.")
+    tol = check_range("fit_mount: tol", tol, _TOL_RANGE)
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) \
+            or max_iter < 1:
+        raise ParameterError(f"fit_mount: max_iter must be an integer >= 1; got {max_iter!r}.")
     hold_tau = law == "two_fractional"
     fields = LAW_FIELDS[law]
     if free is None:

@@ -168,6 +168,11 @@ def read_frf(path: Any, *, phase_check: bool = True) -> MeasuredFRF:
     ConfigError
         Naming the file, the record or line, and the field of the first bad entry.
     """
+    if not isinstance(phase_check, bool):
+        raise ParameterError(f"read_frf: phase_check must be True or False; got {phase_check!r}.")
+    if not isinstance(path, (str, Path)):
+        raise ParameterError(f"read_frf: path must be a file path (str or Path); got "
+                             f"{type(path).__name__}.")
     p = Path(path)
     if not p.is_file() and str(path) in SYNTHETIC:
         p = SYNTHETIC[str(path)]                       # the shipped set, by its name

@@ -214,6 +214,12 @@ def update_model(model: PlanarModel, measured: Any, parameters: Sequence[str],
         else:
             raise ParameterError(f"update_model: measured must be a MeasuredFRF or a file; got "
                                  f"{type(measured).__name__}.")
+    for flag, value in (("jit", jit), ("quiet", quiet)):
+        if not isinstance(value, bool):
+            raise ParameterError(f"update_model: {flag} must be True or False; got {value!r}.")
+    if options is not None and not isinstance(options, Mapping):
+        raise ParameterError(f"update_model: options must be a mapping of IPOPT options; got "
+                             f"{type(options).__name__}.")
     metric = FRFMisfit(measured, speed=speed, weight=weight)
     names, p0 = list(model.parameter_names), model.p0
     variables = _variables(names, p0, parameters, bounds)

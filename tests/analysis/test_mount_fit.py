@@ -114,6 +114,12 @@ def test_bad_data_and_parts_are_refused(part):
         mo.material.fit_mount(_data(-f, k), part)
     with pytest.raises(ParameterError, match=r"direction must be one of"):
         mo.material.fit_mount(_data(f, k), part, direction="torsion")
+    for kw, msg in ((dict(tol=-1.0), r"tol must be > 0"), (dict(max_iter=0), r"max_iter"),
+                    (dict(starts=1.5), r"starts"), (dict(representation="beam"),
+                                                    r"representation"),
+                    (dict(law="maxwell"), r"law must be one of")):
+        with pytest.raises(ParameterError, match=msg):
+            mo.material.fit_mount(_data(f, k), part, **kw)
 
 
 def test_a_csv_and_a_uff_file_fit_alike(part, tmp_path):
