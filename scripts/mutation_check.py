@@ -91,12 +91,355 @@ def M(id: str, file: str, original: str, replacement: str, tests: str | tuple[st
 
 
 # ----------------------------------------------------------------------------- the list
-# Test files (the mirrored layout of tests/<subpackage>/).
-T_MUT = "tests/physics/test_wrong_numbers.py"          # issue 28's physics tests
-T_MUTD = "tests/design/test_wrong_numbers_design.py"
-T_MUTS = "tests/studies/test_wrong_numbers_studies.py"
+# Test modules (tests/<subpackage>/ mirrors the package).
+MAT = "tests/physics/test_material.py::"
+ORD = "tests/physics/test_orders.py::"
+TRA = "tests/physics/test_transient.py::"
+ELE = "tests/physics/test_elements.py::"
+MOD = "tests/physics/test_model.py::"
+STA = "tests/physics/test_statics.py::"
+COM = "tests/metrics/test_comfort.py::"
+ROA = "tests/metrics/test_road.py::"
+ROB = "tests/design/test_robust_solve.py::"
+SOL = "tests/design/test_solve.py::"
+CLA = "tests/studies/test_claims.py::"
+CAL = "tests/studies/test_calibration.py::"
+FIT = "tests/analysis/test_material_fit.py::"
+MSY = "tests/modes/test_mount_system.py::"
 
-MUTATIONS: tuple[Mutation, ...] = ()   # filled below
+_ORACLE_ORDER = ORD + "test_each_order_is_the_frequency_response_times_the_amplitudes_oracle"
+_SEAT = TRA + "test_seat_acceleration_and_shock_metrics_against_the_oracle"
+_RAMP = TRA + "test_ramp_ends_raised_with_zero_deflection"
+_TEMP_TABLE = ("tests/studies/test_temperature.py::"
+               "test_temperature_table_comfort_column_against_the_oracle")
+_SCEN = ROB + "test_each_scenario_is_evaluated_at_its_own_temperature_and_part_tolerance"
+_RIDE = STA + "test_ride_comfort_agrees_with_an_independent_dense_trapezoid_integral"
+
+MUTATIONS: tuple[Mutation, ...] = (
+    # ---- the twelve of issue 28 -------------------------------------------------------
+    M("M01", "mountopt/physics/material.py",
+      "    return law_modulus(law, values, aT * omega)\n\n\ndef static_modulus",
+      "    return law_modulus(law, values, omega / aT)\n\n\ndef static_modulus",
+      MAT + "test_mount_internal_resonances_at_temperature_against_an_independent_root",
+      "mount_modulus: 1/a_T for a_T (Campbell mount lines at -20 C: 991 Hz, not 3589)"),
+    M("M02", "mountopt/vehicle/motor.py", "            a = term.ratio * T\n",
+      "            a = term.ratio * T * load\n",
+      (_ORACLE_ORDER + "[24.0-0.5]", ORD + "test_the_hand_amplitudes_are_the_package_weights"),
+      "ripple moment: the load fraction applied twice (1/4 at half load)"),
+    M("M03", "mountopt/physics/orders.py",
+      'P[pre + "on_frame.x"] * ca.sin(ang) - P[pre + "on_frame.y"] * ca.cos(ang)',
+      'P[pre + "on_frame.x"] * ca.sin(ang) + P[pre + "on_frame.y"] * ca.cos(ang)',
+      ORD + "test_net_moment_is_the_cross_product_of_frame_points_and_forces_oracle",
+      "net moment arm: sign of the S_y cos term (6.5 % on a vehicle with S_y != 0)"),
+    M("M04", "mountopt/physics/time_response.py",
+      "        return iso2631.mtvv(self.weighted_seat_acceleration, self.dt)",
+      "        return iso2631.mtvv(self.weighted_seat_acceleration, self.dt, 0.5)", _SEAT,
+      "TimeResponse.mtvv with a 0.5 s window (4.63 for 3.28 m/s^2)"),
+    M("M05", "mountopt/physics/transient.py",
+      "    acc = -(2 * np.pi * f) ** 2 * (X[0] + seat_x * X[1])",
+      "    acc = -(2 * np.pi * f) ** 2 * (X[0] - seat_x * X[1])", _SEAT,
+      "seat acceleration: sign of seat_x*theta (VDV 9.42 for 8.30 at --seat-x 0.4)"),
+    M("M06", "mountopt/physics/transient.py",
+      "        y = y + np.outer(np.asarray(static, dtype=float) * final_height, record.time / T)",
+      "        y = y + np.outer(np.asarray(static, dtype=float) * final_height, "
+      "record.time / (2 * T))", _RAMP,
+      "ramp: secular term t/(2T) (a 100 mm kerb ends at 50 mm)"),
+    M("M07", "mountopt/design/scenarios.py",
+      "        values[TEMPERATURE_PATH] = scenario.temperature",
+      "        pass", (_SCEN, ROB + "test_mode_bounds_hold_in_every_scenario"),
+      "Scenario.temperature not applied (a -20..60 C robust design is nominal-only)"),
+    M("M08", "mountopt/design/robust_nlp.py",
+      "        return (v - var.lower) / (var.upper - var.lower)",
+      "        return z", _SCEN,
+      "part tolerance ignored on a linearly scaled design variable (h x 1.2: sag 3.55 mm)"),
+    M("M09", "mountopt/studies/claims.py", "HALF_OCTAVE = math.sqrt(2.0)", "HALF_OCTAVE = 2.0",
+      CLA + "test_hop_band_on_both_sides_of_half_an_octave",
+      "claims: the hop band widened to an octave (a 25 Hz hop 'holds')"),
+    M("M10", "mountopt/studies/claims.py",
+      "    ok = min(r_pk) > 1.0 and min(r_bw) > 1.0",
+      "    ok = min(r_pk) > 1.0 or min(r_bw) > 1.0",
+      CLA + "test_average_above_good_needs_both_the_peak_and_the_bandwidth",
+      "claims: average_above_good holds on the bandwidth alone (and -> or)"),
+    M("M11", "mountopt/analysis/material_fit.py",
+      "    s2 = float(rv @ rv) / max(n - p, 1)",
+      "    s2 = 2 * float(rv @ rv) / max(n - p, 1)",
+      FIT + "test_noisy_fits_cover_the_truth_as_their_standard_errors_say",
+      "material fit: s^2 doubled (standard errors 41 % too large)"),
+    M("M12", "mountopt/studies/temperature.py", '    ride = RideComfort(road="C", speeds=20.0)',
+      '    ride = RideComfort(road="B", speeds=20.0)', _TEMP_TABLE,
+      "temperature table: a_w on road class B, not C (3.03 -> 1.51)"),
+    # ---- physics ------------------------------------------------------------------------
+    M("M13", "mountopt/physics/material.py",
+      "    im = E_alpha * ra * lib.sin(alpha * _HALF_PI) + E_beta * rb * lib.sin(beta * _HALF_PI)",
+      "    im = E_alpha * ra * lib.sin(alpha * _HALF_PI) + E_beta * rb * lib.cos(beta * _HALF_PI)",
+      MAT + "test_model_at_T_is_model_with_shifted_tau_against_oracle",
+      "two-fractional law: cos for sin in the loss modulus of the beta element"),
+    M("M14", "mountopt/physics/material.py", "    den = 1.0 + 2.0 * r * c + r * r",
+      "    den = 1.0 + r * c + r * r", MAT + "test_zener_limits_and_oracle",
+      "fractional Zener: |1 + z|^2 without the factor 2 of the cross term"),
+    M("M15", "mountopt/physics/material.py", "    return lib.exp(-_LN10 * C1 * dT / (C2 + dT))",
+      "    return lib.exp(-_LN10 * C1 * dT / (C2 - dT))", MAT + "test_wlf_hand_values",
+      "WLF shift: C2 - dT in the denominator"),
+    M("M16", "mountopt/physics/topology.py",
+      "        return law_modulus(self.law_name, values, self.shift * omega)",
+      "        return law_modulus(self.law_name, values, omega / self.shift)",
+      MAT + "test_model_at_T_is_model_with_shifted_tau_against_oracle",
+      "the elements' modulus at temperature: 1/a_T for a_T"),
+    M("M17", "mountopt/physics/topology.py", "        return self.rho * self.A * self.h",
+      "        return self.rho * self.A", STA + "test_mount_mass_and_parameter_combination",
+      "mount mass rho*A without h"),
+    M("M18", "mountopt/physics/topology.py",
+      '                     A=math.pi / 4 * D * D, h=P[pre + "h"], rho=P[pre + "material.rho"],',
+      '                     A=math.pi / 2 * D * D, h=P[pre + "h"], rho=P[pre + "material.rho"],',
+      STA + "test_preset_sag_is_weight_over_vertical_stiffness",
+      "mount cross-section pi D^2/2 (twice the stiffness)"),
+    M("M19", "mountopt/physics/elements.py", "    m_bar = rho * A * h / N\n",
+      "    m_bar = rho * A * h / (N + 1)\n", ELE + "test_inertia_sum_is_exact",
+      "chain: the mount mass shared over N + 1 masses (mass lost)"),
+    M("M20", "mountopt/physics/elements.py",
+      "        return spring_2x2(A, h, E)\n    k = cc.scale((N + 1) * A / h, E)",
+      "        return spring_2x2(A, h, E)\n    k = cc.scale(N * A / h, E)",
+      ELE + "test_static_limit_all_models", "chain: element stiffness N*A*E/h for (N + 1)"),
+    M("M21", "mountopt/physics/elements.py",
+      "    u = cc.sqrt(cc.scale(-(omega * h) ** 2 * rho, cc.inv(E)))",
+      "    u = cc.sqrt(cc.scale(-(omega * h) ** 2 * rho * 2, cc.inv(E)))",
+      ELE + "test_chain_converges_to_rod_at_the_predicted_rate",
+      "rod: wavenumber with twice the density"),
+    M("M22", "mountopt/physics/statics.py", "GRAVITY = 9.80665", "GRAVITY = 9.81",
+      STA + "test_static_sag_matches_the_statically_determinate_hand_calculation",
+      "standard gravity rounded to 9.81 (sag 0.03 % off)"),
+    M("M23", "mountopt/physics/statics.py",
+      '    return _solve3(K, (0.0, -P["m_p"] * gravity, 0.0))',
+      '    return _solve3(K, (0.0, -P["m"] * gravity, 0.0))',
+      STA + "test_static_sag_matches_the_statically_determinate_hand_calculation",
+      "static sag under the sprung mass's weight instead of the powertrain's"),
+    M("M24", "mountopt/physics/statics.py",
+      "        return np.sqrt(np.maximum(scipy.linalg.eigh(K, M, eigvals_only=True), 0.0))"
+      " / (2 * np.pi)",
+      "        return np.sqrt(np.maximum(scipy.linalg.eigh(K, M, eigvals_only=True), 0.0))"
+      " / np.pi",
+      STA + "test_mode_frequencies_match_numpy_eig_of_a_hand_assembled_problem",
+      "mount-system modes: omega/pi for omega/(2 pi)"),
+    M("M25", "mountopt/physics/statics.py", "    w2 = (2.0 * math.pi * f_bound) ** 2",
+      "    w2 = (math.pi * f_bound) ** 2",
+      STA + "test_mode_bound_formulations_switch_exactly_at_the_mode_frequency",
+      "mode bound matrix: the bound's omega without the 2"),
+    M("M26", "mountopt/physics/iso2631.py",
+      '    "Wk": dict(f1=0.4, f2=100.0, f3=12.5, f4=12.5, Q4=0.63,',
+      '    "Wk": dict(f1=0.4, f2=100.0, f3=12.5, f4=12.5, Q4=0.71,',
+      COM + "test_weighting_against_iso_2631_table_3", "Wk: Q4 = 0.71 for 0.63"),
+    M("M27", "mountopt/physics/iso2631.py",
+      "    h_h = 1.0 / (1.0 + math.sqrt(2.0) * w1 / p + (w1 / p) ** 2)",
+      "    h_h = 1.0 / (1.0 + math.sqrt(3.0) * w1 / p + (w1 / p) ** 2)",
+      COM + "test_weighting_against_iso_2631_table_3", "weighting high pass: sqrt 3 damping"),
+    M("M28", "mountopt/physics/iso2631.py", "    return _trapezoid(x**4, dt) ** 0.25",
+      "    return _trapezoid(x**4, dt) ** 0.5", TRA + "test_shock_metrics_of_hand_signals",
+      "VDV: square root of the fourth-power integral"),
+    M("M29", "mountopt/physics/iso2631.py",
+      "    ms = _trapezoid(x**2, dt) / (dt * (x.size - 1))",
+      "    ms = _trapezoid(x**2, dt) / (x.size - 1)", TRA + "test_shock_metrics_of_hand_signals",
+      "crest factor: mean square without dt"),
+    M("M30", "mountopt/physics/road_events.py",
+      "        return (self.amplitude * np.pi * _sinc((a - w) * tau / 2) * "
+      "np.exp(-0.5j * w * tau)",
+      "        return (self.amplitude * np.pi * _sinc((a - w) * tau / 2) * "
+      "np.exp(-1j * w * tau)", _SEAT, "half-sine spectrum: delay tau for tau/2"),
+    M("M31", "mountopt/physics/road_events.py", "        return out / (1j * w)",
+      "        return out / (-1j * w)",
+      TRA + "test_piecewise_linear_spectrum_of_a_ramp_equals_the_ramp",
+      "measured profile: Z = Zdot/(-i omega)"),
+    M("M32", "mountopt/physics/transient.py",
+      "    return (2.0 / duration) * ((np.cos(ph) - shift) @ np.ravel(zh_re)",
+      "    return (1.0 / duration) * ((np.cos(ph) - shift) @ np.ravel(zh_re)",
+      TRA + "test_excursion_value_and_gradient_against_oracle_fd",
+      "time samples (optimiser's transient): 1/T for 2/T"),
+    M("M33", "mountopt/physics/transient.py",
+      "    y = np.fft.irfft(c, n, axis=1) * (n / T)",
+      "    y = np.fft.irfft(c, n, axis=1) * (n / T / 2)", _SEAT,
+      "transient synthesis: half the amplitude"),
+    M("M34", "mountopt/physics/orders.py", "                re[:, has_im] -= yi[:, cols]",
+      "                re[:, has_im] += yi[:, cols]",
+      ORD + "test_channels_of_one_order_add_coherently_by_hand",
+      "complex order amplitude: sign of Y_im(a_im) in the real part"),
+    M("M35", "mountopt/physics/orders.py", "            f_cols.append(k * n / 60.0)",
+      "            f_cols.append(k * n / 30.0)", _ORACLE_ORDER,
+      "order frequency k*n/30 for k*n/60"),
+    M("M36", "mountopt/physics/orders.py",
+      "        phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real"
+      " / np.pi",
+      "        phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real"
+      " / (2 * np.pi)",
+      MAT + "test_mount_internal_resonances_at_temperature_against_an_independent_root",
+      "internal resonances: kappa*h = 2 pi j for pi j (an octave high)"),
+    # ---- vehicle: motor -------------------------------------------------------------------
+    M("M37", "mountopt/vehicle/motor.py", "            re[1], im[1] = re[1] + s * a, im[1] - c * a",
+      "            re[1], im[1] = re[1] + s * a, im[1] + c * a",
+      ORD + "test_the_hand_amplitudes_are_the_package_weights",
+      "unbalance: the force turning the other way (+i for -i)"),
+    M("M38", "mountopt/vehicle/motor.py",
+      "    return load * _fmin(T_max, P_max / rpm_to_omega(rpm))",
+      "    return load * _fmin(T_max, P_max / rpm)", _ORACLE_ORDER,
+      "traction curve: P/n in rpm for P/Omega"),
+    M("M39", "mountopt/vehicle/motor.py",
+      "        return rpm_to_omega(rpm) * self.rolling_radius / self.reduction",
+      "        return rpm_to_omega(rpm) * self.rolling_radius * self.reduction",
+      "tests/vehicle/test_motor.py::test_the_preset_motor_is_model_md_section_10",
+      "speed tie V = Omega r_w i for Omega r_w / i"),
+    M("M40", "mountopt/vehicle/motor.py", "        return self.P_max / self.T_max / RPM",
+      "        return self.P_max / self.T_max * RPM",
+      "tests/vehicle/test_motor.py::test_the_preset_motor_is_model_md_section_10",
+      "base speed in the wrong unit"),
+    # ---- metrics --------------------------------------------------------------------------
+    M("M41", "mountopt/metrics/road.py", '    "C": 256e-6,', '    "C": 128e-6,',
+      ROA + "test_class_means_are_the_iso_8608_values", "ISO 8608 class C mean halved"),
+    M("M42", "mountopt/metrics/road.py", "    coef = gd0 * n0 ** w * f ** (-w)",
+      "    coef = gd0 * n0 * f ** (-w)", ROA + "test_temporal_psd_is_spatial_psd_over_speed",
+      "temporal road PSD: n0 for n0^w"),
+    M("M43", "mountopt/metrics/road.py", "    out = gd0 * (arr / n0) ** (-w)",
+      "    out = gd0 * (arr * n0) ** (-w)", ROA + "test_inverse_square_law",
+      "spatial road PSD: n*n0 for n/n0"),
+    M("M44", "mountopt/metrics/ride.py",
+      '                acc = fr.acceleration("y") + self.seat_x * fr.acceleration("theta")',
+      '                acc = fr.acceleration("y") - self.seat_x * fr.acceleration("theta")',
+      _RIDE, "ride comfort (numbers): sign of the seat's pitch term"),
+    M("M45", "mountopt/metrics/ride.py",
+      '            re = -ca.DM(w2[None, :]) * (o["X_re"][0, :] + self.seat_x * o["X_re"][1, :])',
+      '            re = -ca.DM(w2[None, :]) * (o["X_re"][0, :] - self.seat_x * o["X_re"][1, :])',
+      STA + "test_ride_comfort_averages_speeds_and_the_graph_equals_the_numbers",
+      "ride comfort (optimiser's graph): sign of the seat's pitch term, real part"),
+    M("M46", "mountopt/metrics/comfort.py",
+      "        w = w * np.abs(_weighting(weighting, f_hz)) ** 2",
+      "        w = w * np.abs(_weighting(weighting, f_hz))",
+      COM + "test_quarter_car_wk_weighted_rms_against_lyapunov",
+      "weighted RMS: |W| for |W|^2"),
+    M("M47", "mountopt/metrics/force.py",
+      '        s = (ca.sum1(o["FT_re"] * o["FT_re"]) + ca.sum1(o["FT_im"] * o["FT_im"]))',
+      '        s = (ca.sum1(o["FT_re"] * o["FT_re"]) - ca.sum1(o["FT_im"] * o["FT_im"]))',
+      STA + "test_peak_force_graph_equals_frequency_response_and_validation",
+      "peak force (graph): Re^2 - Im^2 for |F_T|^2"),
+    M("M48", "mountopt/metrics/parameters.py", "        return -(d[1] + self.point[0] * d[2])",
+      "        return -(d[1] - self.point[0] * d[2])",
+      STA + "test_static_sag_matches_the_statically_determinate_hand_calculation",
+      "sag at a point: sign of the pitch term"),
+    M("M49", "mountopt/metrics/orders.py",
+      "            return ca.mtimes(sq, ca.DM(weights[:, None] / 2.0))",
+      "            return ca.mtimes(sq, ca.DM(weights[:, None]))",
+      ORD + "test_order_force_quantities_and_rms",
+      "order RMS: amplitude^2 for amplitude^2/2"),
+    M("M50", "mountopt/metrics/transient.py", "        return ca.dot(ca.DM(w), a**4) ** 0.25",
+      "        return ca.dot(ca.DM(w), a**4) ** 0.5",
+      TRA + "test_shock_vdv_graph_equals_numeric_and_transient",
+      "shock VDV (graph): power 1/2 for 1/4"),
+    # ---- design -----------------------------------------------------------------------------
+    M("M51", "mountopt/design/variables.py",
+      "            return math.sqrt(self.lower * self.upper) * lib.exp(z)",
+      "            return 0.5 * (self.lower + self.upper) * lib.exp(z)",
+      SOL + "test_scalings_round_trip", "log scaling: arithmetic for geometric mean"),
+    M("M52", "mountopt/design/variables.py",
+      "            return self.lower + (self.upper - self.lower) * z",
+      "            return self.lower + self.upper * z", SOL + "test_scalings_round_trip",
+      "linear scaling: upper for upper - lower"),
+    M("M53", "mountopt/design/scenarios.py", "            mult[index[n]] *= val",
+      "            mult[index[n]] += val - 1.0",
+      (_SCEN, ROB + "test_bad_scenarios_name_the_scenario_and_the_path"),
+      "scenario scale added instead of multiplied on a second wildcard match"),
+    M("M54", "mountopt/design/scenarios.py", "            shift[index[n]] += val",
+      "            shift[index[n]] -= val",
+      ROB + "test_a_heavier_rider_scenario_moves_the_sag_optimum_and_kkt_holds",
+      "scenario add: subtracts (a heavier rider becomes lighter)"),
+    M("M55", "mountopt/design/robust_nlp.py", "        return z + math.log(a)",
+      "        return z - math.log(a)",
+      ROB + "test_a_part_tolerance_on_a_design_field_scales_the_variable",
+      "part tolerance on a log-scaled variable: 1/a for a"),
+    M("M56", "mountopt/design/constraints.py",
+      "        return (None if self.lower is None else self.lower * f,",
+      "        return (None if self.lower is None else self.lower / f,",
+      STA + "test_constraint_bounds_relative_to_the_baseline",
+      "relative lower bound divided by the baseline"),
+    # ---- studies --------------------------------------------------------------------------
+    M("M57", "mountopt/studies/claims.py", "MIN_PROMINENCE_DB = 1.0", "MIN_PROMINENCE_DB = 0.5",
+      CLA + "test_acceleration_peak_on_both_sides_of_1db_and_the_band",
+      "claims: a peak needs 0.5 dB, not 1 dB"),
+    M("M58", "mountopt/studies/claims.py",
+      "def spring_low_peaks(d: ClaimInputs, f_max: float = 100.0, rel: float = 0.05)",
+      "def spring_low_peaks(d: ClaimInputs, f_max: float = 100.0, rel: float = 0.1)",
+      CLA + "test_force_claims_on_both_sides_of_5_percent", "claims: spring within 10 %"),
+    M("M59", "mountopt/studies/claims.py",
+      "def n80_converged(d: ClaimInputs, tol: float = 0.05) -> ClaimResult:",
+      "def n80_converged(d: ClaimInputs, tol: float = 0.06) -> ClaimResult:",
+      CLA + "test_force_claims_on_both_sides_of_5_percent", "claims: N = 80 within 6 %"),
+    M("M60", "mountopt/studies/claims.py", "    ok = d.n_dof == 4 * d.n_elements + 8 == 328",
+      "    ok = d.n_dof == 4 * d.n_elements + 8", CLA + "test_dof_count_on_both_sides",
+      "claims: any N passes the 328-DOF claim"),
+    M("M61", "mountopt/studies/claims.py", "        level = 0.1 * float(g.max())",
+      "        level = 0.5 * float(g.max())",
+      CLA + "test_average_above_good_bandwidth_ratio_by_hand",
+      "claims: bandwidth above 50 % of the good road's peak, not 10 %"),
+    M("M62", "mountopt/studies/claims.py",
+      '        return ClaimResult(f"{dof}_highest_at_10", _v(r_min > 1.0), txt,',
+      '        return ClaimResult(f"{dof}_highest_at_10", _v(r_min > 0.99), txt,',
+      CLA + "test_speed_order_on_both_sides_of_equal_peaks",
+      "claims: 'highest at 10 m/s' holds 1 % below the faster peaks"),
+    M("M63", "mountopt/studies/claims.py",
+      "    ok = all(math.isfinite(v) for v in vals) and all(b > a for a, b in zip(vals, "
+      "vals[1:]))",
+      "    ok = all(math.isfinite(v) for v in vals) and all(b >= a for a, b in zip(vals, "
+      "vals[1:]))",
+      CLA + "test_second_peak_must_rise_with_speed",
+      "claims: a second peak that stays put 'moves'"),
+    M("M64", "mountopt/studies/temperature.py",
+      "            f_new = math.sqrt(float(re) / mt.material.rho) / (2 * mt.h)",
+      "            f_new = math.sqrt(float(re) / mt.material.rho) / mt.h",
+      MAT + "test_temperature_axis_of_a_sweep_and_the_table",
+      "temperature table: first internal resonance an octave high"),
+    M("M65", "mountopt/studies/robust.py",
+      "    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d",
+      "    h = z * math.sqrt(p * (1 - p) / n + z * z / (2 * n * n)) / d",
+      ROB + "test_wilson_interval_matches_its_closed_form", "Wilson interval: z^2/(2n^2)"),
+    M("M66", "mountopt/studies/reproduce.py", "BUMP_LENGTH = 1.0", "BUMP_LENGTH = 2.0",
+      "tests/studies/test_reproduce.py::test_bump_transient_numbers_against_the_oracle",
+      "reproduce: the bump transient on a 2 m bump"),
+    # ---- presets ----------------------------------------------------------------------------
+    M("M67", "mountopt/vehicle/presets.py",
+      "    return Material(E0=5.5 * MPa, E_alpha=0.23 * MPa, E_beta=331 * MPa,",
+      "    return Material(E0=5.0 * MPa, E_alpha=0.23 * MPa, E_beta=331 * MPa,",
+      CAL + "test_values_the_paper_gives_are_untouched", "preset: E0 = 5.0 MPa"),
+    M("M68", "mountopt/vehicle/presets.py",
+      "                   k_pf=180 * kN_per_m, k_pr=180 * kN_per_m, c_pf=100.0, c_pr=100.0,",
+      "                   k_pf=180 * kN_per_m, k_pr=180 * kN_per_m, c_pf=100.0, c_pr=120.0,",
+      CAL + "test_values_the_paper_gives_are_untouched", "preset: rear tyre damping 120"),
+    M("M69", "mountopt/vehicle/presets.py",
+      "                   x_sa=270 * mm, y_sa=30 * mm, phi=10 * deg, k_sa=1e8, mounts=mounts,",
+      "                   x_sa=270 * mm, y_sa=30 * mm, phi=-10 * deg, k_sa=1e8, mounts=mounts,",
+      CAL + "test_values_the_paper_gives_are_untouched", "preset: swing arm angle -10 deg"),
+    M("M70", "mountopt/vehicle/presets.py",
+      '    "mounts.front_vertical.D": (0.040, 0.048, "stiffer front vertical mount (173 -> 272 '
+      'kN/m) "',
+      '    "mounts.front_vertical.D": (0.040, 0.050, "stiffer front vertical mount (173 -> 272 '
+      'kN/m) "',
+      CAL + "test_the_calibrated_values_are_the_frozen_study_result_literally",
+      "calibrated preset: front vertical D 50 mm (in CALIBRATED_CHANGES and so the preset)"),
+    M("M71", "mountopt/vehicle/motor.py",
+      "                         MotorOrder(order=48, ratio=0.01),",
+      "                         MotorOrder(order=48, ratio=0.012),",
+      "tests/vehicle/test_motor.py::test_the_preset_motor_is_model_md_section_10",
+      "preset motor: cogging ratio 0.012"),
+    M("M72", "mountopt/vehicle/motor.py",
+      "    return Motor(pole_pairs=4, slots=48, T_max=110.0, P_max=40e3, n_max=6000.0,",
+      "    return Motor(pole_pairs=4, slots=48, T_max=120.0, P_max=40e3, n_max=6000.0,",
+      "tests/vehicle/test_motor.py::test_the_preset_motor_is_model_md_section_10",
+      "preset motor: T_max = 120 N m"),
+    M("M73", "mountopt/vehicle/params.py",
+      'PRESET_WLF = {"T_ref": 296.15, "C1": 6.2, "C2": 145.0}',
+      'PRESET_WLF = {"T_ref": 296.15, "C1": 8.86, "C2": 145.0}',
+      MAT + "test_mount_internal_resonances_at_temperature_against_an_independent_root",
+      "preset WLF: C1 = 8.86 (the universal constant at T_g + 50 K, not moved to 23 C)"),
+    # ---- analysis ---------------------------------------------------------------------------
+    M("M74", "mountopt/analysis/material_fit.py", "    se = np.sqrt(np.abs(np.diag(cov)))",
+      "    se = np.abs(np.diag(cov))",
+      FIT + "test_noisy_fits_cover_the_truth_as_their_standard_errors_say",
+      "material fit: variances reported as standard errors"),
+)
 
 
 # ----------------------------------------------------------------------------- machinery
@@ -118,13 +461,18 @@ def check_list(mutations: tuple[Mutation, ...], root: Path = ROOT) -> list[str]:
                           f"(must be once): {m.original!r}")
         if m.original == m.replacement:
             errors.append(f"{m.id}: replacement equals the original")
-        if "\n" in m.original or "\n" in m.replacement:
-            errors.append(f"{m.id}: a mutation is one line")
+        a, b = m.original.split("\n"), m.replacement.split("\n")
+        if len(a) != len(b) or sum(x != y for x, y in zip(a, b)) != 1:
+            errors.append(f"{m.id}: a mutation changes exactly one line (the original may "
+                          "carry unchanged lines around it, to be unique)")
         if not m.tests:
             errors.append(f"{m.id}: names no test")
         for t in m.tests:
-            if not (root / t.split("::")[0]).is_file():
-                errors.append(f"{m.id}: no test file {t.split('::')[0]}")
+            file, _, node = t.partition("::")
+            if not (root / file).is_file():
+                errors.append(f"{m.id}: no test file {file}")
+            elif node and f"def {node.split('[')[0]}(" not in (root / file).read_text():
+                errors.append(f"{m.id}: no test {node.split('[')[0]} in {file}")
     return errors
 
 
@@ -167,8 +515,8 @@ def run_tests(copy: Path, tests: tuple[str, ...], first_failure: bool = True
 
 
 def _failed_test(out: str) -> str:
-    m = re.search(r"^(?:FAILED|ERROR) (\S+)", out, flags=re.MULTILINE)
-    return m.group(1) if m else ""
+    m = re.search(r"^(?:FAILED|ERROR) (.+?)(?: - .*)?$", out, flags=re.MULTILINE)
+    return m.group(1).strip() if m else ""
 
 
 @dataclass

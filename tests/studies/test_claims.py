@@ -266,3 +266,32 @@ def test_average_above_good_needs_both_the_peak_and_the_bandwidth():
         assert r.verdict == "does not hold"
     both = dict(d0.psd) | {("theta", "average"): np.maximum(wide, spike)}
     assert cl.average_above_good(inputs(psd=both)).verdict == "holds"
+
+
+def _width_above(f, y, level):
+    """Measure of {f: y(f) >= level} [Hz], crossings interpolated linearly (written here)."""
+    above = y >= level
+    width = 0.0
+    for i in range(f.size - 1):
+        a, b = above[i], above[i + 1]
+        if a and b:
+            width += f[i + 1] - f[i]
+        elif a != b:
+            t = (level - y[i]) / (y[i + 1] - y[i])
+            fc = f[i] + t * (f[i + 1] - f[i])
+            width += (f[i + 1] - fc) if b else (fc - f[i])
+    return width
+
+
+def test_average_above_good_bandwidth_ratio_by_hand():
+    """The reported ratios: peak ratio 4 (average = 4 × good) and the bandwidth ratio above
+    10 % of the good road's peak, the least over y_r, y, theta, measured here."""
+    d = inputs()
+    r = cl.average_above_good(d)
+    ratios = []
+    for dof in ("y_r", "y", "theta"):
+        g, a = d.psd[dof, "good"], d.psd[dof, "average"]
+        level = 0.1 * g.max()
+        ratios.append(_width_above(FPSD, a, level) / _width_above(FPSD, g, level))
+    assert r.numbers["peak_ratio_min"] == pytest.approx(4.0, rel=1e-12)
+    assert r.numbers["bandwidth_ratio_min"] == pytest.approx(min(ratios), rel=5e-3)
