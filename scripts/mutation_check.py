@@ -281,10 +281,10 @@ MUTATIONS: tuple[Mutation, ...] = (
       "    return load * _fmin(T_max, P_max / rpm)", _ORACLE_ORDER,
       "traction curve: P/n in rpm for P/Omega"),
     M("M39", "mountopt/vehicle/motor.py",
-      "        return rpm_to_omega(rpm) * self.rolling_radius / self.reduction",
-      "        return rpm_to_omega(rpm) * self.rolling_radius * self.reduction",
+      "        V = rpm_to_omega(n) * self.rolling_radius / self.reduction",
+      "        V = rpm_to_omega(n) * self.rolling_radius * self.reduction",
       "tests/vehicle/test_motor.py::test_the_preset_motor_is_model_md_section_10",
-      "speed tie V = Omega r_w i for Omega r_w / i"),
+      "speed tie V = Omega r_w i for Omega r_w / i (the run-up's road speeds)"),
     M("M40", "mountopt/vehicle/motor.py", "        return self.P_max / self.T_max / RPM",
       "        return self.P_max / self.T_max * RPM",
       "tests/vehicle/test_motor.py::test_the_preset_motor_is_model_md_section_10",
@@ -340,9 +340,8 @@ MUTATIONS: tuple[Mutation, ...] = (
       "            return self.lower + self.upper * z", SOL + "test_scalings_round_trip",
       "linear scaling: upper for upper - lower"),
     M("M53", "mountopt/design/scenarios.py", "            mult[index[n]] *= val",
-      "            mult[index[n]] += val - 1.0",
-      (_SCEN, ROB + "test_bad_scenarios_name_the_scenario_and_the_path"),
-      "scenario scale added instead of multiplied on a second wildcard match"),
+      "            mult[index[n]] *= 1.0 / val", _SCEN,
+      "scenario scale inverted (a part 1.2x taller becomes 1/1.2)"),
     M("M54", "mountopt/design/scenarios.py", "            shift[index[n]] += val",
       "            shift[index[n]] -= val",
       ROB + "test_a_heavier_rider_scenario_moves_the_sag_optimum_and_kkt_holds",
@@ -439,6 +438,23 @@ MUTATIONS: tuple[Mutation, ...] = (
       "    se = np.abs(np.diag(cov))",
       FIT + "test_noisy_fits_cover_the_truth_as_their_standard_errors_say",
       "material fit: variances reported as standard errors"),
+    # ---- survivors that cannot change a user-visible number (argued) --------------------
+    M("M75", "mountopt/design/scenarios.py", "            shift[index[n]] *= val",
+      "            shift[index[n]] *= 1.0", _SCEN,
+      "scenario scale: the shift left unscaled",
+      argument="resolve_scenario applies every scale before any addition, so shift is 0.0 "
+               "for every field when this line runs; 0.0 * val == 0.0 * 1.0, and no number "
+               "can change (the line itself is dead and could be deleted)"),
+    M("M76", "mountopt/vehicle/motor.py",
+      "            return rpm_to_omega(rpm) * self.rolling_radius / self.reduction",
+      "            return rpm_to_omega(rpm) * self.rolling_radius * self.reduction",
+      ORD + "test_order_force_gradient_against_oracle_finite_differences",
+      "speed tie of a symbolic rpm (the optimiser's order grid) inverted",
+      argument="the symbolic branch only feeds the V column of the order points, and V "
+               "enters the model only through the road input's wheelbase delay "
+               "e^(-i w p/V) (MODEL.md 5); the order columns excite the powertrain "
+               "channels alone (road weight 0), so no order force, moment or metric can "
+               "change; the printed road speeds come from the numeric branch (M39)"),
 )
 
 

@@ -62,7 +62,7 @@ def k_axial(mt):
 def test_static_sag_matches_the_statically_determinate_hand_calculation():
     v = decoupled_vehicle()
     model = PlanarModel(v, n_elements=2)
-    W = v.m_p * GRAVITY
+    W = v.m_p * 9.80665                                  # standard gravity (CGPM 1901)
     a1, a2 = 0.3, 0.2
     F1, F2 = W * a2 / (a1 + a2), W * a1 / (a1 + a2)      # lever rule
     d1, d2 = F1 / k_axial(v.mount("fv")), F2 / k_axial(v.mount("rv"))
@@ -247,6 +247,16 @@ def test_ride_comfort_averages_speeds_and_the_graph_equals_the_numbers(preset):
     a25 = RideComfort(speeds=25.0, n_frequencies=64).numeric(model, model.p0)
     assert float(sym(model.p0, q25)) == pytest.approx(a25, rel=1e-12)
     assert rc.at_speed(25.0).numeric(model, model.p0) == pytest.approx(a25, rel=1e-12)
+    # a seat ahead of the centre of mass (the pitch term; its numbers are checked against an
+    # independent integral above): the graph gives the same number
+    seat = RideComfort(speeds=20.0, seat_x=0.4, n_frequencies=64)
+    ctx2 = GraphContext(model, p)
+    Js = seat.symbolic(ctx2)
+    q2, q20 = ctx2.parameter_column()
+    val = float(ca.Function("rs", [p, q2], [Js])(model.p0, q20))
+    assert val == pytest.approx(seat.numeric(model, model.p0), rel=1e-12)
+    assert seat.numeric(model, model.p0) != pytest.approx(
+        RideComfort(speeds=20.0, n_frequencies=64).numeric(model, model.p0), rel=1e-3)
 
 
 def test_ride_comfort_validation():
@@ -304,6 +314,9 @@ def test_peak_force_graph_equals_frequency_response_and_validation(preset, excit
 def test_constraint_bounds_relative_to_the_baseline():
     c = not_worse_than(MountMass(), 0.05)
     assert c.bounds(2.0) == (None, pytest.approx(2.1))
+    two = Constraint(MountMass(), lower=0.9, upper=1.2, relative=True)
+    assert two.bounds(2.0) == (pytest.approx(1.8), pytest.approx(2.4))
+    assert Constraint(MountMass(), lower=0.9, upper=1.2).bounds(2.0) == (0.9, 1.2)
     with pytest.raises(ParameterError, match="lower"):
         Constraint(MountMass(), lower=2.0, upper=1.0)
     with pytest.raises(ParameterError, match="give a lower or an upper"):
