@@ -264,6 +264,8 @@ def to_si(value: Any, si: str) -> float:
     ureg = unit_registry()
     if not value.strip():
         raise QuantityError(f"empty quantity string; expected e.g. {_example_value(si)!r}.")
+    if si == "rpm":                       # "rev" for revolution (pint does not know it)
+        value = re.sub(r"\brev\b", "revolution", value)
     try:
         q = ureg.parse_expression(value)
     except Exception as err:  # pint raises many kinds (UndefinedUnitError, tokenizer errors)
@@ -272,6 +274,8 @@ def to_si(value: Any, si: str) -> float:
                             f"{_example_value(si)!r}.") from None
     if not isinstance(q, ureg.Quantity):
         q = ureg.Quantity(q)
+    if si == "rpm":
+        _check_revolutions(value, q)
     try:
         mag = q.to(si or "dimensionless").magnitude
     except Exception:  # DimensionalityError, or an offset unit
@@ -284,6 +288,21 @@ def to_si(value: Any, si: str) -> float:
         return float(mag)
     except (TypeError, ValueError):
         raise QuantityError(f"{value!r} is not a real number.") from None
+
+
+_REVOLUTIONS = ("revolutions_per_minute", "revolutions_per_second", "turn")
+
+
+def _check_revolutions(text: str, q: Any) -> None:
+    """A rotational speed must say revolutions (rpm, rps, rev/s, turn/min): Hz, 1/s and rad/s
+    are refused as ambiguous (pint reads Hz as rad/s: "6000 Hz" would be 57 296 rpm, while
+    6000 rev/s is 360 000 rpm)."""
+    names = dict(q.units._units)
+    if any(names.get(n) == 1 for n in _REVOLUTIONS):
+        return
+    raise QuantityError(
+        f"{text!r} is ambiguous for a rotational speed (Hz or 1/s could mean rev/s or rad/s); "
+        "give revolutions, e.g. '6000 rpm' or '100 rev/s' (a plain number is rpm).")
 
 
 _NUMBER_UNIT = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(\S.*?)\s*$")

@@ -346,8 +346,8 @@ PLAUSIBILITY: dict[str, str] = {
     "powertrain mass": "m_p > the mass of its mounts",
     "radius of gyration": f"sqrt(I_p/m_p), sqrt(I/m) >= {MIN_RADIUS_OF_GYRATION:g} m",
     "temperature": f"T_ref, temperatures >= {T_MIN:g} K (did you give °C?)",
-    "road event": f"bump height, pothole depth, ramp height, profile unevenness <= "
-                  f"{EVENT_HEIGHT_MAX:g} m",
+    "road event": f"bump height, pothole depth, ramp height, a profile's step between points "
+                  f"<= {EVENT_HEIGHT_MAX:g} m",
     "motor order": f"order <= {ORDER_MAX:g} and order·n_max/60 <= {ORDER_F_MAX:g} Hz",
 }
 """The checks of a design as a whole (each listed in the README's range table)."""
