@@ -90,3 +90,23 @@ def test_metrics_components():
                   length=0.3).numeric(pads, pads.p0)
     with pytest.raises(ParameterError, match="component"):
         OrderForce(component="axial")
+
+
+def test_block_mass_is_counted_once():
+    from mountopt.metrics import MountMass
+    pads = PlanarModel(paper_2025(), n_elements=4)
+    blk = PlanarModel(blocks(paper_2025()), n_elements=4)
+    m = MountMass().numeric(blk, blk.p0)
+    assert m == MountMass().numeric(pads, pads.p0) == pytest.approx(
+        sum(mt.mass for mt in paper_2025().mounts), rel=1e-15)
+
+
+def test_a_block_needs_a_solid_law(monkeypatch):
+    """Both laws of today are solids; a law outside SOLID_LAWS (a measured stiffness, say)
+    cannot make a block."""
+    import mountopt.vehicle.params as params
+    mt = paper_2025().mounts[0]
+    monkeypatch.setattr(params, "SOLID_LAWS", ("fractional_zener",))
+    with pytest.raises(ParameterError, match="solid's modulus law"):
+        dataclasses.replace(mt, block=True)
+    dataclasses.replace(mt, block=False)
