@@ -20,12 +20,14 @@ Run: ``mountopt optimize hf_force_blocks --out results/`` or
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 
-from mountopt.problems.hf_force import IPOPT_OPTIONS, design_variables, engineering_constraints
+from mountopt.problems import hf_force
+from mountopt.problems.hf_force import IPOPT_OPTIONS
 
-from mountopt.design import DesignProblem, at_most, not_worse_than
-from mountopt.metrics import Decoupling, PeakForce, RideComfort
+from mountopt.design import DesignProblem, at_most
+from mountopt.metrics import Decoupling
 from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle, paper_2025_blocks
 
@@ -38,15 +40,11 @@ MAX_COUPLING = 0.05
 def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
                  n_frequencies: int = 500) -> DesignProblem:
     """:mod:`hf_force` on ``vehicle`` (default the bonded-block preset), decoupled."""
-    return DesignProblem(
-        vehicle=vehicle or paper_2025_blocks(),
-        variables=design_variables(),
-        objective=PeakForce(band=(1000.0, 5000.0), n_frequencies=n_frequencies,
-                            excitation="powertrain_fy"),
-        constraints=[*engineering_constraints(),
-                     not_worse_than(RideComfort(road="average", speeds=20.0), 0.05),
-                     at_most(Decoupling(), MAX_COUPLING)],
-        n_elements=n_elements, name="hf_force_blocks")
+    base = hf_force.make_problem(vehicle or paper_2025_blocks(), n_elements=n_elements,
+                                 n_frequencies=n_frequencies)
+    return dataclasses.replace(base, constraints=[*base.constraints,
+                                                  at_most(Decoupling(), MAX_COUPLING)],
+                               name="hf_force_blocks")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
