@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import hand_formulas
 import numpy as np
 import pytest
 
@@ -379,25 +380,6 @@ def test_the_compiled_robust_solve_takes_the_interpreted_path(preset):
     assert b.x["mounts.*.h"] == pytest.approx(a.x["mounts.*.h"], rel=1e-8)
 
 
-def _oracle_ride_comfort(vehicle, speed=20.0, G0=256e-6):
-    """a_w [m/s²], ISO 2631-1 Wk on an ISO 8608 road (class C: G_d(n0) = 256e-6 m³),
-    0.5-80 Hz, from the oracle's rod; weighting and road PSD written here (MODEL.md 6)."""
-    import math
-
-    import oracle
-    f = np.geomspace(0.5, 80.0, 800)
-    p = 2j * np.pi * f
-    w1, w2, w3, w4, w5, w6 = (2 * np.pi * x for x in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
-    W = (1 / (1 + math.sqrt(2) * w1 / p + (w1 / p) ** 2)
-         / (1 + math.sqrt(2) * p / w2 + (p / w2) ** 2)
-         * (1 + p / w3) / (1 + p / (0.63 * w4) + (p / w4) ** 2)
-         * (1 + p / (0.91 * w5) + (p / w5) ** 2) / (1 + p / (0.91 * w6) + (p / w6) ** 2)
-         * (w5 / w6) ** 2)
-    G = G0 * (f / speed / 0.1) ** -2.0 / speed
-    x = oracle.response(vehicle, f, speed, "road", "rod")["x"][:, 0]
-    return math.sqrt(np.trapezoid(np.abs(W * (2 * np.pi * f) ** 2 * x) ** 2 * G, f))
-
-
 def test_each_scenario_is_evaluated_at_its_own_temperature_and_part_tolerance(preset):
     """evaluate_scenarios against references outside the scenario machinery: a_w of the
     cold scenario from the oracle at τ shifted by a_T (WLF by hand, −20 °C), and the sag
@@ -414,13 +396,13 @@ def test_each_scenario_is_evaluated_at_its_own_temperature_and_part_tolerance(pr
                                     Scenario("tall", scale={"mounts.*.h": 1.2})])
     rep = {s.name: {c.name: c.value for c in s.constraints}
            for s in evaluate_scenarios(prob, {"mounts.*.h": 0.04})}
-    aT = 10 ** (-6.2 * (253.15 - 296.15) / (145.0 + 253.15 - 296.15))
+    aT = hand_formulas.wlf(253.15)
     cold = dataclasses.replace(preset, mounts=tuple(
         dataclasses.replace(mt, material=dataclasses.replace(mt.material,
                                                              tau=aT * mt.material.tau))
         for mt in preset.mounts))
-    assert rep["cold"]["ride_comfort"] == pytest.approx(_oracle_ride_comfort(cold), rel=5e-3)
-    assert rep["nominal"]["ride_comfort"] == pytest.approx(_oracle_ride_comfort(preset),
+    assert rep["cold"]["ride_comfort"] == pytest.approx(hand_formulas.ride_comfort(cold), rel=5e-3)
+    assert rep["nominal"]["ride_comfort"] == pytest.approx(hand_formulas.ride_comfort(preset),
                                                            rel=5e-3)
     tall = dataclasses.replace(preset, mounts=tuple(dataclasses.replace(mt, h=0.048)
                                                     for mt in preset.mounts))

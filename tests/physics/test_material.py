@@ -10,6 +10,7 @@ import dataclasses
 import math
 
 import casadi as ca
+import hand_formulas
 import numpy as np
 import oracle
 import pytest
@@ -299,7 +300,7 @@ def test_mount_internal_resonances_at_temperature_against_an_independent_root(T_
     veh = with_materials(paper_2025(), temperature=T)
     model = PlanarModel(veh, "chain", 4)
     got = internal_resonances(model, model.p0)
-    aT = 10 ** (-6.2 * (T - 296.15) / (145.0 + T - 296.15))
+    aT = hand_formulas.wlf(T)                    # by hand, not the package's
     mt = paper_2025().mounts[0]
     mat = dataclasses.replace(mt.material, tau=aT * mt.material.tau)
 

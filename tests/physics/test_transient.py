@@ -16,6 +16,7 @@ import dataclasses
 import math
 
 import casadi as ca
+import hand_formulas
 import numpy as np
 import oracle
 import pytest
@@ -307,28 +308,15 @@ def test_events_and_records_are_validated(tmp_path, preset):
         MeasuredProfile.from_csv(csv)
 
 
-def _wk(f):
-    """|W_k| of ISO 2631-1 written here from MODEL.md section 6 (complex, with phase)."""
-    p = 2j * np.pi * np.asarray(f, dtype=float)
-    w = {k: 2 * np.pi * v for k, v in dict(f1=0.4, f2=100.0, f3=12.5, f4=12.5, f5=2.37,
-                                             f6=3.35).items()}
-    hh = 1 / (1 + math.sqrt(2) * w["f1"] / p + (w["f1"] / p) ** 2)
-    hl = 1 / (1 + math.sqrt(2) * p / w["f2"] + (p / w["f2"]) ** 2)
-    ht = (1 + p / w["f3"]) / (1 + p / (0.63 * w["f4"]) + (p / w["f4"]) ** 2)
-    hs = ((1 + p / (0.91 * w["f5"]) + (p / w["f5"]) ** 2)
-          / (1 + p / (0.91 * w["f6"]) + (p / w["f6"]) ** 2) * (w["f5"] / w["f6"]) ** 2)
-    return hh * hl * ht * hs
-
-
 def test_the_test_weighting_is_the_standards():
     # MODEL.md section 6: |W_k| ≈ 0.48 at 1 Hz, 1.05 at 6.3 Hz, 0.77 at 16 Hz
-    assert np.abs(_wk([1.0, 6.3, 16.0])) == pytest.approx([0.48, 1.05, 0.77], abs=0.01)
+    assert np.abs(hand_formulas.wk([1.0, 6.3, 16.0])) == pytest.approx([0.48, 1.05, 0.77], abs=0.01)
 
 
 def test_seat_acceleration_and_shock_metrics_against_the_oracle(preset):
     """a_seat = ÿ + seat_x·θ̈ at seat_x = 0.4 m, Wk-weighted, VDV and MTVV (1 s window),
     each from the oracle's road response, a textbook half-sine transform, the weighting of
-    MODEL.md section 6 and a Fourier sum, all written here."""
+    MODEL.md section 6 (tests/support/hand_formulas.py) and a Fourier sum."""
     model = PlanarModel(preset, mount_model="spring")
     H, L, seat_x = 0.03, 1.0, 0.4
     r = model.transient(Bump(height=H, length=L), V, duration=2.5, dt=1 / 600, seat_x=seat_x,
@@ -343,7 +331,7 @@ def test_seat_acceleration_and_shock_metrics_against_the_oracle(preset):
         return (2 / T) * (np.cos(ph) @ Y.real - np.sin(ph) @ Y.imag)
 
     a = series(acc * Z)
-    aw = series(_wk(f) * acc * Z)
+    aw = series(hand_formulas.wk(f) * acc * Z)
     assert np.max(np.abs(r.seat_acceleration - a)) <= 1e-7 * np.max(np.abs(a))
     assert np.max(np.abs(r.weighted_seat_acceleration - aw)) <= 1e-7 * np.max(np.abs(aw))
     dt = r.dt

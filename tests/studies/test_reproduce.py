@@ -1,5 +1,6 @@
 """The main job: files written, and the paper's qualitative findings (MODEL.md section 8)."""
 
+import hand_formulas
 import numpy as np
 import pytest
 
@@ -115,18 +116,6 @@ def test_bump_in_time(result):
     assert "VDV" in (out / "bump_transient.txt").read_text()
 
 
-def _wk(f):
-    """W_k of ISO 2631-1 (complex), written here from MODEL.md section 6."""
-    import math
-    p = 2j * np.pi * np.asarray(f, dtype=float)
-    w1, w2, w3, w4, w5, w6 = (2 * np.pi * x for x in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
-    return (1 / (1 + math.sqrt(2) * w1 / p + (w1 / p) ** 2)
-            / (1 + math.sqrt(2) * p / w2 + (p / w2) ** 2)
-            * (1 + p / w3) / (1 + p / (0.63 * w4) + (p / w4) ** 2)
-            * (1 + p / (0.91 * w5) + (p / w5) ** 2) / (1 + p / (0.91 * w6) + (p / w6) ** 2)
-            * (w5 / w6) ** 2)
-
-
 def test_bump_transient_numbers_against_the_oracle(result):
     """The written bump transient (30 mm half-sine of 1 m at 30 m/s): y(t) and a_w(t) of the
     CSV from the oracle's rod road response (below 100 Hz the rod stands for the chain
@@ -160,7 +149,7 @@ def test_bump_transient_numbers_against_the_oracle(result):
 
     y = series(x[:, 0] * Z, 1.0)
     assert np.max(np.abs(data["y"][sel] - y)) <= 2e-3 * np.max(np.abs(y))
-    aw = series(_wk(f) * -(w**2) * x[:, 0] * Z, 0.0)
+    aw = series(hand_formulas.wk(f) * -(w**2) * x[:, 0] * Z, 0.0)
     assert np.max(np.abs(data["a_w"][sel] - aw)) <= 2e-3 * np.max(np.abs(aw))
     # the metrics table from the CSV's a_w: VDV = (∫a_w⁴)^¼, MTVV = max 1 s running RMS
     a_w = data["a_w"]
