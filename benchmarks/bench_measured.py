@@ -6,8 +6,10 @@ Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_measured.py [--quick]``
    noiseless data of known parameters and the shipped SYNTHETIC compression
    and shear sets, fractional Zener with rho free, from the part's own
    material (one start) and from the data (the default three starts):
-   wall time (target <= 2 s), IPOPT status, worst relative error or the
-   values against the truth.
+   wall and CPU time of this process (target <= 2 s; on a shared machine the
+   CPU time is the wall time an idle one would see, less the C compiler's
+   children), IPOPT status, worst relative error and worst error in standard
+   errors against the truth.
 2. ``mo.studies.update_model`` of 5 parameters (c_f, c_r and the mounts' E0,
    E_beta, rho, tied) against 4 FRFs x 400 frequencies (accelerances per unit
    powertrain force at the vertical mounts' powertrain and frame points), rod
@@ -62,17 +64,17 @@ def bench_mount_fit(syn) -> None:
     # IPOPT plugin (seconds that belong to no fit)
     mo.material.fit_mount(cases[0][1], far, free=free, starts=1)
     print(f"fit_mount, {f.size} frequencies, fractional Zener + rho (target <= 2 s)")
-    print(f"{'case':<34}{'wall [s]':>10}  {'status':<24}{'max |rel. error|':>18}"
+    print(f"{'case':<34}{'wall [s]':>10}{'CPU [s]':>9}  {'status':<24}{'max |rel. error|':>18}"
           f"{'max |error|/SE':>16}")
     for name, data, start, starts in cases:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         d = name.split(",")[0]
         fit = mo.material.fit_mount(data, start, direction=d, free=free, starts=starts)
-        wall = time.perf_counter() - t
+        wall, cpu = time.perf_counter() - t, time.process_time() - c
         tab = fit.table(truth=truth).loc[list(free)]
         rel = float(np.max(np.abs(tab["value"] / tab["true"] - 1)))
         z = float(np.max(np.abs(tab["error_in_se"])))
-        print(f"{name:<34}{wall:>10.2f}  {fit.status:<24}{rel:>18.2e}{z:>16.2f}")
+        print(f"{name:<34}{wall:>10.2f}{cpu:>9.2f}  {fit.status:<24}{rel:>18.2e}{z:>16.2f}")
 
 
 def bench_update(syn, quick: bool) -> None:
@@ -89,17 +91,18 @@ def bench_update(syn, quick: bool) -> None:
         runs += [("noiseless", exact, True), ("SYNTHETIC set", "synthetic_vehicle_frf", True)]
     print(f"\nupdate_model, 5 parameters, 4 FRFs x {f.size} frequencies (target <= 20 s "
           "compiled)")
-    print(f"{'data':<16}{'jit':>5}{'wall [s]':>10}{'build [s]':>11}{'solve [s]':>11}"
+    print(f"{'data':<16}{'jit':>5}{'wall [s]':>10}{'CPU [s]':>9}{'build [s]':>11}{'solve [s]':>11}"
           f"{'nit':>5}  {'status':<26}{'max |rel. error|':>18}{'max |error|/SE':>16}")
     for name, data, jit in runs:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         up = update_model(model, data, list(truth), jit=jit)
-        wall = time.perf_counter() - t
+        wall, cpu = time.perf_counter() - t, time.process_time() - c
         tab = up.table(truth=truth)
         rel = float(np.max(np.abs(tab["value"] / tab["true"] - 1)))
         z = float(np.nanmax(np.abs(tab["error_in_se"])))
         r = up.result
-        print(f"{name:<16}{str(jit):>5}{wall:>10.2f}{r.build_time:>11.2f}{r.solve_time:>11.2f}"
+        print(f"{name:<16}{str(jit):>5}{wall:>10.2f}{cpu:>9.2f}{r.build_time:>11.2f}"
+              f"{r.solve_time:>11.2f}"
               f"{r.nit:>5}  {r.status:<26}{rel:>18.2e}{z:>16.2f}")
 
 

@@ -115,7 +115,7 @@ class FRFMisfit(Metric):
         w2 = (2 * math.pi * f) ** 2
         V = ctx.speed(self.speed)
         out = []
-        for c in self.measured.channels:
+        for k, c in enumerate(self.measured.channels):
             o = ctx.response(f, V, c.excitation)
             re_k, im_k, row, motion = output_rows(ctx.model, c.name)
             if motion == (c.quantity == "force"):
@@ -125,11 +125,16 @@ class FRFMisfit(Metric):
             re, im = o[re_k][row, :].T, o[im_k][row, :].T
             if c.quantity == "acceleration":
                 re, im = -ca.DM(w2) * re, -ca.DM(w2) * im
+            # the measurement is an NLP parameter, not a constant of the graph: one built
+            # (and compiled) NLP serves every data set of the same channels and grid
             d = np.asarray(c.values)
-            dre, dim = ca.DM(d.real), ca.DM(d.imag)
-            r_mag = 0.5 * ca.log(re ** 2 + im ** 2) - ca.DM(np.log(np.abs(d)))
+            q = ctx.parameter(ctx.scoped_name(f"measured.{k}"),
+                              np.concatenate([d.real, d.imag, np.log(np.abs(d)),
+                                              np.sqrt(self.weights[c.label])]))
+            n = d.size
+            dre, dim, lnd, sw = q[:n], q[n:2 * n], q[2 * n:3 * n], q[3 * n:]
+            r_mag = 0.5 * ca.log(re ** 2 + im ** 2) - lnd
             r_ph = ca.atan2(im * dre - re * dim, re * dre + im * dim)
-            sw = ca.DM(np.sqrt(self.weights[c.label]))
             out += [sw * r_mag, sw * r_ph]
         return ca.vertcat(*out)
 
