@@ -106,6 +106,8 @@ CLA = "tests/studies/test_claims.py::"
 CAL = "tests/studies/test_calibration.py::"
 FIT = "tests/analysis/test_material_fit.py::"
 MSY = "tests/modes/test_mount_system.py::"
+BLK = "tests/physics/test_bonded_block.py::"
+DEC = "tests/metrics/test_decoupling.py::"
 
 _ORACLE_ORDER = ORD + "test_each_order_is_the_frequency_response_times_the_amplitudes_oracle"
 _SEAT = TRA + "test_seat_acceleration_and_shock_metrics_against_the_oracle"
@@ -438,6 +440,28 @@ MUTATIONS: tuple[Mutation, ...] = (
       "    se = np.abs(np.diag(cov))",
       FIT + "test_noisy_fits_cover_the_truth_as_their_standard_errors_say",
       "material fit: variances reported as standard errors"),
+    # ---- bonded blocks and decoupling (MODEL.md 13, 16) -----------------------------------
+    M("M77", "mountopt/physics/bonded_block.py", "    return 1.0 + 2.0 * shape_k * S * S",
+      "    return 1.0 + shape_k * S * S",
+      BLK + "test_static_stiffness_and_sag_of_the_preset_blocks",
+      "block compression: 1 + k_S S^2 for 1 + 2 k_S S^2"),
+    M("M78", "mountopt/physics/bonded_block.py",
+      "    return 1.0 / (1.0 + (4.0 / 9.0) * r * r / (1.0 + (2.0 / 3.0) * shape_k * S * S))",
+      "    return 1.0 / (1.0 + (4.0 / 3.0) * r * r / (1.0 + (2.0 / 3.0) * shape_k * S * S))",
+      BLK + "test_static_stiffness_and_sag_of_the_preset_blocks",
+      "block shear: bending correction with 4/3 for 4/9"),
+    M("M79", "mountopt/physics/bonded_block.py", "    return D / (4.0 * h)",
+      "    return D / (2.0 * h)", BLK + "test_static_stiffness_and_sag_of_the_preset_blocks",
+      "shape factor D/(2h) for D/(4h)"),
+    M("M80", "mountopt/physics/statics.py", "    return K[1][2] / K[1][1], -K[0][2] / K[0][0]",
+      "    return K[1][2] / K[1][1], K[0][2] / K[0][0]",
+      DEC + "test_skewed_layout_against_hand_computation",
+      "elastic centre: sign of b_e"),
+    M("M81", "mountopt/physics/statics.py",
+      "    return {c: K[i][j] / lib.sqrt(K[i][i] * K[j][j]) for c, (i, j) in _PAIRS.items()}",
+      "    return {c: K[i][j] / lib.sqrt(K[i][i] * K[i][i]) for c, (i, j) in _PAIRS.items()}",
+      DEC + "test_skewed_layout_against_hand_computation",
+      "coupling coefficient K_ab/K_aa for K_ab/sqrt(K_aa K_bb)"),
     # ---- survivors that cannot change a user-visible number (argued) --------------------
     M("M75", "mountopt/design/scenarios.py", "            shift[index[n]] *= val",
       "            shift[index[n]] *= 1.0", _SCEN,
