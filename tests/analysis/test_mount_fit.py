@@ -60,6 +60,20 @@ def test_k21_is_the_oracles_minus_d21(part, representation, N):
                                                                     K[np.ix_(i, b)])
             D21 = D[1, 0]
         assert ki == pytest.approx(-D21, rel=1e-10)
+    # e^(+iωt): a dissipative part's k_21 leads its displacement below the first resonance
+    assert 0 < np.angle(k[0]) < np.pi / 2
+
+
+def test_driving_point_stiffness_is_the_oracles_d11(part):
+    from mountopt.physics import complex_pairs as cc
+    from mountopt.physics.elements import blocked_stiffness
+    A = math.pi * part.D ** 2 / 4
+    for fi in (30.0, 1500.0, 4000.0):
+        w = 2 * math.pi * fi
+        E = complex(oracle.modulus(TRUTH, fi))
+        k11, _ = blocked_stiffness("rod", A, part.h, TRUTH.rho, (E.real, E.imag), w)
+        D11 = oracle.rod_end_stiffness(E, TRUTH.rho, A, part.h, w)[0, 0]
+        assert complex(cc.to_complex(k11)) == pytest.approx(D11, rel=1e-10)
 
 
 def test_noiseless_data_are_recovered(part):
