@@ -26,6 +26,7 @@ Usage (from the repository root, in the project's virtual environment)::
     python scripts/mutation_check.py --list
     python scripts/mutation_check.py --jobs 2
     python scripts/mutation_check.py --only M07 --only M12
+    python scripts/mutation_check.py --jobs 2 --markdown   # the table for the note, uncut
     python scripts/mutation_check.py --check     # every original matches once; no test run
 
 Run it before a stop that touches those layers and paste the table in the note.
@@ -633,6 +634,18 @@ def table(outcomes: list[Outcome]) -> str:
     return "\n".join(lines)
 
 
+def markdown(outcomes: list[Outcome]) -> str:
+    """The table in Markdown, nothing cut (for an issue note)."""
+    lines = ["| id | file | mutation | result | catching test | s |",
+             "|---|---|---|---|---|---|"]
+    for o in outcomes:
+        m = o.mutation
+        what = o.catcher or o.detail or (f"argued: {m.argument}" if m.argument else "")
+        lines.append(f"| {m.id} | {m.file.removeprefix('mountopt/')} | {m.description} | "
+                     f"{o.result} | {what.removeprefix('tests/')} | {o.seconds:.0f} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--only", action="append", default=[], metavar="ID",
@@ -641,6 +654,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true",
                     help="check that every original text matches once, run nothing")
     ap.add_argument("--jobs", type=int, default=1, help="mutations run in parallel (1-2)")
+    ap.add_argument("--markdown", action="store_true",
+                    help="also print the table in Markdown, nothing cut")
     ap.add_argument("--no-baseline", action="store_true",
                     help="skip the run of the named tests on the unmutated copy")
     a = ap.parse_args(argv)
@@ -674,6 +689,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{o.mutation.id}: {o.result} {o.catcher} ({o.seconds:.0f} s)", flush=True)
     print()
     print(table(outcomes))
+    if a.markdown:
+        print()
+        print(markdown(outcomes))
     print(f"total {time.perf_counter() - t0:.0f} s with --jobs {a.jobs}")
     return 0 if all(o.result.startswith("caught") or o.result == "argued"
                     for o in outcomes) else 1
