@@ -674,7 +674,9 @@ def main(argv: list[str] | None = None) -> int:
     if a.list or a.check:
         if a.list:
             for m in chosen:
-                print(f"{m.id}  {m.file}\n    - {m.original}\n    + {m.replacement}\n"
+                old, new = next((x, y) for x, y in zip(m.original.split("\n"),
+                                                        m.replacement.split("\n")) if x != y)
+                print(f"{m.id}  {m.file}\n    - {old.strip()}\n    + {new.strip()}\n"
                       f"    {m.description}\n    tests: {', '.join(m.tests)}"
                       + (f"\n    argued: {m.argument}" if m.argument else ""))
         print(f"{len(chosen)} mutations, every original text found exactly once.")
