@@ -96,7 +96,7 @@ class BlockComparison:
         names = sorted({n for k in v for n in self.resonances[k]},
                        key=lambda n: (n.endswith(".shear"), n))
         for n in names:
-            part = "shear" if n.endswith(".shear") else "axial"
+            part = "shear" if n.endswith(".shear") else "axial/compression"
             row(f"1st internal resonance [Hz] {n.removesuffix('.shear')} {part}",
                 [f"{self.resonances[k][n]:.0f}" if n in self.resonances[k] else "-"
                  for k in v])
