@@ -127,6 +127,7 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
     for j, dof in enumerate(("x_p", "y_p", "gamma"), start=1):  # F_x, F_y, M on the powertrain
         rhs[_I[dof]] = cc.add(rhs[_I[dof]], (u[j], 0.0))
     blocks = {}
+    moduli: dict[str, cc.C] = {}
     for el in elements(P, mounts):
         if el.kind != "mount":
             k = el.spring(omega)
@@ -146,7 +147,10 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
             # loads them with their own inertia, Dsum = D11 + D12.
             m = el.mount                 # its law, WLF-shifted to its temperature: m.modulus
             rep, N = mounts[m.name]      # a block's two elements share the mount's
-            D11, D12, Dsum = mount_2x2(rep, m.A, m.h, m.rho, m.modulus(omega), omega, N)
+            if m.name not in moduli:     # ... and its material's E(ω, T), built once
+                moduli[m.name] = m.material_modulus(omega)
+            D11, D12, Dsum = mount_2x2(rep, m.A, m.h, m.rho, m.modulus(omega, moduli[m.name]),
+                                       omega, N)
             _add_element(K, el.g1, el.g2, D11, D12, D11)
             load = cc.scale(-ua * m.ey, Dsum)
             for g in (el.g1, el.g2):

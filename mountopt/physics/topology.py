@@ -123,13 +123,18 @@ class MountData:
         """The element's modulus for a material modulus E (real, or a casadi scalar) [Pa]."""
         return E if self.scale is None else self.scale * E
 
-    def modulus(self, omega: Any) -> cc.C:
-        """The element's E(ω, T) = E_law(a_T·ω), times a block's factor, as a pair [Pa].
-
-        MODEL.md sections 3, 11 and 13.
-        """
+    def material_modulus(self, omega: Any) -> cc.C:
+        """The material's E(ω, T) = E_law(a_T·ω) as a pair [Pa] (MODEL.md sections 3, 11)."""
         values = dict(zip(LAW_FIELDS[self.law_name], self.law))
-        E = law_modulus(self.law_name, values, self.shift * omega)
+        return law_modulus(self.law_name, values, self.shift * omega)
+
+    def modulus(self, omega: Any, material: cc.C | None = None) -> cc.C:
+        """The element's modulus: E(ω, T), times a block's factor, as a pair [Pa].
+
+        ``material``: E(ω, T) already computed (a block's two elements share it, so
+        a graph holds it once); default :meth:`material_modulus`. MODEL.md section 13.
+        """
+        E = self.material_modulus(omega) if material is None else material
         return E if self.scale is None else cc.scale(self.scale, E)
 
     @property
