@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import BandPeak, GraphContext, Metric
+from mountopt.metrics.base import GraphContext, Metric, SampledPeak
 from mountopt.physics.statics import LOWER_TRIANGLE, mode_frequencies, mode_matrix
 from mountopt.vehicle.parameters import NumericParameters
 from mountopt.vehicle.validation import check_real
@@ -54,7 +54,7 @@ class Constraint:
     Parameters
     ----------
     metric : Metric
-        Any metric; a :class:`~mountopt.metrics.base.BandPeak` gives one row per
+        Any metric; a :class:`~mountopt.metrics.base.SampledPeak` gives one row per
         grid frequency (|F(f_i)|² <= upper²) and admits only an upper bound.
     lower, upper : float, optional
         Bounds in the metric's unit, or, with ``relative=True``, as multiples
@@ -85,7 +85,7 @@ class Constraint:
         if self.lower is not None and self.upper is not None and self.lower > self.upper:
             raise ParameterError(f"Constraint {self.label!r}: lower {self.lower!r} > upper "
                                  f"{self.upper!r}.")
-        if isinstance(self.metric, BandPeak) and self.lower is not None:
+        if isinstance(self.metric, SampledPeak) and self.lower is not None:
             raise ParameterError(f"Constraint {self.label!r}: a band peak admits only an "
                                  "upper bound.")
         hook = getattr(self.metric, "check_bounds", None)   # a metric's own bound range
@@ -119,10 +119,10 @@ class Constraint:
         """(expression column, lower, upper, row names) of the scaled rows."""
         lo, hi = self.bounds(baseline)
         s = self.scale(baseline)
-        if isinstance(self.metric, BandPeak):
+        if isinstance(self.metric, SampledPeak):
             f = self.metric.grid_parameter(ctx, grid_key)
             e = self.metric.samples(ctx, f) / s**2
-            n = self.metric.n_frequencies
+            n = int(np.size(self.metric.sample_grid(ctx.model)))
             return (e, np.full(n, -np.inf), np.full(n, (hi / s) ** 2),
                     [f"{self.label}[{i}]" for i in range(n)])
         e = self.metric.symbolic(ctx) / s
@@ -132,15 +132,15 @@ class Constraint:
     def numeric_rows(self, model: Any, p: np.ndarray, baseline: float,
                      grid: np.ndarray | None = None, aux: Any = None) -> np.ndarray:
         s = self.scale(baseline)
-        if isinstance(self.metric, BandPeak):
-            return self.metric.numeric_samples(model, p, self.metric.grid if grid is None
-                                               else grid) / s**2
+        if isinstance(self.metric, SampledPeak):
+            f = self.metric.sample_grid(model) if grid is None else grid
+            return self.metric.numeric_samples(model, p, f) / s**2
         return np.array([self.metric.numeric(model, p) / s])
 
     def report(self, model: Any, p: np.ndarray, baseline: float,
                grid: np.ndarray | None = None) -> list[ReportEntry]:
         lo, hi = self.bounds(baseline)
-        if isinstance(self.metric, BandPeak):
+        if isinstance(self.metric, SampledPeak):
             v = self.metric.numeric(model, p, grid)
         else:
             v = self.metric.numeric(model, p)

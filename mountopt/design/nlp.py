@@ -31,7 +31,7 @@ import numpy as np
 
 from mountopt.design.constraints import Constraint
 from mountopt.design.problem import DesignProblem
-from mountopt.metrics.base import BandPeak, GraphContext
+from mountopt.metrics.base import GraphContext, SampledPeak
 
 __all__ = ["NLP", "RUNTIME_PARAMETERS", "build_nlp", "objective_scope", "constraint_scope"]
 
@@ -66,9 +66,9 @@ class NLP:
     param_values: dict[str, np.ndarray]
     terms: list[dict[str, Any]]             # objective terms
     fun_scale: float
-    baselines: dict[int, float]             # by id of constraint (build vehicle)
-    aux_slices: dict[int, slice]            # auxiliary variables of a constraint, by id
-    row_scales: dict[int, float] = field(default_factory=dict)   # by id of constraint
+    baselines: list[float]                  # by constraint position (build vehicle)
+    aux_slices: dict[int, slice]            # auxiliary variables, by constraint position
+    row_scales: dict[int, float] = field(default_factory=dict)   # by constraint position
     default: Any = None                     # the NLPInstance without overrides (lazily)
     jac_g: Any = None                       # nlp_jac_g block by block (lazily, design.jacobian)
 
@@ -83,9 +83,9 @@ class NLP:
 
 def build_nlp(problem: DesignProblem) -> NLP:
     """The NLP of ``problem``, built on first use and kept in ``problem.cache``."""
-    if "nlp" not in problem.cache:
-        problem.cache["nlp"] = _build(problem)
-    return problem.cache["nlp"]
+    if problem.cache.nlp is None:
+        problem.cache.nlp = _build(problem)
+    return problem.cache.nlp
 
 
 def _build(problem: DesignProblem) -> NLP:
@@ -121,12 +121,12 @@ def _build(problem: DesignProblem) -> NLP:
         sc = abs(base) if base != 0 else 1.0
         term = {"weight": w, "metric": m, "scale": sc, "baseline": base}
         with ctx.scope(objective_scope(k, m)):
-            if isinstance(m, BandPeak):
+            if isinstance(m, SampledPeak):
                 key = f"grid.{objective_scope(k, m)}"
                 t = ca.MX.sym(f"t{k}")
                 f = m.grid_parameter(ctx, key)
                 e = m.samples(ctx, f) / s_obj[k] ** 2 - t**2
-                n = m.n_frequencies
+                n = int(np.size(m.sample_grid(model)))
                 start = sum(int(ca.MX(x).numel()) for x in g_expr)
                 g_expr.append(e)
                 lbg.append(np.full(n, -np.inf))
@@ -140,19 +140,20 @@ def _build(problem: DesignProblem) -> NLP:
             else:
                 J = J + w * m.symbolic(ctx) / s_obj[k]
         terms.append(term)
-    baselines, aux_syms, aux_slices, row_scales = {}, [], {}, {}
+    baselines: list[float] = []
+    aux_syms, aux_slices, row_scales = [], {}, {}
     n_x = nz + len(t_syms)
     for ci, con in enumerate(problem.constraints):
         base = con.baseline(model, problem.p0)
-        baselines[id(con)] = base
+        baselines.append(base)
         if isinstance(con, Constraint):
-            row_scales[id(con)] = con.scale(base)
+            row_scales[ci] = con.scale(base)
         key = f"grid.{constraint_scope(ci, con)}"
         aux = None
         if con.n_aux:
             aux = ca.MX.sym(f"aux{ci}", con.n_aux)
             aux_syms.append(aux)
-            aux_slices[id(con)] = slice(n_x, n_x + con.n_aux)
+            aux_slices[ci] = slice(n_x, n_x + con.n_aux)
             n_x += con.n_aux
             x_names += con.aux_names()
         with ctx.scope(constraint_scope(ci, con)):
@@ -162,7 +163,7 @@ def _build(problem: DesignProblem) -> NLP:
                 # scale as an NLP parameter: the graph holds no vehicle number
                 e = con.rows(ctx, 1.0, key, aux)[0]
         if isinstance(con, Constraint):
-            e = e / s_con[ci] ** 2 if isinstance(con.metric, BandPeak) else e / s_con[ci]
+            e = e / s_con[ci] ** 2 if isinstance(con.metric, SampledPeak) else e / s_con[ci]
         start = sum(int(ca.MX(x).numel()) for x in g_expr)
         g_expr.append(e)
         lbg.append(lo)
@@ -176,8 +177,8 @@ def _build(problem: DesignProblem) -> NLP:
     pkeys += list(RUNTIME_PARAMETERS)
     pvals["fixed"] = problem.p0.copy()
     pvals["objective_scale"] = np.array([t["scale"] for t in terms])
-    pvals["constraint_scale"] = np.array([row_scales.get(id(c), 1.0)
-                                          for c in problem.constraints])
+    pvals["constraint_scale"] = np.array([row_scales.get(ci, 1.0)
+                                          for ci in range(len(problem.constraints))])
     offs, param_slices = 0, {}
     for k, sym in zip(pkeys, psyms):
         param_slices[k] = slice(offs, offs + int(sym.numel()))

@@ -28,7 +28,7 @@ from mountopt.design.limits import limit_keys, limit_map, limit_value, parameter
 from mountopt.design.nlp import NLP, build_nlp, constraint_scope, objective_scope
 from mountopt.design.problem import DesignProblem
 from mountopt.errors import DesignError, ParameterError
-from mountopt.metrics.base import BandPeak, Metric
+from mountopt.metrics.base import Metric, SampledPeak
 from mountopt.vehicle.parameters import unflatten
 from mountopt.vehicle.params import Vehicle
 
@@ -135,11 +135,11 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
     nlp = build_nlp(problem)
     if not fixed and not limits:
         if nlp.default is None:
-            nlp.default = _assemble(problem, nlp, {}, {}, problem.p0, problem.vehicle,
-                                    list(problem.constraints),
-                                    [nlp.baselines[id(c)] for c in problem.constraints],
-                                    np.array([t["scale"] for t in nlp.terms]),
-                                    [m for _, m in problem.terms], None)
+            nlp.default = _assemble(problem, nlp, _Effective(
+                fixed={}, given={}, p0=problem.p0, vehicle=problem.vehicle,
+                cons=list(problem.constraints), bases=list(nlp.baselines),
+                scales=np.array([t["scale"] for t in nlp.terms]),
+                metrics=[m for _, m in problem.terms], speed=None))
         return nlp.default
     fixed = dict(fixed or {})
     speed = _speed(fixed.pop(SPEED)) if SPEED in fixed else None
@@ -160,8 +160,8 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
     given = _given_limits(problem, cons, limits or {})
     model = problem.model
     changed = bool(fx) or speed is not None
-    bases = [c.baseline(model, p0) if changed else nlp.baselines[id(c0)]
-             for c, c0 in zip(cons, problem.constraints)]
+    bases = [c.baseline(model, p0) if changed else nlp.baselines[ci]
+             for ci, c in enumerate(cons)]
     scales = np.array([t["scale"] for t in nlp.terms])
     if changed:
         for k, m in enumerate(metrics):
@@ -169,7 +169,9 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
             scales[k] = abs(base) if base != 0 else 1.0
     if speed is not None:
         fx[SPEED] = speed
-    return _assemble(problem, nlp, fx, given, p0, vehicle, cons, bases, scales, metrics, speed)
+    return _assemble(problem, nlp, _Effective(fixed=fx, given=given, p0=p0, vehicle=vehicle,
+                                              cons=cons, bases=bases, scales=scales,
+                                              metrics=metrics, speed=speed))
 
 
 def _speed(value: Any) -> float:
@@ -210,7 +212,7 @@ def _given_limits(problem: DesignProblem, cons: list[Any],
         if val == limit_value(con, side):
             given[(ci, side)] = val
             continue
-        if isinstance(con.metric, BandPeak) and val <= 0:
+        if isinstance(con.metric, SampledPeak) and val <= 0:
             raise DesignError(f"limits: {key!r} bounds a band peak (>= 0); its upper bound "
                               f"must be > 0; got {val!r}"
                               + (" (a multiple of the baseline)." if con.relative else "."))
@@ -223,17 +225,12 @@ def _given_limits(problem: DesignProblem, cons: list[Any],
     return given
 
 
-def _assemble(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
-              given: Mapping[tuple[int, str], float], p0: np.ndarray, vehicle: Vehicle,
-              cons: list[Any], bases: list[float], scales: np.ndarray,
-              metrics: list[Metric], speed: float | None) -> NLPInstance:
-    """The :class:`NLPInstance` of ``nlp`` for the effective vehicle and constraints.
+@dataclass(frozen=True, kw_only=True)
+class _Effective:
+    """The effective numbers of one solve, before they are turned into rows and scales.
 
-    Parameters
+    Attributes
     ----------
-    problem : DesignProblem
-    nlp : NLP
-        The built NLP of ``problem``.
     fixed : dict
         Expanded ``fixed=`` overrides [SI] (empty for the default instance).
     given : dict
@@ -253,6 +250,23 @@ def _assemble(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
     speed : float or None
         The run-time speed of every metric (None: their own).
     """
+
+    fixed: dict[str, float]
+    given: Mapping[tuple[int, str], float]
+    p0: np.ndarray
+    vehicle: Vehicle
+    cons: list[Any]
+    bases: list[float]
+    scales: np.ndarray
+    metrics: list[Metric]
+    speed: float | None
+
+
+def _assemble(problem: DesignProblem, nlp: NLP, eff: _Effective) -> NLPInstance:
+    """The :class:`NLPInstance` of ``nlp`` (the built NLP of ``problem``) for the
+    effective vehicle and constraints ``eff``."""
+    fixed, given, p0, vehicle, cons = eff.fixed, eff.given, eff.p0, eff.vehicle, eff.cons
+    bases, scales, metrics, speed = eff.bases, eff.scales, eff.metrics, eff.speed
     lbg, ubg = nlp.lbg.copy(), nlp.ubg.copy()
     row_scales = np.ones(len(cons))
     for (owner, sl) in nlp.blocks:
@@ -262,7 +276,7 @@ def _assemble(problem: DesignProblem, nlp: NLP, fixed: dict[str, float],
         con = cons[ci]
         s = row_scales[ci] = con.scale(bases[ci])
         lo, hi = con.bounds(bases[ci])
-        if isinstance(con.metric, BandPeak):
+        if isinstance(con.metric, SampledPeak):
             ubg[sl] = (hi / s) ** 2
         else:
             lbg[sl] = -np.inf if lo is None else lo / s
@@ -322,9 +336,9 @@ def start_point(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,
             x[term["t_index"]] = margin * inst.metrics[k].numeric(
                 problem.model, p, grid) / inst.term_scales[k]
     if aux:
-        for con, eff in zip(problem.constraints, inst.constraints):
-            if id(con) in nlp.aux_slices:
-                x[nlp.aux_slices[id(con)]] = eff.aux_start(problem.model, p)
+        for ci, eff in enumerate(inst.constraints):
+            if ci in nlp.aux_slices:
+                x[nlp.aux_slices[ci]] = eff.aux_start(problem.model, p)
     return x
 
 
@@ -348,7 +362,7 @@ def numeric_nlp(problem: DesignProblem, x: np.ndarray,
     g = np.zeros(len(nlp.g_names))
     for k, term in enumerate(nlp.terms):
         m, w, s = inst.metrics[k], term["weight"], inst.term_scales[k]
-        J += w * (x[term["t_index"]] if isinstance(m, BandPeak) else m.numeric(model, p) / s)
+        J += w * (x[term["t_index"]] if isinstance(m, SampledPeak) else m.numeric(model, p) / s)
     for owner, sl in nlp.blocks:
         if isinstance(owner, tuple):
             term = nlp.terms[owner[1]]
@@ -357,7 +371,7 @@ def numeric_nlp(problem: DesignProblem, x: np.ndarray,
             g[sl] = samples / s**2 - x[term["t_index"]] ** 2
         else:
             ci = parameter_index(problem.constraints, owner)
-            aux = x[nlp.aux_slices[id(owner)]] if id(owner) in nlp.aux_slices else None
+            aux = x[nlp.aux_slices[ci]] if ci in nlp.aux_slices else None
             g[sl] = inst.constraints[ci].numeric_rows(model, p, inst.baselines[ci],
                                                       vals.get(grid_key(problem, ci)), aux)
     return float(J), g

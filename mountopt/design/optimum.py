@@ -49,7 +49,7 @@ from mountopt.design.nlp import build_nlp
 from mountopt.design.problem import DesignProblem
 from mountopt.design.result import OptimizationResult
 from mountopt.errors import DesignError
-from mountopt.metrics.base import BandPeak, GraphContext
+from mountopt.metrics.base import GraphContext, SampledPeak
 from mountopt.plotting.sensitivity import plot_tornado
 from mountopt.vehicle.parameters import close_names_hint, match_paths
 
@@ -70,7 +70,8 @@ class ResolveCheck:
     steps : numpy.ndarray
         h [unit of θ].
     rel_error : numpy.ndarray
-        |fd − predicted| / max(|predicted|, atol·|J*/θ|) (``atol`` of :meth:`OptimumSensitivity.check_resolve`).
+        |fd − predicted| / max(|predicted|, atol·|J*/θ|) (``atol`` of
+        :meth:`OptimumSensitivity.check_resolve`).
     nit : numpy.ndarray
         IPOPT iterations of the two re-solves (sum).
     success : numpy.ndarray
@@ -372,7 +373,7 @@ def optimum_sensitivity(result: OptimizationResult,
             lo, hi = con.bounds(base)
             b = hi if side == "upper" else lo
             lam_side = np.maximum(lam, 0.0) if side == "upper" else np.minimum(lam, 0.0)
-            if isinstance(con.metric, BandPeak):
+            if isinstance(con.metric, SampledPeak):
                 dJ_db = -fs * float(np.sum(lam_side)) * 2.0 * b / s**2
             else:
                 dJ_db = -fs * float(np.sum(lam_side)) / s
@@ -423,9 +424,8 @@ def _mode_bound_sensitivity(problem: DesignProblem, inst: Any, ci: int, x: np.nd
     """(key, d f_NLP/d f_bound, f_bound, max |λ|) per side: λᵀ ∂g/∂f (central difference)."""
     nlp = build_nlp(problem)
     con = inst.constraints[ci]
-    owner = problem.constraints[ci]
     p = problem.parameters(problem.design_values(x[:len(problem.bound)]), inst.p0)
-    aux = x[nlp.aux_slices[id(owner)]]
+    aux = x[nlp.aux_slices[ci]]
     out = []
     sides = [s for s, b in (("f_min", con.f_min), ("f_max", con.f_max)) if b is not None]
     for k, side in enumerate(sides):

@@ -20,6 +20,7 @@ import numpy as np
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.limits import limit_map
+from mountopt.design.problem_cache import ProblemCache
 from mountopt.design.scenarios import ResolvedScenario, Scenario, resolve_scenario
 from mountopt.design.variables import DesignVariable, resolve_path
 from mountopt.errors import DesignError, ParameterError
@@ -81,8 +82,9 @@ class DesignProblem:
     aggregate: Any = "worst"
     nominal_only: Sequence[str] = ()
     _model: PlanarModel | None = field(default=None, init=False, repr=False)
-    cache: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
-    """Objects derived from the problem (its NLP, IPOPT solvers); not pickled."""
+    cache: ProblemCache = field(default_factory=ProblemCache, init=False, repr=False,
+                                compare=False)
+    """Objects derived from the problem (its NLPs, IPOPT solvers); not pickled."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.vehicle, Vehicle):
@@ -224,7 +226,7 @@ class DesignProblem:
         """Pickle without the model and the cache (CasADi graphs; rebuilt lazily)."""
         state = dict(self.__dict__)
         state["_model"] = None
-        state["cache"] = {}
+        state["cache"] = ProblemCache()
         return state
 
     def fixed_names(self) -> list[str]:

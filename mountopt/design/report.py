@@ -23,8 +23,9 @@ from mountopt.design.nlp import NLP, build_nlp
 from mountopt.design.nlp_instance import NLPInstance, grid_key
 from mountopt.design.problem import DesignProblem
 from mountopt.design.result import Active, OptimizationResult
+from mountopt.design.solve_steps import RunSummary
 from mountopt.errors import NonFiniteError, ParameterError
-from mountopt.metrics.base import BandPeak, PeakCheck
+from mountopt.metrics.base import PeakCheck, SampledPeak
 from mountopt.physics.statics import mode_frequencies
 
 __all__ = ["FEASIBILITY_RTOL", "band_peaks", "check_peaks", "failure_message", "report"]
@@ -33,7 +34,7 @@ FEASIBILITY_RTOL = 1e-6
 """A returned design must meet every constraint, re-evaluated, to this relative tolerance."""
 
 
-def band_peaks(problem: DesignProblem, inst: NLPInstance) -> dict[str, BandPeak]:
+def band_peaks(problem: DesignProblem, inst: NLPInstance) -> dict[str, SampledPeak]:
     """The band-peak metrics of the NLP (at the run-time speed) by grid key."""
     nlp = build_nlp(problem)
     out = {}
@@ -41,7 +42,7 @@ def band_peaks(problem: DesignProblem, inst: NLPInstance) -> dict[str, BandPeak]
         if "grid_key" in term:
             out[term["grid_key"]] = inst.metrics[k]
     for ci, con in enumerate(inst.constraints):
-        if isinstance(con, Constraint) and isinstance(con.metric, BandPeak):
+        if isinstance(con, Constraint) and isinstance(con.metric, SampledPeak):
             out[grid_key(problem, ci)] = con.metric
     return out
 
@@ -49,7 +50,7 @@ def band_peaks(problem: DesignProblem, inst: NLPInstance) -> dict[str, BandPeak]
 def check_peaks(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,
                 grids: dict[str, np.ndarray], factor: int,
                 clip: bool = True) -> dict[str, PeakCheck]:
-    """:meth:`BandPeak.check` of every band peak at the design of x, on its grid
+    """:meth:`SampledPeak.check` of every band peak at the design of x, on its grid
     (``clip=False``: the design of x as it is, see :func:`start_point`)."""
     p = problem.parameters(problem.design_values(x[:len(problem.bound)], clip=clip), inst.p0)
     return {k: m.check(problem.model, p, grids[k], factor)
@@ -111,7 +112,7 @@ def _active(problem: DesignProblem, nlp: NLP, inst: NLPInstance, x: np.ndarray, 
                 if abs(lam_g[i]) <= 1e-9:
                     continue
                 name = nlp.g_names[i]
-                if isinstance(owner, Constraint) and not isinstance(owner.metric, BandPeak):
+                if isinstance(owner, Constraint) and not isinstance(owner.metric, SampledPeak):
                     s = inst.row_scales[parameter_index(problem.constraints, owner)]
                     value, bound = g[i] * s, gb * s
                     sens = -lam_g[i] / s * lam_scale
@@ -132,7 +133,7 @@ def _active_modes(problem: DesignProblem, con: MountSystemModeBounds, x: np.ndar
     """Active mode bounds; sensitivity d fun/d f_bound = λᵀ ∂g/∂f_bound (central difference)."""
     nlp = build_nlp(problem)
     p = problem.parameters(problem.design_values(x[:len(problem.bound)]), inst.p0)
-    aux = x[nlp.aux_slices[id(con)]]
+    aux = x[nlp.aux_slices[parameter_index(problem.constraints, con)]]
     f = mode_frequencies(problem.model, p, con.modulus)
     out = []
     sides = [s for s, b in (("min", con.f_min), ("max", con.f_max)) if b is not None]
@@ -178,7 +179,7 @@ def _metrics(problem: DesignProblem, inst: NLPInstance, p: np.ndarray,
             continue
         if fine:
             out[m.name] = m.fine(problem.model, p, factor)
-        elif isinstance(m, BandPeak):
+        elif isinstance(m, SampledPeak):
             out[m.name] = m.numeric(problem.model, p, grids.get(key))
         else:
             out[m.name] = m.numeric(problem.model, p)
@@ -193,15 +194,16 @@ def _objective(problem: DesignProblem, values: dict[str, float], inst: NLPInstan
                      for t, s in zip(nlp.terms, inst.term_scales)))
 
 
-def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any], ok: bool,
-           status: str, message: str, nit: int, grids: dict[str, np.ndarray],
-           refinements: int, build_time: float, solve_time: float, wall: float, factor: int,
-           jit: bool, cinfo: dict[str, Any], opts: dict[str, Any],
+def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any],
+           grids: dict[str, np.ndarray], run: RunSummary,
            clip: bool = True) -> OptimizationResult:
-    """The OptimizationResult of IPOPT's solution ``sol`` (module docstring).
+    """The OptimizationResult of IPOPT's solution ``sol`` on the band-peak ``grids``
+    (module docstring); ``run`` says how the solve went.
 
     ``clip=False`` takes the design of x as it is (a scenario's part tolerance,
     :mod:`mountopt.design.robust_nlp`, may leave the variables' bounds)."""
+    ok, status, message = run.ok, run.status, run.message
+    factor, cinfo = run.settings.verify_factor, run.cinfo
     nlp = build_nlp(problem)
     x = np.array(sol["x"]).ravel()
     g = np.array(sol["g"]).ravel()
@@ -257,13 +259,13 @@ def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any], ok: b
         fun=fun, objective_before=_objective(problem, before, inst),
         objective_after=_objective(problem, after, inst) if after else math.nan,
         objective_fine=_objective(problem, fine, inst) if fine else math.nan,
-        success=ok, status=status, message=message, nit=nit, wall_time=wall,
-        build_time=build_time, solve_time=solve_time,
+        success=ok, status=status, message=message, nit=run.nit, wall_time=run.wall_time,
+        build_time=run.build_time, solve_time=run.solve_time,
         constraints=reports,
         constraints_before=_reports(problem, inst.p0, default_grids, inst),
         active_bounds=ab, active_constraints=ac, vehicle=vehicle,
         vehicle_before=inst.vehicle, last_iterate=last, peak_checks=peak_checks,
-        refinements=refinements, metrics_before=before, metrics_after=after, problem=problem,
+        refinements=run.refinements, metrics_before=before, metrics_after=after, problem=problem,
         solution={"x": x, "g": g, "lam_x": lam_x, "lam_g": lam_g, "lam_p": lam_p},
-        grids=grids, jit=jit, options=dict(opts), fixed=dict(inst.fixed),
+        grids=grids, jit=run.settings.jit, options=dict(run.options), fixed=dict(inst.fixed),
         limits=dict(inst.limits), x_names=list(nlp.x_names), g_names=list(nlp.g_names))

@@ -265,6 +265,6 @@ def before_after_table(r: Any, name: str, terms: list[tuple[str, str]],
         lines.append(f"  {k}: epigraph active at {', '.join(f'{f:.1f}' for f in freqs)} Hz")
     for k, pc in r.peak_checks.items():
         lines.append(f"  {k}: grid peak {pc.grid_peak:.6g}, fine grid {pc.fine_peak:.6g}, "
-                     f"local search {pc.refined_peak:.6g} at {pc.f_peak:.1f} Hz "
+                     f"local search {pc.refined_peak:.6g} at {pc.at:.6g} {pc.unit} "
                      f"(excess {100 * pc.excess:+.3f} %)")
     return "\n".join(lines)

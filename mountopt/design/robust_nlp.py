@@ -53,6 +53,7 @@ from mountopt.design.jacobian import (
     rows_function,
     rows_jacobian,
 )
+from mountopt.design.limits import parameter_index
 from mountopt.design.nlp import build_nlp
 from mountopt.design.nlp_instance import NLPInstance, instance, numeric_nlp, start_point
 from mountopt.design.problem import DesignProblem
@@ -143,9 +144,9 @@ def build_robust_nlp(problem: DesignProblem) -> RobustNLP:
     """The robust NLP of ``problem`` (with scenarios), built once, in ``problem.cache``."""
     if not problem.scenarios:
         raise DesignError("build_robust_nlp: the problem has no scenarios.")
-    if "robust_nlp" not in problem.cache:
-        problem.cache["robust_nlp"] = _build(problem)
-    return problem.cache["robust_nlp"]
+    if problem.cache.robust_nlp is None:
+        problem.cache.robust_nlp = _build(problem)
+    return problem.cache.robust_nlp
 
 
 def _build(problem: DesignProblem) -> RobustNLP:
@@ -276,8 +277,9 @@ def _copy_rows(problem: DesignProblem, nlp: Any, objective: bool, nominal: bool
             on = objective
         else:
             on = nominal if owner.label in problem.nominal_only else objective
-            if on and id(owner) in nlp.aux_slices:
-                used[nlp.aux_slices[id(owner)]] = True
+            ci = parameter_index(problem.constraints, owner)
+            if on and ci in nlp.aux_slices:
+                used[nlp.aux_slices[ci]] = True
         keep[sl] = on
     for term in nlp.terms:
         if "t_index" in term and objective:

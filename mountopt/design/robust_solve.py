@@ -1,56 +1,47 @@
 """Solve a design problem over its scenarios: one IPOPT run on the robust NLP.
 
-:func:`solve_robust` (called by :func:`mountopt.design.solve.solve` for a
-problem with scenarios) runs the steps of the plain solve on the NLP of
-:mod:`mountopt.design.robust_nlp`: build (and compile) once, start point,
-IPOPT, verification of every band peak *per scenario* (a missed peak moves
-grid points of that scenario's grid and re-solves), report. The result is a
-:class:`RobustResult`: the plain report at the nominal vehicle, plus one
-:class:`ScenarioReport` per scenario (its objective, constraints, margins,
-active constraints with multipliers, and whether it is active in the
-aggregate objective).
+:class:`RobustSolve` is the :class:`~mountopt.design.solve_steps.Formulation`
+that :func:`mountopt.design.solve.solve` runs for a problem with scenarios:
+the NLP of :mod:`mountopt.design.robust_nlp` (built and compiled once), its
+start point, the verification of every band peak *per scenario* (a missed
+peak moves grid points of that scenario's grid and re-solves) and the report.
+The result is a :class:`RobustResult`: the plain report at the nominal
+vehicle, plus one :class:`ScenarioReport` per scenario (its objective,
+constraints, margins, active constraints with multipliers, and whether it is
+active in the aggregate objective).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import re
-import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
-from mountopt.design.compiled import compiled_nlp
 from mountopt.design.constraints import ReportEntry
 from mountopt.design.limits import parameter_index
 from mountopt.design.nlp import build_nlp
-from mountopt.design.nlp_instance import grid_key, move_grid, numeric_nlp, start_point
+from mountopt.design.nlp_instance import NLPInstance, grid_key, numeric_nlp, start_point
 from mountopt.design.problem import DesignProblem
-from mountopt.design.report import FEASIBILITY_RTOL, check_peaks, failure_message, report
+from mountopt.design.report import FEASIBILITY_RTOL, check_peaks, report
 from mountopt.design.result import OptimizationResult
 from mountopt.design.robust_nlp import (
     NOMINAL,
+    Copy,
     RobustInstance,
     build_robust_nlp,
     copy_x,
     parameter_vector,
     robust_instance,
 )
-from mountopt.design.solver_options import (
-    SUCCESS_STATUSES,
-    ipopt_options,
-    options_for_start,
-    user_option_names,
-)
+from mountopt.design.solve_steps import Miss, RunSummary, SolveSettings, Start
 from mountopt.errors import DesignError
 
-__all__ = ["ScenarioReport", "RobustResult", "solve_robust", "ACTIVE_RTOL", "ROBUST_MAX_ITER",
-           "margin",
-           "evaluate_scenarios", "scenario_table"]
+__all__ = ["ScenarioReport", "RobustResult", "RobustSolve", "ACTIVE_RTOL", "ROBUST_MAX_ITER",
+           "margin", "evaluate_scenarios", "scenario_table"]
 
 ROBUST_MAX_ITER = 2000
 """IPOPT's iteration limit of a robust solve unless the options give one (the plain
@@ -164,258 +155,217 @@ class RobustResult(OptimizationResult):
             self.scenario_table()
 
 
-def _solver(problem: DesignProblem, fun: ca.Function, opts: dict[str, Any], jit: bool,
-            cache_dir: Any, quiet: bool) -> tuple[ca.Function, dict[str, Any]]:
-    key = (repr(sorted(opts.items())), bool(jit), str(cache_dir), bool(quiet))
-    cache = problem.cache.setdefault("robust_solvers", {})
-    if key in cache:
-        solver, info = cache[key]
-        return solver, (dict(info, cached=True) if info else info)
-    info: dict[str, Any] = {}
-    if jit:
-        rnlp = build_robust_nlp(problem)
-        over = {"nlp_jac_g": rnlp.jac_g} if rnlp.jac_g is not None else {}
-        fun, info = compiled_nlp(fun, str(opts.get("hessian_approximation", "exact")),
-                                 cache_dir=cache_dir, verbose=not quiet, overrides=over)
-        problem.cache["robust_nlp_compiled"] = fun  # (x, p) -> (f, g), for the start check
-    sopts = {"ipopt." + k: v for k, v in opts.items()}
-    sopts["print_time"] = not quiet
-    name = "mountopt_robust_" + "_".join(w for w in re.split(r"[^A-Za-z0-9]+", problem.name)
-                                         if w)
-    cache[key] = (ca.nlpsol(name, "ipopt", fun, sopts), info)
-    return cache[key]
+class RobustSolve:
+    """A problem over its scenarios: the robust NLP, its start, the band peaks checked
+    per scenario, and the :class:`RobustResult`."""
 
+    label = "mountopt_robust_"
+    result_type = RobustResult
+    max_iter = ROBUST_MAX_ITER
 
-def _start_design(problem: DesignProblem, x0: Mapping[str, float] | None,
-                  warm_start: Any) -> np.ndarray | None:
-    if warm_start is not None:
-        if not isinstance(warm_start, RobustResult):
-            raise DesignError("solve: a problem with scenarios takes a warm start from a "
-                              "result of a problem with scenarios (RobustResult).")
-        return np.asarray(warm_start.solution["x"], dtype=float)[:len(problem.bound)]
-    if not x0:
-        return None
-    unknown = set(x0) - set(problem.variable_names)
-    if unknown:
-        raise DesignError(f"solve: x0 names unknown variables {sorted(unknown)}; variables "
-                          f"are {problem.variable_names}.")
-    z = []
-    for b in problem.bound:
-        v = float(x0.get(b.var.label, b.initial))
-        if not b.var.lower <= v <= b.var.upper:
-            raise DesignError(f"solve: x0 of {b.var.label!r} = {v!r} is outside its bounds "
-                              f"[{b.var.lower!r}, {b.var.upper!r}].")
-        z.append(float(b.var.to_scaled(v)))
-    return np.array(z)
+    def __init__(self, problem: DesignProblem, settings: SolveSettings) -> None:
+        self.problem, self.settings = problem, settings
+        self.rnlp = rnlp = build_robust_nlp(problem)
+        self.nlp = build_nlp(problem)
+        self.fun = rnlp.fun
+        self.x_names, self.g_names = rnlp.x_names, rnlp.g_names
+        self.solvers = problem.cache.robust
+        self.rinst: RobustInstance | None = None
 
+    def jacobian(self) -> Any:
+        return self.rnlp.jac_g
 
-def solve_robust(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
-                 limits: Mapping[str, float] | None = None, warm_start: Any = None,
-                 x0: Mapping[str, float] | None = None,
-                 options: Mapping[str, Any] | None = None, quiet: bool = False,
-                 jit: bool = False, cache_dir: Any = None, refine: bool = True,
-                 max_refinements: int = 3, peak_rtol: float = 1e-3,
-                 verify_factor: int = 2) -> RobustResult:
-    """Solve ``problem`` over its scenarios (arguments as :func:`mountopt.design.solve.solve`;
-    ``fixed`` / ``limits`` apply to every scenario, a scenario's own values win)."""
-    t_start = time.perf_counter()
-    rnlp = build_robust_nlp(problem)
-    nlp = build_nlp(problem)
-    rinst = robust_instance(problem, fixed, limits, _start_design(problem, x0, warm_start))
-    opts = ipopt_options(options, quiet)
-    user = user_option_names(options)
-    if "max_iter" not in user:
-        opts["max_iter"] = max(int(opts.get("max_iter", 0)), ROBUST_MAX_ITER)
-    cinfo: dict[str, Any] = {}
-    build_time = time.perf_counter() - t_start
-    default = {k: v.copy() for k, v in nlp.param_values.items() if k.startswith("grid.")}
-    grids = [{k: v.copy() for k, v in default.items()} for _ in rnlp.copies]
-    x, lam_x, lam_g = rinst.x0.copy(), None, None
-    if warm_start is not None and list(warm_start.x_names) == rnlp.x_names:
+    def structure(self, result: Any) -> tuple[list[str], list[str]]:
+        return list(result.x_names), list(result.g_names)
+
+    def _numbers(self, z0: np.ndarray | None) -> RobustInstance:
+        """The numbers of this solve: every copy's instance, the bounds (``fixed`` /
+        ``limits`` apply to every scenario, a scenario's own values win)."""
+        s = self.settings
+        self.rinst = rinst = robust_instance(self.problem, s.fixed, s.limits, z0)
+        self.lbx, self.ubx, self.lbg, self.ubg = rinst.lbx, rinst.ubx, rinst.lbg, rinst.ubg
+        return rinst
+
+    def start(self, z0: np.ndarray | None, warm_start: Any) -> Start:
+        if warm_start is not None:
+            z0 = np.asarray(warm_start.solution["x"], dtype=float)[:len(self.problem.bound)]
+        rinst = self._numbers(z0)
+        default = {k: v.copy() for k, v in self.nlp.param_values.items()
+                   if k.startswith("grid.")}
+        if warm_start is None:
+            grids = [{k: v.copy() for k, v in default.items()} for _ in self.rnlp.copies]
+            return Start(x=rinst.x0.copy(), grids=grids,
+                         moved=[{k: set() for k in default} for _ in grids])
         grids = [{k: np.array(v) for k, v in g.items()} for g in warm_start.scenario_grids]
         x = np.clip(np.asarray(warm_start.solution["x"], dtype=float), rinst.lbx, rinst.ubx)
-        lam_x = np.asarray(warm_start.solution["lam_x"], dtype=float)
-        lam_g = np.asarray(warm_start.solution["lam_g"], dtype=float)
-        x = _feasible_epigraph(problem, rinst, x, grids, 1.0)
-    moved = [{k: set() for k in default} for _ in rnlp.copies]
-    nit, solve_time, refinements = 0, 0.0, 0
-    while True:
-        t_build = time.perf_counter()     # choosing and making the solver: build time
-        args = dict(x0=x, lbx=rinst.lbx, ubx=rinst.ubx, lbg=rinst.lbg, ubg=rinst.ubg,
-                    p=parameter_vector(problem, rinst, grids))
-        if lam_x is not None:
-            args.update(lam_x0=lam_x, lam_g0=lam_g)
-        run_opts = options_for_start(opts, user,
-                                     problem.cache.get("robust_nlp_compiled", rnlp.fun), x,
-                                     args["p"], rinst.lbx, rinst.ubx, rinst.lbg, rinst.ubg)
-        run_solver, info = _solver(problem, rnlp.fun, run_opts, jit, cache_dir, quiet)
-        cinfo = cinfo or info
-        t0 = time.perf_counter()
-        build_time += t0 - t_build
-        sol = run_solver(**args)
-        stats = run_solver.stats()
-        solve_time += time.perf_counter() - t0
-        nit += int(stats.get("iter_count", 0))
-        status = str(stats.get("return_status", "unknown"))
-        ok = bool(stats.get("success", False)) and status in SUCCESS_STATUSES
-        if not ok:
-            message = failure_message(status, stats)
-            break
-        xs = np.array(sol["x"]).ravel()
-        missed = []
-        for j, inst in enumerate(rinst.insts):
-            checks = check_peaks(problem, inst, copy_x(problem, rnlp, j, xs), grids[j],
-                                 verify_factor, clip=False)
-            missed += [(j, k, c) for k, c in checks.items() if c.excess > peak_rtol]
-        if not missed:
-            message = (f"IPOPT: {status}. {len(rnlp.copies)} scenario copies; band peaks "
-                       f"verified per scenario on grids {verify_factor}x as fine within "
-                       f"{peak_rtol:.1e} after {refinements} grid refinement(s).")
-            break
-        if not refine or refinements >= max_refinements:
-            j, k, c = max(missed, key=lambda m: m[2].excess)
-            ok, status = False, status + " (peak not resolved)"
-            message = (f"IPOPT converged, but in scenario {rnlp.copies[j].name!r} the band "
-                       f"peak {k!r} exceeds the grid maximum by {100 * c.excess:.3f} % after "
-                       f"{refinements} refinement(s): the design is not verified.")
-            break
-        for j, k, c in missed:
-            grids[j][k] = move_grid(grids[j][k], c.peak_frequencies[:8], moved[j][k])
-        refinements += 1
-        x = _feasible_epigraph(problem, rinst, xs, grids, 1.001)
+        return Start(x=self._feasible_epigraph(x, grids, 1.0), grids=grids,
+                     lam_x=np.asarray(warm_start.solution["lam_x"], dtype=float),
+                     lam_g=np.asarray(warm_start.solution["lam_g"], dtype=float),
+                     moved=[{k: set() for k in default} for _ in grids])
+
+    def parameters(self, grids: list[dict[str, np.ndarray]]) -> np.ndarray:
+        return parameter_vector(self.problem, self._rinst, grids)
+
+    @property
+    def _rinst(self) -> RobustInstance:
+        if self.rinst is None:
+            raise DesignError("RobustSolve: the numbers of the solve are made by start().")
+        return self.rinst
+
+    def peak_checks(self, x: np.ndarray, grids: list[dict[str, np.ndarray]],
+                    factor: int) -> list[Miss]:
+        out = []
+        for j, (c, inst) in enumerate(zip(self.rnlp.copies, self._rinst.insts)):
+            checks = check_peaks(self.problem, inst, copy_x(self.problem, self.rnlp, j, x),
+                                 grids[j], factor, clip=False)
+            out += [Miss(j, k, chk, c.name) for k, chk in checks.items()]
+        return out
+
+    def restart(self, x: np.ndarray, grids: list[dict[str, np.ndarray]],
+                missed: list[Miss]) -> np.ndarray:
+        return self._feasible_epigraph(x, grids, 1.001)
+
+    def _feasible_epigraph(self, x: np.ndarray, grids: list[dict[str, np.ndarray]],
+                           margin_: float) -> np.ndarray:
+        """x with every copy's epigraph variables (and T) at least on its grid peak."""
+        problem, rnlp = self.problem, self.rnlp
+        nz, x = rnlp.nz, x.copy()
+        fs = []
+        for j, (c, inst) in enumerate(zip(rnlp.copies, self._rinst.insts)):
+            xj = copy_x(problem, rnlp, j, x)
+            new = start_point(problem, inst, xj, margin=margin_, grids=grids[j], aux=False,
+                              clip=False)
+            xj = np.maximum(xj, new) if c.objective else xj
+            x[c.x_index] = xj[nz:]
+            if c.objective:
+                fs.append(numeric_nlp(problem, xj, grids[j], inst)[0])
+        if rnlp.t_index is not None:
+            x[rnlp.t_index] = max(x[rnlp.t_index], margin_ * max(fs))
+        return x
+
+    # ---------------------------------------------------------------- report
+    def report(self, sol: dict[str, Any], grids: list[dict[str, np.ndarray]],
+               run: RunSummary) -> RobustResult:
+        """The plain report of every scenario (each copy's x, multipliers and grids), the
+        one design's report at the nominal vehicle, and the aggregate."""
+        problem, rnlp, rinst = self.problem, self.rnlp, self._rinst
+        nz = rnlp.nz
+        x = np.array(sol["x"]).ravel()
         lam_x, lam_g = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
-        if not quiet:
-            print(f"mountopt: band peak missed by a scenario's grid; moved grid points, "
-                  f"re-solving (refinement {refinements}).")
-    return _result(problem, rinst, sol, ok, status, message, nit, grids, refinements,
-                   build_time, solve_time, time.perf_counter() - t_start, verify_factor, jit,
-                   cinfo, run_opts)
+        scen, extra_ok = self._scenario_reports(x, lam_x, lam_g, grids, run)
+        if run.ok and not (all(s.feasible for s in scen) and extra_ok):
+            bad = [s.name for s in scen if not s.feasible]
+            run = dataclasses.replace(
+                run, ok=False, status=run.status + " (constraint violated)",
+                message=(f"FAILED: IPOPT reported success, but re-evaluated the constraints "
+                         f"of the scenarios {bad or [NOMINAL]} are violated. No optimised "
+                         "design is returned."))
+        ok = run.ok
+        base = self._nominal_report(x, lam_x, grids, run)
+        fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(OptimizationResult)}
+        actives = [dataclasses.replace(a, name=f"{s.name}:{a.name}")
+                   for s in scen for a in (s.result.active_constraints if s.result else [])]
+        objs = np.array([s.objective for s in scen])
+        fines = np.array([_objective_fine(s.result) for s in scen])
+        if rnlp.weights is None:
+            worst_after, worst_fine = float(objs.max()), float(fines.max())
+        else:
+            worst_after = float(rnlp.weights @ objs)
+            worst_fine = float(rnlp.weights @ fines)
+        fields.update(success=ok, status=run.status, message=run.message,
+                      objective_after=worst_after, objective_fine=worst_fine,
+                      fun=float(sol["f"]) * rinst.fun_scale, active_constraints=actives,
+                      vehicle=problem.vehicle_at(problem.design_values(x[:nz]),
+                                                 rinst.nominal.p0) if ok else None,
+                      x=problem.design_values(x[:nz]) if ok else {},
+                      solution={"x": x, "g": np.array(sol["g"]).ravel(), "lam_x": lam_x,
+                                "lam_g": lam_g, "lam_p": np.zeros(0)},
+                      x_names=list(rnlp.x_names), g_names=list(rnlp.g_names))
+        return RobustResult(**fields, scenarios=scen, aggregate=problem.aggregate,
+                            scenario_grids=grids, objective_nominal=base.objective_after)
 
+    def _scenario_reports(self, x: np.ndarray, lam_x: np.ndarray, lam_g: np.ndarray,
+                          grids: list[dict[str, np.ndarray]], run: RunSummary
+                          ) -> tuple[list[ScenarioReport], bool]:
+        """One ScenarioReport per objective copy, and whether the extra nominal copy (if
+        any) meets its constraints."""
+        rnlp = self.rnlp
+        epi = list(lam_g[rnlp.epigraph_rows])
+        scen: list[ScenarioReport] = []
+        extra_ok = True
+        for j, c in enumerate(rnlp.copies):
+            rj, imposed, feasible = self._copy_report(j, (x, lam_x, lam_g), grids[j], run)
+            if not c.objective:                      # the extra nominal copy
+                extra_ok = feasible
+                continue
+            mult = self._multiplier(x, rj.solution["lam_g"], epi, len(scen))
+            scen.append(ScenarioReport(name=c.name, objective=rj.objective_after,
+                                       active=False, multiplier=mult, constraints=imposed))
+            scen[-1].result = rj
+        worst = max(s.objective for s in scen)
+        for s in scen:
+            s.active = (s.objective >= worst - ACTIVE_RTOL * abs(worst)
+                        if rnlp.weights is None else s.multiplier > 0)
+        return scen, extra_ok
 
-def _feasible_epigraph(problem: DesignProblem, rinst: RobustInstance, x: np.ndarray,
-                       grids: list[dict[str, np.ndarray]], margin_: float) -> np.ndarray:
-    """x with every copy's epigraph variables (and T) at least on its grid peak."""
-    rnlp = build_robust_nlp(problem)
-    nz, x = rnlp.nz, x.copy()
-    fs = []
-    for j, (c, inst) in enumerate(zip(rnlp.copies, rinst.insts)):
+    def _copy_report(self, j: int, point: tuple[np.ndarray, np.ndarray, np.ndarray],
+                     grids: dict[str, np.ndarray], run: RunSummary
+                     ) -> tuple[OptimizationResult, list[ReportEntry], bool]:
+        """Copy ``j``'s plain report at the robust ``point = (x, lam_x, lam_g)``, the
+        constraints it imposes, and whether they hold."""
+        problem, rnlp, nlp = self.problem, self.rnlp, self.nlp
+        x, lam_x, lam_g = point
+        c, inst, nz = rnlp.copies[j], self._rinst.insts[j], rnlp.nz
         xj = copy_x(problem, rnlp, j, x)
-        new = start_point(problem, inst, xj, margin=margin_, grids=grids[j], aux=False,
-                          clip=False)
-        xj = np.maximum(xj, new) if c.objective else xj
-        x[c.x_index] = xj[nz:]
-        if c.objective:
-            fs.append(numeric_nlp(problem, xj, grids[j], inst)[0])
-    if rnlp.t_index is not None:
-        x[rnlp.t_index] = max(x[rnlp.t_index], margin_ * max(fs))
-    return x
-
-
-def _result(problem: DesignProblem, rinst: RobustInstance, sol: dict[str, Any], ok: bool,
-            status: str, message: str, nit: int, grids: list[dict[str, np.ndarray]],
-            refinements: int, build_time: float, solve_time: float, wall: float,
-            factor: int, jit: bool, cinfo: dict[str, Any], opts: dict[str, Any]
-            ) -> RobustResult:
-    rnlp = build_robust_nlp(problem)
-    nlp = build_nlp(problem)
-    nz = rnlp.nz
-    x = np.array(sol["x"]).ravel()
-    lam_x, lam_g = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
-    common = (nit, build_time, solve_time, wall, factor, jit, cinfo, opts)
-    scen: list[ScenarioReport] = []
-    epi = list(lam_g[rnlp.epigraph_rows])
-    k_obj = 0
-    fs = []
-    for j, (c, inst) in enumerate(zip(rnlp.copies, rinst.insts)):
-        xj = copy_x(problem, rnlp, j, x)
-        fj, gj = numeric_nlp(problem, xj, grids[j], inst)
+        fj, gj = numeric_nlp(problem, xj, grids, inst)
         lgj = np.zeros(len(nlp.g_names))
         lgj[c.rows] = lam_g[c.g_slice]
         lxj = np.zeros(len(nlp.x_names))
         lxj[:nz] = lam_x[:nz]
         lxj[nz:] = lam_x[c.x_index]
         sj = {"x": xj, "g": gj, "lam_x": lxj, "lam_g": lgj, "lam_p": np.zeros(0), "f": fj}
-        rj = report(problem, inst, sj, ok, status, message, *common[:1], grids[j],
-                    refinements, *common[1:], clip=False)
-        imposed = _imposed(problem, c, inst, rj)
+        rj = report(problem, inst, sj, grids, run, clip=False)
+        p = problem.parameters(problem.design_values(xj[:nz], clip=False), inst.p0)
+        imposed = _copy_constraints(problem, c, inst, p, rj.grids)
         feasible = all(e.violation <= FEASIBILITY_RTOL * _bound(e) for e in imposed)
-        rj = dataclasses.replace(rj, success=ok and feasible)
-        if not c.objective:                      # the extra nominal copy
-            nominal_extra = (rj, imposed, feasible)
-            continue
-        if c.objective:
-            fs.append(fj)
-            if rnlp.shared is not None:       # d(t)/d(row) of its epigraph rows: 2 t λ
-                mult = float(sum(2 * x[rnlp.shared] * lgj[sl].sum() for o, sl in nlp.blocks
-                                 if isinstance(o, tuple)))
-            elif rnlp.t_index is not None:
-                mult = float(epi[k_obj])
-            elif rnlp.weights is None:
-                mult = 1.0
-            else:
-                mult = float(rnlp.weights[k_obj])
-            k_obj += 1
-        scen.append(ScenarioReport(name=c.name, objective=rj.objective_after, active=False,
-                                   multiplier=mult, constraints=imposed))
-        scen[-1].result = rj
-    worst = max(s.objective for s in scen)
-    for s in scen:
-        s.active = (s.objective >= worst - ACTIVE_RTOL * abs(worst) if rnlp.weights is None
-                    else s.multiplier > 0)
-    all_feasible = all(s.feasible for s in scen)
-    if "nominal_extra" in locals():
-        all_feasible = all_feasible and nominal_extra[2]
-    if ok and not all_feasible:
-        bad = [s.name for s in scen if not s.feasible]
-        ok, status = False, status + " (constraint violated)"
-        message = (f"FAILED: IPOPT reported success, but re-evaluated the constraints of the "
-                   f"scenarios {bad or [NOMINAL]} are violated. No optimised design is "
-                   "returned.")
-    # the plain report at the nominal vehicle of the one design
-    nominal = rinst.nominal
-    g_nom = next((grids[j] for j, c in enumerate(rnlp.copies) if not c.objective),
-                 {k: v for k, v in nlp.param_values.items() if k.startswith("grid.")})
-    xn = start_point(problem, nominal, np.r_[x[:nz], np.zeros(len(nlp.x_names) - nz)],
-                     margin=1.0, grids=g_nom)
-    fn, gn = numeric_nlp(problem, xn, g_nom, nominal)
-    lxn = np.zeros(len(nlp.x_names))
-    lxn[:nz] = lam_x[:nz]
-    sn = {"x": xn, "g": gn, "lam_x": lxn, "lam_g": np.zeros(len(nlp.g_names)),
-          "lam_p": np.zeros(0), "f": fn}
-    base = report(problem, nominal, sn, ok, status, message, nit, g_nom, refinements,
-                  build_time, solve_time, wall, factor, jit, cinfo, opts)
-    fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(OptimizationResult)}
-    actives = [dataclasses.replace(a, name=f"{s.name}:{a.name}")
-               for s in scen for a in (s.result.active_constraints if s.result else [])]
-    objs = np.array([s.objective for s in scen])
-    fines = np.array([_objective_fine(s.result) for s in scen])
-    if rnlp.weights is None:
-        worst_after, worst_fine = float(objs.max()), float(fines.max())
-    else:
-        worst_after = float(rnlp.weights @ objs)
-        worst_fine = float(rnlp.weights @ fines)
-    fields.update(success=ok, status=status, message=message,
-                  objective_after=worst_after, objective_fine=worst_fine,
-                  fun=float(sol["f"]) * rinst.fun_scale, active_constraints=actives,
-                  vehicle=problem.vehicle_at(problem.design_values(x[:nz]), nominal.p0)
-                  if ok else None,
-                  x=problem.design_values(x[:nz]) if ok else {},
-                  solution={"x": x, "g": np.array(sol["g"]).ravel(), "lam_x": lam_x,
-                            "lam_g": lam_g, "lam_p": np.zeros(0)},
-                  x_names=list(rnlp.x_names), g_names=list(rnlp.g_names))
-    return RobustResult(**fields, scenarios=scen, aggregate=problem.aggregate,
-                        scenario_grids=grids, objective_nominal=base.objective_after)
+        return dataclasses.replace(rj, success=run.ok and feasible), imposed, feasible
+
+    def _multiplier(self, x: np.ndarray, lam_g: np.ndarray, epi: list[float], k: int
+                    ) -> float:
+        """The multiplier of objective copy ``k`` in the aggregate (or its weight)."""
+        rnlp = self.rnlp
+        if rnlp.shared is not None:       # d(t)/d(row) of its epigraph rows: 2 t λ
+            return float(sum(2 * x[rnlp.shared] * lam_g[sl].sum()
+                             for o, sl in self.nlp.blocks if isinstance(o, tuple)))
+        if rnlp.t_index is not None:
+            return float(epi[k])
+        return 1.0 if rnlp.weights is None else float(rnlp.weights[k])
+
+    def _nominal_report(self, x: np.ndarray, lam_x: np.ndarray,
+                        grids: list[dict[str, np.ndarray]], run: RunSummary
+                        ) -> OptimizationResult:
+        """The plain report of the one design at the nominal vehicle."""
+        problem, rnlp, nlp = self.problem, self.rnlp, self.nlp
+        nz, nominal = rnlp.nz, self._rinst.nominal
+        g_nom = next((grids[j] for j, c in enumerate(rnlp.copies) if not c.objective),
+                     {k: v for k, v in nlp.param_values.items() if k.startswith("grid.")})
+        xn = start_point(problem, nominal, np.r_[x[:nz], np.zeros(len(nlp.x_names) - nz)],
+                         margin=1.0, grids=g_nom)
+        fn, gn = numeric_nlp(problem, xn, g_nom, nominal)
+        lxn = np.zeros(len(nlp.x_names))
+        lxn[:nz] = lam_x[:nz]
+        sn = {"x": xn, "g": gn, "lam_x": lxn, "lam_g": np.zeros(len(nlp.g_names)),
+              "lam_p": np.zeros(0), "f": fn}
+        return report(problem, nominal, sn, g_nom, run)
 
 
 def _objective_fine(r: OptimizationResult | None) -> float:
     return math.nan if r is None else float(r.objective_fine)
 
 
-def _imposed(problem: DesignProblem, c: Any, inst: Any, rj: OptimizationResult
-             ) -> list[ReportEntry]:
-    """The report entries of the constraints this copy imposes."""
-    p = problem.parameters(problem.design_values(rj.solution["x"][:len(problem.bound)],
-                                                 clip=False), inst.p0)
+def _copy_constraints(problem: DesignProblem, c: Copy, inst: NLPInstance, p: np.ndarray,
+                      grids: Mapping[str, np.ndarray]) -> list[ReportEntry]:
+    """The report entries of the constraints copy ``c`` imposes, at the parameters ``p``."""
     nlp = build_nlp(problem)
     rows = set(int(r) for r in c.rows)
     out = []
@@ -424,7 +374,7 @@ def _imposed(problem: DesignProblem, c: Any, inst: Any, rj: OptimizationResult
             continue
         k = parameter_index(problem.constraints, owner)
         out += inst.constraints[k].report(problem.model, p, inst.baselines[k],
-                                          rj.grids.get(grid_key(problem, k)))
+                                          grids.get(grid_key(problem, k)))
     return out
 
 
@@ -450,15 +400,9 @@ def evaluate_scenarios(problem: DesignProblem, values: Mapping[str, float]
         objective = float(sum(w * m.numeric(problem.model, p) / s for (w, _), m, s in
                               zip(problem.terms, inst.metrics, inst.term_scales))
                           * inst.fun_scale)
-        cons = []
-        for owner, sl in nlp.blocks:
-            if isinstance(owner, tuple) or sl.start not in set(int(r) for r in c.rows):
-                continue
-            k = parameter_index(problem.constraints, owner)
-            cons += inst.constraints[k].report(problem.model, p, inst.baselines[k],
-                                               grid.get(grid_key(problem, k)))
         out.append(ScenarioReport(name=c.name, objective=objective, active=False,
-                                  multiplier=math.nan, constraints=cons))
+                                  multiplier=math.nan,
+                                  constraints=_copy_constraints(problem, c, inst, p, grid)))
     worst = max(s.objective for s in out)
     for s in out:
         s.active = s.objective >= worst * (1 - ACTIVE_RTOL)

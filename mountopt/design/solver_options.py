@@ -100,11 +100,11 @@ def start_options(opts: Mapping[str, Any], user: set[str], violation: float
 
 
 def options_for_start(opts: Mapping[str, Any], user: set[str], fun: Any, x: np.ndarray,
-                      p: np.ndarray, lbx: np.ndarray, ubx: np.ndarray, lbg: np.ndarray,
-                      ubg: np.ndarray) -> dict[str, Any]:
-    """:func:`start_options` for the start x of the NLP ``fun(x, p) -> (f, g)``."""
+                      p: np.ndarray, bounds: tuple[np.ndarray, ...]) -> dict[str, Any]:
+    """:func:`start_options` for the start x of the NLP ``fun(x, p) -> (f, g)`` with
+    ``bounds = (lbx, ubx, lbg, ubg)``."""
     g0 = np.array(fun(x, p)[1], dtype=float).ravel()
-    return start_options(opts, user, start_violation(x, g0, lbx, ubx, lbg, ubg))
+    return start_options(opts, user, start_violation(x, g0, *bounds))
 
 
 def user_option_names(options: Mapping[str, Any] | None) -> set[str]:

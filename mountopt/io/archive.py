@@ -320,6 +320,15 @@ def _opt(x: Any) -> float | None:
     return None if x is None else float(x)
 
 
+def _peak_check(d: Mapping[str, Any]) -> PeakCheck:
+    """A PeakCheck from its archive entry (an archive before the axis-named checks has
+    ``f_peak`` [Hz] and ``peak_frequencies`` only)."""
+    return PeakCheck(**{f: _f(d[f]) for f in ("grid_peak", "fine_peak", "refined_peak",
+                                              "f_peak")},
+                     at=_f(d.get("at", d["f_peak"])), unit=str(d.get("unit", "Hz")),
+                     points=_array(d.get("points", d.get("peak_frequencies", []))))
+
+
 def _report(d: Mapping[str, Any]) -> ReportEntry:
     return ReportEntry(name=d["name"], value=float(d["value"]), lower=_opt(d["lower"]),
                        upper=_opt(d["upper"]), unit=d["unit"])
@@ -380,10 +389,7 @@ def result_from_dict(doc: Mapping[str, Any]) -> SavedResult:
         active_bounds=[_active(d) for d in doc["active_bounds"]],
         active_constraints=[_active(d) for d in doc["active_constraints"]],
         vehicle=_vehicle(doc["vehicle"], before), vehicle_before=before,
-        peak_checks={k: PeakCheck(**{f: _f(v[f]) for f in ("grid_peak", "fine_peak",
-                                                             "refined_peak", "f_peak")},
-                                  peak_frequencies=_array(v["peak_frequencies"]))
-                     for k, v in doc["peak_checks"].items()},
+        peak_checks={k: _peak_check(v) for k, v in doc["peak_checks"].items()},
         problem=problem, solution={k: _array(v) for k, v in doc["solution"].items()},
         grids={k: _array(v) for k, v in doc["grids"].items()}, jit=bool(doc["jit"]),
         options=doc.get("options"), fixed=_fdict(doc.get("fixed") or {}),

@@ -1,7 +1,9 @@
 """The one metric family: every scalar quantity of a design, as objective, constraint,
 sensitivity target or sweep column, with the same defaults everywhere.
 
-- :mod:`~mountopt.metrics.base`: :class:`Metric`, :class:`BandPeak`, the graph context;
+- :mod:`~mountopt.metrics.base`: :class:`Metric`, the sampled peak (:class:`SampledPeak`,
+  one subclass per axis: :class:`BandPeak`, :class:`SpeedPeak`, :class:`TimePeak`), the
+  graph context;
 - :mod:`~mountopt.metrics.force`: the band peak of |F_T|;
 - :mod:`~mountopt.metrics.ride`: ISO 2631-1 ride comfort on an ISO 8608 road
   (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.metrics.road`);
@@ -20,6 +22,9 @@ from mountopt.metrics.base import (
     Metric,
     NumericParameters,
     PeakCheck,
+    SampledPeak,
+    SpeedPeak,
+    TimePeak,
     local_maxima,
 )
 from mountopt.metrics.decoupling import Decoupling
@@ -37,7 +42,8 @@ from mountopt.metrics.response import ResponseMagnitude
 from mountopt.metrics.ride import RideComfort
 from mountopt.metrics.transient import Excursion, ShockVDV
 
-__all__ = ["Metric", "BandPeak", "GraphContext", "NumericParameters", "PeakCheck",
+__all__ = ["Metric", "SampledPeak", "BandPeak", "SpeedPeak", "TimePeak", "GraphContext",
+           "NumericParameters", "PeakCheck",
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
            "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",
            "Excursion", "ShockVDV", "comfort", "road", "OrderForce",

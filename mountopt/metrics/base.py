@@ -13,11 +13,14 @@ evaluations that share nothing but :class:`~mountopt.physics.model.PlanarModel`:
     paths of :mod:`mountopt.metrics.comfort` (the independent re-evaluation used for
     the before/after tables, the fine-grid verification and the KKT check).
 
-The peak over a band is not smooth; :class:`BandPeak` metrics expose the
-squared samples on their grid, and the optimiser turns them into the
-epigraph form (objective) or into one row per frequency (constraint). The
-grid of a band peak is an NLP *parameter* (``ctx.parameter``), so the
-optimiser can move grid points onto peaks without rebuilding the graph.
+The peak over a band (or a run-up, or a time window) is not smooth;
+:class:`SampledPeak` metrics expose the squared samples on their grid, and
+the optimiser turns them into the epigraph form (objective) or into one row
+per sample (constraint). The grid is an NLP *parameter* (``ctx.parameter``),
+so the optimiser can move grid points onto peaks without rebuilding the
+graph. One small subclass per axis names it and its unit: :class:`BandPeak`
+(frequency [Hz]), :class:`SpeedPeak` (motor speed [rpm]), :class:`TimePeak`
+(time [s]).
 
 All quantities SI; frequencies in Hz.
 """
@@ -28,7 +31,7 @@ import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -41,7 +44,10 @@ __all__ = [
     "GraphContext",
     "NumericParameters",
     "Metric",
+    "SampledPeak",
     "BandPeak",
+    "SpeedPeak",
+    "TimePeak",
     "PeakCheck",
     "local_maxima",
     "refined_grid",
@@ -257,7 +263,7 @@ def local_maxima(y: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class PeakCheck:
-    """How well a band-peak grid resolves the maximum (all values in the metric's unit).
+    """How well a sampled peak's grid resolves the maximum (values in the metric's unit).
 
     Attributes
     ----------
@@ -267,33 +273,164 @@ class PeakCheck:
         Max over the grid ``factor`` times as fine.
     refined_peak : float
         Max after a bounded scalar search around every local maximum of the
-        fine grid (the continuous band maximum to the search's tolerance).
-    peak_frequencies : numpy.ndarray
-        Frequencies [Hz] of the refined local maxima that exceed the grid
-        peak, highest first (the points to add to the grid).
+        fine grid (the continuous maximum to the search's tolerance).
+    at : float
+        Where ``refined_peak`` lies on the metric's axis [``unit``].
+    unit : str
+        The unit of the axis (``"Hz"``, ``"rpm"``, ``"s"``).
     f_peak : float
-        Frequency [Hz] of ``refined_peak``.
+        The frequency [Hz] of ``refined_peak``: ``at`` on a frequency axis, the
+        order frequency on a motor-speed axis, NaN on a time axis.
+    points : numpy.ndarray
+        Grid coordinates of the refined local maxima that exceed the grid
+        peak, highest first (the points to add to the grid).
     """
 
     grid_peak: float
     fine_peak: float
     refined_peak: float
-    f_peak: float
-    peak_frequencies: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    at: float
+    unit: str = "Hz"
+    f_peak: float = math.nan
+    points: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def excess(self) -> float:
         """Relative excess of the continuous maximum over the grid maximum."""
         return self.refined_peak / self.grid_peak - 1.0 if self.grid_peak > 0 else math.inf
 
+    @property
+    def peak_frequencies(self) -> np.ndarray:
+        """The former name of :attr:`points` (grid coordinates, not always in Hz)."""
+        return self.points
 
-class BandPeak(Metric):
-    """Max over a frequency band of a sampled non-negative quantity.
+
+class SampledPeak(Metric):
+    """Max over a sampled axis of a non-negative quantity: the one peak the optimiser knows.
+
+    The value is ``sqrt(max samples)``. The optimiser takes it in epigraph
+    form (objective) or as one row per sample (constraint) on the grid
+    :meth:`sample_grid`, held as an NLP parameter (:meth:`grid_parameter`), so
+    it can move grid points onto missed peaks without rebuilding the graph; it
+    verifies the peak with :meth:`check`: the grid maximum against a grid
+    :meth:`refine_grid` times as fine and a bounded local search around every
+    maximum in each of :meth:`search_intervals`. A subclass per axis names it
+    (:attr:`axis`, :attr:`axis_unit`): :class:`BandPeak` (frequency [Hz]),
+    :class:`SpeedPeak` (motor speed [rpm]), :class:`TimePeak` (time [s]).
+
+    A metric implements :meth:`sample_grid`, :meth:`samples` and
+    :meth:`numeric_samples`; its axis class gives :meth:`refine_grid` and
+    :meth:`search_intervals`.
+    """
+
+    axis: ClassVar[str] = ""
+    """The name of the sampled axis."""
+    axis_unit: ClassVar[str] = ""
+    """The unit of the grid's coordinates."""
+    search_tol: ClassVar[float] = 1e-3
+    """Tolerance of the local search [axis unit]."""
+
+    def sample_grid(self, model: PlanarModel) -> np.ndarray:
+        """The default grid [axis unit] on ``model`` (its size is the number of rows)."""
+        raise NotImplementedError
+
+    def samples(self, ctx: GraphContext, f: Any) -> ca.MX:
+        """Squared magnitudes (column, one per point of the grid ``f``)."""
+        raise NotImplementedError
+
+    def numeric_samples(self, model: PlanarModel, p: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """Squared magnitudes at the grid points ``f``, numerically."""
+        raise NotImplementedError
+
+    def refine_grid(self, model: PlanarModel, grid: np.ndarray, factor: int) -> np.ndarray:
+        """A grid ``factor`` times as fine that contains every point of ``grid``."""
+        return refined_grid(grid, factor, False)
+
+    def search_intervals(self, model: PlanarModel, fine: np.ndarray
+                         ) -> list[tuple[np.ndarray, float, float, float]]:
+        """(indices into ``fine``, lower and upper bound, tolerance) of each stretch of
+        the axis in which :meth:`check` searches around the local maxima."""
+        raise NotImplementedError
+
+    def peak_frequency(self, model: PlanarModel, x: float) -> float:
+        """The frequency [Hz] at the grid coordinate ``x`` (NaN: the axis has none)."""
+        return math.nan
+
+    def movable(self, model: PlanarModel, grid: np.ndarray,
+                found: list[tuple[float, float, int]]) -> list[float]:
+        """The coordinates of ``found`` = [(value, coordinate, interval)] that the grid can
+        take (default all)."""
+        return [x for _, x, _ in found]
+
+    def grid_parameter(self, ctx: GraphContext, key: str) -> ca.MX:
+        """The grid as an NLP parameter called ``key``."""
+        return ctx.parameter(key, self.sample_grid(ctx.model))
+
+    def symbolic(self, ctx: GraphContext) -> Any:
+        return ca.sqrt(ca.mmax(self.samples(ctx, self.sample_grid(ctx.model))))
+
+    def numeric(self, model: PlanarModel, p: np.ndarray, f: np.ndarray | None = None) -> float:
+        f = self.sample_grid(model) if f is None else f
+        return self.finite(math.sqrt(max(float(np.max(self.numeric_samples(model, p, f))), 0.0)),
+                           model, p)
+
+    def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
+        return self.numeric(model, p, self.refine_grid(model, self.sample_grid(model), factor))
+
+    def check(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray | None = None,
+              factor: int = 2, xtol: float | None = None) -> PeakCheck:
+        """Compare the grid maximum with the fine grid and a local search around its maxima.
+
+        Parameters
+        ----------
+        grid : numpy.ndarray, optional
+            The optimisation grid [axis unit] (default :meth:`sample_grid`; the
+            optimiser passes its refined grid).
+        factor : int
+            Refinement of the fine grid.
+        xtol : float, optional
+            Tolerance of the local search [axis unit] (default that of each
+            search interval).
+        """
+        from scipy.optimize import minimize_scalar
+
+        grid = (self.sample_grid(model) if grid is None
+                else np.sort(np.asarray(grid, dtype=float)))
+        gp = self.numeric(model, p, grid)
+        fine = self.refine_grid(model, grid, factor)
+        s = self.numeric_samples(model, p, fine)
+        fp = math.sqrt(max(float(np.max(s)), 0.0))
+        found = []
+        for k, (idx, lo, hi, tol) in enumerate(self.search_intervals(model, fine)):
+            for i in idx[local_maxima(s[idx])]:
+                a, b = fine[max(i - 1, idx[0])], fine[min(i + 1, idx[-1])]
+                best = (float(s[i]), float(fine[i]))
+                if b > a:
+                    res = minimize_scalar(
+                        lambda z: -float(self.numeric_samples(model, p, np.array([z]))[0]),
+                        bounds=(max(a, lo), min(b, hi)), method="bounded",
+                        options={"xatol": tol if xtol is None else xtol})
+                    best = max(best, (-float(res.fun), float(res.x)))
+                found.append((math.sqrt(max(best[0], 0.0)), best[1], k))
+        found.sort(reverse=True)
+        rp, at = (found[0][0], found[0][1]) if found else (fp, float(fine[int(np.argmax(s))]))
+        over = self.movable(model, grid, [f for f in found if f[0] > gp])
+        return PeakCheck(grid_peak=gp, fine_peak=fp, refined_peak=max(rp, fp), at=at,
+                         unit=self.axis_unit, f_peak=self.peak_frequency(model, at),
+                         points=np.array(over))
+
+
+class BandPeak(SampledPeak):
+    """Max over a frequency band [Hz] of a sampled non-negative quantity.
 
     Subclasses implement :meth:`samples` (symbolic squared magnitudes on a
-    grid) and :meth:`numeric_samples`. The metric value is
-    ``sqrt(max samples)``.
+    frequency grid) and :meth:`numeric_samples`; the grid is ``n_frequencies``
+    points over ``band``, ``spacing`` linear or log.
     """
+
+    axis: ClassVar[str] = "frequency"
+    axis_unit: ClassVar[str] = "Hz"
+    search_tol: ClassVar[float] = 1e-3
 
     band: tuple[float, float]
     n_frequencies: int
@@ -301,71 +438,47 @@ class BandPeak(Metric):
 
     @property
     def grid(self) -> np.ndarray:
+        """The frequency grid [Hz]."""
         lo, hi = self.band
         if self.spacing == "log":
             return np.geomspace(lo, hi, self.n_frequencies)
         return np.linspace(lo, hi, self.n_frequencies)
 
-    def samples(self, ctx: GraphContext, f: Any) -> ca.MX:
-        """Squared magnitudes (column, one per frequency of ``f``)."""
+    def sample_grid(self, model: PlanarModel) -> np.ndarray:
+        return self.grid
+
+    def refine_grid(self, model: PlanarModel, grid: np.ndarray, factor: int) -> np.ndarray:
+        return refined_grid(grid, factor, self.spacing == "log")
+
+    def search_intervals(self, model: PlanarModel, fine: np.ndarray
+                         ) -> list[tuple[np.ndarray, float, float, float]]:
+        return [(np.arange(fine.size), *self.band, self.search_tol)]
+
+    def peak_frequency(self, model: PlanarModel, x: float) -> float:
+        return float(x)
+
+
+class SpeedPeak(SampledPeak):
+    """Max over the motor speed [rpm] of a run-up (grid coordinates in rpm; a metric
+    may lay several stretches of speed side by side, :class:`~mountopt.metrics.orders.
+    OrderForce`)."""
+
+    axis: ClassVar[str] = "motor speed"
+    axis_unit: ClassVar[str] = "rpm"
+
+
+class TimePeak(SampledPeak):
+    """Max over time [s] of a sampled non-negative quantity (a grid over a window
+    [0, T) of a record)."""
+
+    axis: ClassVar[str] = "time"
+    axis_unit: ClassVar[str] = "s"
+    search_tol: ClassVar[float] = 1e-6
+
+    def time_range(self, model: PlanarModel) -> tuple[float, float]:
+        """The first and the last time [s] a search may reach."""
         raise NotImplementedError
 
-    def numeric_samples(self, model: PlanarModel, p: np.ndarray, f: np.ndarray) -> np.ndarray:
-        """Squared magnitudes at the frequencies ``f`` [Hz], numerically."""
-        raise NotImplementedError
-
-    def grid_parameter(self, ctx: GraphContext, key: str) -> ca.MX:
-        """The grid as an NLP parameter called ``key``."""
-        return ctx.parameter(key, self.grid)
-
-    def symbolic(self, ctx: GraphContext) -> Any:
-        return ca.sqrt(ca.mmax(self.samples(ctx, self.grid)))
-
-    def numeric(self, model: PlanarModel, p: np.ndarray, f: np.ndarray | None = None) -> float:
-        f = self.grid if f is None else f
-        return self.finite(math.sqrt(max(float(np.max(self.numeric_samples(model, p, f))), 0.0)),
-                           model, p)
-
-    def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
-        return self.numeric(model, p, refined_grid(self.grid, factor, self.spacing == "log"))
-
-    def check(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray | None = None,
-              factor: int = 2, xtol_hz: float = 1e-3) -> PeakCheck:
-        """Compare the grid maximum with the fine grid and a local search around its maxima.
-
-        Parameters
-        ----------
-        grid : numpy.ndarray, optional
-            The optimisation grid [Hz] (default :attr:`grid`; the optimiser
-            passes its refined grid).
-        factor : int
-            Refinement of the fine grid.
-        xtol_hz : float
-            Frequency tolerance of the local search [Hz].
-        """
-        from scipy.optimize import minimize_scalar
-
-        grid = self.grid if grid is None else np.sort(np.asarray(grid, dtype=float))
-        gp = self.numeric(model, p, grid)
-        fine = refined_grid(grid, factor, self.spacing == "log")
-        s = self.numeric_samples(model, p, fine)
-        fp = math.sqrt(float(np.max(s)))
-        lo, hi = self.band
-        found = []
-        for i in local_maxima(s):
-            a, b = fine[max(i - 1, 0)], fine[min(i + 1, fine.size - 1)]
-            if b <= a:
-                continue
-            res = minimize_scalar(lambda x: -float(self.numeric_samples(model, p,
-                                                                        np.array([x]))[0]),
-                                  bounds=(max(a, lo), min(b, hi)), method="bounded",
-                                  options={"xatol": xtol_hz})
-            cand = [(s[i], fine[i]), (-res.fun, float(res.x))]
-            val, fx = max(cand)
-            found.append((math.sqrt(max(val, 0.0)), fx))
-        found.sort(reverse=True)
-        rp, fpk = found[0] if found else (fp, float(fine[int(np.argmax(s))]))
-        rp = max(rp, fp)
-        over = np.array([fx for v, fx in found if v > gp])
-        return PeakCheck(grid_peak=gp, fine_peak=fp, refined_peak=rp, f_peak=fpk,
-                         peak_frequencies=over)
+    def search_intervals(self, model: PlanarModel, fine: np.ndarray
+                         ) -> list[tuple[np.ndarray, float, float, float]]:
+        return [(np.arange(fine.size), *self.time_range(model), self.search_tol)]

@@ -7,8 +7,8 @@ or the net moment |M_T| (``"moment"``), along every order whose frequency
 f_k = k·n/60 lies in ``band`` while n sweeps ``rpm``, at the torque of the
 traction curve times ``load``.
 
-The peak is a :class:`~mountopt.metrics.base.BandPeak`: its samples are the
-squared level on a grid of motor speeds, one *segment* of the grid per
+The peak is a :class:`~mountopt.metrics.base.SpeedPeak`: its samples are the
+squared level on a grid of motor speeds [rpm], one *segment* of the grid per
 (order, mount) pair (per order for ``"net"`` and ``"moment"``), each spanning
 the speeds at which that order lies in the band. So each sample is smooth
 and the optimiser takes the max in epigraph form, verifies it on a grid twice
@@ -26,14 +26,14 @@ sample per mount (the max over mounts in epigraph form), no grid to refine.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import BandPeak, GraphContext, PeakCheck, local_maxima
+from mountopt.metrics.base import GraphContext, SpeedPeak
 from mountopt.physics.order_response import ORDER_BAND, QUANTITIES
 from mountopt.physics.orders import combine, frame_moment_arms, order_columns, points_function
 from mountopt.physics.response import MOUNT_COMPONENTS
@@ -84,7 +84,7 @@ class OrderLayout:
 
 
 @dataclass(frozen=True)
-class OrderForce(BandPeak):
+class OrderForce(SpeedPeak):
     """Worst (or RMS) frame force along the motor's orders over a run-up.
 
     Parameters
@@ -124,6 +124,8 @@ class OrderForce(BandPeak):
     name: str = "order_force"
     spacing: str = "linear"
     component: str = "norm"
+    _layouts: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    """A memo of :meth:`layout` per model structure (derived, never state)."""
 
     field_units = {"rpm": ("rpm", "rpm"), "band": ("Hz", "Hz")}
 
@@ -185,7 +187,7 @@ class OrderForce(BandPeak):
         motor = self.motor_of(model)
         blocks = tuple(getattr(model, "blocks", ()))
         key = (motor, tuple(model.mounts), blocks)     # a frozen Motor hashes by value
-        cache = self.__dict__.setdefault("_layouts", {})
+        cache = self._layouts
         if key not in cache:
             segs = self._segments(motor)
             n_m = len(model.mounts)
@@ -215,33 +217,15 @@ class OrderForce(BandPeak):
                 grid=grid, weights=w, counts=counts,
                 n_samples=grid.size if self.aggregate == "peak" else
                 (n_m if self.quantity == "mount" else 1))
-        self.__dict__["_last"] = cache[key]
         return cache[key]
 
-    @property
-    def n_frequencies(self) -> int:  # type: ignore[override]
-        """Number of samples (epigraph rows) on the model last laid out."""
-        lay = self.__dict__.get("_last")
-        if lay is None:
-            raise ParameterError("OrderForce: the number of samples depends on the model; "
-                                 "call layout(model) first.")
-        return int(lay.n_samples)
-
-    @property
-    def grid(self) -> np.ndarray:  # type: ignore[override]
-        lay = self.__dict__.get("_last")
-        if lay is None:
-            raise ParameterError("OrderForce: the grid depends on the model; call "
-                                 "layout(model) first.")
-        return self._sample_grid(lay)
-
-    def _sample_grid(self, lay: OrderLayout) -> np.ndarray:
-        if self.aggregate == "rms":          # one abscissa per sample (no refinement)
+    def sample_grid(self, model: Any) -> np.ndarray:
+        """The grid in run-up coordinates [rpm] on ``model`` (rms: one abscissa per
+        sample, nothing to refine)."""
+        lay = self.layout(model)
+        if self.aggregate == "rms":
             return np.arange(float(lay.n_samples))
         return lay.grid
-
-    def grid_parameter(self, ctx: GraphContext, key: str) -> ca.MX:
-        return ctx.parameter(key, self._sample_grid(self.layout(ctx.model)))
 
     # ---------------------------------------------------------------- samples
     def _decode(self, lay: OrderLayout, x: np.ndarray) -> tuple[list[float], np.ndarray,
@@ -323,14 +307,7 @@ class OrderForce(BandPeak):
             sq = self._squares(model, pd, ks, n, mts)
         return np.asarray(ca.DM(sq)).ravel()
 
-    # ---------------------------------------------------------------- values
-    def symbolic(self, ctx: GraphContext) -> Any:
-        return ca.sqrt(ca.mmax(self.samples(ctx, self._sample_grid(self.layout(ctx.model)))))
-
-    def numeric(self, model: Any, p: np.ndarray, f: np.ndarray | None = None) -> float:
-        x = self._sample_grid(self.layout(model)) if f is None else f
-        return float(math.sqrt(max(float(np.max(self.numeric_samples(model, p, x))), 0.0)))
-
+    # ---------------------------------------------------------------- the speed axis
     def fine_grid(self, lay: OrderLayout, grid: np.ndarray, factor: int) -> np.ndarray:
         """Each segment of ``grid`` refined ``factor`` times (segment end points kept)."""
         out = []
@@ -341,11 +318,34 @@ class OrderForce(BandPeak):
             out.append(np.append(fine, g[-1]))
         return np.concatenate(out)
 
-    def fine(self, model: Any, p: np.ndarray, factor: int = 2) -> float:
+    def refine_grid(self, model: Any, grid: np.ndarray, factor: int) -> np.ndarray:
         if self.aggregate == "rms":
-            return self.numeric(model, p)
+            return grid
+        return self.fine_grid(self.layout(model), grid, factor)
+
+    def search_intervals(self, model: Any, fine: np.ndarray
+                         ) -> list[tuple[np.ndarray, float, float, float]]:
+        """Each segment's stretch of ``fine`` (rms: none); the tolerance is 1e-3 Hz of
+        the order frequency, in rpm."""
+        if self.aggregate == "rms":
+            return []
         lay = self.layout(model)
-        return self.numeric(model, p, self.fine_grid(lay, lay.grid, factor))
+        seg = np.floor(fine / SEGMENT_OFFSET + 1e-9).astype(int)
+        return [(np.flatnonzero(seg == sg), sg * SEGMENT_OFFSET + lay.lo[sg],
+                 sg * SEGMENT_OFFSET + lay.hi[sg], 1e-3 * 60.0 / lay.orders[sg])
+                for sg in range(lay.orders.size)]
+
+    def peak_frequency(self, model: Any, x: float) -> float:
+        """The order frequency k·n/60 [Hz] at the run-up coordinate ``x`` (rms: NaN)."""
+        if self.aggregate == "rms":
+            return math.nan
+        lay = self.layout(model)
+        sg = int(np.floor(x / SEGMENT_OFFSET + 1e-9))
+        return float(lay.orders[sg] * (x - sg * SEGMENT_OFFSET) / 60.0)
+
+    def movable(self, model: Any, grid: np.ndarray, found: list[tuple[float, float, int]]
+                ) -> list[float]:
+        return self._movable(self.layout(model), grid, [(x, sg) for _, x, sg in found])
 
     def _movable(self, lay: OrderLayout, grid: np.ndarray, targets: list) -> list[float]:
         """The targets whose segment still has a grid point that was never moved.
@@ -369,45 +369,3 @@ class OrderForce(BandPeak):
                 free[sg] -= 1
                 out.append(x)
         return out
-
-    def check(self, model: Any, p: np.ndarray, grid: np.ndarray | None = None,
-              factor: int = 2, xtol_hz: float = 1e-3) -> PeakCheck:
-        """Grid peak vs a grid ``factor`` times as fine and a local search in each segment.
-
-        ``peak_frequencies`` are run-up coordinates (the points to add to the
-        grid); ``f_peak`` is the order frequency [Hz] of the refined peak.
-        """
-        lay = self.layout(model)
-        if self.aggregate == "rms":
-            v = self.numeric(model, p)
-            return PeakCheck(grid_peak=v, fine_peak=v, refined_peak=v, f_peak=math.nan)
-        from scipy.optimize import minimize_scalar
-
-        grid = lay.grid if grid is None else np.sort(np.asarray(grid, dtype=float))
-        gp = self.numeric(model, p, grid)
-        fine = self.fine_grid(lay, grid, factor)
-        s = self.numeric_samples(model, p, fine)
-        seg = np.floor(fine / SEGMENT_OFFSET + 1e-9).astype(int)
-        found = []
-        for sg in range(lay.orders.size):
-            idx = np.flatnonzero(seg == sg)
-            lo, hi = sg * SEGMENT_OFFSET + lay.lo[sg], sg * SEGMENT_OFFSET + lay.hi[sg]
-            xtol = xtol_hz * 60.0 / lay.orders[sg]
-            for i in idx[local_maxima(s[idx])]:
-                a, b = fine[max(i - 1, idx[0])], fine[min(i + 1, idx[-1])]
-                best = (float(s[i]), float(fine[i]))
-                if b > a:
-                    res = minimize_scalar(
-                        lambda z: -float(self.numeric_samples(model, p, np.array([z]))[0]),
-                        bounds=(max(a, lo), min(b, hi)), method="bounded",
-                        options={"xatol": xtol})
-                    best = max(best, (-float(res.fun), float(res.x)))
-                found.append((math.sqrt(max(best[0], 0.0)), best[1], sg))
-        found.sort(reverse=True)
-        fp = math.sqrt(max(float(np.max(s)), 0.0))
-        rp, xp, sp = found[0]
-        rp = max(rp, fp)
-        f_peak = lay.orders[sp] * (xp - sp * SEGMENT_OFFSET) / 60.0
-        over = np.array(self._movable(lay, grid, [(x, sg) for v, x, sg in found if v > gp]))
-        return PeakCheck(grid_peak=gp, fine_peak=fp, refined_peak=rp, f_peak=float(f_peak),
-                         peak_frequencies=over)

@@ -7,12 +7,12 @@ record's frequencies f_k = k/T, times the event's spectrum, times a
 cos/sin matrix of the time grid.
 
 - :class:`Excursion`: max over time of |δ_i(t)|, δ_i = q_P − q_S of one
-  mount (the snubber clearance quantity), a :class:`~mountopt.metrics.base.BandPeak`
-  whose "band" is the time window [0, T) and whose grid is a time grid [s]:
-  the optimiser takes it in epigraph form (objective) or as one row per time
-  sample (constraint), verifies it on a grid twice as fine plus a local
-  search around every maximum, and moves grid points onto missed peaks, just
-  as for a frequency band peak.
+  mount (the snubber clearance quantity), a :class:`~mountopt.metrics.base.TimePeak`
+  on a time grid [s] over the window [0, T): the optimiser takes it in
+  epigraph form (objective) or as one row per time sample (constraint),
+  verifies it on a grid twice as fine plus a local search around every
+  maximum, and moves grid points onto missed peaks, just as for a frequency
+  band peak.
 - :class:`ShockVDV`: the ISO 2631-1 vibration dose value of the Wk-weighted
   seat acceleration, a smooth function of the design.
 
@@ -36,7 +36,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import BandPeak, GraphContext, Metric, PeakCheck, refined_grid
+from mountopt.metrics.base import GraphContext, Metric, TimePeak, refined_grid
 from mountopt.physics import iso2631
 from mountopt.physics.iso2631 import weighting
 from mountopt.physics.model import PlanarModel
@@ -97,7 +97,9 @@ def _check_common(owner: str, speed: Any, tol: Any) -> float:
 
 
 class _RecordMixin:
-    """Resolve (once per model) and cache the record of a transient metric."""
+    """Resolve the record of a transient metric once per model (``_records`` is a memo of
+    derived values keyed by the model, never state: the metric's value does not depend
+    on what was evaluated before)."""
 
     road_event: RoadEvent
     speed: float
@@ -115,18 +117,11 @@ class _RecordMixin:
                                                self.tol, channels=self._channels)
             check_record(self.road_event, self.speed, rec, wheelbase(model))
             self._records[key] = rec
-        self._records["last"] = self._records[key]
         return self._records[key]
-
-    def _last(self) -> Record:
-        if "last" not in self._records:
-            raise ParameterError(f"{type(self).__name__}: the record is chosen from a model; "
-                                 "evaluate the metric on a model first (or give record=).")
-        return self._records["last"]
 
 
 @dataclass(frozen=True)
-class Excursion(_RecordMixin, BandPeak):
+class Excursion(_RecordMixin, TimePeak):
     """Peak powertrain excursion max_t |δ_i(t)| at one mount through a road event [m].
 
     Parameters
@@ -199,15 +194,10 @@ class Excursion(_RecordMixin, BandPeak):
         if not self.name:
             object.__setattr__(self, "name", f"excursion.{self.mount}")
 
-    # the BandPeak interface, in time: the "band" is the record [0, T), the grid in s
-    @property
-    def n_frequencies(self) -> int:  # type: ignore[override]
-        return int(self.n_times)
-
-    @property
-    def band(self) -> tuple[float, float]:  # type: ignore[override]
-        span = self._span(self._last())
-        return (0.0, span * (1.0 - 1.0 / self.n_times))
+    # the time axis: a grid of n_times points over the window [0, T) of the record
+    def time_range(self, model: PlanarModel) -> tuple[float, float]:
+        """The first and the last time of the grid [s]."""
+        return (0.0, self._span(self.record_for(model)) * (1.0 - 1.0 / self.n_times))
 
     def _span(self, rec: Record) -> float:
         return rec.duration if self.window is None else min(self.window, rec.duration)
@@ -274,10 +264,14 @@ class Excursion(_RecordMixin, BandPeak):
             out = y * y if isinstance(out, int) else out + y * y
         return out
 
-    def time_grid(self, model: PlanarModel) -> np.ndarray:
-        """The epigraph's time grid [s]: ``n_times`` points over the record."""
+    def sample_grid(self, model: PlanarModel) -> np.ndarray:
+        """The epigraph's time grid [s]: ``n_times`` points over the window."""
         rec = self.record_for(model)
         return np.arange(self.n_times) * (self._span(rec) / self.n_times)
+
+    def time_grid(self, model: PlanarModel) -> np.ndarray:
+        """:meth:`sample_grid`, by the name of its axis."""
+        return self.sample_grid(model)
 
     def full_record_peak(self, model: PlanarModel, p: np.ndarray) -> tuple[float, float]:
         """(max |δ| over the whole record at 20 samples per period of f_max [m], its time [s])."""
@@ -286,25 +280,6 @@ class Excursion(_RecordMixin, BandPeak):
         s = self.numeric_samples(model, p, t)
         i = int(np.argmax(s))
         return math.sqrt(float(s[i])), float(t[i])
-
-    def grid_parameter(self, ctx: GraphContext, key: str) -> ca.MX:
-        return ctx.parameter(key, self.time_grid(ctx.model))
-
-    def symbolic(self, ctx: GraphContext) -> Any:
-        return ca.sqrt(ca.mmax(self.samples(ctx, self.time_grid(ctx.model))))
-
-    def numeric(self, model: PlanarModel, p: np.ndarray, f: np.ndarray | None = None) -> float:
-        t = self.time_grid(model) if f is None else f
-        return float(math.sqrt(max(float(np.max(self.numeric_samples(model, p, t))), 0.0)))
-
-    def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
-        return self.numeric(model, p, refined_grid(self.time_grid(model), factor, False))
-
-    def check(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray | None = None,
-              factor: int = 2, xtol_hz: float = 1e-6) -> PeakCheck:
-        """As :meth:`BandPeak.check`, in time: ``xtol_hz`` is the time tolerance [s] here."""
-        g = self.time_grid(model) if grid is None else grid
-        return super().check(model, p, g, factor, xtol_hz)
 
     def record_change(self, model: PlanarModel, p: np.ndarray) -> float:
         """Relative change of the value on the fine grid when record and bandwidth double."""

@@ -41,10 +41,10 @@ __all__ = ["ParetoFront", "ParetoError", "pareto_front", "load_front"]
 
 
 def _constraint(problem: DesignProblem, label: str | None) -> Constraint:
-    from mountopt.metrics.base import BandPeak
+    from mountopt.metrics.base import SampledPeak
     cons = [c for c in problem.constraints if isinstance(c, Constraint)]
     if label is None:
-        peaks = [c for c in cons if isinstance(c.metric, BandPeak)]
+        peaks = [c for c in cons if isinstance(c.metric, SampledPeak)]
         if len(cons) == 1 or len(peaks) == 1:
             return cons[0] if len(cons) == 1 else peaks[0]
         raise ParetoError(f"pareto_front: name the ε-constraint with constraint=, one of "

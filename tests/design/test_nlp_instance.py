@@ -43,7 +43,7 @@ def test_a_run_time_speed_is_the_rebuilt_problem_at_that_speed():
                                                                problem.parameters(r.x))
         assert r.metrics_after["ride_comfort"] == pytest.approx(a_w, rel=1e-10)
         assert r.fixed == {"speed": V}
-    assert build_nlp(problem) is nlp and len(problem.cache["solvers"]) == 1
+    assert build_nlp(problem) is nlp and len(problem.cache.plain.solvers) == 1
     inst = instance(problem, {"speed": 31.0})
     assert inst.speeds["speed.objective0.ride_comfort"].tolist() == [31.0, 31.0]
     with pytest.raises(DesignError, match="speed"):
@@ -54,10 +54,10 @@ def test_an_optimisation_sweep_over_speed_uses_one_nlp():
     problem = _problem()
     res = sweep(problem, {"speed": [12.0, 20.0, 31.0]}, executor="serial", progress=False)
     assert res.success.all()
-    assert "nlp" in problem.cache
+    assert problem.cache.nlp is not None
     # one IPOPT solver for the cold first point, one for the warm-started others (their
     # options differ: WARM_START_OPTIONS), whatever the number of speeds
-    assert len(problem.cache["solvers"]) == 2
+    assert len(problem.cache.plain.solvers) == 2
     for V, value in zip((12.0, 20.0, 31.0), res.values("objective")):
         ref = solve(with_speed(problem, V), quiet=True)
         assert value == pytest.approx(ref.objective_after, rel=1e-6)

@@ -192,12 +192,12 @@ def test_errors_name_the_offending_entry(base):
 
 def test_results_and_problems_pickle_small(base):
     prob, r0 = base
-    assert "nlp" in prob.cache
+    assert prob.cache.nlp is not None
     blob = pickle.dumps(r0)
     assert len(blob) < 1_000_000
     r1 = pickle.loads(blob)
     assert r1.vehicle == r0.vehicle and r1.x == r0.x
-    assert r1.problem.cache == {} and r1.problem._model is None     # rebuilt lazily
+    assert r1.problem.cache.empty and r1.problem._model is None     # rebuilt lazily
     assert r1.fixed == r0.fixed and r1.limits == r0.limits and r1.options == r0.options
     # an unpickled result warm-starts a solve of the rebuilt problem
     r2 = solve(r1.problem, warm_start=r1, quiet=True)
