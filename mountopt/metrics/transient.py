@@ -156,6 +156,8 @@ class Excursion(_RecordMixin, TimePeak):
         For a bonded block: the norm sqrt(δ_c² + δ_s²) of its deflection along
         and across its axis (default), or one component (MODEL.md sections 12,
         13); a pad has its axial deflection only.
+    spacing : {"linear"}
+        The time grid's spacing (files write it; only linear).
     """
 
     event: Any = "pothole"
@@ -191,6 +193,9 @@ class Excursion(_RecordMixin, TimePeak):
         if self.record is not None and not isinstance(self.record, Record):
             raise ParameterError(f"Excursion: record must be a Record; got {self.record!r}.")
         check_choice("Excursion: component", self.component, MOUNT_COMPONENTS)
+        if self.spacing != "linear":
+            raise ParameterError(f"Excursion: spacing of the time grid must be 'linear'; got "
+                                 f"{self.spacing!r}.")
         if not self.name:
             object.__setattr__(self, "name", f"excursion.{self.mount}")
 
