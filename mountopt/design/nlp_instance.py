@@ -227,38 +227,17 @@ def _given_limits(problem: DesignProblem, cons: list[Any],
 
 @dataclass(frozen=True, kw_only=True)
 class _Effective:
-    """The effective numbers of one solve, before they are turned into rows and scales.
+    """The effective numbers of one solve, before they are turned into rows and scales
+    (by constraint and term position, the problem's order)."""
 
-    Attributes
-    ----------
-    fixed : dict
-        Expanded ``fixed=`` overrides [SI] (empty for the default instance).
-    given : dict
-        Limits given at run time, by (constraint index, side).
-    p0 : numpy.ndarray
-        Flat parameter vector with the overrides.
-    vehicle : Vehicle
-        The vehicle of ``p0``.
-    cons : list
-        The constraints with their effective limits (the problem's order).
-    bases : list of float
-        Each constraint's metric at ``vehicle``.
-    scales : numpy.ndarray
-        Objective term scales at ``vehicle``.
-    metrics : list of Metric
-        The objective terms' metrics at the run-time speed.
-    speed : float or None
-        The run-time speed of every metric (None: their own).
-    """
-
-    fixed: dict[str, float]
-    given: Mapping[tuple[int, str], float]
-    p0: np.ndarray
-    vehicle: Vehicle
-    cons: list[Any]
-    bases: list[float]
-    scales: np.ndarray
-    metrics: list[Metric]
+    fixed: dict[str, float]                     # expanded fixed= overrides [SI]
+    given: Mapping[tuple[int, str], float]      # run-time limits by (constraint, side)
+    p0: np.ndarray                              # flat parameters with the overrides
+    vehicle: Vehicle                            # the vehicle of p0
+    cons: list[Any]                             # the constraints, effective limits
+    bases: list[float]                          # each constraint's metric at vehicle
+    scales: np.ndarray                          # objective term scales at vehicle
+    metrics: list[Metric]                       # the terms' metrics at the run speed
     speed: float | None
 
 

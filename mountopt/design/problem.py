@@ -22,11 +22,11 @@ from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.limits import limit_map
 from mountopt.design.problem_cache import ProblemCache
 from mountopt.design.scenarios import ResolvedScenario, Scenario, resolve_scenario
-from mountopt.design.variables import DesignVariable, resolve_path
+from mountopt.design.variables import DesignVariable, matching_paths, resolve_path
 from mountopt.errors import DesignError, ParameterError
 from mountopt.metrics.base import Metric
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.parameters import close_names_hint, flatten, match_paths, unflatten
+from mountopt.vehicle.parameters import flatten, unflatten
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["DesignProblem"]
@@ -252,11 +252,7 @@ class DesignProblem:
             return out, p
         driven = {self.names[i]: b.var.label for b in self.bound for i in b.index}
         for pat, val in fixed.items():
-            hit = match_paths(str(pat), self.names)
-            if not hit:
-                hint = close_names_hint(pat, self.names)
-                raise DesignError(f"fixed: {pat!r} matches no parameter of the vehicle.{hint} "
-                                  "Names are those of mountopt.vehicle.parameter_names(vehicle).")
+            hit = matching_paths("fixed", str(pat), self.names)
             for n in hit:
                 if n in driven:
                     raise DesignError(f"fixed: {n!r} is driven by the design variable "

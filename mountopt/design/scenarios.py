@@ -29,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from mountopt.design.variables import matching_paths
 from mountopt.errors import DesignError, ParameterError
-from mountopt.vehicle.parameters import close_names_hint, match_paths
 from mountopt.vehicle.validation import (
     FIELD_RANGES,
     SPEED_RANGE,
@@ -148,13 +148,7 @@ class ResolvedScenario:
 
 
 def _match(scenario: str, pattern: str, names: Sequence[str]) -> list[str]:
-    hit = match_paths(pattern, names)
-    if not hit:
-        hint = close_names_hint(pattern, names)
-        raise DesignError(f"scenario {scenario!r}: path {pattern!r} matches no parameter of "
-                          f"the vehicle.{hint} Names are those of "
-                          "mountopt.vehicle.parameter_names(vehicle).")
-    return hit
+    return matching_paths(f"scenario {scenario!r}", pattern, names)
 
 
 def resolve_scenario(scenario: Scenario, names: Sequence[str], p0: np.ndarray,

@@ -12,6 +12,7 @@ z in [0, 1]; a float s: v = s·z.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,7 +23,7 @@ from mountopt.errors import DesignError, ParameterError
 from mountopt.vehicle.parameters import close_names_hint, match_paths
 from mountopt.vehicle.validation import check_parameter, check_real
 
-__all__ = ["DesignError", "DesignVariable", "match_paths"]
+__all__ = ["DesignError", "DesignVariable", "match_paths", "matching_paths"]
 
 TIES = ("equal", "shift", "scale")
 
@@ -160,15 +161,21 @@ class Bound:
     baseline: float
 
 
+def matching_paths(owner: str, pattern: str, names: Sequence[str]) -> list[str]:
+    """The parameter names ``pattern`` (``*``: one name segment) matches; DesignError naming
+    ``owner``, with close names, when it matches none."""
+    hit = match_paths(pattern, names)
+    if not hit:
+        raise DesignError(f"{owner}: path {pattern!r} matches no parameter of the vehicle."
+                          f"{close_names_hint(pattern, names)} Names are those of "
+                          "mountopt.vehicle.parameter_names(vehicle).")
+    return hit
+
+
 def resolve_path(var: DesignVariable, names: list[str], p0: np.ndarray) -> Bound:
     paths = []
     for pat in (var.path, *var.ties):
-        hit = match_paths(pat, names)
-        if not hit:
-            hint = close_names_hint(pat, names)
-            raise DesignError(f"DesignVariable {var.label!r}: path {pat!r} matches no "
-                              f"parameter of the vehicle.{hint} Parameter names are those of "
-                              "mountopt.vehicle.parameters.parameter_names(vehicle).")
+        hit = matching_paths(f"DesignVariable {var.label!r}", pat, names)
         paths += [h for h in hit if h not in paths]
     idx = tuple(names.index(n) for n in paths)
     base = p0[list(idx)]
