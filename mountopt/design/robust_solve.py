@@ -23,7 +23,7 @@ import numpy as np
 
 from mountopt.design.constraints import ReportEntry
 from mountopt.design.limits import parameter_index
-from mountopt.design.nlp import build_nlp
+from mountopt.design.nlp import NLP, build_nlp
 from mountopt.design.nlp_instance import NLPInstance, grid_key, numeric_nlp, start_point
 from mountopt.design.problem import DesignProblem
 from mountopt.design.report import FEASIBILITY_RTOL, check_peaks, report
@@ -326,7 +326,7 @@ class RobustSolve:
         sj = {"x": xj, "g": gj, "lam_x": lxj, "lam_g": lgj, "lam_p": np.zeros(0), "f": fj}
         rj = report(problem, inst, sj, grids, run, clip=False)
         p = problem.parameters(problem.design_values(xj[:nz], clip=False), inst.p0)
-        imposed = _copy_constraints(problem, c, inst, p, rj.grids)
+        imposed = _copy_constraints(problem, nlp, c, inst, p, rj.grids)
         feasible = all(e.violation <= FEASIBILITY_RTOL * _bound(e) for e in imposed)
         return dataclasses.replace(rj, success=run.ok and feasible), imposed, feasible
 
@@ -363,10 +363,10 @@ def _objective_fine(r: OptimizationResult | None) -> float:
     return math.nan if r is None else float(r.objective_fine)
 
 
-def _copy_constraints(problem: DesignProblem, c: Copy, inst: NLPInstance, p: np.ndarray,
-                      grids: Mapping[str, np.ndarray]) -> list[ReportEntry]:
-    """The report entries of the constraints copy ``c`` imposes, at the parameters ``p``."""
-    nlp = build_nlp(problem)
+def _copy_constraints(problem: DesignProblem, nlp: NLP, c: Copy, inst: NLPInstance,
+                      p: np.ndarray, grids: Mapping[str, np.ndarray]) -> list[ReportEntry]:
+    """The report entries of the constraints copy ``c`` of ``problem``'s ``nlp`` imposes,
+    at the parameters ``p``."""
     rows = set(int(r) for r in c.rows)
     out = []
     for owner, sl in nlp.blocks:
@@ -402,7 +402,8 @@ def evaluate_scenarios(problem: DesignProblem, values: Mapping[str, float]
                           * inst.fun_scale)
         out.append(ScenarioReport(name=c.name, objective=objective, active=False,
                                   multiplier=math.nan,
-                                  constraints=_copy_constraints(problem, c, inst, p, grid)))
+                                  constraints=_copy_constraints(problem, nlp, c, inst, p,
+                                                              grid)))
     worst = max(s.objective for s in out)
     for s in out:
         s.active = s.objective >= worst * (1 - ACTIVE_RTOL)

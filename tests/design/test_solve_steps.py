@@ -46,7 +46,8 @@ def test_plain_and_robust_optima_are_those_of_the_two_loops_before(preset):
     assert robust.success and isinstance(robust, RobustResult)
     assert robust.fun == pytest.approx(5.633892467129707e-4, rel=1e-8)
     assert robust.x["mounts.*.D"] == pytest.approx(0.020632295943500027, rel=1e-8)
-    assert "3 scenario copies" in robust.message   # and the nominal-only one and "per scenario" in robust.message
+    # two scenarios and the copy that carries the nominal-only sag
+    assert "3 scenario copies" in robust.message and "per scenario" in robust.message
 
 
 def test_a_robust_warm_start_takes_the_warm_start_options_and_the_same_optimum(preset):
