@@ -19,28 +19,28 @@ the mounts' internal (standing-wave) resonances carry force into the frame.
 - IPOPT: the adaptive barrier with the quality-function oracle
   (:data:`IPOPT_OPTIONS`) instead of the package's probing default.
 
+The problem is defined once, in ``hf_force.toml`` (its IPOPT options too);
+:func:`make_problem` and :data:`IPOPT_OPTIONS` read it.
+
 Run: ``mountopt optimize hf_force --out results/`` or ``python problems/hf_force.py``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
-from mountopt.design import (
-    DesignProblem,
-    DesignVariable,
-    MountSystemModeBounds,
-    at_least,
-    at_most,
-    not_worse_than,
-)
-from mountopt.metrics import MountMass, ParameterCombination, PeakForce, RideComfort, StaticSag
+from mountopt.design import DesignProblem, DesignVariable
+from mountopt.io.problem_file import load_problem_file, problem_from_file
 from mountopt.studies import solve_and_report
-from mountopt.vehicle import Vehicle, paper_2025
-from mountopt.vehicle.units import MPa, mm
+from mountopt.vehicle import Vehicle
 
-IPOPT_OPTIONS = {"mu_oracle": "quality-function"}
-"""IPOPT options of this problem's script and file (over the package's defaults).
+FILE = Path(__file__).with_suffix(".toml")
+"""The problem file: the one definition of this problem."""
+
+IPOPT_OPTIONS = dict(load_problem_file(FILE).solve_options.get("options") or {})
+"""IPOPT options of this problem's script and file (``[solver.ipopt]``, over the package's
+defaults): the quality-function oracle.
 
 Measured (issue 21; compiled, N = 80, 500 frequencies, from the preset, a feasible start):
 the probing oracle of the defaults takes 112 iterations, this one 50, to the same optimum
@@ -50,47 +50,24 @@ where the band peaks are not resolved after three grid refinements.
 """
 
 
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
+                 n_frequencies: int | None = None) -> DesignProblem:
+    """The HF-force problem of :data:`FILE` on ``vehicle`` (default the file's, the paper
+    preset); ``n_elements`` and the peak's ``n_frequencies`` default to the file's (80,
+    500)."""
+    return problem_from_file(FILE, vehicle, n_elements=n_elements,
+                             sizes={"PeakForce": {"n_frequencies": n_frequencies}})
+
+
 def design_variables() -> list[DesignVariable]:
-    """The mount design of the paper's layout: geometry, moduli, positions."""
-    V = DesignVariable
-    return [
-        V("mounts.front_vertical.D", 20 * mm, 80 * mm, ties=("mounts.rear_vertical.D",),
-          name="D_vertical"),
-        V("mounts.front_vertical.h", 15 * mm, 80 * mm, ties=("mounts.rear_vertical.h",),
-          name="h_vertical"),
-        V("mounts.front_horizontal.D", 20 * mm, 80 * mm, ties=("mounts.rear_horizontal.D",),
-          name="D_horizontal"),
-        V("mounts.front_horizontal.h", 15 * mm, 80 * mm, ties=("mounts.rear_horizontal.h",),
-          name="h_horizontal"),
-        V("mounts.*.material.E0", 2 * MPa, 15 * MPa, name="E0"),
-        V("mounts.*.material.E_beta", 50 * MPa, 1000 * MPa, name="E_beta"),
-        V.position("front_vertical", "x", 250 * mm, 400 * mm),
-        V.position("rear_vertical", "x", -400 * mm, -250 * mm),
-        V.position("front_horizontal", "y", -30 * mm, 70 * mm),
-        V.position("rear_horizontal", "y", -105 * mm, -5 * mm),
-    ]
+    """The mount design of the paper's layout: geometry, moduli, positions (the file's)."""
+    return list(make_problem().variables)
 
 
 def engineering_constraints() -> list:
-    """Sag, isolation band of the powertrain modes, mount mass, packaging."""
-    spacing = ParameterCombination({"mounts.front_vertical.on_powertrain.x": 1.0,
-                                    "mounts.rear_vertical.on_powertrain.x": -1.0},
-                                   name="vertical_mount_spacing", unit="m")
-    return [at_most(StaticSag(), 5 * mm), MountSystemModeBounds(f_min=5.0, f_max=14.0),
-            at_most(MountMass(), 0.5), at_least(spacing, 0.5)]
-
-
-def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 500) -> DesignProblem:
-    """The HF-force problem on ``vehicle`` (default the paper preset)."""
-    return DesignProblem(
-        vehicle=vehicle or paper_2025(),
-        variables=design_variables(),
-        objective=PeakForce(band=(1000.0, 5000.0), n_frequencies=n_frequencies,
-                            excitation="powertrain_fy"),
-        constraints=[*engineering_constraints(),
-                     not_worse_than(RideComfort(road="average", speeds=20.0), 0.05)],
-        n_elements=n_elements, name="hf_force")
+    """Sag, isolation band of the powertrain modes, mount mass, packaging (the file's
+    constraints but the ride comfort)."""
+    return [c for c in make_problem().constraints if c.label != "ride_comfort"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -12,52 +12,51 @@ local search around every maximum, grid points moved onto missed peaks).
 - Objective, design variables and the other constraints: those of :mod:`hf_force`.
 - Added: ``excursion.<mount> <= 8 mm`` for each of the four mounts.
 
+The problem is defined once, in ``hf_force_with_pothole.toml``; :func:`make_problem`
+reads it.
+
 Run: ``mountopt optimize hf_force_with_pothole --out results/`` or
 ``python problems/hf_force_with_pothole.py``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
 
-from mountopt.problems.hf_force import design_variables, engineering_constraints
-
-from mountopt.design import DesignProblem, at_most, not_worse_than
-from mountopt.metrics import Excursion, PeakForce, RideComfort
-from mountopt.physics.road_events import Pothole
+from mountopt.design import DesignProblem
+from mountopt.io.problem_file import problem_from_file
+from mountopt.metrics import Excursion
 from mountopt.studies import solve_and_report
-from mountopt.vehicle import Vehicle, paper_2025
-from mountopt.vehicle.units import mm
+from mountopt.vehicle import Vehicle
 
-POTHOLE = Pothole(depth=50 * mm, length=0.5)
-"""The design event: a half-sine pothole 50 mm deep and 0.5 m long."""
-SPEED = 15.0
-"""Speed through the pothole [m/s]."""
-CLEARANCE = 8 * mm
-"""Allowed excursion at every mount [m] (the snubber clearance)."""
+FILE = Path(__file__).with_suffix(".toml")
+"""The problem file: the one definition of this problem."""
 
 
-def excursion_constraints(vehicle: Vehicle, n_times: int = 200) -> list:
-    """``excursion.<mount> <= CLEARANCE`` for every mount of ``vehicle``: rows every 10 ms
-    over the whole record (2 s at the preset), moved onto the peaks by the verification."""
-    return [at_most(Excursion(POTHOLE, SPEED, mount=m.name, clearance=CLEARANCE,
-                              n_times=n_times))
-            for m in vehicle.mounts]
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
+                 n_frequencies: int | None = None, n_times: int | None = None
+                 ) -> DesignProblem:
+    """:mod:`hf_force` plus the pothole clearance, as :data:`FILE`, on ``vehicle``
+    (default the file's, the paper preset: then one excursion constraint per mount of
+    ``vehicle``, as the file's); ``n_elements``, the peak's ``n_frequencies`` and the
+    excursions' ``n_times`` default to the file's (80, 500, 200)."""
+    problem = problem_from_file(FILE, vehicle, n_elements=n_elements,
+                                sizes={"PeakForce": {"n_frequencies": n_frequencies},
+                                       "Excursion": {"n_times": n_times}})
+    if vehicle is None:
+        return problem
+    def is_excursion(c: Any) -> bool:
+        return isinstance(getattr(c, "metric", None), Excursion)
 
-
-def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 500, n_times: int = 200) -> DesignProblem:
-    """:mod:`hf_force` on ``vehicle`` (default the paper preset) plus the pothole clearance."""
-    vehicle = vehicle or paper_2025()
-    return DesignProblem(
-        vehicle=vehicle,
-        variables=design_variables(),
-        objective=PeakForce(band=(1000.0, 5000.0), n_frequencies=n_frequencies,
-                            excitation="powertrain_fy"),
-        constraints=[*engineering_constraints(),
-                     not_worse_than(RideComfort(road="average", speeds=20.0), 0.05),
-                     *excursion_constraints(vehicle, n_times)],
-        n_elements=n_elements, name="hf_force_with_pothole")
+    excursions = [c for c in problem.constraints if is_excursion(c)]
+    other = [c for c in problem.constraints if not is_excursion(c)]
+    template = excursions[0]
+    per_mount = [dataclasses.replace(template, metric=dataclasses.replace(
+        template.metric, mount=m.name, name=f"excursion.{m.name}")) for m in vehicle.mounts]
+    return dataclasses.replace(problem, constraints=[*other, *per_mount])
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -16,42 +16,36 @@ along those orders, instead of per unit force (``hf_force``).
   comfort (ISO 2631-1 Wk, road class C, 20 m/s) at most 5 % worse than the preset.
 - Design: the 10 variables of ``hf_force``.
 
+The problem is defined once, in ``motor_orders.toml``; :func:`make_problem` reads it.
+
 Run: ``mountopt optimize motor_orders --out results/`` or ``python problems/motor_orders.py``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
-from mountopt.problems.hf_force import design_variables, engineering_constraints
-
-from mountopt.design import DesignProblem, not_worse_than
-from mountopt.metrics import RideComfort
-from mountopt.metrics.orders import OrderForce
+from mountopt.design import DesignProblem
+from mountopt.io.problem_file import problem_from_file
 from mountopt.studies import solve_and_report
-from mountopt.vehicle import Vehicle, paper_2025
+from mountopt.vehicle import Vehicle
+
+FILE = Path(__file__).with_suffix(".toml")
+"""The problem file: the one definition of this problem."""
 
 
-def objective(n_speeds: int = 81) -> OrderForce:
-    """The worst mount force along the vehicle's motor orders, 1-5 kHz, 1000-6000 rpm."""
-    return OrderForce(rpm=(1000.0, 6000.0), band=(1000.0, 5000.0), quantity="mount",
-                      aggregate="peak", n_speeds=n_speeds)
-
-
-def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 81) -> DesignProblem:
-    """The motor-order problem on ``vehicle`` (default the paper preset with its motor).
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
+                 n_frequencies: int | None = None) -> DesignProblem:
+    """The motor-order problem of :data:`FILE` on ``vehicle`` (default the file's, the
+    paper preset with its motor).
 
     ``n_frequencies`` is the number of motor speeds on the (order, mount) segment that
-    spans the widest frequency range (the others in proportion).
+    spans the widest frequency range (the others in proportion; default the file's
+    ``n_speeds``, 81); ``n_elements`` defaults to the file's (80).
     """
-    return DesignProblem(
-        vehicle=vehicle or paper_2025(),
-        variables=design_variables(),
-        objective=objective(n_frequencies),
-        constraints=[*engineering_constraints(),
-                     not_worse_than(RideComfort(road="average", speeds=20.0), 0.05)],
-        n_elements=n_elements, name="motor_orders")
+    return problem_from_file(FILE, vehicle, n_elements=n_elements,
+                             sizes={"OrderForce": {"n_speeds": n_frequencies}})
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -8,31 +8,32 @@
   worse than the preset.
 - Design: the same 10 mount variables as :mod:`hf_force`.
 
+The problem is defined once, in ``ride_comfort.toml``; :func:`make_problem` reads it.
+
 Run: ``mountopt optimize ride_comfort --out results/``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
-from mountopt.problems.hf_force import design_variables, engineering_constraints
-
-from mountopt.design import DesignProblem, not_worse_than
-from mountopt.metrics import PeakForce, RideComfort
+from mountopt.design import DesignProblem
+from mountopt.io.problem_file import problem_from_file
 from mountopt.studies import solve_and_report
-from mountopt.vehicle import Vehicle, paper_2025
+from mountopt.vehicle import Vehicle
+
+FILE = Path(__file__).with_suffix(".toml")
+"""The problem file: the one definition of this problem."""
 
 
-def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 500) -> DesignProblem:
-    """The ride-comfort problem on ``vehicle`` (default the paper preset)."""
-    return DesignProblem(
-        vehicle=vehicle or paper_2025(),
-        variables=design_variables(),
-        objective=RideComfort(road="average", speeds=20.0),
-        constraints=[*engineering_constraints(),
-                     not_worse_than(PeakForce(n_frequencies=n_frequencies), 0.05)],
-        n_elements=n_elements, name="ride_comfort")
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
+                 n_frequencies: int | None = None) -> DesignProblem:
+    """The ride-comfort problem of :data:`FILE` on ``vehicle`` (default the file's, the
+    paper preset); ``n_elements`` and the peak-force constraint's ``n_frequencies``
+    default to the file's (80, 500)."""
+    return problem_from_file(FILE, vehicle, n_elements=n_elements,
+                             sizes={"PeakForce": {"n_frequencies": n_frequencies}})
 
 
 def main(argv: Sequence[str] | None = None) -> int:

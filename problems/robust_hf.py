@@ -18,43 +18,41 @@ nominal vehicle only (``nominal_only``); with it imposed in every scenario
 1356 iterations: the cold, stiff corner keeps its highest mode at 14.2 Hz while
 the hot, soft one is down at 7.5 Hz, and the sag limit holds the soft corner up.
 
+The problem is defined once, in ``robust_hf.toml``; :func:`make_problem` reads it
+(:func:`scenarios` gives its six scenarios).
+
 Run: ``mountopt optimize robust_hf --out results/`` or ``python problems/robust_hf.py``.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
-
-from mountopt.problems import hf_force
+from pathlib import Path
 
 from mountopt.design import DesignProblem
-from mountopt.design.scenarios import (
-    Scenario,
-    scenario_product,
-    temperature_scenarios,
-    tolerance_corners,
-)
+from mountopt.io.problem_file import problem_from_file
 from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle
 
-TEMPERATURES_C = (-20.0, 23.0, 60.0)
-E0_TOLERANCE = (0.85, 1.15)
-NOMINAL_ONLY = ("mount_system_modes",)
+FILE = Path(__file__).with_suffix(".toml")
+"""The problem file: the one definition of this problem."""
 
 
-def scenarios() -> list[Scenario]:
-    """The six scenarios: temperatures [°C] x E0 factors."""
-    return scenario_product(temperature_scenarios(TEMPERATURES_C, unit="degC"),
-                            tolerance_corners({"mounts.*.material.E0": E0_TOLERANCE}))
+def scenarios() -> list:
+    """The six scenarios: temperatures [°C] x E0 factors (the file's)."""
+    return list(make_problem().scenarios)
 
 
-def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 500, aggregate: str = "worst") -> DesignProblem:
-    """The robust HF-force problem on ``vehicle`` (default the paper preset)."""
-    plain = hf_force.make_problem(vehicle, n_elements=n_elements, n_frequencies=n_frequencies)
-    return dataclasses.replace(plain, scenarios=scenarios(), aggregate=aggregate,
-                               nominal_only=NOMINAL_ONLY, name="robust_hf")
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
+                 n_frequencies: int | None = None, aggregate: str | None = None
+                 ) -> DesignProblem:
+    """The robust HF-force problem of :data:`FILE` on ``vehicle`` (default the file's,
+    the paper preset); ``n_elements``, the peak's ``n_frequencies`` and ``aggregate``
+    default to the file's (80, 500, "worst")."""
+    changes = {} if aggregate is None else {"aggregate": aggregate}
+    return problem_from_file(FILE, vehicle, n_elements=n_elements,
+                             sizes={"PeakForce": {"n_frequencies": n_frequencies}},
+                             **changes)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

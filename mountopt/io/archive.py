@@ -9,9 +9,9 @@
   ``"NaN"``, ``"Infinity"``, ``"-Infinity"``: the file is strict JSON). The
   vehicles are stored as their flat parameter vector by name
   (:func:`mountopt.vehicle.parameters.flatten`), the baseline also as vehicle-file text.
-  :func:`load_result` returns a :class:`SavedResult` with the attribute names
-  of OptimizationResult, a real :class:`~mountopt.vehicle.params.Vehicle` and the
-  rebuilt :class:`~mountopt.design.problem.DesignProblem`.
+  :func:`load_result` returns a :class:`SavedResult`: the OptimizationResult
+  itself (a real :class:`~mountopt.vehicle.params.Vehicle`, the rebuilt
+  :class:`~mountopt.design.problem.DesignProblem`) with the archive's record.
 - :mod:`mountopt.io.tables` writes and reads the tables (CSV / Parquet) with
   the metadata of :func:`version_metadata`.
 - :func:`to_jsonable`, :func:`save_json`, :func:`version_metadata`: the same
@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.design.constraints import ReportEntry
-from mountopt.design.result import Active
+from mountopt.design.result import Active, OptimizationResult, before_after_table
 from mountopt.errors import ConfigError, MissingDependencyError
 from mountopt.io.files import read_json
 from mountopt.metrics.base import PeakCheck
@@ -134,52 +134,20 @@ def load_json(path: str | Path) -> dict[str, Any]:
 
 # --------------------------------------------------------------------------- results
 
-@dataclass(frozen=True)
-class SavedResult:
+@dataclass
+class SavedResult(OptimizationResult):
     """An :class:`~mountopt.design.result.OptimizationResult` read back by :func:`load_result`.
 
-    Has the attributes of OptimizationResult (``x``, ``fun``, ``success``,
-    ``status``, ``vehicle``, ``constraints``, ...; a real Vehicle, ReportEntry,
-    Active and PeakCheck objects), plus the archive's own: the versions and
-    timestamp, the problem-file text, and ``problem`` rebuilt from it (None,
-    with ``problem_reason``, when it was not representable or cannot be read
-    now). Fields a newer OptimizationResult carries and this class does not
-    name are in ``extra`` and readable as attributes.
+    It *is* the OptimizationResult (every field, a real Vehicle, ReportEntry,
+    Active and PeakCheck objects; ``solve(..., warm_start=saved)`` takes it as
+    it is), plus the archive's own record: the versions and timestamp
+    (``metadata``), the problem-file text, and ``problem`` rebuilt from it
+    (None, with ``problem_reason``, when it was not representable or cannot
+    be read now), and what the table needs without the problem. Fields a newer
+    OptimizationResult carries and this version does not name are in
+    ``extra`` and readable as attributes.
     """
 
-    x: dict[str, float]
-    x_before: dict[str, float]
-    fun: float
-    objective_before: float
-    objective_after: float
-    objective_fine: float
-    success: bool
-    status: str
-    message: str
-    nit: int
-    wall_time: float
-    build_time: float
-    solve_time: float
-    constraints: list[ReportEntry]
-    constraints_before: list[ReportEntry]
-    active_bounds: list[Active]
-    active_constraints: list[Active]
-    vehicle: Vehicle | None
-    vehicle_before: Vehicle
-    last_iterate: dict[str, float]
-    peak_checks: dict[str, PeakCheck]
-    refinements: int
-    metrics_before: dict[str, float]
-    metrics_after: dict[str, float]
-    problem: Any = field(repr=False, default=None)
-    solution: dict[str, np.ndarray] = field(repr=False, default_factory=dict)
-    grids: dict[str, np.ndarray] = field(repr=False, default_factory=dict)
-    jit: bool = False
-    options: Any = None
-    fixed: dict[str, Any] = field(default_factory=dict)
-    limits: dict[str, Any] = field(default_factory=dict)
-    x_names: list[str] = field(repr=False, default_factory=list)
-    g_names: list[str] = field(repr=False, default_factory=list)
     name: str = "design"
     problem_toml: str | None = field(repr=False, default=None)
     problem_reason: str | None = None
@@ -196,25 +164,22 @@ class SavedResult:
         raise AttributeError(f"SavedResult has no attribute {name!r}")
 
     def to_result(self) -> Any:
-        """An :class:`~mountopt.design.result.OptimizationResult` of the stored numbers and the
-        rebuilt problem (e.g. ``solve(problem, warm_start=saved.to_result())``)."""
-        from mountopt.design.result import OptimizationResult
+        """The plain :class:`~mountopt.design.result.OptimizationResult` of the stored
+        numbers and the rebuilt problem, without the archive's record."""
         if self.problem is None:
             raise ValueError(f"to_result: the archive holds no readable problem "
                              f"({self.problem_reason}).")
-        names = {f.name for f in dataclasses.fields(OptimizationResult)}
-        kw = {n: getattr(self, n) for n in names if n in self.__dataclass_fields__}
-        kw.update({n: v for n, v in self.extra.items() if n in names and n not in kw})
+        kw = {f.name: getattr(self, f.name) for f in dataclasses.fields(OptimizationResult)}
         kw["options"] = kw.get("options") or {}
         return OptimizationResult(**kw)
 
-    def epigraph_active(self) -> dict[str, list[float]]:
-        """The active epigraph frequencies [Hz] as stored (OptimizationResult's default rtol)."""
+    def epigraph_active(self, rtol: float = 1e-3) -> dict[str, list[float]]:
+        """The active epigraph frequencies [Hz] as stored (OptimizationResult's default
+        ``rtol``; the stored problem may be gone)."""
         return dict(self.epigraph)
 
     def table(self) -> str:
         """The before/after table of :meth:`OptimizationResult.table`, from the stored numbers."""
-        from mountopt.design.result import before_after_table
         return before_after_table(
             self, self.name, [(t["metric"], t["unit"]) for t in self.objective_terms],
             [(v["name"], v["lower"], v["upper"]) for v in self.variables], self.epigraph)

@@ -80,6 +80,7 @@ This module is the public face; the work is done by :mod:`mountopt.io.problem_re
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -94,6 +95,7 @@ from mountopt.io.problem_writer import NotRepresentable, dump_problem, save_prob
 from mountopt.io.vehicle_file import parse_toml
 
 __all__ = ["ProblemSpec", "NotRepresentable", "METRIC_FIELD_UNITS", "load_problem_file",
+           "problem_from_file",
            "loads_problem", "dump_problem", "save_problem_file", "problems_equal",
            "metric_types", "shipped_problem_files", "find_problem_file", "is_problem_file"]
 
@@ -157,6 +159,50 @@ def load_problem_file(path: str | Path) -> ProblemSpec:
     file shipped in ``mountopt.problems`` (``"hf_force.toml"``)."""
     path = Path(find_problem_file(str(path)))
     return loads_problem(read_text(path, "problem file"), path)
+
+
+def problem_from_file(path: str | Path, vehicle: Any = None, *, n_elements: int | None = None,
+                      sizes: Mapping[str, Mapping[str, Any]] | None = None,
+                      **changes: Any) -> DesignProblem:
+    """The design problem of a problem file with the changes a ``make_problem()`` offers:
+    the one definition of a shipped problem is its file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The problem file.
+    vehicle : Vehicle, optional
+        Replaces the file's vehicle.
+    n_elements : int, optional
+        Replaces the file's ``n_elements``.
+    sizes : dict, optional
+        ``{metric type: {field: value}}``: fields of every objective and
+        constraint metric of that type (``{"PeakForce": {"n_frequencies": 200}}``);
+        a value None keeps the file's.
+    **changes
+        Other :class:`~mountopt.design.problem.DesignProblem` fields (``aggregate=``).
+    """
+    from mountopt.design.constraints import Constraint
+    from mountopt.metrics.base import Metric
+
+    problem = load_problem_file(path).problem
+
+    def resized(m: Any) -> Any:
+        kw = {k: v for k, v in (sizes or {}).get(type(m).__name__, {}).items()
+              if v is not None}
+        return dataclasses.replace(m, **kw) if kw else m
+
+    obj = problem.objective
+    kw: dict[str, Any] = dict(changes)
+    kw["objective"] = (resized(obj) if isinstance(obj, Metric)
+                       else [(w, resized(m)) for w, m in problem.terms])
+    kw["constraints"] = [dataclasses.replace(c, metric=resized(c.metric))
+                         if isinstance(c, Constraint) else c for c in problem.constraints]
+    if vehicle is not None:
+        kw["vehicle"] = vehicle
+    if n_elements is not None:
+        kw["n_elements"] = n_elements
+    return dataclasses.replace(problem, **kw)
 
 
 def shipped_problem_files() -> dict[str, Path]:

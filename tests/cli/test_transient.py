@@ -17,6 +17,7 @@ from mountopt.metrics import Excursion, StaticSag
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.road_events import Bump, Pothole
 from mountopt.studies.sweep import Evaluate, sweep
+from mountopt.vehicle import paper_2025
 
 try:
     from mountopt.problems import hf_force_with_pothole
@@ -86,7 +87,7 @@ def test_at_most_takes_the_clearance_and_metrics_are_validated():
     with pytest.raises(ParameterError, match="clearance"):
         Excursion(POTHOLE, 15.0, mount="front_vertical", clearance=-1.0)
     with pytest.raises(ParameterError, match="not a mount"):
-        model = PlanarModel(hf_force_with_pothole.paper_2025(), mount_model="spring")
+        model = PlanarModel(paper_2025(), mount_model="spring")
         Excursion(POTHOLE, 15.0, mount="nope").numeric(model, model.p0)
 
 
