@@ -14,37 +14,42 @@ h set both, and its shear waves resonate from about 0.65 kHz (MODEL.md section 1
 - IPOPT: :data:`hf_force.IPOPT_OPTIONS` (the quality-function barrier oracle), as
   :mod:`hf_force`.
 
+The problem is defined once, in ``hf_force_blocks.toml``; :func:`make_problem` reads it.
+
 Run: ``mountopt optimize hf_force_blocks --out results/`` or
 ``python problems/hf_force_blocks.py``.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
+from pathlib import Path
 
-from mountopt.problems import hf_force
-from mountopt.problems.hf_force import IPOPT_OPTIONS
-
-from mountopt.design import DesignProblem, at_most
-from mountopt.metrics import Decoupling
+from mountopt.design import DesignProblem
+from mountopt.io.problem_file import load_problem_file, problem_from_file
 from mountopt.studies import solve_and_report
-from mountopt.vehicle import Vehicle, paper_2025_blocks
+from mountopt.vehicle import Vehicle
 
-__all__ = ["IPOPT_OPTIONS", "MAX_COUPLING", "make_problem", "main"]
+__all__ = ["FILE", "IPOPT_OPTIONS", "MAX_COUPLING", "make_problem", "main"]
 
-MAX_COUPLING = 0.05
-"""The bound on every coupling coefficient of the mount system [-]."""
+FILE = Path(__file__).with_suffix(".toml")
+"""The problem file: the one definition of this problem."""
+
+IPOPT_OPTIONS = dict(load_problem_file(FILE).solve_options.get("options") or {})
+"""IPOPT options of the file's ``[solver.ipopt]`` (those of :mod:`hf_force`)."""
+
+MAX_COUPLING = next(c.upper for c in load_problem_file(FILE).problem.constraints
+                    if c.label == "decoupling")
+"""The bound on every coupling coefficient of the mount system [-] (the file's, 0.05)."""
 
 
-def make_problem(vehicle: Vehicle | None = None, *, n_elements: int = 80,
-                 n_frequencies: int = 500) -> DesignProblem:
-    """:mod:`hf_force` on ``vehicle`` (default the bonded-block preset), decoupled."""
-    base = hf_force.make_problem(vehicle or paper_2025_blocks(), n_elements=n_elements,
-                                 n_frequencies=n_frequencies)
-    return dataclasses.replace(base, constraints=[*base.constraints,
-                                                  at_most(Decoupling(), MAX_COUPLING)],
-                               name="hf_force_blocks")
+def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
+                 n_frequencies: int | None = None) -> DesignProblem:
+    """:mod:`hf_force` on ``vehicle`` (default the file's, the bonded-block preset),
+    decoupled; ``n_elements`` and the peak's ``n_frequencies`` default to the file's
+    (80, 500)."""
+    return problem_from_file(FILE, vehicle, n_elements=n_elements,
+                             sizes={"PeakForce": {"n_frequencies": n_frequencies}})
 
 
 def main(argv: Sequence[str] | None = None) -> int:

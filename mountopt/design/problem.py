@@ -52,7 +52,7 @@ class DesignProblem:
     variables : sequence of DesignVariable
     objective : Metric or sequence of (weight, Metric)
         One metric, or a weighted sum of metrics each divided by its baseline
-        value. :class:`~mountopt.metrics.base.BandPeak` metrics enter in epigraph
+        value. :class:`~mountopt.metrics.base.SampledPeak` metrics enter in epigraph
         form.
     constraints : sequence of Constraint or MountSystemModeBounds
     mount_model, n_elements

@@ -2,8 +2,8 @@
 sensitivity target or sweep column, with the same defaults everywhere.
 
 - :mod:`~mountopt.metrics.base`: :class:`Metric`, the sampled peak (:class:`SampledPeak`,
-  one subclass per axis: :class:`BandPeak`, :class:`SpeedPeak`, :class:`TimePeak`), the
-  graph context;
+  one subclass per axis: :class:`BandPeak`, :class:`SpeedPeak`, :class:`TimePeak`,
+  :class:`IndexPeak`), the graph context;
 - :mod:`~mountopt.metrics.force`: the band peak of |F_T|;
 - :mod:`~mountopt.metrics.ride`: ISO 2631-1 ride comfort on an ISO 8608 road
   (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.metrics.road`);
@@ -19,6 +19,7 @@ from mountopt.metrics import comfort, road
 from mountopt.metrics.base import (
     BandPeak,
     GraphContext,
+    IndexPeak,
     Metric,
     NumericParameters,
     PeakCheck,
@@ -42,7 +43,8 @@ from mountopt.metrics.response import ResponseMagnitude
 from mountopt.metrics.ride import RideComfort
 from mountopt.metrics.transient import Excursion, ShockVDV
 
-__all__ = ["Metric", "SampledPeak", "BandPeak", "SpeedPeak", "TimePeak", "GraphContext",
+__all__ = ["Metric", "SampledPeak", "BandPeak", "SpeedPeak", "TimePeak", "IndexPeak",
+           "GraphContext",
            "NumericParameters", "PeakCheck",
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
            "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",

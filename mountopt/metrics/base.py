@@ -20,7 +20,7 @@ per sample (constraint). The grid is an NLP *parameter* (``ctx.parameter``),
 so the optimiser can move grid points onto peaks without rebuilding the
 graph. One small subclass per axis names it and its unit: :class:`BandPeak`
 (frequency [Hz]), :class:`SpeedPeak` (motor speed [rpm]), :class:`TimePeak`
-(time [s]).
+(time [s]), :class:`IndexPeak` (a few exact samples).
 
 All quantities SI; frequencies in Hz.
 """
@@ -48,6 +48,7 @@ __all__ = [
     "BandPeak",
     "SpeedPeak",
     "TimePeak",
+    "IndexPeak",
     "PeakCheck",
     "local_maxima",
     "refined_grid",
@@ -482,3 +483,19 @@ class TimePeak(SampledPeak):
     def search_intervals(self, model: PlanarModel, fine: np.ndarray
                          ) -> list[tuple[np.ndarray, float, float, float]]:
         return [(np.arange(fine.size), *self.time_range(model), self.search_tol)]
+
+
+class IndexPeak(SampledPeak):
+    """Max over a few discrete samples whose grid only indexes them (e.g. the coupling
+    coefficients of :class:`~mountopt.metrics.decoupling.Decoupling`): exact, there is
+    nothing between the samples to refine or search."""
+
+    axis: ClassVar[str] = "index"
+    axis_unit: ClassVar[str] = ""
+
+    def refine_grid(self, model: PlanarModel, grid: np.ndarray, factor: int) -> np.ndarray:
+        return grid
+
+    def search_intervals(self, model: PlanarModel, fine: np.ndarray
+                         ) -> list[tuple[np.ndarray, float, float, float]]:
+        return []

@@ -7,8 +7,8 @@ coupling coefficients c_ab = K_ab/sqrt(K_aa·K_bb) measure how far it is from
 that, each in (−1, 1) and smooth in the design (no eigenvectors on the graph).
 
 :class:`Decoupling` is the largest |c| (``coefficient="max"``) or one named
-coefficient's |c|. It is a :class:`~mountopt.metrics.base.BandPeak` over the
-three coefficients (its "grid" is their index), so the largest |c| enters an
+coefficient's |c|. It is a :class:`~mountopt.metrics.base.IndexPeak` over the
+three coefficients (its grid is their index), so the largest |c| enters an
 NLP smoothly: as a constraint one row c² <= ε² per coefficient, as an
 objective the epigraph t >= c². Nothing to refine: the three samples are exact.
 """
@@ -23,7 +23,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import BandPeak, GraphContext, PeakCheck
+from mountopt.metrics.base import GraphContext, IndexPeak
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import COUPLINGS, coupling_coefficients
 from mountopt.vehicle.parameters import NumericParameters
@@ -33,7 +33,7 @@ __all__ = ["Decoupling"]
 
 
 @dataclass(frozen=True)
-class Decoupling(BandPeak):
+class Decoupling(IndexPeak):
     """Largest |c| of the mount system's coupling coefficients, or one named one [-].
 
     Parameters
@@ -63,16 +63,12 @@ class Decoupling(BandPeak):
         return COUPLINGS if self.coefficient == "max" else (self.coefficient,)
 
     @property
-    def n_frequencies(self) -> int:  # type: ignore[override]
-        return len(self.coefficients)
+    def grid(self) -> np.ndarray:
+        """The index of each coefficient (the samples' grid)."""
+        return np.arange(float(len(self.coefficients)))
 
-    @property
-    def band(self) -> tuple[float, float]:  # type: ignore[override]
-        return (0.0, float(self.n_frequencies - 1))
-
-    @property
-    def grid(self) -> np.ndarray:  # type: ignore[override]
-        return np.arange(float(self.n_frequencies))
+    def sample_grid(self, model: PlanarModel) -> np.ndarray:
+        return self.grid
 
     def _squares(self, P: Any) -> list[Any]:
         c = coupling_coefficients(P, P.mount_names)
@@ -87,17 +83,6 @@ class Decoupling(BandPeak):
             NumericParameters(model.parameter_names, p))])
         idx = np.clip(np.rint(np.asarray(f, dtype=float)).astype(int), 0, sq.size - 1)
         return sq[np.atleast_1d(idx)]
-
-    def fine(self, model: PlanarModel, p: np.ndarray, factor: int = 2) -> float:
-        return self.numeric(model, p)
-
-    def check(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray | None = None,
-              factor: int = 2, xtol_hz: float = 1e-3) -> PeakCheck:
-        """Exact: the samples are every coefficient (nothing between them to miss)."""
-        v = self.numeric(model, p)
-        s = self.numeric_samples(model, p, self.grid)
-        return PeakCheck(grid_peak=v, fine_peak=v, refined_peak=v,
-                         f_peak=float(np.argmax(s)))
 
     def coefficient_values(self, model: PlanarModel, p: np.ndarray) -> dict[str, float]:
         """The signed coefficients c_xy, c_xγ, c_yγ at ``p``."""

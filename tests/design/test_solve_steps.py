@@ -120,7 +120,7 @@ def test_no_internal_design_function_takes_more_than_eight_parameters():
 
 
 def test_every_axis_names_its_unit_and_no_peak_depends_on_what_was_evaluated_before(preset):
-    from mountopt.metrics import Excursion, OrderForce
+    from mountopt.metrics import Decoupling, Excursion, OrderForce
     from mountopt.metrics.base import SampledPeak
     from mountopt.physics.model import PlanarModel
     from mountopt.physics.road_events import Pothole
@@ -147,3 +147,10 @@ def test_every_axis_names_its_unit_and_no_peak_depends_on_what_was_evaluated_bef
     assert grid.size == lay.n_samples
     for m in (PEAK, exc, orders):
         assert isinstance(m, SampledPeak) and m.axis and m.axis_unit
+    coupling = Decoupling()                    # three exact samples, indexed
+    dch = coupling.check(model, model.p0)
+    c = coupling.coefficient_values(model, model.p0)
+    assert dch.unit == "" and np.isnan(dch.f_peak) and dch.points.size == 0
+    assert dch.refined_peak == dch.grid_peak == pytest.approx(max(abs(v) for v in c.values()),
+                                                              rel=1e-12)
+    assert list(c)[int(dch.at)] == max(c, key=lambda k: abs(c[k]))
