@@ -1,6 +1,6 @@
 """Responsiveness of the explorer: a slider move, model evaluation plus drawing.
 
-Drives :class:`mountopt.explore.app.ExplorerApp` (hf_force's ten design variables, three
+Drives :class:`mountopt.explorer.app.ExplorerApp` (hf_force's ten design variables, three
 built models: spring, chain N = 80, rod) the way a front end does, by setting a slider's
 value, and times each move from the assignment to the new PNG and numbers. The split:
 evaluation (``ExplorerState.snapshot``: |F_T| on 500 frequencies for each of the three
@@ -22,8 +22,8 @@ import time
 
 import numpy as np
 
-from mountopt.explore.app import ExplorerApp
-from mountopt.explore.state import ExplorerState
+from mountopt.explorer.app import ExplorerApp
+from mountopt.explorer.state import ExplorerState
 
 BUDGET = 0.150
 """Seconds per slider move (issue 16)."""

@@ -32,8 +32,8 @@ import casadi as ca
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # run from a checkout
 
+from mountopt.cli import load_problem
 from mountopt.design import solve
-from mountopt.studies import load_problem
 
 
 def run(label: str, n_frequencies: int, jit: bool, cache_dir: str | None) -> dict:

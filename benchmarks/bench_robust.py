@@ -23,7 +23,7 @@ import time
 from mountopt.problems import hf_force, robust_hf
 
 from mountopt.design import solve
-from mountopt.studies.robust import Distribution, robust_check
+from mountopt.studies.yield_check import Distribution, robust_check
 
 DISTRIBUTIONS = {"mounts.*.material.E0": Distribution("normal", 1.0, 0.05),
                  "mounts.*.temperature": Distribution("uniform", 253.15, 333.15,

@@ -105,8 +105,8 @@ def _solve_row(row: str) -> dict:
 def _explorer_row(moves: int) -> dict:
     import numpy as np
 
-    from mountopt.explore.app import ExplorerApp
-    from mountopt.explore.state import ExplorerState
+    from mountopt.explorer.app import ExplorerApp
+    from mountopt.explorer.state import ExplorerState
     app = ExplorerApp(ExplorerState())
     state = app.state
     if not hasattr(state, "optimise_in_background"):     # the kernel waits for the solve

@@ -27,7 +27,7 @@ from mountopt.problems import hf_force
 
 import mountopt as mo
 from mountopt.design import default_jit
-from mountopt.physics.material import law_modulus, wlf_shift
+from mountopt.physics.modulus_laws import law_modulus, wlf_shift
 from mountopt.studies import sweep
 
 TEMPERATURES_C = (-20.0, 0.0, 23.0, 40.0, 60.0)

@@ -25,7 +25,7 @@ import numpy as np
 
 from mountopt import paper_2025
 from mountopt.metrics.base import GraphContext
-from mountopt.metrics.transient import Excursion
+from mountopt.metrics.transient_metrics import Excursion
 from mountopt.physics import PlanarModel
 from mountopt.physics.road_events import Pothole
 

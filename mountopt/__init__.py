@@ -1,19 +1,22 @@
 """mountopt: planar dynamics and mount optimisation of an electric motorcycle powertrain.
 
-The house, lowest layer first (each imports only layers above it in this list):
+The house, lowest layer first: a module imports only its own layer and the layers listed
+before it (README "The house" and ``tests/system/test_house.py`` give the same list):
 
-- :mod:`mountopt.errors`: :class:`MountoptError` and its children;
+- :mod:`mountopt.errors`: :class:`MountoptError` and its children (with
+  :mod:`mountopt.version` and :mod:`mountopt.interrupts`, standard library only);
 - :mod:`mountopt.plotting`: drawings of results (matplotlib imported on call);
 - :mod:`mountopt.vehicle`: the parameter dataclasses, presets, units;
-- :mod:`mountopt.physics`: material laws, elements, the planar model, statics;
-- :mod:`mountopt.modes`: natural modes of the full system;
+- :mod:`mountopt.physics`: material laws, elements, the planar model, statics, road inputs;
+- :mod:`mountopt.modal`: natural modes of the full system and the mount-system modes;
 - :mod:`mountopt.metrics`: the one metric family (force, ride, parameters);
 - :mod:`mountopt.design`: variables, constraints, problems, :func:`solve`;
 - :mod:`mountopt.analysis`: sensitivities, convergence in N, peaks;
 - :mod:`mountopt.io`: vehicle and problem files, result archives, tables;
 - :mod:`mountopt.studies`: sweeps, Pareto fronts, multi-start, :func:`reproduce`;
-- :mod:`mountopt.explore`: the design explorer, :func:`explore` (notebook and browser);
-- :mod:`mountopt.cli`: the ``mountopt`` command.
+- :mod:`mountopt.explorer`: the design explorer, :func:`explore` (notebook and browser);
+- :mod:`mountopt.cli`: the ``mountopt`` command and the runnable problems' command lines
+  (its console script, :mod:`mountopt.console`, sits on top).
 
 The names a user needs are attributes of this package (``mo.PlanarModel``,
 ``mo.solve``, ...), as is every subpackage (``mo.metrics``) and the comfort and
@@ -38,9 +41,9 @@ from mountopt.errors import (
 )
 from mountopt.version import __version__
 
-_SUBPACKAGES = ("vehicle", "physics", "modes", "metrics", "design", "analysis", "io",
-                "studies", "explore", "plotting", "cli", "errors")
-_MODULES = {"comfort": "mountopt.metrics.comfort", "road": "mountopt.metrics.road",
+_SUBPACKAGES = ("vehicle", "physics", "modal", "metrics", "design", "analysis", "io",
+                "studies", "explorer", "plotting", "cli", "errors")
+_MODULES = {"comfort": "mountopt.metrics.comfort", "road": "mountopt.physics.iso8608",
             "elements": "mountopt.physics.elements", "material": "mountopt.analysis.material",
             "statics": "mountopt.physics.statics", "sensitivity": "mountopt.analysis.sensitivity",
             "units": "mountopt.vehicle.units", "presets": "mountopt.vehicle.presets"}
@@ -49,12 +52,12 @@ _NAMES = {
                          "parameter_names", "paper_2025", "paper_2025_calibrated",
                          "paper_2025_blocks"),
     "mountopt.physics": ("PlanarModel", "DOFS", "EXCITATIONS", "FrequencyResponse",
-                         "complex_modulus", "static_deflection", "mode_frequencies", "GRAVITY",
+                         "complex_modulus", "static_deflection", "GRAVITY",
                          "Bump", "Pothole", "Ramp", "MeasuredProfile", "TimeResponse"),
     "mountopt.vehicle.motor": ("Motor", "MotorOrder", "paper_motor"),
     "mountopt.physics.order_response": ("OrderResponse",),
-    "mountopt.metrics.orders": ("OrderForce",),
-    "mountopt.modes": ("ModalResult", "mount_system_modes"),
+    "mountopt.metrics.order_force": ("OrderForce",),
+    "mountopt.modal": ("modes", "ModalResult", "mount_system_modes", "mode_frequencies"),
     "mountopt.metrics": ("Metric", "BandPeak", "PeakForce", "RideComfort", "StaticSag",
                          "MountMass", "ParameterCombination", "ParameterExpression",
                          "ResponseMagnitude", "Excursion", "ShockVDV", "Decoupling"),
@@ -68,9 +71,10 @@ _NAMES = {
                     "load_problem_file", "save_result", "load_result", "save_table",
                     "load_table", "read_frf", "MeasuredFRF"),
     "mountopt.studies": ("sweep", "Evaluate", "pareto_front", "multistart", "reproduce",
-                         "load_sweep", "load_front", "load_problem", "robust_check",
+                         "load_sweep", "load_front", "robust_check",
                          "Distribution", "update_model"),
-    "mountopt.explore": ("ExplorerState",),
+    "mountopt.explorer": ("explore", "ExplorerState"),
+    "mountopt.cli": ("load_problem",),
 }
 _WHERE = {name: mod for mod, names in _NAMES.items() for name in names}
 

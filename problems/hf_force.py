@@ -30,9 +30,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from mountopt.cli import solve_and_report
 from mountopt.design import DesignProblem, DesignVariable
 from mountopt.io.problem_file import load_problem_file, problem_from_file
-from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle
 
 FILE = Path(__file__).with_suffix(".toml")

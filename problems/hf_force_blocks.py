@@ -25,9 +25,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from mountopt.cli import solve_and_report
 from mountopt.design import DesignProblem
 from mountopt.io.problem_file import load_problem_file, problem_from_file
-from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle
 
 __all__ = ["FILE", "IPOPT_OPTIONS", "MAX_COUPLING", "make_problem", "main"]

@@ -5,7 +5,7 @@ electromagnetic orders; soft mounts move most. This problem adds the
 snubber clearance: through a half-sine pothole 50 mm deep and 0.5 m long at
 15 m/s, the excursion δ_i = q_P − q_S of every mount (the powertrain's
 motion relative to the frame along the mount axis) stays below 8 mm at all
-times (MODEL.md section 12, :class:`~mountopt.metrics.transient.Excursion`:
+times (MODEL.md section 12, :class:`~mountopt.metrics.transient_metrics.Excursion`:
 one epigraph row per time sample, verified on a grid twice as fine and by a
 local search around every maximum, grid points moved onto missed peaks).
 
@@ -26,10 +26,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from mountopt.cli import solve_and_report
 from mountopt.design import DesignProblem
 from mountopt.io.problem_file import problem_from_file
 from mountopt.metrics import Excursion
-from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle
 
 FILE = Path(__file__).with_suffix(".toml")

@@ -8,7 +8,7 @@ along those orders, instead of per unit force (``hf_force``).
 
 - Objective: the largest mount force |F_S,i| on the frame along every order
   of the vehicle's motor whose frequency lies in 1-5 kHz while the motor runs
-  1000-6000 rpm at full load (:class:`~mountopt.metrics.orders.OrderForce`), in
+  1000-6000 rpm at full load (:class:`~mountopt.metrics.order_force.OrderForce`), in
   epigraph form on a grid of motor speeds per (order, mount), verified on a
   grid twice as fine and by a local search.
 - Constraints: those of ``hf_force`` (static sag <= 5 mm, powertrain modes in
@@ -26,9 +26,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from mountopt.cli import solve_and_report
 from mountopt.design import DesignProblem
 from mountopt.io.problem_file import problem_from_file
-from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle
 
 FILE = Path(__file__).with_suffix(".toml")

@@ -18,9 +18,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from mountopt.cli import solve_and_report
 from mountopt.design import DesignProblem
 from mountopt.io.problem_file import problem_from_file
-from mountopt.studies import solve_and_report
 from mountopt.vehicle import Vehicle
 
 FILE = Path(__file__).with_suffix(".toml")

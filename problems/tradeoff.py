@@ -19,9 +19,10 @@ from typing import Any
 
 from mountopt.problems.hf_force import design_variables, engineering_constraints
 
+from mountopt.cli import problem_arguments, vehicle_argument
 from mountopt.design import Constraint, DesignProblem, default_jit
 from mountopt.metrics import PeakForce, RideComfort
-from mountopt.studies import ParetoFront, pareto_front, problem_arguments, vehicle_argument
+from mountopt.studies import ParetoFront, pareto_front
 from mountopt.vehicle import Vehicle, paper_2025
 
 LEVELS = (1.0, 0.63, 0.4, 0.25, 0.16)

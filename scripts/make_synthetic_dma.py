@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mountopt.physics.material import wlf_shift, zener_modulus
+from mountopt.physics.modulus_laws import wlf_shift, zener_modulus
 
 TRUTH = dict(E0=5.5e6, E_inf=100e6, tau=1e-6, alpha=0.4)
 WLF = dict(T_ref=296.15, C1=6.2, C2=145.0)

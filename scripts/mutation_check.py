@@ -93,20 +93,20 @@ def M(id: str, file: str, original: str, replacement: str, tests: str | tuple[st
 
 # ----------------------------------------------------------------------------- the list
 # Test modules (tests/<subpackage>/ mirrors the package).
-MAT = "tests/physics/test_material.py::"
-ORD = "tests/physics/test_orders.py::"
-TRA = "tests/physics/test_transient.py::"
+MAT = "tests/physics/test_modulus_laws.py::"
+ORD = "tests/physics/test_order_run_up.py::"
+TRA = "tests/physics/test_road_transient.py::"
 ELE = "tests/physics/test_elements.py::"
 MOD = "tests/physics/test_model.py::"
 STA = "tests/physics/test_statics.py::"
 COM = "tests/metrics/test_comfort.py::"
-ROA = "tests/metrics/test_road.py::"
+ROA = "tests/physics/test_iso8608.py::"
 ROB = "tests/design/test_robust_solve.py::"
 SOL = "tests/design/test_solve.py::"
 CLA = "tests/studies/test_claims.py::"
 CAL = "tests/studies/test_calibration.py::"
 FIT = "tests/analysis/test_material_fit.py::"
-MSY = "tests/modes/test_mount_system.py::"
+MSY = "tests/modal/test_mount_system.py::"
 BLK = "tests/physics/test_bonded_block.py::"
 DEC = "tests/metrics/test_decoupling.py::"
 
@@ -120,7 +120,7 @@ _RIDE = STA + "test_ride_comfort_agrees_with_an_independent_dense_trapezoid_inte
 
 MUTATIONS: tuple[Mutation, ...] = (
     # ---- the twelve of issue 28 -------------------------------------------------------
-    M("M01", "mountopt/physics/material.py",
+    M("M01", "mountopt/physics/modulus_laws.py",
       "    return law_modulus(law, values, aT * omega)\n\n\ndef static_modulus",
       "    return law_modulus(law, values, omega / aT)\n\n\ndef static_modulus",
       MAT + "test_mount_internal_resonances_at_temperature_against_an_independent_root",
@@ -129,7 +129,7 @@ MUTATIONS: tuple[Mutation, ...] = (
       "            a = term.ratio * T * load\n",
       (_ORACLE_ORDER + "[24.0-0.5]", ORD + "test_the_hand_amplitudes_are_the_package_weights"),
       "ripple moment: the load fraction applied twice (1/4 at half load)"),
-    M("M03", "mountopt/physics/orders.py",
+    M("M03", "mountopt/physics/order_run_up.py",
       'P[pre + "on_frame.x"] * ca.sin(ang) - P[pre + "on_frame.y"] * ca.cos(ang)',
       'P[pre + "on_frame.x"] * ca.sin(ang) + P[pre + "on_frame.y"] * ca.cos(ang)',
       ORD + "test_net_moment_is_the_cross_product_of_frame_points_and_forces_oracle",
@@ -138,11 +138,11 @@ MUTATIONS: tuple[Mutation, ...] = (
       "        return iso2631.mtvv(self.weighted_seat_acceleration, self.dt)",
       "        return iso2631.mtvv(self.weighted_seat_acceleration, self.dt, 0.5)", _SEAT,
       "TimeResponse.mtvv with a 0.5 s window (4.63 for 3.28 m/s^2)"),
-    M("M05", "mountopt/physics/transient.py",
+    M("M05", "mountopt/physics/road_transient.py",
       "    acc = -(2 * np.pi * f) ** 2 * (X[0] + seat_x * X[1])",
       "    acc = -(2 * np.pi * f) ** 2 * (X[0] - seat_x * X[1])", _SEAT,
       "seat acceleration: sign of seat_x*theta (VDV 9.42 for 8.30 at --seat-x 0.4)"),
-    M("M06", "mountopt/physics/transient.py",
+    M("M06", "mountopt/physics/road_transient.py",
       "        y = y + np.outer(np.asarray(static, dtype=float) * final_height, record.time / T)",
       "        y = y + np.outer(np.asarray(static, dtype=float) * final_height, "
       "record.time / (2 * T))", _RAMP,
@@ -172,15 +172,15 @@ MUTATIONS: tuple[Mutation, ...] = (
       '    ride = RideComfort(road="B", speeds=20.0)', _TEMP_TABLE,
       "temperature table: a_w on road class B, not C (3.03 -> 1.51)"),
     # ---- physics ------------------------------------------------------------------------
-    M("M13", "mountopt/physics/material.py",
+    M("M13", "mountopt/physics/modulus_laws.py",
       "    im = E_alpha * ra * lib.sin(alpha * _HALF_PI) + E_beta * rb * lib.sin(beta * _HALF_PI)",
       "    im = E_alpha * ra * lib.sin(alpha * _HALF_PI) + E_beta * rb * lib.cos(beta * _HALF_PI)",
       MAT + "test_model_at_T_is_model_with_shifted_tau_against_oracle",
       "two-fractional law: cos for sin in the loss modulus of the beta element"),
-    M("M14", "mountopt/physics/material.py", "    den = 1.0 + 2.0 * r * c + r * r",
+    M("M14", "mountopt/physics/modulus_laws.py", "    den = 1.0 + 2.0 * r * c + r * r",
       "    den = 1.0 + r * c + r * r", MAT + "test_zener_limits_and_oracle",
       "fractional Zener: |1 + z|^2 without the factor 2 of the cross term"),
-    M("M15", "mountopt/physics/material.py", "    return lib.exp(-_LN10 * C1 * dT / (C2 + dT))",
+    M("M15", "mountopt/physics/modulus_laws.py", "    return lib.exp(-_LN10 * C1 * dT / (C2 + dT))",
       "    return lib.exp(-_LN10 * C1 * dT / (C2 - dT))", MAT + "test_wlf_hand_values",
       "WLF shift: C2 - dT in the denominator"),
     M("M16", "mountopt/physics/topology.py",
@@ -251,23 +251,23 @@ MUTATIONS: tuple[Mutation, ...] = (
       "        return out / (-1j * w)",
       TRA + "test_piecewise_linear_spectrum_of_a_ramp_equals_the_ramp",
       "measured profile: Z = Zdot/(-i omega)"),
-    M("M32", "mountopt/physics/transient.py",
+    M("M32", "mountopt/physics/road_transient.py",
       "    return (2.0 / duration) * ((np.cos(ph) - shift) @ np.ravel(zh_re)",
       "    return (1.0 / duration) * ((np.cos(ph) - shift) @ np.ravel(zh_re)",
       TRA + "test_excursion_value_and_gradient_against_oracle_fd",
       "time samples (optimiser's transient): 1/T for 2/T"),
-    M("M33", "mountopt/physics/transient.py",
+    M("M33", "mountopt/physics/road_transient.py",
       "    y = np.fft.irfft(c, n, axis=1) * (n / T)",
       "    y = np.fft.irfft(c, n, axis=1) * (n / T / 2)", _SEAT,
       "transient synthesis: half the amplitude"),
-    M("M34", "mountopt/physics/orders.py", "                re[:, has_im] -= yi[:, cols]",
+    M("M34", "mountopt/physics/order_run_up.py", "                re[:, has_im] -= yi[:, cols]",
       "                re[:, has_im] += yi[:, cols]",
       ORD + "test_channels_of_one_order_add_coherently_by_hand",
       "complex order amplitude: sign of Y_im(a_im) in the real part"),
-    M("M35", "mountopt/physics/orders.py", "            f_cols.append(k * n / 60.0)",
+    M("M35", "mountopt/physics/order_run_up.py", "            f_cols.append(k * n / 60.0)",
       "            f_cols.append(k * n / 30.0)", _ORACLE_ORDER,
       "order frequency k*n/30 for k*n/60"),
-    M("M36", "mountopt/physics/orders.py",
+    M("M36", "mountopt/physics/order_run_up.py",
       "        phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real"
       " / np.pi",
       "        phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real"
@@ -293,12 +293,12 @@ MUTATIONS: tuple[Mutation, ...] = (
       "tests/vehicle/test_motor.py::test_the_preset_motor_is_model_md_section_10",
       "base speed in the wrong unit"),
     # ---- metrics --------------------------------------------------------------------------
-    M("M41", "mountopt/metrics/road.py", '    "C": 256e-6,', '    "C": 128e-6,',
+    M("M41", "mountopt/physics/iso8608.py", '    "C": 256e-6,', '    "C": 128e-6,',
       ROA + "test_class_means_are_the_iso_8608_values", "ISO 8608 class C mean halved"),
-    M("M42", "mountopt/metrics/road.py", "    coef = gd0 * n0 ** w * f ** (-w)",
+    M("M42", "mountopt/physics/iso8608.py", "    coef = gd0 * n0 ** w * f ** (-w)",
       "    coef = gd0 * n0 * f ** (-w)", ROA + "test_temporal_psd_is_spatial_psd_over_speed",
       "temporal road PSD: n0 for n0^w"),
-    M("M43", "mountopt/metrics/road.py", "    out = gd0 * (arr / n0) ** (-w)",
+    M("M43", "mountopt/physics/iso8608.py", "    out = gd0 * (arr / n0) ** (-w)",
       "    out = gd0 * (arr * n0) ** (-w)", ROA + "test_inverse_square_law",
       "spatial road PSD: n*n0 for n/n0"),
     M("M44", "mountopt/metrics/ride.py",
@@ -320,16 +320,17 @@ MUTATIONS: tuple[Mutation, ...] = (
       '        s = (ca.sum1(o["FT_re"] * o["FT_re"]) - ca.sum1(o["FT_im"] * o["FT_im"]))',
       STA + "test_peak_force_graph_equals_frequency_response_and_validation",
       "peak force (graph): Re^2 - Im^2 for |F_T|^2"),
-    M("M48", "mountopt/metrics/parameters.py", "        return -(d[1] + self.point[0] * d[2])",
+    M("M48", "mountopt/metrics/closed_form.py", "        return -(d[1] + self.point[0] * d[2])",
       "        return -(d[1] - self.point[0] * d[2])",
       STA + "test_static_sag_matches_the_statically_determinate_hand_calculation",
       "sag at a point: sign of the pitch term"),
-    M("M49", "mountopt/metrics/orders.py",
+    M("M49", "mountopt/metrics/order_force.py",
       "            return ca.mtimes(sq, ca.DM(weights[:, None] / 2.0))",
       "            return ca.mtimes(sq, ca.DM(weights[:, None]))",
       ORD + "test_order_force_quantities_and_rms",
       "order RMS: amplitude^2 for amplitude^2/2"),
-    M("M50", "mountopt/metrics/transient.py", "        return ca.dot(ca.DM(w), a**4) ** 0.25",
+    M("M50", "mountopt/metrics/transient_metrics.py",
+      "        return ca.dot(ca.DM(w), a**4) ** 0.25",
       "        return ca.dot(ca.DM(w), a**4) ** 0.5",
       TRA + "test_shock_vdv_graph_equals_numeric_and_transient",
       "shock VDV (graph): power 1/2 for 1/4"),
@@ -394,7 +395,7 @@ MUTATIONS: tuple[Mutation, ...] = (
       "            f_new = math.sqrt(float(re) / mt.material.rho) / mt.h",
       MAT + "test_temperature_axis_of_a_sweep_and_the_table",
       "temperature table: first internal resonance an octave high"),
-    M("M65", "mountopt/studies/robust.py",
+    M("M65", "mountopt/studies/yield_check.py",
       "    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d",
       "    h = z * math.sqrt(p * (1 - p) / n + z * z / (2 * n * n)) / d",
       ROB + "test_wilson_interval_matches_its_closed_form", "Wilson interval: z^2/(2n^2)"),

@@ -89,7 +89,7 @@ class OrderResult:
 
 def _min_cutoff_hz(vehicle: Vehicle, n: int, f_hz: float) -> float:
     """Lowest chain cut-off (1/π)·sqrt(Re k / m̄) over the mounts, k at f_hz [Hz]."""
-    from mountopt.physics.material import complex_modulus
+    from mountopt.physics.modulus_laws import complex_modulus
 
     out = math.inf
     for mt in vehicle.mounts:

@@ -1,7 +1,7 @@
 """``mountopt.material``: the elastomer's modulus laws, its temperature shift, and fitting.
 
 The public face of everything about the mount material in one place:
-the laws and the WLF shift of :mod:`mountopt.physics.material` (re-exported)
+the laws and the WLF shift of :mod:`mountopt.physics.modulus_laws` (re-exported)
 the fit of a law to measured DMA data of
 :mod:`mountopt.analysis.material_fit`, and the fit of a part's material to its
 measured ISO 10846 blocked transfer stiffness of :mod:`mountopt.analysis.mount_fit`::
@@ -16,7 +16,7 @@ a colder mount is stiffer dynamically, not statically, in this model.
 
 from mountopt.analysis.material_fit import COLUMNS, SYNTHETIC_DMA, MaterialFit, fit, read_dma
 from mountopt.analysis.mount_fit import MountFit, first_resonance, fit_mount, mount_stiffness
-from mountopt.physics.material import (
+from mountopt.physics.modulus_laws import (
     LAWS,
     complex_modulus,
     law_modulus,

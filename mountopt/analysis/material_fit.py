@@ -3,7 +3,7 @@
 The data are storage and loss moduli E′, E″ [Pa] measured at frequencies f
 [Hz] and temperatures T (a DMA sweep), one row per measurement. The model of
 a row is E_law(a_T·2πf) with the WLF shift a_T of
-:func:`mountopt.physics.material.wlf_shift`. The fit is nonlinear least squares
+:func:`mountopt.physics.modulus_laws.wlf_shift`. The fit is nonlinear least squares
 on the logarithms,
 
     min ½ Σ_rows (ln E′_model − ln E′)² + (ln E″_model − ln E″)²,
@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from mountopt.errors import FitError, ParameterError
-from mountopt.physics.material import law_modulus, wlf_shift
+from mountopt.physics.modulus_laws import law_modulus, wlf_shift
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, PRESET_WLF, Material
 from mountopt.vehicle.validation import FIELD_RANGES, check_choice, check_int, check_range
 

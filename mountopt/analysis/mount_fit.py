@@ -48,8 +48,8 @@ from mountopt.errors import FitError, ParameterError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.bonded_block import modulus_factor
 from mountopt.physics.elements import MOUNT_MODELS, blocked_stiffness
-from mountopt.physics.material import law_modulus
 from mountopt.physics.measured_frf import MeasuredFRF, read_frf
+from mountopt.physics.modulus_laws import law_modulus
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, Material, Mount
 from mountopt.vehicle.validation import Range, check_range
 

@@ -4,12 +4,12 @@ finite-difference check along an independent route.
 :func:`elasticities` takes a metric of the one family
 (:class:`~mountopt.metrics.force.PeakForce`,
 :class:`~mountopt.metrics.ride.RideComfort`,
-:class:`~mountopt.metrics.parameters.StaticSag`,
-:class:`~mountopt.metrics.response.ResponseMagnitude`, ...: the very objects
+:class:`~mountopt.metrics.closed_form.StaticSag`,
+:class:`~mountopt.metrics.point_response.ResponseMagnitude`, ...: the very objects
 that are objectives, constraints and sweep columns, with the same defaults),
 builds its CasADi MX expression J(p) with ``metric.symbolic(GraphContext(model,
 p))`` on a symbolic flat parameter vector p (every numeric field of the vehicle,
-:func:`mountopt.vehicle.parameters.flatten`), takes one reverse-mode gradient dJ/dp
+:func:`mountopt.vehicle.parameter_vector.flatten`), takes one reverse-mode gradient dJ/dp
 and returns the elasticities ∂ln J/∂ln p = (p/J)·dJ/dp, ranked, in a
 :class:`SensitivityResult` (table, DataFrame, tornado plot, central
 finite-difference check through ``metric.numeric``). :func:`frequency_sensitivity`
@@ -39,7 +39,7 @@ import numpy as np
 
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
-from mountopt.metrics.response import check_response, response_magnitude_squared
+from mountopt.metrics.point_response import check_response, response_magnitude_squared
 from mountopt.physics.model import PlanarModel
 from mountopt.plotting.sensitivity import plot_frequency_sensitivity, plot_tornado
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from mountopt.studies.arguments import flag_error, in_range, integer, real
+from mountopt.cli.arguments import flag_error, in_range, integer, real
 from mountopt.vehicle.validation import SPEED_RANGE
 
 __all__ = ["HZ", "N_ELEMENTS", "SPEED", "PRESETS", "preset_label", "vehicle_file_from_args",

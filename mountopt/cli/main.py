@@ -10,6 +10,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mountopt.cli.arguments import ArgumentParser, flag_error, in_range, integer, real
 from mountopt.cli.common import (
     HZ,
     N_ELEMENTS,
@@ -21,9 +22,8 @@ from mountopt.cli.common import (
     vehicle_file_from_args,
     vehicle_from_args,
 )
-from mountopt.cli.studies import add_studies_parsers
+from mountopt.cli.study_commands import add_studies_parsers
 from mountopt.errors import MountoptError
-from mountopt.studies.arguments import ArgumentParser, flag_error, in_range, integer, real
 from mountopt.vehicle.validation import FIELD_RANGES
 
 __all__ = ["main"]
@@ -90,7 +90,7 @@ def _cmd_converge(args: argparse.Namespace) -> int:
 def _cmd_modes(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from mountopt.modes.solver import modes
+    from mountopt.modal.solver import modes
     res = modes(vehicle_from_args(args), n_elements=args.n_elements, mount_model=args.mount_model,
                 f_max=args.f_max)
     print(res.table())
@@ -105,7 +105,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
 
 def _cmd_optimize(args: argparse.Namespace) -> int:
-    from mountopt.studies.runner import run_problem
+    from mountopt.cli.problem_runner import run_problem
     argv = list(args.problem_args)
     vehicle = vehicle_file_from_args(args)
     if vehicle:
@@ -119,7 +119,11 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
 
 def _cmd_robust_check(args: argparse.Namespace) -> int:
     from mountopt.io.archive import load_result
-    from mountopt.studies.robust import parse_distribution, robust_check, scenario_distributions
+    from mountopt.studies.yield_check import (
+        parse_distribution,
+        robust_check,
+        scenario_distributions,
+    )
     saved = load_result(args.result)
     if saved.vehicle is None:
         raise ValueError(f"{args.result}: the result holds no design (its solve failed: "
@@ -154,7 +158,7 @@ def _cmd_robust_check(args: argparse.Namespace) -> int:
 
 
 def _cmd_explore(args: argparse.Namespace) -> int:
-    from mountopt.explore.server import serve
+    from mountopt.explorer.server import serve
     vehicle = vehicle_file_from_args(args)
     if vehicle:
         vehicle_from_args(args)                      # a bad file fails here, in one line
@@ -212,10 +216,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n-elements", type=N_ELEMENTS, default=80, help="N of chain mounts (80)")
     p.set_defaults(func=_cmd_reproduce)
 
-    from mountopt.cli.campbell import add_campbell_parser
+    from mountopt.cli.campbell_command import add_campbell_parser
     add_campbell_parser(sub, add_common)
 
-    from mountopt.cli.transient import add_transient_parser
+    from mountopt.cli.transient_command import add_transient_parser
     add_transient_parser(sub, add_common)
 
     from mountopt.cli.measured import add_measured_parsers
@@ -325,7 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _interrupted(command: str) -> int:
-    from mountopt.console import INTERRUPTED, interrupt_taken
+    from mountopt.interrupts import INTERRUPTED, interrupt_taken
     interrupt_taken()
     print(f"mountopt {command}: interrupted", file=sys.stderr)
     return INTERRUPTED
@@ -345,7 +349,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         return _interrupted(args.command)
     except Exception as err:
-        from mountopt.console import caused_by_interrupt
+        from mountopt.interrupts import caused_by_interrupt
         if caused_by_interrupt(err):        # a C extension that saw the Ctrl-C first
             return _interrupted(args.command)
         if not isinstance(err, (MountoptError, ValueError, KeyError, OSError, RuntimeError,

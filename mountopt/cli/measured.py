@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from mountopt.cli.arguments import flag_error, integer
 from mountopt.cli.common import HZ, N_ELEMENTS, SPEED, check_band, vehicle_from_args
-from mountopt.studies.arguments import flag_error, integer
 from mountopt.vehicle.validation import FIELD_RANGES, check_range
 
 __all__ = ["add_measured_parsers", "length"]

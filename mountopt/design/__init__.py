@@ -21,9 +21,9 @@ from mountopt.design.constraints import (
     not_worse_than,
 )
 from mountopt.design.kkt import KKTReport, kkt_check
+from mountopt.design.optimization_result import Active, OptimizationResult, before_after_table
 from mountopt.design.optimum import OptimumSensitivity, ResolveCheck, optimum_sensitivity
 from mountopt.design.problem import DesignProblem
-from mountopt.design.result import Active, OptimizationResult, before_after_table
 from mountopt.design.robust_solve import RobustResult, ScenarioReport, evaluate_scenarios
 from mountopt.design.scenarios import (
     Scenario,

@@ -16,10 +16,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from mountopt.design.mode_window import LOWER_TRIANGLE, mode_matrix
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric, SampledPeak
-from mountopt.physics.statics import LOWER_TRIANGLE, mode_frequencies, mode_matrix
-from mountopt.vehicle.parameters import NumericParameters
+from mountopt.modal.mount_system import mode_frequencies
+from mountopt.vehicle.parameter_vector import NumericParameters
 from mountopt.vehicle.validation import check_real
 
 __all__ = ["Constraint", "MountSystemModeBounds", "ReportEntry", "at_most", "at_least",
@@ -156,11 +157,11 @@ class MountSystemModeBounds:
     the swing arm, suspensions and tyres left out and the mounts massless
     springs A·E/h (:mod:`mountopt.physics.statics`): the usual "mount-system
     modes" of powertrain mounting. They are NOT the modes of the whole vehicle
-    that :func:`mountopt.modes.solver.modes` lists (whose ``"powertrain x"``,
+    that :func:`mountopt.modal.solver.modes` lists (whose ``"powertrain x"``,
     ``"powertrain y"`` and ``"powertrain pitch"`` modes move the frame and the
     swing arm too and lie elsewhere: 9.2, 12.9 and 14.3 Hz for the preset
     against 9.8, 9.8 and 12.8 Hz held-frame). Check a design against the table
-    of :func:`mountopt.modes.mount_system.mount_system_modes`, also given as
+    of :func:`mountopt.modal.mount_system.mount_system_modes`, also given as
     ``modes(...).mount_system_modes``; the constraint's report reads the same
     frequencies.
 
@@ -263,7 +264,7 @@ class MountSystemModeBounds:
 
 def at_most(metric: Metric, upper: float | None = None, name: str | None = None) -> Constraint:
     """metric <= upper [metric unit]; without ``upper``, the metric's own ``clearance``
-    (e.g. :class:`~mountopt.metrics.transient.Excursion`)."""
+    (e.g. :class:`~mountopt.metrics.transient_metrics.Excursion`)."""
     if upper is None:
         upper = getattr(metric, "clearance", None)
         if upper is None:

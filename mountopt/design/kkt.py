@@ -9,7 +9,7 @@ import numpy as np
 
 from mountopt.design.nlp import build_nlp
 from mountopt.design.nlp_instance import numeric_nlp
-from mountopt.design.result import OptimizationResult
+from mountopt.design.optimization_result import OptimizationResult
 from mountopt.design.robust_nlp import robust_instance, robust_numeric
 
 __all__ = ["KKTReport", "kkt_check"]

@@ -29,7 +29,7 @@ from mountopt.design.nlp import NLP, build_nlp, constraint_scope, objective_scop
 from mountopt.design.problem import DesignProblem
 from mountopt.errors import DesignError, ParameterError
 from mountopt.metrics.base import Metric, SampledPeak
-from mountopt.vehicle.parameters import unflatten
+from mountopt.vehicle.parameter_vector import unflatten
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["NLPInstance", "SPEED", "instance", "start_point", "numeric_nlp", "grid_key",

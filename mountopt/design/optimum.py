@@ -46,12 +46,12 @@ import numpy as np
 from mountopt.design.constraints import MountSystemModeBounds
 from mountopt.design.limits import limit_keys, limit_map
 from mountopt.design.nlp import build_nlp
+from mountopt.design.optimization_result import OptimizationResult
 from mountopt.design.problem import DesignProblem
-from mountopt.design.result import OptimizationResult
 from mountopt.errors import DesignError
 from mountopt.metrics.base import GraphContext, SampledPeak
 from mountopt.plotting.sensitivity import plot_tornado
-from mountopt.vehicle.parameters import close_names_hint, match_paths
+from mountopt.vehicle.parameter_vector import close_names_hint, match_paths
 
 __all__ = ["OptimumSensitivity", "ResolveCheck", "optimum_sensitivity"]
 

@@ -17,9 +17,9 @@ import numpy as np
 from mountopt.design.jacobian import constraint_jacobian
 from mountopt.design.nlp import build_nlp
 from mountopt.design.nlp_instance import instance, start_point
+from mountopt.design.optimization_result import OptimizationResult
 from mountopt.design.problem import DesignProblem
 from mountopt.design.report import check_peaks, report
-from mountopt.design.result import OptimizationResult
 from mountopt.design.solve_steps import Miss, RunSummary, SolveSettings, Start
 
 __all__ = ["PlainSolve"]

@@ -26,7 +26,7 @@ from mountopt.design.variables import DesignVariable, matching_paths, resolve_pa
 from mountopt.errors import DesignError, ParameterError
 from mountopt.metrics.base import Metric
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.parameters import flatten, unflatten
+from mountopt.vehicle.parameter_vector import flatten, unflatten
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["DesignProblem"]

@@ -1,7 +1,7 @@
 """The report of a solve: every number re-evaluated, the active sets, the peak checks.
 
 :func:`report` turns IPOPT's solution into an
-:class:`~mountopt.design.result.OptimizationResult`: metrics before / after /
+:class:`~mountopt.design.optimization_result.OptimizationResult`: metrics before / after /
 on the fine grids through ``metric.numeric`` (PlanarModel.frequency_response,
 not the NLP graph), constraint reports with a feasibility check to
 :data:`FEASIBILITY_RTOL`, active bounds and constraints with their
@@ -21,12 +21,12 @@ from mountopt.design.constraints import Constraint, MountSystemModeBounds, Repor
 from mountopt.design.limits import parameter_index
 from mountopt.design.nlp import NLP, build_nlp
 from mountopt.design.nlp_instance import NLPInstance, grid_key
+from mountopt.design.optimization_result import Active, OptimizationResult
 from mountopt.design.problem import DesignProblem
-from mountopt.design.result import Active, OptimizationResult
 from mountopt.design.solve_steps import RunSummary
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.metrics.base import PeakCheck, SampledPeak
-from mountopt.physics.statics import mode_frequencies
+from mountopt.modal.mount_system import mode_frequencies
 
 __all__ = ["FEASIBILITY_RTOL", "band_peaks", "check_peaks", "failure_message", "report"]
 

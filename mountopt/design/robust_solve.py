@@ -25,9 +25,9 @@ from mountopt.design.constraints import ReportEntry
 from mountopt.design.limits import parameter_index
 from mountopt.design.nlp import NLP, build_nlp
 from mountopt.design.nlp_instance import NLPInstance, grid_key, numeric_nlp, start_point
+from mountopt.design.optimization_result import OptimizationResult
 from mountopt.design.problem import DesignProblem
 from mountopt.design.report import FEASIBILITY_RTOL, check_peaks, report
-from mountopt.design.result import OptimizationResult
 from mountopt.design.robust_nlp import (
     NOMINAL,
     Copy,

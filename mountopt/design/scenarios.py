@@ -1,7 +1,7 @@
 """Scenarios: the fixed-parameter values a design must also hold under.
 
 A :class:`Scenario` is a name and changes of the vehicle's flat parameters
-(names of :func:`mountopt.vehicle.parameters.parameter_names`, ``*`` wildcards for
+(names of :func:`mountopt.vehicle.parameter_vector.parameter_names`, ``*`` wildcards for
 one name segment): ``values`` (set), ``scale`` (multiply the nominal value),
 ``add`` (add to it), ``temperature`` (every mount's temperature [K]) and
 ``speed`` (the forward speed of every metric [m/s]). Changes are applied in

@@ -22,7 +22,7 @@ interface of :class:`~mountopt.design.solve_steps.Formulation`:
    a local search around its maxima (per scenario); a missed peak moves grid
    points onto it (:func:`_move_grids`, ``form.restart``) and step 3 runs
    again (warm start, same compiled functions: the grid is an NLP parameter);
-5. ``form.report``: the :class:`~mountopt.design.result.OptimizationResult`
+5. ``form.report``: the :class:`~mountopt.design.optimization_result.OptimizationResult`
    (:func:`~mountopt.design.report.report`), every number re-evaluated. A
    failed solve has ``success=False``, a message that says why, and
    ``vehicle=None``: it never hands back a design as if it were optimal.
@@ -46,10 +46,10 @@ import numpy as np
 
 from mountopt.design.compiled import compiled_nlp
 from mountopt.design.nlp_instance import move_grid
+from mountopt.design.optimization_result import OptimizationResult
 from mountopt.design.plain_solve import PlainSolve
 from mountopt.design.problem import DesignProblem
 from mountopt.design.report import failure_message
-from mountopt.design.result import OptimizationResult
 from mountopt.design.robust_solve import RobustSolve
 from mountopt.design.solve_steps import (
     Formulation,
@@ -115,7 +115,7 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
     problem : DesignProblem
     fixed : dict, optional
         Run-time values of non-design parameters ``{name: value}`` [SI], names
-        of :func:`mountopt.vehicle.parameters.parameter_names` (``*`` wildcards allowed).
+        of :func:`mountopt.vehicle.parameter_vector.parameter_names` (``*`` wildcards allowed).
         The optimum is that of ``DesignProblem(vehicle=<vehicle with these
         fields>, ...)``: relative-constraint baselines, objective scales and
         start values are recomputed at the overridden vehicle, which is the

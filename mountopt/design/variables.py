@@ -1,7 +1,7 @@
 """Design variables: fields of the flat parameter vector the optimiser drives.
 
 A :class:`DesignVariable` addresses fields of the flat parameter vector by
-name (:func:`mountopt.vehicle.parameters.parameter_names`), with wildcards and ties;
+name (:func:`mountopt.vehicle.parameter_vector.parameter_names`), with wildcards and ties;
 :func:`resolve_path` binds it to the vector of one vehicle (:class:`Bound`).
 
 Scaling: ``"log"``: v = v_ref·exp(z), v_ref = sqrt(lower·upper), for moduli
@@ -20,7 +20,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import DesignError, ParameterError
-from mountopt.vehicle.parameters import close_names_hint, match_paths
+from mountopt.vehicle.parameter_vector import close_names_hint, match_paths
 from mountopt.vehicle.validation import check_parameter, check_real
 
 __all__ = ["DesignError", "DesignVariable", "match_paths", "matching_paths"]

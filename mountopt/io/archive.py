@@ -1,14 +1,14 @@
 """Results on disk: JSON archives of optimisation results, and the JSON conventions.
 
 - :func:`save_result` / :func:`load_result`: an
-  :class:`~mountopt.design.result.OptimizationResult` as one JSON file, with the
+  :class:`~mountopt.design.OptimizationResult` as one JSON file, with the
   versions of mountopt and CasADi, a timestamp, the problem as problem-file
   text (:mod:`mountopt.io.problem_file`, when it has that form), the solver
   options and every number of the result. Floats are written at repr
   precision, so they read back bit-exactly (non-finite values as the strings
   ``"NaN"``, ``"Infinity"``, ``"-Infinity"``: the file is strict JSON). The
   vehicles are stored as their flat parameter vector by name
-  (:func:`mountopt.vehicle.parameters.flatten`), the baseline also as vehicle-file text.
+  (:func:`mountopt.vehicle.parameter_vector.flatten`), the baseline also as vehicle-file text.
   :func:`load_result` returns a :class:`SavedResult`: the OptimizationResult
   itself (a real :class:`~mountopt.vehicle.params.Vehicle`, the rebuilt
   :class:`~mountopt.design.problem.DesignProblem`) with the archive's record.
@@ -33,11 +33,11 @@ from typing import Any
 import numpy as np
 
 from mountopt.design.constraints import ReportEntry
-from mountopt.design.result import Active, OptimizationResult, before_after_table
+from mountopt.design.optimization_result import Active, OptimizationResult, before_after_table
 from mountopt.errors import ConfigError, MissingDependencyError
 from mountopt.io.files import read_json
 from mountopt.metrics.base import PeakCheck
-from mountopt.vehicle.parameters import flatten, unflatten
+from mountopt.vehicle.parameter_vector import flatten, unflatten
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["FORMAT_VERSION", "SavedResult", "MissingDependencyError", "save_result",
@@ -47,7 +47,7 @@ __all__ = ["FORMAT_VERSION", "SavedResult", "MissingDependencyError", "save_resu
 FORMAT_VERSION = 1
 """Version of the result-archive layout (bumped on incompatible changes)."""
 
-_RESULT_FORMAT = "mountopt.design.result"
+_RESULT_FORMAT = "mountopt.design.optimization_result"
 _FLOATS = ("fun", "objective_before", "objective_after", "objective_fine", "wall_time",
            "build_time", "solve_time")
 _FLOAT_DICTS = ("x", "x_before", "last_iterate", "metrics_before", "metrics_after")
@@ -136,7 +136,7 @@ def load_json(path: str | Path) -> dict[str, Any]:
 
 @dataclass
 class SavedResult(OptimizationResult):
-    """An :class:`~mountopt.design.result.OptimizationResult` read back by :func:`load_result`.
+    """An :class:`~mountopt.design.OptimizationResult` read back by :func:`load_result`.
 
     It *is* the OptimizationResult (every field, a real Vehicle, ReportEntry,
     Active and PeakCheck objects; ``solve(..., warm_start=saved)`` takes it as
@@ -164,7 +164,7 @@ class SavedResult(OptimizationResult):
         raise AttributeError(f"SavedResult has no attribute {name!r}")
 
     def to_result(self) -> Any:
-        """The plain :class:`~mountopt.design.result.OptimizationResult` of the stored
+        """The plain :class:`~mountopt.design.OptimizationResult` of the stored
         numbers and the rebuilt problem, without the archive's record."""
         if self.problem is None:
             raise ValueError(f"to_result: the archive holds no readable problem "
@@ -256,7 +256,7 @@ def result_to_dict(result: Any) -> dict[str, Any]:
 
 
 def save_result(result: Any, path: str | Path) -> Path:
-    """Write an :class:`~mountopt.design.result.OptimizationResult` to a JSON file.
+    """Write an :class:`~mountopt.design.OptimizationResult` to a JSON file.
 
     Stored: the versions of mountopt, CasADi, numpy and Python and a
     timestamp; the problem as problem-file text (or null and the reason);

@@ -54,9 +54,9 @@ A weighted objective is ``[[objective.terms]]`` tables with ``weight`` and
 ``metric``.
 
 Metric types are the dataclasses :class:`~mountopt.metrics.force.PeakForce`,
-:class:`~mountopt.metrics.ride.RideComfort`, :class:`~mountopt.metrics.parameters.StaticSag`,
-:class:`~mountopt.metrics.parameters.MountMass`,
-:class:`~mountopt.metrics.parameters.ParameterCombination`,
+:class:`~mountopt.metrics.ride.RideComfort`, :class:`~mountopt.metrics.closed_form.StaticSag`,
+:class:`~mountopt.metrics.closed_form.MountMass`,
+:class:`~mountopt.metrics.closed_form.ParameterCombination`,
 any other imported :class:`~mountopt.metrics.base.Metric` dataclass by its class name,
 or ``"package.module:Class"``. Their fields are the dataclass fields; the SI unit
 of a field comes from :data:`METRIC_FIELD_UNITS` or a ``field_units`` class

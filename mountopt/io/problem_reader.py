@@ -33,7 +33,7 @@ from mountopt.io.vehicle_file import (
     to_si,
 )
 from mountopt.metrics.base import Metric
-from mountopt.vehicle.parameters import close_names_hint, match_paths, parameter_names
+from mountopt.vehicle.parameter_vector import close_names_hint, match_paths, parameter_names
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["ProblemReader"]

@@ -53,12 +53,12 @@ def _subclasses(cls: type) -> list[type]:
 def metric_types() -> dict[str, type]:
     """Metric classes a problem file can name by class name: every imported dataclass
     subclass of :class:`~mountopt.metrics.base.Metric` that has no callable field."""
+    from mountopt.metrics.closed_form import MountMass, ParameterCombination, StaticSag
     from mountopt.metrics.decoupling import Decoupling
     from mountopt.metrics.force import PeakForce
-    from mountopt.metrics.orders import OrderForce
-    from mountopt.metrics.parameters import MountMass, ParameterCombination, StaticSag
+    from mountopt.metrics.order_force import OrderForce
     from mountopt.metrics.ride import RideComfort
-    from mountopt.metrics.transient import Excursion, ShockVDV
+    from mountopt.metrics.transient_metrics import Excursion, ShockVDV
     out: dict[str, type] = {c.__name__: c for c in (PeakForce, RideComfort, StaticSag,
                                                     MountMass, ParameterCombination,
                                                     OrderForce, Excursion, ShockVDV,

@@ -23,7 +23,7 @@ from mountopt.errors import NotRepresentable
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
 from mountopt.io.vehicle_file import ConfigError, dump_vehicle, load_vehicle, quantity_str
 from mountopt.metrics.base import Metric
-from mountopt.vehicle.parameters import match_paths
+from mountopt.vehicle.parameter_vector import match_paths
 from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.presets import PRESET_DIR
 
@@ -243,7 +243,7 @@ def dump_problem(problem: DesignProblem, solve_options: Mapping[str, Any] | None
     ------
     NotRepresentable
         If the problem holds something with no problem-file form (a
-        :class:`~mountopt.metrics.parameters.ParameterExpression`, a custom
+        :class:`~mountopt.metrics.closed_form.ParameterExpression`, a custom
         constraint class, a metric defined inside a function, ...).
     """
     preset = None if inline_vehicle else _vehicle_entry(problem.vehicle)

@@ -14,7 +14,7 @@ from mountopt.design.problem import DesignProblem
 from mountopt.errors import ParameterError
 from mountopt.io.problem_schema import SOLVER_KEYS, name_unit
 from mountopt.io.vehicle_file import ConfigError, QuantityError, find_line, to_si
-from mountopt.vehicle.parameters import match_paths
+from mountopt.vehicle.parameter_vector import match_paths
 
 __all__ = ["SolverTableReader"]
 
@@ -111,8 +111,8 @@ class SolverTableReader:
             units = {name_unit(n)[0] for n in hit}
             if len(units) != 1:
                 raise self.entry_error("solver.fixed", name, (
-                    "matches no parameter of the vehicle (names of mountopt.vehicle.parameters."
-                    "parameter_names)." if not units else
+                    "matches no parameter of the vehicle (names of "
+                    "mountopt.vehicle.parameter_vector.parameter_names)." if not units else
                     f"matches fields of different units {sorted(units)}."))
             try:
                 out[name] = to_si(v, units.pop())

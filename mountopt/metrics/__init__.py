@@ -6,16 +6,16 @@ sensitivity target or sweep column, with the same defaults everywhere.
   :class:`IndexPeak`), the graph context;
 - :mod:`~mountopt.metrics.force`: the band peak of |F_T|;
 - :mod:`~mountopt.metrics.ride`: ISO 2631-1 ride comfort on an ISO 8608 road
-  (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.metrics.road`);
-- :mod:`~mountopt.metrics.parameters`: static sag, mount mass, parameter combinations;
-- :mod:`~mountopt.metrics.response`: |X| of a DOF or |F_T| at one frequency;
+  (:mod:`~mountopt.metrics.comfort`, :mod:`~mountopt.physics.iso8608`);
+- :mod:`~mountopt.metrics.closed_form`: static sag, mount mass, parameter combinations;
+- :mod:`~mountopt.metrics.point_response`: |X| of a DOF or |F_T| at one frequency;
 - :mod:`~mountopt.metrics.frf_misfit`: the misfit of measured FRFs (model updating);
-- :mod:`~mountopt.metrics.transient`: a mount's excursion and the shock VDV through a
+- :mod:`~mountopt.metrics.transient_metrics`: a mount's excursion and the shock VDV through a
   road event;
 - :mod:`~mountopt.metrics.decoupling`: the mount system's coupling coefficients.
 """
 
-from mountopt.metrics import comfort, road
+from mountopt.metrics import comfort
 from mountopt.metrics.base import (
     BandPeak,
     GraphContext,
@@ -28,25 +28,25 @@ from mountopt.metrics.base import (
     TimePeak,
     local_maxima,
 )
-from mountopt.metrics.decoupling import Decoupling
-from mountopt.metrics.force import PeakForce
-from mountopt.metrics.frf_misfit import FRFMisfit
-from mountopt.metrics.orders import OrderForce
-from mountopt.metrics.parameters import (
+from mountopt.metrics.closed_form import (
     MountMass,
     ParameterCombination,
     ParameterExpression,
     ParameterMetric,
     StaticSag,
 )
-from mountopt.metrics.response import ResponseMagnitude
+from mountopt.metrics.decoupling import Decoupling
+from mountopt.metrics.force import PeakForce
+from mountopt.metrics.frf_misfit import FRFMisfit
+from mountopt.metrics.order_force import OrderForce
+from mountopt.metrics.point_response import ResponseMagnitude
 from mountopt.metrics.ride import RideComfort
-from mountopt.metrics.transient import Excursion, ShockVDV
+from mountopt.metrics.transient_metrics import Excursion, ShockVDV
 
 __all__ = ["Metric", "SampledPeak", "BandPeak", "SpeedPeak", "TimePeak", "IndexPeak",
            "GraphContext",
            "NumericParameters", "PeakCheck",
            "local_maxima", "PeakForce", "RideComfort", "ParameterMetric", "StaticSag",
            "MountMass", "ParameterCombination", "ParameterExpression", "ResponseMagnitude",
-           "Excursion", "ShockVDV", "comfort", "road", "OrderForce",
+           "Excursion", "ShockVDV", "comfort", "OrderForce",
            "Decoupling", "FRFMisfit"]

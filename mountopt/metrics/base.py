@@ -38,7 +38,7 @@ import numpy as np
 
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.parameters import NumericParameters
+from mountopt.vehicle.parameter_vector import NumericParameters
 
 __all__ = [
     "GraphContext",
@@ -461,7 +461,7 @@ class BandPeak(SampledPeak):
 
 class SpeedPeak(SampledPeak):
     """Max over the motor speed [rpm] of a run-up (grid coordinates in rpm; a metric
-    may lay several stretches of speed side by side, :class:`~mountopt.metrics.orders.
+    may lay several stretches of speed side by side, :class:`~mountopt.metrics.order_force.
     OrderForce`)."""
 
     axis: ClassVar[str] = "motor speed"

@@ -412,7 +412,7 @@ def weighted_rms_acceleration(acc_frf: ArrayLike, f_hz: ArrayLike, G: ArrayLike,
     f_hz : array_like
         Frequency grid [Hz].
     G : array_like
-        Road displacement PSD [m^2/Hz] on ``f_hz`` (e.g. :func:`mountopt.metrics.road.psd`).
+        Road displacement PSD [m^2/Hz] on ``f_hz`` (e.g. :func:`mountopt.physics.iso8608.psd`).
     weighting : {"Wk", "Wd"} or None
         ISO 2631-1 weighting; ``None`` for the unweighted RMS.
     band : (float, float) or None

@@ -26,7 +26,7 @@ from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, IndexPeak
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.statics import COUPLINGS, coupling_coefficients
-from mountopt.vehicle.parameters import NumericParameters
+from mountopt.vehicle.parameter_vector import NumericParameters
 from mountopt.vehicle.validation import FIELD_RANGES, check_choice, check_range
 
 __all__ = ["Decoupling"]

@@ -10,8 +10,9 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics import comfort, road
+from mountopt.metrics import comfort
 from mountopt.metrics.base import GraphContext, Metric, refined_grid
+from mountopt.physics import iso8608
 from mountopt.physics.model import PlanarModel
 from mountopt.vehicle.validation import SPEED_RANGE, check_field, check_range, check_real
 
@@ -25,7 +26,7 @@ class RideComfort(Metric):
     a_w(V) = sqrt(Σ_i w_i |W(f_i)|² |A(f_i)|² G(f_i; V)), with A the vertical
     acceleration of a point of the sprung mass per unit road displacement
     (front input, rear delayed by the wheelbase), G the road PSD
-    (:func:`mountopt.metrics.road.psd`) and w_i the quadrature weights of
+    (:func:`mountopt.physics.iso8608.psd`) and w_i the quadrature weights of
     :func:`mountopt.metrics.comfort.weighted_rms_weights` on a log grid of the band.
     Several speeds: the weighted mean of a_w(V).
 
@@ -59,7 +60,7 @@ class RideComfort(Metric):
     unit: str = "m/s^2"
 
     def __post_init__(self) -> None:
-        road.road_roughness(self.road)          # validates the road
+        iso8608.road_roughness(self.road)          # validates the road
         object.__setattr__(self, "seat_x", check_field("Point", "x", self.seat_x,
                                                        "RideComfort: seat_x"))
         sp = np.array([check_range("RideComfort: speeds", v, SPEED_RANGE)
@@ -102,7 +103,7 @@ class RideComfort(Metric):
             o = ctx.response(f, V[k], "road")
             re = -ca.DM(w2[None, :]) * (o["X_re"][0, :] + self.seat_x * o["X_re"][1, :])
             im = -ca.DM(w2[None, :]) * (o["X_im"][0, :] + self.seat_x * o["X_im"][1, :])
-            G = road.psd(f, V[k], self.road)
+            G = iso8608.psd(f, V[k], self.road)
             total = total + wt * comfort.weighted_rms_from_pair(re, im, f, G, self.weighting,
                                                                 self.band)
         return total
@@ -115,7 +116,7 @@ class RideComfort(Metric):
             if V not in at:
                 fr = model.frequency_response(f, V, "road", params=p)
                 acc = fr.acceleration("y") + self.seat_x * fr.acceleration("theta")
-                at[V] = comfort.weighted_rms_acceleration(acc, f, road.psd(f, V, self.road),
+                at[V] = comfort.weighted_rms_acceleration(acc, f, iso8608.psd(f, V, self.road),
                                                           self.weighting, self.band)
             total += wt * at[V]
         return self.finite(total, model, p)
@@ -131,5 +132,5 @@ class RideComfort(Metric):
         acc = fr.acceleration("y") + self.seat_x * fr.acceleration("theta")
         W = np.ones_like(f) if self.weighting is None else np.abs(
             comfort.weighting(self.weighting, f))
-        psd = (W * np.abs(acc)) ** 2 * road.psd(f, V, self.road)
+        psd = (W * np.abs(acc)) ** 2 * iso8608.psd(f, V, self.road)
         return f, psd, f"weighted acceleration PSD at {V:g} m/s [(m/s²)²/Hz]", "log"

@@ -24,8 +24,8 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics import road
 from mountopt.metrics.base import GraphContext, Metric
+from mountopt.physics import iso8608
 from mountopt.physics.model import DOFS, PlanarModel
 
 __all__ = ["BandLevel", "LevelRatio", "QUANTITIES"]
@@ -51,7 +51,7 @@ class BandLevel(Metric):
         |X/Y_fi| [m/m], |ω²X/Y_fi| [m/s² per m], or |X/Y_fi|²·G(f) on the
         ISO 8608 ``road`` at ``speed`` [m²/Hz].
     road : str or float
-        Road of the PSD (:func:`mountopt.metrics.road.psd`).
+        Road of the PSD (:func:`mountopt.physics.iso8608.psd`).
     order : float
         q of the power mean (16: within n^(-1/16) of the maximum).
     """
@@ -83,7 +83,7 @@ class BandLevel(Metric):
         if int(self.n_frequencies) != self.n_frequencies or self.n_frequencies < 1:
             raise ParameterError(f"BandLevel: n_frequencies must be an integer >= 1; got "
                                  f"{self.n_frequencies!r}.")
-        road.road_roughness(self.road)
+        iso8608.road_roughness(self.road)
 
     @property
     def unit(self) -> str:  # type: ignore[override]
@@ -100,7 +100,7 @@ class BandLevel(Metric):
         if self.quantity == "acceleration":
             return (2 * np.pi * f) ** 4
         if self.quantity == "psd":
-            return road.psd(f, self.speed, self.road) ** 2
+            return iso8608.psd(f, self.speed, self.road) ** 2
         return np.ones_like(f)
 
     def symbolic(self, ctx: GraphContext) -> Any:

@@ -12,22 +12,20 @@ from mountopt.physics.elements import (
     rod_2x2,
     spring_2x2,
 )
-from mountopt.physics.material import complex_modulus, loss_factor
+from mountopt.physics.frequency_response import FrequencyResponse
 from mountopt.physics.model import DOFS, EXCITATIONS, PlanarModel, assemble
-from mountopt.physics.response import FrequencyResponse
+from mountopt.physics.modulus_laws import complex_modulus, loss_factor
 from mountopt.physics.road_events import Bump, MeasuredProfile, Pothole, Ramp, RoadEvent, road_event
+from mountopt.physics.road_transient import Record
 from mountopt.physics.statics import (
     GRAVITY,
-    mode_frequencies,
-    mode_invariants,
     powertrain_stiffness,
     static_deflection,
 )
 from mountopt.physics.time_response import TimeResponse
-from mountopt.physics.transient import Record
 
 __all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble", "FrequencyResponse",
            "complex_modulus", "loss_factor", "MOUNT_MODELS", "spring_2x2", "chain_2x2",
            "rod_2x2", "mount_2x2", "chain_profile", "GRAVITY", "powertrain_stiffness",
-           "static_deflection", "mode_frequencies", "mode_invariants", "RoadEvent", "Bump",
+           "static_deflection", "RoadEvent", "Bump",
            "Pothole", "Ramp", "MeasuredProfile", "road_event", "TimeResponse", "Record"]

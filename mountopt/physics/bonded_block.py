@@ -112,7 +112,7 @@ def block_k21(material: Any, D: float, h: float, f_hz: Any, *, direction: str = 
     """
     from mountopt.physics import complex_pairs as cc
     from mountopt.physics.elements import MOUNT_MODELS, mount_2x2
-    from mountopt.physics.material import material_modulus
+    from mountopt.physics.modulus_laws import material_modulus
     from mountopt.vehicle.validation import FIELD_RANGES, check_range
 
     if direction not in BLOCK_PARTS:

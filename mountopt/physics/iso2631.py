@@ -3,7 +3,7 @@
 The weightings are the exact rational filters of MODEL.md section 6 (ISO
 2631-1:1997 Annex A, the filter parameters of ISO 8041): W = H_h·H_l·H_t·H_s,
 band limiting included. They live in the physics layer because a transient
-response (:mod:`mountopt.physics.transient`) applies them as complex filters,
+response (:mod:`mountopt.physics.road_transient`) applies them as complex filters,
 magnitude and phase; :mod:`mountopt.metrics.comfort` uses the same functions for
 the PSD route.
 

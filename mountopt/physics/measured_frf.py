@@ -1,6 +1,6 @@
 """Measured frequency responses in: UFF dataset 58 and CSV files (MODEL.md section 15).
 
-The measured counterpart of :class:`~mountopt.physics.response.FrequencyResponse`,
+The measured counterpart of :class:`~mountopt.physics.frequency_response.FrequencyResponse`,
 kept beside it in the physics layer so that the mount fit (analysis), the
 metrics of model updating and the studies can all take measured data; the
 user's face for files is :mod:`mountopt.io` (``mountopt.io.read_frf``).

@@ -8,7 +8,7 @@ DOFs from elements, each mount condensed exactly to its 2×2 block
     frf_1(p, f, V, u) -> X_re, X_im, FT_re, FT_im, FS_re, FS_im, qP_re, qP_im, qS_re, qS_im
 
 is a function of the whole flat parameter vector p (every numeric field of
-the vehicle, :func:`mountopt.vehicle.parameters.flatten`), the frequency f [Hz], the speed
+the vehicle, :func:`mountopt.vehicle.parameter_vector.flatten`), the frequency f [Hz], the speed
 V [m/s] and the excitation weights u = (road, F_x, F_y, M) of MODEL.md
 section 5. It is mapped over the frequency grid. The same Function gives the
 numbers of :meth:`PlanarModel.frequency_response` and is the model inside the
@@ -28,10 +28,10 @@ import numpy as np
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
+from mountopt.physics.frequency_response import FrequencyResponse
 from mountopt.physics.linsolve import solve_symmetric
-from mountopt.physics.response import FrequencyResponse
 from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses, mount_data, shear_name
-from mountopt.vehicle.parameters import (
+from mountopt.vehicle.parameter_vector import (
     ParameterView,
     flatten,
     match_paths,
@@ -316,12 +316,12 @@ class PlanarModel:
                        orders: Any = None, params: Any = None) -> Any:
         """The motor's orders over a run-up (MODEL.md section 10), all in one call.
 
-        Delegates to :func:`mountopt.physics.orders.order_response`: ``motor``
+        Delegates to :func:`mountopt.physics.order_run_up.order_response`: ``motor``
         (default the vehicle's), ``rpm`` (default 1000 to n_max in 500 rpm steps),
         load fraction ``load``; returns an
         :class:`~mountopt.physics.order_response.OrderResponse`.
         """
-        from mountopt.physics.orders import order_response
+        from mountopt.physics.order_run_up import order_response
         if rpm is None:
             top = (motor or self.vehicle.motor).n_max if (motor or self.vehicle.motor) else 6e3
             rpm = np.arange(1000.0, top + 1e-9, 500.0)
@@ -397,7 +397,7 @@ class PlanarModel:
 
         The inverse Fourier transform of this model's road response times the
         event's spectrum, exact for profiles that end at another height
-        (:mod:`mountopt.physics.transient`).
+        (:mod:`mountopt.physics.road_transient`).
 
         Parameters
         ----------
@@ -423,7 +423,7 @@ class PlanarModel:
         -------
         TimeResponse
         """
-        from mountopt.physics.transient import transient_response
+        from mountopt.physics.road_transient import transient_response
         return transient_response(self, event, _check_speed(speed), duration=duration, dt=dt,
                                   params=params, seat_x=seat_x, tol=tol, check=check,
                                   dofs=DOFS, translation=tuple(_I[d] for d in _TRANSLATION))

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.physics.response import mount_component, mount_force_norms
+from mountopt.physics.frequency_response import mount_component, mount_force_norms
 from mountopt.vehicle.validation import FIELD_RANGES, check_int, check_interval, check_real
 
 __all__ = ["OrderResponse", "QUANTITIES", "ORDER_BAND"]
@@ -148,7 +148,7 @@ class OrderResponse:
         dB re 1 (N or N m) and, for ``"mount"``, the mount that carries it.
         ``band`` is (lo, hi) with lo < hi [Hz]; ``n`` (an integer >= 1, or None
         for all) keeps the largest n rows. The speeds are the response's, which
-        :func:`~mountopt.physics.orders.order_response` keeps sorted.
+        :func:`~mountopt.physics.order_run_up.order_response` keeps sorted.
         """
         lo, hi = check_interval("worst_crossings: band", band,
                                 FIELD_RANGES["OrderResponse.band"])

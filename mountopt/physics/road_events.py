@@ -10,7 +10,7 @@ Z(f) = ∫ z(V·t)·e^(−i2πft) dt [m·s] for f > 0 (:meth:`RoadEvent.spectrum
 in closed form: the half-sine directly, piecewise-linear profiles (the ramp,
 measured data) through their piecewise-constant slope. A profile that ends
 at another height than it starts (:attr:`RoadEvent.final_height` ≠ 0) has
-the transform of a step at f → 0; :mod:`mountopt.physics.transient` handles
+the transform of a step at f → 0; :mod:`mountopt.physics.road_transient` handles
 that exactly (no wrap-around).
 """
 

@@ -20,31 +20,9 @@ the mass matrix M = diag(m_p, m_p, I_p).
 - Static sag: K d = (0, −m_p g, 0); the sag at a powertrain point (a, b) is
   −(d_y + a d_γ) [m], positive downward (the centre of mass by default).
 - Rigid-body modes of the powertrain on its mounts: K φ = ω² M φ, the
-  "mount-system modes" (frame held) that
-  :class:`~mountopt.design.constraints.MountSystemModeBounds` bounds and
-  :func:`mountopt.modes.mount_system.mount_system_modes` tabulates; not modes
-  of the whole vehicle.
-
-Mode bounds as smooth constraints
----------------------------------
-All modes lie at or above ω_min exactly when B = M^(−½) K M^(−½)/ω_min² − I is
-positive semi-definite (below ω_max: B = I − M^(−½) K M^(−½)/ω_max²). The NLP
-states this exactly and smoothly with an auxiliary lower-triangular factor,
-
-    B(x) − L Lᵀ = 0,   L lower triangular (6 extra variables, free),
-
-since a real symmetric matrix is PSD exactly when it has such a (Cholesky)
-factor. Unlike the leading principal minors (whose non-negativity does not
-imply PSD on the boundary) or the invariants tr B, Σ minors, det B ≥ 0
-(exact, but their gradients vanish when two modes meet at a bound, which is
-where a comfort optimum puts them), the factor form keeps regular gradients
-when several modes coalesce at the bound. :func:`mode_invariants` gives the
-invariants for checks.
-
-With ``modulus="storage"`` the stiffness at a bound uses Re E(ω_bound): the
-undamped modal frequencies with the frequency-dependent storage modulus solve
-det(K(ω) − ω² M) = 0, and because Re E grows far slower than ω² (as ω^0.3 for
-the preset), λ_j(ω) − ω² changes sign once, so the test at ω_bound is exact.
+  "mount-system modes" (frame held): their frequencies are
+  :func:`mountopt.modal.mount_system.mode_frequencies`, the window constraint's
+  formulation is :mod:`mountopt.design.mode_window`; not modes of the whole vehicle.
 """
 
 from __future__ import annotations
@@ -54,8 +32,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import casadi as ca
-import numpy as np
-import scipy.linalg
 
 from mountopt.errors import ParameterError
 from mountopt.physics.topology import (
@@ -66,18 +42,13 @@ from mountopt.physics.topology import (
     mount_elements,
     projection,
 )
-from mountopt.vehicle.parameters import NumericParameters
 
 __all__ = [
     "GRAVITY",
-    "LOWER_TRIANGLE",
     "mount_stiffness",
     "powertrain_stiffness",
     "powertrain_mass",
     "static_deflection",
-    "mode_matrix",
-    "mode_frequencies",
-    "mode_invariants",
     "COUPLINGS",
     "coupling_coefficients",
     "elastic_centre",
@@ -190,86 +161,3 @@ def static_deflection(P: Any, mounts: Sequence[str], gravity: float = GRAVITY) -
     """Static displacement (d_x [m], d_y [m], d_γ [rad]) of the powertrain under m_p·g."""
     K = powertrain_stiffness(P, mounts, "static")
     return _solve3(K, (0.0, -P["m_p"] * gravity, 0.0))
-
-
-def _scaled_stiffness(P: Any, mounts: Sequence[str], modulus: str,
-                      f_hz: float | None) -> list[list[Any]]:
-    """M^(−½) K M^(−½) [1/s²]."""
-    K = powertrain_stiffness(P, mounts, modulus, f_hz)
-    M = powertrain_mass(P)
-    lib = _lib(*M)
-    s = [1.0 / lib.sqrt(m) for m in M]
-    return [[s[i] * K[i][j] * s[j] for j in range(3)] for i in range(3)]
-
-
-LOWER_TRIANGLE = ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2))
-
-
-def mode_matrix(P: Any, mounts: Sequence[str], f_bound: float, side: str,
-                 modulus: str) -> list[list[Any]]:
-    """B of the module docstring for one bound (PSD iff the bound holds)."""
-    if side not in ("min", "max"):
-        raise ParameterError(f"side must be 'min' or 'max'; got {side!r}.")
-    w2 = (2.0 * math.pi * f_bound) ** 2
-    A = _scaled_stiffness(P, mounts, modulus, f_bound)
-    sign = 1.0 if side == "min" else -1.0
-    return [[sign * (A[i][j] / w2 - (1.0 if i == j else 0.0)) for j in range(3)]
-            for i in range(3)]
-
-
-def mode_invariants(P: Any, mounts: Sequence[str], f_bound: float, side: str,
-                    modulus: str = "storage") -> list[Any]:
-    """(tr B, Σ principal 2×2 minors, det B): all >= 0 iff every mode is on the right side.
-
-    Parameters
-    ----------
-    f_bound : float
-        The bound [Hz], > 0.
-    side : {"min", "max"}
-        ``"min"``: every mode >= f_bound; ``"max"``: every mode <= f_bound.
-    """
-    B = mode_matrix(P, mounts, f_bound, side, modulus)
-    e1 = B[0][0] + B[1][1] + B[2][2]
-    e2 = (B[0][0] * B[1][1] - B[0][1] * B[1][0] + B[0][0] * B[2][2] - B[0][2] * B[2][0]
-          + B[1][1] * B[2][2] - B[1][2] * B[2][1])
-    return [e1, e2, _det3(B)]
-
-
-def mode_frequencies(model_or_names: Any, p: Any, modulus: str = "static",
-                     iterations: int = 60, rtol: float = 1e-12) -> np.ndarray:
-    """Mount-system mode frequencies [Hz] (powertrain on its mounts, frame held), ascending.
-
-    Parameters
-    ----------
-    model_or_names : PlanarModel or sequence of str
-        A model (for its parameter names) or the parameter names.
-    p : array_like
-        Numeric flat parameter vector.
-    modulus : {"static", "storage"}
-        ``"storage"`` solves f = eig(K(Re E(2πf)), M) by fixed-point iteration
-        for each mode.
-    """
-    names = getattr(model_or_names, "parameter_names", model_or_names)
-    P = NumericParameters(names, p)
-    M = np.diag(powertrain_mass(P))
-
-    def eig(modulus_: str, f: float | None) -> np.ndarray:
-        K = np.array(powertrain_stiffness(P, P.mount_names, modulus_, f), dtype=float)
-        return np.sqrt(np.maximum(scipy.linalg.eigh(K, M, eigvals_only=True), 0.0)) / (2 * np.pi)
-
-    f0 = eig("static", None)
-    if modulus == "static":
-        return f0
-    out = []
-    for j in range(3):
-        f = f0[j]
-        for _ in range(iterations):
-            f_new = eig("storage", f)[j]
-            if abs(f_new - f) <= rtol * f:
-                f = f_new
-                break
-            f = f_new
-        out.append(f)
-    return np.array(out)
-
-

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.physics import iso2631
-from mountopt.physics.response import mount_component, mount_force_norms
+from mountopt.physics.frequency_response import mount_component, mount_force_norms
 
 __all__ = ["TimeResponse"]
 

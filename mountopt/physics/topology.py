@@ -14,11 +14,11 @@ mount (two for a bonded block, MODEL.md section 13). A tyre's second end is
 the road (g_2 = {}); its road input is the front one delayed by :attr:`Element.road_lag`/V.
 
 :func:`elements` returns that declaration for a parameter view ``P`` (anything
-read by name: :class:`~mountopt.vehicle.parameters.ParameterView`, a numeric one, or
+read by name: :class:`~mountopt.vehicle.parameter_vector.ParameterView`, a numeric one, or
 the metrics' graph context), so its entries are floats or CasADi symbols alike.
 Every assembly reads it: the condensed 8×8 model
 (:func:`mountopt.physics.model.assemble`), the full M, C, K(ω) of the modes
-(:func:`mountopt.modes.system.assemble_system`) and the statics of the
+(:func:`mountopt.modal.system.assemble_system`) and the statics of the
 powertrain on its mounts (:mod:`mountopt.physics.statics`).
 """
 
@@ -33,7 +33,7 @@ import casadi as ca
 
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.bonded_block import modulus_factor
-from mountopt.physics.material import law_modulus, wlf_shift
+from mountopt.physics.modulus_laws import law_modulus, wlf_shift
 from mountopt.vehicle.params import LAW_FIELDS, material_law, mount_is_block
 
 __all__ = ["DOFS", "DOF_INDEX", "POWERTRAIN_DOFS", "ELEMENT_KINDS", "SHEAR_SUFFIX", "MountData",

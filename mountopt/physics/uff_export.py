@@ -184,7 +184,7 @@ def reference_of(excitation: str) -> tuple[int, int]:
 def frf_channels(fr: Any, quantity: str = "displacement",
                  include: Sequence[str] = ("dofs", "mount_ends", "mount_forces", "F_T")
                  ) -> list[Channel]:
-    """The channels of a :class:`~mountopt.physics.response.FrequencyResponse`.
+    """The channels of a :class:`~mountopt.physics.frequency_response.FrequencyResponse`.
 
     Parameters
     ----------

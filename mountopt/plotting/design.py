@@ -18,7 +18,7 @@ def plot_before_after(curves: Sequence[tuple[str, Curve, Curve]], axes: Any = No
                       success: bool = True) -> Any:
     """Overlay before/after curves, one Axes per metric (log y).
 
-    Draws what :meth:`mountopt.design.result.OptimizationResult.plot` computed.
+    Draws what :meth:`mountopt.design.optimization_result.OptimizationResult.plot` computed.
 
     Parameters
     ----------

@@ -17,7 +17,7 @@ def plot_modes(result: Any, ax: Any = None) -> Any:
     Parameters
     ----------
     result : ModalResult
-        From :func:`mountopt.modes.solver.modes`.
+        From :func:`mountopt.modal.solver.modes`.
     ax : matplotlib.axes.Axes, optional
         Axes to draw in; a new figure if None.
 

@@ -18,11 +18,11 @@ from typing import Any
 
 import numpy as np
 
-from mountopt.modes.mount_system import mount_system_modes
+from mountopt.modal.mount_system import mount_system_modes
 from mountopt.physics.model import PlanarModel
-from mountopt.physics.orders import internal_resonances
+from mountopt.physics.order_run_up import internal_resonances
 from mountopt.physics.statics import static_deflection
-from mountopt.vehicle.parameters import NumericParameters
+from mountopt.vehicle.parameter_vector import NumericParameters
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["BlockComparison", "compare_pads_blocks", "as_pads", "as_blocks"]

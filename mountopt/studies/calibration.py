@@ -45,10 +45,10 @@ from mountopt.design.constraints import at_least
 from mountopt.design.problem import DesignProblem
 from mountopt.design.solve import solve
 from mountopt.design.variables import DesignVariable
-from mountopt.metrics.parameters import ParameterExpression
+from mountopt.metrics.closed_form import ParameterExpression
 from mountopt.metrics.shape import BandLevel, LevelRatio
 from mountopt.studies.claims import near
-from mountopt.vehicle.parameters import flatten
+from mountopt.vehicle.parameter_vector import flatten
 from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.presets import paper_2025
 

@@ -373,7 +373,7 @@ def claim_inputs(vehicle, n_elements: int = 80, n_freq: int = 1200) -> ClaimInpu
     claims); road input at 10, 20, 30 m/s; PSD on ISO 8608 classes B and C at 10 m/s.
     """
     from mountopt.metrics.comfort import response_psd
-    from mountopt.metrics.road import psd as road_psd
+    from mountopt.physics.iso8608 import psd as road_psd
     from mountopt.physics.model import PlanarModel
 
     models = {k: PlanarModel(vehicle, k, n_elements) for k in ("chain", "spring", "rod")}

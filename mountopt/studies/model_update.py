@@ -40,7 +40,7 @@ from mountopt.metrics.base import GraphContext
 from mountopt.metrics.frf_misfit import FRFMisfit
 from mountopt.physics.measured_frf import MeasuredFRF, read_frf
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.parameters import match_paths
+from mountopt.vehicle.parameter_vector import match_paths
 from mountopt.vehicle.validation import check_parameter
 
 __all__ = ["ModelUpdate", "update_model", "UNSEEN", "IDENTIFIED"]

@@ -122,7 +122,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
         Rider's seat on the sprung mass, x from its centre of mass [m] (assumed 0:
         the paper gives no seat position), for the ISO 2631-1 comfort table.
     with_modes : bool
-        Also compute the natural modes up to 2 kHz (:func:`mountopt.modes.solver.modes`).
+        Also compute the natural modes up to 2 kHz (:func:`mountopt.modal.solver.modes`).
     label : str
         First line of the summary (e.g. which preset).
 
@@ -201,7 +201,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     res.claims = _claims(models, frs, acc, res, out, n_elements)
     res.files.append(out / "claims.csv")
     if with_modes:
-        from mountopt.modes.solver import modes
+        from mountopt.modal.solver import modes
         t_m = time.perf_counter()
         res.modes = modes(chain, f_max=2000.0)
         (out / "modes.txt").write_text(str(res.modes) + "\n")
@@ -211,7 +211,7 @@ def reproduce(out: str | Path = "reproduce_out", vehicle: Vehicle | None = None,
     if any(mt.block for mt in vehicle.mounts):   # bonded blocks: against the paper's pads
         res.blocks = _pads_vs_blocks(vehicle, out, res, plt, n_elements, jit)
     if vehicle.motor is not None:             # the motor's run-up (MODEL.md section 10)
-        from mountopt.studies.campbell import campbell_report
+        from mountopt.studies.campbell_files import campbell_report
         _, res.campbell = campbell_report(vehicle, out / "campbell", model=chain)
         res.files += sorted((out / "campbell").iterdir())
     res.elapsed = time.perf_counter() - t0
@@ -301,7 +301,7 @@ def _ride_comfort(model: PlanarModel, out: Path, res: ReproduceResult, plt: Any,
                   x_seat: float) -> None:
     """Figures 8-10 (PSD at 10 m/s on the good and average roads) and the comfort table."""
     from mountopt.metrics.comfort import comfort_label, response_psd, weighted_rms_acceleration
-    from mountopt.metrics.road import psd
+    from mountopt.physics.iso8608 import psd
 
     f = np.logspace(np.log10(0.3), 2, 1500)
     res.curves["f_psd"] = f

@@ -2,7 +2,7 @@
 
 A sweep walks a grid of one or two *axes*: any numeric field of the vehicle
 by its flat name (``"mounts.front_vertical.material.E0"``, see
-:func:`mountopt.vehicle.parameters.parameter_names`) or ``"speed"`` (the forward speed of
+:func:`mountopt.vehicle.parameter_vector.parameter_names`) or ``"speed"`` (the forward speed of
 every metric that has one). At each grid point it either
 
 - evaluates metrics (:class:`Evaluate`: a vehicle and named
@@ -60,7 +60,7 @@ from mountopt.studies.sweep_targets import (
     optimise_cold,
     with_speed,
 )
-from mountopt.vehicle.parameters import flatten, match_paths, unflatten
+from mountopt.vehicle.parameter_vector import flatten, match_paths, unflatten
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["Evaluate", "SweepResult", "SweepError", "sweep", "load_sweep", "with_speed"]
@@ -210,7 +210,8 @@ def _axes(axes: Mapping[str, Any], names: Sequence[str]) -> dict[str, np.ndarray
             close = difflib.get_close_matches(k, names, n=3)
             hint = f" Did you mean {close}?" if close else ""
             raise SweepError(f"sweep axis {k!r} is neither 'speed' nor a parameter of the "
-                             f"vehicle.{hint} See mountopt.vehicle.parameters.parameter_names.")
+                             f"vehicle.{hint} See "
+                             "mountopt.vehicle.parameter_vector.parameter_names.")
         arr = np.asarray(v, dtype=float).ravel()
         if arr.size == 0 or not np.all(np.isfinite(arr)):
             raise SweepError(f"sweep axis {k!r}: give finite values; got {v!r}.")

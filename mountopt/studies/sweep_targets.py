@@ -134,7 +134,7 @@ def evaluate_chain(target: Evaluate, points: list[dict]) -> list[dict]:
 def _reraise_interrupt(err: BaseException) -> None:
     """A point's error that is a Ctrl-C (seen first by CasADi) stops the sweep instead of
     being journaled as a failed point (which a resume would not recompute)."""
-    from mountopt.console import caused_by_interrupt
+    from mountopt.interrupts import caused_by_interrupt
     if caused_by_interrupt(err):
         raise KeyboardInterrupt from err
 

@@ -12,10 +12,10 @@ evaluation, not a rebuild. The columns:
   laws, so it does not change with temperature);
 - ``mode_1_hz`` … ``mode_3_hz``: the rigid-body modes of the powertrain on its
   mounts, frame held, with the storage modulus at each mode's own frequency
-  (:func:`~mountopt.modes.mount_system.mount_system_modes`);
+  (:func:`~mountopt.modal.mount_system.mount_system_modes`);
 - ``worst_order_N``: the worst motor-order crossing, the largest mount force on
   the frame along the motor's orders in 1–5 kHz over the run-up at full load
-  (:class:`~mountopt.metrics.orders.OrderForce`; only for a vehicle with a motor);
+  (:class:`~mountopt.metrics.order_force.OrderForce`; only for a vehicle with a motor);
 - ``internal_hz``: the first internal (standing-wave) resonance of a mount, the
   lowest over the mounts, clamped at both ends: f = sqrt(Re E(2πf, T)/ρ)/(2h),
   solved by fixed-point iteration (Re E grows slower than f², so it converges).
@@ -42,7 +42,7 @@ _K0 = 273.15
 
 def first_internal_resonance(vehicle: Vehicle, f0: float = 1000.0) -> float:
     """Lowest clamped–clamped first resonance over the mounts [Hz], each at its temperature."""
-    from mountopt.physics.material import material_modulus
+    from mountopt.physics.modulus_laws import material_modulus
     best = math.inf
     for mt in vehicle.mounts:
         f = f0
@@ -80,10 +80,10 @@ def temperature_table(vehicle: Vehicle | None = None,
     """
     import pandas as pd
 
+    from mountopt.metrics.closed_form import StaticSag
     from mountopt.metrics.force import PeakForce
-    from mountopt.metrics.parameters import StaticSag
     from mountopt.metrics.ride import RideComfort
-    from mountopt.modes.mount_system import mount_system_modes
+    from mountopt.modal.mount_system import mount_system_modes
 
     vehicle = vehicle or (model.vehicle if model is not None else paper_2025())
     model = model or PlanarModel(vehicle, "chain", n_elements)
@@ -92,7 +92,7 @@ def temperature_table(vehicle: Vehicle | None = None,
     sag = StaticSag()
     orders = None
     if vehicle.motor is not None:
-        from mountopt.metrics.orders import OrderForce
+        from mountopt.metrics.order_force import OrderForce
         orders = OrderForce()
     rows = []
     for Tc in temperatures_c:
@@ -114,7 +114,7 @@ def temperature_table(vehicle: Vehicle | None = None,
 
 
 def _shift(vehicle: Vehicle, T: float) -> float:
-    from mountopt.physics.material import wlf_shift
+    from mountopt.physics.modulus_laws import wlf_shift
     m = vehicle.mounts[0].material
     return float(wlf_shift(T, m.T_ref, m.C1, m.C2))
 

@@ -1,10 +1,11 @@
 """Vehicle data: the frozen parameter dataclasses, the flat parameter vector, presets, units.
 
-The lowest layer: it imports nothing else of mountopt but :mod:`mountopt.errors`.
+Above :mod:`mountopt.errors` and :mod:`mountopt.plotting` in the house; it imports nothing
+else of mountopt but :mod:`mountopt.errors`.
 """
 
 from mountopt.vehicle.motor import Motor, MotorOrder, paper_motor
-from mountopt.vehicle.parameters import flatten, parameter_names, unflatten
+from mountopt.vehicle.parameter_vector import flatten, parameter_names, unflatten
 from mountopt.vehicle.params import Material, Mount, Point, Vehicle
 from mountopt.vehicle.presets import (
     PRESET_DIR,

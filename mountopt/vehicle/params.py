@@ -5,7 +5,7 @@ Every quantity is SI (m, kg, s, N, rad, Pa). Variants are made with
 those of ``MODEL.md`` section 7.
 
 The numeric fields are also exposed as one flat, named parameter vector: see
-:mod:`mountopt.vehicle.parameters`, whose public names (``flatten``, ``unflatten``,
+:mod:`mountopt.vehicle.parameter_vector`, whose public names (``flatten``, ``unflatten``,
 ``parameter_names``, ``ParameterView`` ...) live there.
 """
 
@@ -21,7 +21,7 @@ import numpy as np
 
 from mountopt.errors import ParameterError, ShapeFactorWarning
 from mountopt.vehicle.motor import Motor
-from mountopt.vehicle.parameters import VEHICLE_SCALARS
+from mountopt.vehicle.parameter_vector import VEHICLE_SCALARS
 from mountopt.vehicle.validation import check_field, check_plausible
 
 __all__ = [
@@ -112,9 +112,9 @@ class Material:
     At a temperature T the law is evaluated at a_T·ω (WLF, MODEL.md section 11);
     the static modulus (ω → 0) is E0 for both laws at every temperature.
 
-    The law is a structural choice, like the number of mounts: the flat
-    parameter vector (:func:`~mountopt.vehicle.parameters.flatten`) holds only the fields of each
-    material's own law, so every entry acts on the model.
+    The law is a structural choice, like the number of mounts: the flat parameter
+    vector (:func:`~mountopt.vehicle.parameter_vector.flatten`) holds only the fields of
+    each material's own law, so every entry acts on the model.
 
     Attributes
     ----------

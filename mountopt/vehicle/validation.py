@@ -230,7 +230,7 @@ def check_parameter(name: str, value: Any, where: str = "") -> float:
     Parameters
     ----------
     name : str
-        Flat parameter name (:func:`mountopt.vehicle.parameters.parameter_names`).
+        Flat parameter name (:func:`mountopt.vehicle.parameter_vector.parameter_names`).
     value : float
         The value [SI].
     where : str

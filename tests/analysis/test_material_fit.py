@@ -15,7 +15,7 @@ import mountopt as mo
 from mountopt import ParameterError
 from mountopt.cli.main import main
 from mountopt.io.vehicle_file import dump_vehicle, loads_vehicle
-from mountopt.physics.material import law_modulus, wlf_shift
+from mountopt.physics.modulus_laws import law_modulus, wlf_shift
 
 WLF = dict(T_ref=296.15, C1=6.2, C2=145.0)
 ZENER = dict(E0=5.5e6, E_inf=100e6, tau=1e-6, alpha=0.4)

@@ -15,7 +15,7 @@ import pytest
 from mountopt import paper_2025, unflatten
 from mountopt.analysis import sensitivity as sens
 from mountopt.metrics import PeakForce, StaticSag
-from mountopt.metrics.response import ResponseMagnitude
+from mountopt.metrics.point_response import ResponseMagnitude
 from mountopt.physics import PlanarModel
 
 N = 20

@@ -121,7 +121,7 @@ def test_pareto_and_optimisation_sweep_from_a_problem_file(tmp_path, capsys):
 def test_modes_and_convergence_tables_are_saved(tmp_path, capsys):
     import pandas as pd
 
-    from mountopt.modes import modes
+    from mountopt.modal import modes
     assert main(["modes", "--mount-model", "spring", "--f-max", "500",
                  "--out", str(tmp_path)]) == 0
     df = pd.read_csv(tmp_path / "modes.csv")

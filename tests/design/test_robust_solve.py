@@ -31,7 +31,7 @@ from mountopt.design.scenarios import (
 )
 from mountopt.errors import DesignError, ParameterError
 from mountopt.metrics import MountMass, ParameterExpression, StaticSag
-from mountopt.studies.robust import Distribution, robust_check, wilson_interval
+from mountopt.studies.yield_check import Distribution, robust_check, wilson_interval
 
 DV = DesignVariable
 
@@ -181,7 +181,7 @@ def test_mode_bounds_hold_in_every_scenario(preset):
         assert all(c.violation <= 1e-6 * 14.0 for c in s.constraints)
     # the scenarios are not ignored: each scenario's modes are those of its own vehicle
     # (built here, not by the scenario machinery), and the cold one's are higher
-    from mountopt.modes.mount_system import mount_system_modes
+    from mountopt.modal.mount_system import mount_system_modes
     from mountopt.physics.model import PlanarModel
     D = r.x["mounts.*.D"]
     by_name = {s.name: {c.name.split(".")[-1]: c.value for c in s.constraints}

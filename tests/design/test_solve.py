@@ -31,7 +31,8 @@ from mountopt.metrics import (
     RideComfort,
     StaticSag,
 )
-from mountopt.physics import GRAVITY, PlanarModel, mode_frequencies
+from mountopt.modal import mode_frequencies
+from mountopt.physics import GRAVITY, PlanarModel
 
 DV = DesignVariable
 

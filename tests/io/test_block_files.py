@@ -55,7 +55,7 @@ def test_pads_against_blocks_table():
     # the first clamped shear resonance: Re(κ)h = π with κ = ω·sqrt(ρ/G_a), by hand
     mt = paper_2025().mounts[0]
     f = c.resonances["blocks"]["front_vertical.shear"]
-    from mountopt.physics.material import material_modulus
+    from mountopt.physics.modulus_laws import material_modulus
     S = mt.D / (4 * mt.h)
     c_b = 1 / (1 + (4 / 9) * (mt.h / mt.D) ** 2 / (1 + (2 / 3) * S * S))
     re, im = material_modulus(mt.material, 2 * math.pi * f)

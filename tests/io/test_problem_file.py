@@ -9,6 +9,7 @@ import re
 
 import numpy as np
 import pytest
+from mountopt.problems import hf_force, hf_force_blocks, ride_comfort
 
 from mountopt import paper_2025
 from mountopt.cli import main
@@ -43,13 +44,6 @@ from mountopt.metrics import (
     RideComfort,
     StaticSag,
 )
-
-try:
-    from mountopt.problems import hf_force, hf_force_blocks, ride_comfort
-except ImportError:  # mountopt.problems not installed: register the problems/ folder
-    from mountopt.studies import load_problem
-    hf_force, ride_comfort, hf_force_blocks = (
-        load_problem(n) for n in ("hf_force", "ride_comfort", "hf_force_blocks"))
 
 SMALL = """\
 name = "small"
@@ -274,7 +268,7 @@ def test_user_metrics_by_class_name_or_import_path():
     assert 'type = "ShapeFactor"' in text and 'reference = "50 mm"' in text
     assert problems_equal(loads_problem(text).problem, p)
     explicit = SMALL.replace('metric = "StaticSag"',
-                             'metric = "mountopt.metrics.parameters:StaticSag"')
+                             'metric = "mountopt.metrics.closed_form:StaticSag"')
     assert problems_equal(loads_problem(explicit).problem, small_python_problem())
     with pytest.raises(ConfigError, match="cannot import") as err:
         loads_problem(SMALL.replace('metric = "StaticSag"', 'metric = "nowhere:Thing"'))

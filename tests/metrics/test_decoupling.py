@@ -18,7 +18,7 @@ from mountopt import Material, Mount, ParameterError, Point, paper_2025, unflatt
 from mountopt.design import at_most
 from mountopt.metrics import Decoupling
 from mountopt.metrics.base import GraphContext
-from mountopt.modes import mount_system_modes
+from mountopt.modal import mount_system_modes
 from mountopt.physics import PlanarModel
 
 

@@ -19,11 +19,11 @@ from vehicles import perturbed_vehicle
 
 from mountopt import Material, Mount, ParameterError, Point, Vehicle, paper_2025
 from mountopt.errors import ShapeFactorWarning
-from mountopt.modes.system import assemble_system
+from mountopt.modal.system import assemble_system
 from mountopt.physics import EXCITATIONS, PlanarModel
 from mountopt.physics.bonded_block import block_k21
 from mountopt.physics.statics import powertrain_stiffness, static_deflection
-from mountopt.vehicle.parameters import NumericParameters
+from mountopt.vehicle.parameter_vector import NumericParameters
 
 TOL = 1e-9
 
@@ -225,8 +225,8 @@ def test_pads_are_bit_identical_to_the_model_before_blocks():
     main before blocks existed (commit 419fe0a, this machine's casadi/numpy/scipy): every
     output of frf_1 for the three representations and four excitations, the statics
     (K_p static and storage, sag, mount-system modes) and the full modes."""
-    from mountopt.modes.solver import modes
-    from mountopt.physics.statics import mode_frequencies
+    from mountopt.modal.mount_system import mode_frequencies
+    from mountopt.modal.solver import modes
 
     v = paper_2025()
     f = np.array([0.5, 7.0, 300.0, 1500.0, 4321.0])

@@ -13,7 +13,7 @@ import pytest
 
 from mountopt import ParameterError, paper_2025
 from mountopt.metrics import OrderForce
-from mountopt.metrics.transient import Excursion
+from mountopt.metrics.transient_metrics import Excursion
 from mountopt.physics import PlanarModel
 
 

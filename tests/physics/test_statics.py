@@ -15,6 +15,7 @@ import scipy.optimize
 
 from mountopt import Material, Mount, Point, comfort, paper_2025, road
 from mountopt.design import Constraint, MountSystemModeBounds, not_worse_than
+from mountopt.design.mode_window import mode_invariants
 from mountopt.errors import ParameterError
 from mountopt.metrics import (
     GraphContext,
@@ -25,13 +26,8 @@ from mountopt.metrics import (
     RideComfort,
     StaticSag,
 )
-from mountopt.physics import (
-    GRAVITY,
-    PlanarModel,
-    mode_frequencies,
-    mode_invariants,
-    static_deflection,
-)
+from mountopt.modal import mode_frequencies
+from mountopt.physics import GRAVITY, PlanarModel, static_deflection
 
 
 def decoupled_vehicle(a_front=0.3, a_rear=0.2, Dv=(0.04, 0.05), Dh=0.04, E0=5.5e6,

@@ -16,7 +16,7 @@ from vehicles import perturbed_vehicle
 
 from mountopt import paper_2025
 from mountopt.physics.topology import DOFS, elements, masses
-from mountopt.vehicle.parameters import NumericParameters, flatten
+from mountopt.vehicle.parameter_vector import NumericParameters, flatten
 
 
 def _dot(g, X):

@@ -16,7 +16,7 @@ from mountopt.metrics.shape import BandLevel, LevelRatio
 from mountopt.physics.model import PlanarModel
 from mountopt.studies import calibration as cal
 from mountopt.studies import claims as cl
-from mountopt.vehicle.parameters import flatten
+from mountopt.vehicle.parameter_vector import flatten
 from mountopt.vehicle.presets import CALIBRATED_CHANGES, paper_2025, paper_2025_calibrated
 
 SPEEDS = (10.0, 20.0, 30.0)

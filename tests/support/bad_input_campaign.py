@@ -171,7 +171,7 @@ def cli(*argv: str) -> tuple[int, str]:
 # --------------------------------------------------------------------------- cases
 
 def _api_cases() -> list[Case]:
-    from mountopt.vehicle.parameters import VEHICLE_SCALARS
+    from mountopt.vehicle.parameter_vector import VEHICLE_SCALARS
     out = []
     v = vehicle()
     for name in VEHICLE_SCALARS:
@@ -194,9 +194,9 @@ def _api_cases() -> list[Case]:
     out.append(Case("API", "Mount name '1 bad'",
                     lambda: dataclasses.replace(mt, name="1 bad"), ("name",)))
     # metric fields at construction
+    from mountopt.metrics.closed_form import MountMass, StaticSag
     from mountopt.metrics.comfort import comfort_label
     from mountopt.metrics.force import PeakForce
-    from mountopt.metrics.parameters import MountMass, StaticSag
     from mountopt.metrics.ride import RideComfort
     metric_cases = [
         ("StaticSag(gravity=-9.81)", lambda: StaticSag(gravity=-9.81), ("gravity",)),
@@ -283,7 +283,7 @@ def _params_cases() -> list[Case]:
 
 
 def _array_cases() -> list[Case]:
-    from mountopt.metrics import comfort, road
+    from mountopt import comfort, road
     f = np.geomspace(0.5, 80.0, 60)
     acc = (1.0 + 0.5j) * np.ones(f.size)
     G = road.psd(f, 20.0)
@@ -328,7 +328,7 @@ def _array_cases() -> list[Case]:
 def _optimisation_cases() -> list[Case]:
     from mountopt.design import DesignProblem, at_most, solve
     from mountopt.design.variables import DesignVariable as DV
-    from mountopt.metrics.parameters import MountMass, StaticSag
+    from mountopt.metrics.closed_form import MountMass, StaticSag
 
     def problem(**kw: Any) -> Any:
         return DesignProblem(vehicle(), [DV("mounts.*.D", 0.02, 0.06)], MountMass(),
@@ -388,11 +388,11 @@ def _file_cases() -> list[Case]:
     from mountopt.studies.sweep import load_sweep
     from mountopt.vehicle.presets import PRESET_DIR
     good = (Path(PRESET_DIR) / "paper_2025.toml").read_text(encoding="utf-8")
-    res = {"format": "mountopt.design.result", "format_version": 1}
+    res = {"format": "mountopt.design.optimization_result", "format_version": 1}
     files = [
         ("load_result empty", load_result, "empty.json", "", ("empty.json",)),
         ("load_result truncated", load_result, "trunc.json",
-         '{"format": "mountopt.design.result", "form', ("trunc.json", ":1")),
+         '{"format": "mountopt.design.optimization_result", "form', ("trunc.json", ":1")),
         ("load_result corrupted bytes", load_result, "bin.json", b"\x00\xff\x13garbage",
          ("bin.json",)),
         ("load_result a list", load_result, "list.json", "[1, 2]", ("list.json",)),
@@ -503,7 +503,7 @@ def _cli_cases() -> list[Case]:
 
 
 def _sweep_target() -> Any:
-    from mountopt.metrics.parameters import MountMass, StaticSag
+    from mountopt.metrics.closed_form import MountMass, StaticSag
     from mountopt.studies.sweep import Evaluate
     return Evaluate(vehicle(), {"sag": StaticSag(), "mass": MountMass()}, n_elements=2)
 

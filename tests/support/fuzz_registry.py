@@ -1,6 +1,6 @@
 """How to call every public callable of mountopt with valid arguments, and which are exempt.
 
-:data:`REGISTRY` maps a public name (``"mountopt.Bump"``, ``"mountopt.metrics.road.psd"``)
+:data:`REGISTRY` maps a public name (``"mountopt.Bump"``, ``"mountopt.physics.iso8608.psd"``)
 to a :class:`Entry`: a function that builds the callable and its valid keyword
 arguments, and the arguments to fuzz (default: every base argument that is a
 number, a string or a sequence). :data:`EXEMPT` maps the other public names to the
@@ -91,9 +91,9 @@ def _dma() -> Any:
 
 
 def _registry() -> dict[str, Entry]:
+    from mountopt import comfort, road
     from mountopt.analysis import material as mat
-    from mountopt.metrics import comfort, road
-    from mountopt.physics.transient import Record
+    from mountopt.physics.road_transient import Record
     f = np.geomspace(0.5, 80.0, 30)
     G = road.psd(f, 20.0)
     acc = (1.0 + 0.5j) * np.ones(f.size)
@@ -155,10 +155,10 @@ def _registry() -> dict[str, Entry]:
         "mountopt.StaticSag": Entry(_call(mo.StaticSag, gravity=9.81), fuzz=("gravity",)),
         "mountopt.MountMass": Entry(_call(mo.MountMass, mounts=("front_vertical",)),
                                     fuzz=("mounts",)),
-        "mountopt.metrics.road.psd": Entry(_call(road.psd, f_hz=f, speed=20.0,
+        "mountopt.physics.iso8608.psd": Entry(_call(road.psd, f_hz=f, speed=20.0,
                                                  road="average"),
                                            fuzz=("f_hz", "speed", "road")),
-        "mountopt.metrics.road.spatial_psd": Entry(_call(road.spatial_psd, n=np.array(
+        "mountopt.physics.iso8608.spatial_psd": Entry(_call(road.spatial_psd, n=np.array(
             [0.05, 0.1, 1.0]), road="average"), fuzz=("n", "road")),
         "mountopt.metrics.comfort.comfort_label": Entry(_call(comfort.comfort_label,
                                                               a_w=0.5), fuzz=("a_w",)),
@@ -217,7 +217,7 @@ def _registry() -> dict[str, Entry]:
 
 def _explorer(**kw: Any) -> Any:
     """An ExplorerState on the shared model's vehicle, without compiling."""
-    from mountopt.explore.state import ExplorerState
+    from mountopt.explorer.state import ExplorerState
     return ExplorerState(jit=False, **kw)
 
 
@@ -259,15 +259,15 @@ _exempt(_RESULT, "mountopt.FrequencyResponse", "mountopt.ModalResult",
         "mountopt.design.Active", "mountopt.design.KKTReport",
         "mountopt.design.OptimumSensitivity", "mountopt.design.ReportEntry",
         "mountopt.design.ResolveCheck", "mountopt.design.ScenarioReport",
-        "mountopt.explore.Control", "mountopt.explore.Snapshot", "mountopt.MeasuredFRF",
+        "mountopt.explorer.Control", "mountopt.explorer.Snapshot", "mountopt.MeasuredFRF",
         "mountopt.studies.ModelUpdate",
         "mountopt.io.ProblemSpec", "mountopt.io.SavedResult", "mountopt.metrics.PeakCheck",
-        "mountopt.modes.Mode", "mountopt.modes.MountSystemMode",
-        "mountopt.modes.MountSystemModes", "mountopt.studies.MultiStartResult",
+        "mountopt.modal.Mode", "mountopt.modal.MountSystemMode",
+        "mountopt.modal.MountSystemModes", "mountopt.studies.MultiStartResult",
         "mountopt.studies.ParetoFront", "mountopt.studies.ReproduceResult",
         "mountopt.studies.RobustCheck", "mountopt.studies.SweepResult",
         "mountopt.metrics.GraphContext", "mountopt.metrics.NumericParameters",
-        "mountopt.modes.ModalSystem", "mountopt.design.before_after_table")
+        "mountopt.modal.ModalSystem", "mountopt.design.before_after_table")
 _exempt(_PLOT, *[f"mountopt.plotting.{n}" for n in mo.plotting.__all__])
 _exempt(_KERNEL, "mountopt.complex_modulus", "mountopt.analysis.material.law_modulus",
         "mountopt.analysis.material.wlf_shift", "mountopt.analysis.material.zener_modulus",
@@ -277,31 +277,30 @@ _exempt(_KERNEL, "mountopt.complex_modulus", "mountopt.analysis.material.law_mod
         "mountopt.physics.elements.blocked_stiffness", "mountopt.physics.elements.chain_2x2",
         "mountopt.physics.elements.chain_mu", "mountopt.physics.elements.chain_profile",
         "mountopt.physics.elements.mount_2x2", "mountopt.physics.elements.rod_2x2",
-        "mountopt.physics.elements.spring_2x2", "mountopt.physics.mode_invariants",
+        "mountopt.physics.elements.spring_2x2",
         "mountopt.physics.powertrain_stiffness", "mountopt.physics.static_deflection",
         "mountopt.physics.statics.coupling_coefficients",
-        "mountopt.physics.statics.elastic_centre", "mountopt.physics.statics.mode_matrix",
+        "mountopt.physics.statics.elastic_centre",
         "mountopt.physics.statics.mount_stiffness", "mountopt.physics.statics.powertrain_mass",
-        "mountopt.mode_frequencies", "mountopt.metrics.comfort.band_weights",
+        "mountopt.modal.mode_frequencies", "mountopt.metrics.comfort.band_weights",
         "mountopt.metrics.comfort.quadrature_weights",
         "mountopt.metrics.comfort.response_psd_pair", "mountopt.metrics.comfort.rms_from_pair",
         "mountopt.metrics.comfort.weighted_rms_from_pair",
         "mountopt.metrics.comfort.weighted_rms_weights", "mountopt.metrics.comfort.weighting",
-        "mountopt.metrics.local_maxima", "mountopt.metrics.road.road_roughness",
-        "mountopt.metrics.road.wheelbase_delay", "mountopt.metrics.road.wheelbase_delay_pair",
+        "mountopt.metrics.local_maxima", "mountopt.physics.iso8608.road_roughness",
         "mountopt.analysis.band_difference_db", "mountopt.analysis.relative_deviation",
         "mountopt.analysis.n_sequence", "mountopt.analysis.peaks",
-        "mountopt.modes.assemble_system")
+        "mountopt.modal.assemble_system")
 _exempt(_SOLVE, "mountopt.design.solve", "mountopt.multistart", "mountopt.pareto_front",
         "mountopt.reproduce", "mountopt.robust_check", "mountopt.studies.sweep",
         "mountopt.design.kkt_check", "mountopt.design.optimum_sensitivity",
-        "mountopt.design.evaluate_scenarios", "mountopt.studies.run_problem",
-        "mountopt.studies.run_problem_file", "mountopt.studies.solve_and_report",
-        "mountopt.studies.report_and_plot", "mountopt.analysis.convergence",
+        "mountopt.design.evaluate_scenarios", "mountopt.cli.run_problem",
+        "mountopt.cli.run_problem_file", "mountopt.cli.solve_and_report",
+        "mountopt.cli.report_and_plot", "mountopt.analysis.convergence",
         "mountopt.analysis.convergence_order", "mountopt.analysis.elasticities",
-        "mountopt.analysis.frequency_sensitivity", "mountopt.modes.modes",
-        "mountopt.modes.mount_system_modes", "mountopt.analysis.material.fit_mount",
-        "mountopt.Evaluate", "mountopt.studies.start_points", "mountopt.explore.explore",
+        "mountopt.analysis.frequency_sensitivity", "mountopt.modal.modes",
+        "mountopt.modal.mount_system_modes", "mountopt.analysis.material.fit_mount",
+        "mountopt.Evaluate", "mountopt.studies.start_points", "mountopt.explore",
         "mountopt.studies.update_model",
         "mountopt.design.tolerance_corners", "mountopt.design.scenario_product")
 _exempt(_FILE, "mountopt.dump_vehicle", "mountopt.io.dump_problem",
@@ -312,14 +311,14 @@ _exempt(_FILE, "mountopt.dump_vehicle", "mountopt.io.dump_problem",
         "mountopt.io.save_json", "mountopt.io.save_problem_file", "mountopt.io.save_result",
         "mountopt.io.save_table", "mountopt.io.save_vehicle",
         "mountopt.io.shipped_problem_files", "mountopt.io.version_metadata",
-        "mountopt.load_front", "mountopt.load_problem", "mountopt.load_sweep",
+        "mountopt.load_front", "mountopt.cli.load_problem", "mountopt.load_sweep",
         "mountopt.io.check_measured", "mountopt.analysis.material.read_dma")
 _exempt(_INFRA, "mountopt.design.cache_directory", "mountopt.design.compiled_nlp",
         "mountopt.design.default_jit", "mountopt.design.ipopt_option_names",
         "mountopt.design.ipopt_options", "mountopt.studies.SerialExecutor",
         "mountopt.studies.resolve_executor", "mountopt.studies.run_tasks",
-        "mountopt.studies.available_problems", "mountopt.studies.problem_arguments",
-        "mountopt.studies.vehicle_argument", "mountopt.studies.with_speed")
+        "mountopt.cli.available_problems", "mountopt.cli.problem_arguments",
+        "mountopt.cli.vehicle_argument", "mountopt.studies.with_speed")
 _exempt(_BASE, "mountopt.BandPeak", "mountopt.Metric", "mountopt.metrics.ParameterMetric",
         "mountopt.physics.RoadEvent", "mountopt.Constraint")
 _exempt(_CLI, "mountopt.cli.main")
@@ -344,7 +343,7 @@ def public_callables() -> dict[str, Any]:
                 if callable(o) and not inspect.ismodule(o) and id(o) not in seen:
                     seen.add(id(o))
                     out[f"{obj.__name__}.{n}"] = o
-        elif inspect.ismodule(obj):               # a callable package (mo.modes, mo.explore)
+        elif inspect.ismodule(obj):               # a module that is also callable
             for n in getattr(obj, "__all__", ()):
                 o = getattr(obj, n)
                 if callable(o) and not inspect.ismodule(o) and id(o) not in seen:

@@ -67,10 +67,10 @@ def _number(page, name: str) -> float:
 def test_moving_a_slider_shows_the_models_number(served, tmp_path):
     from playwright.sync_api import sync_playwright
 
-    from mountopt.explore.state import ExplorerState
+    from mountopt.explorer.state import ExplorerState
     from mountopt.io.vehicle_file import load_vehicle
-    from mountopt.metrics.parameters import StaticSag
-    from mountopt.vehicle.parameters import flatten
+    from mountopt.metrics.closed_form import StaticSag
+    from mountopt.vehicle.parameter_vector import flatten
     url, _ = served
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)

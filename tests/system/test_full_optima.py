@@ -15,15 +15,10 @@ import shutil
 
 import numpy as np
 import pytest
+from mountopt.problems import hf_force, ride_comfort
 
 from mountopt.design import kkt_check, solve
 from mountopt.studies import multistart
-
-try:
-    from mountopt.problems import hf_force, ride_comfort
-except ImportError:  # mountopt.problems not installed: register the problems/ folder
-    from mountopt.studies import load_problem
-    hf_force, ride_comfort = (load_problem(n) for n in ("hf_force", "ride_comfort"))
 
 JIT = shutil.which("gcc") is not None
 

@@ -17,9 +17,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[2] / "mountopt"
 
-LAYERS = ["errors", "version", "callable_package", "plotting", "vehicle", "physics", "modes",
-          "metrics", "design",
-          "analysis", "io", "studies", "explore", "cli"]
+LAYERS = ["errors", "version", "interrupts", "plotting", "vehicle", "physics", "modal",
+          "metrics", "design", "analysis", "io", "studies", "explorer", "cli", "console"]
 """Lowest first; ``mountopt/__init__.py`` (lazy, by importlib) sits above them all."""
 
 
@@ -180,11 +179,31 @@ def test_every_error_derives_from_the_base():
         assert issubclass(cls, base), name
 
 
-def test_modes_and_explore_are_callable_whatever_was_imported_first():
-    code = ("import mountopt as mo; f1 = callable(mo.modes) and callable(mo.explore); "
-            "import mountopt.modes.solver, mountopt.explore.state; "
-            "print(f1 and callable(mo.modes) and callable(mo.explore) "
-            "and mo.modes.ModalResult is not None)")
+def test_modes_and_explore_are_functions_whatever_was_imported_first():
+    # the functions and their packages have different names (mo.modes / mo.modal,
+    # mo.explore / mo.explorer), so no import order can make one shadow the other
+    code = ("import mountopt as mo; import mountopt.modal.solver, mountopt.explorer.state; "
+            "import types; "
+            "print(isinstance(mo.modes, types.FunctionType), "
+            "isinstance(mo.explore, types.FunctionType), "
+            "isinstance(mo.modal, types.ModuleType), isinstance(mo.explorer, types.ModuleType))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
-    assert out.stdout.strip() == "True"
+    assert out.stdout.split() == ["True"] * 4
+
+
+def _stated_layers(text: str, pattern: str) -> list[str]:
+    import re
+    return [m for m in re.findall(pattern, text, flags=re.M)
+            if m not in ("version", "interrupts", "console")]
+
+
+def test_the_package_docstring_and_the_readme_state_the_guards_layers():
+    import mountopt
+    doc = _stated_layers(mountopt.__doc__, r"^- :mod:`mountopt\.(\w+)`")
+    readme = (PACKAGE.parent / "README.md").read_text(encoding="utf-8")
+    house = readme[readme.index("## The house"):]
+    table = _stated_layers(house[:house.index("\n\n", house.index("| layer |"))],
+                           r"^\| `mountopt\.(\w+)` \|")
+    assert doc == table == [layer for layer in LAYERS
+                             if layer not in ("version", "interrupts", "console")]

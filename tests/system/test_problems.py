@@ -6,17 +6,11 @@ from __future__ import annotations
 import shutil
 
 import pytest
+from mountopt.problems import hf_force, ride_comfort, tradeoff
 
+from mountopt.cli import available_problems, run_problem
 from mountopt.design import DesignProblem, kkt_check, solve
 from mountopt.metrics import PeakForce, RideComfort
-from mountopt.studies import available_problems, run_problem
-
-try:
-    from mountopt.problems import hf_force, ride_comfort, tradeoff
-except ImportError:  # mountopt.problems not installed: register the problems/ folder
-    from mountopt.studies import load_problem
-    hf_force, ride_comfort, tradeoff = (load_problem(n) for n in
-                                        ("hf_force", "ride_comfort", "tradeoff"))
 
 JIT = shutil.which("gcc") is not None
 

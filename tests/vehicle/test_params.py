@@ -133,7 +133,7 @@ def test_material_ok():
 
 
 def test_close_names_hint_suggests_near_paths_only():
-    from mountopt.vehicle.parameters import close_names_hint, parameter_names
+    from mountopt.vehicle.parameter_vector import close_names_hint, parameter_names
     names = parameter_names(paper_2025())
     assert "'m_p'" in close_names_hint("m_pp", names)
     assert close_names_hint("zzzzzz", names) == ""

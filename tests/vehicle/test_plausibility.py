@@ -89,7 +89,7 @@ def test_the_cli_reference_temperature_is_kelvin_as_the_api_or_says_celsius(caps
 def _dma(n_f: int = 6) -> object:
     import pandas as pd
 
-    from mountopt.physics.material import law_modulus, wlf_shift
+    from mountopt.physics.modulus_laws import law_modulus, wlf_shift
     f = np.logspace(-1, 2, n_f)
     rows = []
     for Tc in (0.0, 23.0, 60.0):
@@ -115,7 +115,7 @@ def test_fits_that_cannot_be_fitted_say_so():
 
 
 def test_a_transient_beyond_the_memory_budget_is_refused_before_the_work(monkeypatch):
-    from mountopt.physics.transient import Record, check_record_budget, record_bytes
+    from mountopt.physics.road_transient import Record, check_record_budget, record_bytes
     rec = Record(duration=2.0, f_max=400.0, dt=1e-3)
     rows = 22
     assert record_bytes(rec, rows) == 4096 * 800 + 32 * rows * 2000
@@ -132,7 +132,7 @@ def test_a_transient_beyond_the_memory_budget_is_refused_before_the_work(monkeyp
 def test_a_robust_check_resumes_from_its_journal(tmp_path):
     from mountopt.design import DesignProblem, DesignVariable, at_most, solve
     from mountopt.metrics import MountMass, StaticSag
-    from mountopt.studies.robust import CHUNK, Distribution, robust_check
+    from mountopt.studies.yield_check import CHUNK, Distribution, robust_check
     p = DesignProblem(mo.paper_2025(), [DesignVariable("mounts.*.D", 0.02, 0.05)],
                       MountMass(), [at_most(StaticSag(), 5e-3)], n_elements=2)
     r = solve(p, quiet=True)

@@ -1,0 +1,184 @@
+"""Helpers of the runnable problems (``problems/``) and of ``mountopt optimize NAME``.
+
+``NAME`` is a problem module of ``mountopt.problems`` (``hf_force``), or a
+problem file (:mod:`mountopt.io.problem_file`): a path, or the name of a file
+shipped in ``mountopt.problems`` (``hf_force.toml``).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from mountopt.cli.arguments import ArgumentParser, integer
+from mountopt.design.compiled import default_jit
+from mountopt.design.kkt import KKTReport, kkt_check
+from mountopt.design.optimization_result import OptimizationResult
+from mountopt.io.problem_file import find_problem_file, is_problem_file
+
+__all__ = ["load_problem", "available_problems", "run_problem", "run_problem_file",
+           "is_problem_file", "find_problem_file", "problem_arguments", "vehicle_argument",
+           "report_and_plot", "solve_and_report"]
+
+
+def load_problem(name: str) -> Any:
+    """The problem module ``mountopt.problems.<name>``.
+
+    ``mountopt.problems`` is the repository folder ``problems/``, installed with the
+    package (``pip install -e .`` or ``pip install .``).
+    """
+    import importlib
+    if not re.fullmatch(r"[a-z_][a-z0-9_]*", name):
+        raise ValueError(f"problem name must be a module name like 'hf_force'; got {name!r}.")
+    try:
+        return importlib.import_module(f"mountopt.problems.{name}")
+    except ModuleNotFoundError as err:
+        if err.name != f"mountopt.problems.{name}":
+            raise
+        raise ValueError(f"no problem {name!r}; available: {available_problems()}") from None
+
+
+def available_problems() -> list[str]:
+    """Names of the runnable problems (modules of ``mountopt.problems``)."""
+    import pkgutil
+
+    import mountopt.problems as pkg
+    return sorted(m.name for m in pkgutil.iter_modules(pkg.__path__)
+                  if not m.name.startswith("_"))
+
+
+def run_problem(name: str, argv: Sequence[str] | None = None) -> int:
+    """Run problem ``name`` (``mountopt optimize NAME [options]``); returns the exit code.
+
+    A name ending in ``.toml``, or an existing path, is a problem file
+    (:func:`run_problem_file`); otherwise the module ``mountopt.problems.<name>``.
+    """
+    if is_problem_file(name):
+        return run_problem_file(name, argv)
+    return int(load_problem(name).main(argv) or 0)
+
+
+def run_problem_file(path: str, argv: Sequence[str] | None = None) -> int:
+    """``mountopt optimize FILE.toml [--out DIR] [--quiet] [--jit/--no-jit] [--max-iter N]
+    [--vehicle FILE]``.
+
+    Solves the problem file, prints the before/after table and the KKT check,
+    and with ``--out`` writes ``result.json`` (:func:`mountopt.io.archive.save_result`)
+    and the plots there. Returns 0 on success, 1 if the solve failed; a
+    malformed file raises :class:`~mountopt.io.vehicle_file.ConfigError` (a ValueError).
+    """
+    from mountopt.io.archive import save_result
+    from mountopt.io.problem_file import load_problem_file
+    ap = ArgumentParser(prog=f"mountopt optimize {path}",
+                                 description="Solve a mount design problem file.")
+    _solver_arguments(ap, out="directory for result.json and the plots",
+                      jit="compile the NLP with gcc (default: the file's solver.jit)",
+                      vehicle="solve on this vehicle file instead of the problem file's vehicle")
+    args = ap.parse_args(argv)
+    spec = load_problem_file(find_problem_file(path))
+    if args.vehicle:
+        import dataclasses
+
+        from mountopt.io.vehicle_file import load_vehicle
+        spec = dataclasses.replace(spec, problem=dataclasses.replace(
+            spec.problem, vehicle=load_vehicle(args.vehicle)))
+    overrides: dict[str, Any] = {}
+    if args.quiet:
+        overrides["quiet"] = True
+    overrides["jit"] = default_jit(spec.solve_options.get("jit") if args.jit is None
+                                   else args.jit)
+    if args.max_iter is not None:
+        overrides["options"] = {"max_iter": args.max_iter}
+    result = spec.solve(**overrides)
+    stem = "_".join(w for w in re.split(r"[^A-Za-z0-9]+", spec.problem.name) if w) or "design"
+    report_and_plot(result, args.out, stem)
+    if args.out:
+        out = save_result(result, os.path.join(args.out, "result.json"))
+        print(f"  result: {out}")
+    return 0 if result.success else 1
+
+
+def problem_arguments(description: str) -> Any:
+    """The common argparse parser of the problem scripts."""
+    ap = ArgumentParser(description=description)
+    _solver_arguments(ap, out="directory for result.json and the before/after plots",
+                      jit="compile the NLP with gcc (cached on disk; default if gcc exists)",
+                      vehicle="vehicle file (default: the paper_2025 preset)")
+    ap.add_argument("--n-elements", type=integer(0, 5000), default=80,
+                    help="chain elements N per mount (default 80)")
+    ap.add_argument("--n-frequencies", type=integer(2, 10**6), default=500,
+                    help="grid points of the 1-5 kHz band (default 500)")
+    return ap
+
+
+def _solver_arguments(ap: Any, *, out: str, jit: str, vehicle: str) -> None:
+    """--out, --quiet, --jit/--no-jit, --max-iter and --vehicle of a problem run."""
+    ap.add_argument("--out", default=None, help=out)
+    ap.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
+    ap.add_argument("--jit", dest="jit", action="store_true", default=None, help=jit)
+    ap.add_argument("--no-jit", dest="jit", action="store_false", help="interpreted CasADi")
+    ap.add_argument("--max-iter", type=integer(0), default=None, help="IPOPT max_iter")
+    ap.add_argument("--vehicle", default=None, metavar="FILE.toml", help=vehicle)
+
+
+def vehicle_argument(args: Any) -> Any:
+    """The Vehicle of ``--vehicle FILE.toml``, or None (the problem's default)."""
+    if getattr(args, "vehicle", None):
+        from mountopt.io.vehicle_file import load_vehicle
+        return load_vehicle(args.vehicle)
+    return None
+
+
+def report_and_plot(result: OptimizationResult, out: str | None, stem: str,
+                    with_kkt: bool = True) -> KKTReport | None:
+    """Print the before/after table (and the KKT check); save the plots under ``out``."""
+    print(result.table())
+    kkt = None
+    if with_kkt and result.success:
+        kkt = kkt_check(result)
+        print(f"  KKT check (own central differences): stationarity {kkt.stationarity:.2e} "
+              f"(|grad J| {kkt.gradient_norm:.2e}), feasibility {kkt.feasibility:.2e}, "
+              f"complementarity {kkt.complementarity:.2e}, sign {kkt.sign:.2e} -> "
+              f"{'OK' if kkt.ok else 'NOT OK'} (tol {kkt.tol:g})")
+        print(f"  objective: solver {result.fun:.6g}, re-evaluated {result.objective_after:.6g},"
+              f" grids twice as fine {result.objective_fine:.6g} "
+              f"(rel. diff {result.objective_fine / result.fun - 1:+.2e})")
+    if out:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        os.makedirs(out, exist_ok=True)
+        axes = result.plot()
+        fig = np.atleast_1d(axes)[0].figure
+        fig.tight_layout()
+        path = os.path.join(out, f"{stem}_before_after.png")
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        print(f"  plots: {path}")
+    return kkt
+
+
+def solve_and_report(make_problem: Any, argv: Sequence[str] | None, description: str,
+                     stem: str, options: Mapping[str, Any] | None = None) -> int:
+    """The ``main`` of a one-problem script: parse :func:`problem_arguments`, build
+    ``make_problem(vehicle, n_elements=, n_frequencies=)``, solve (with the script's
+    IPOPT ``options``; ``--max-iter`` over them), print the table and the KKT check,
+    write the plots and (with ``--out``) ``result.json``, as a problem file does; 0 on
+    success, 1 if the solve failed."""
+    from mountopt.design.solve import solve
+    from mountopt.io.archive import save_result
+    args = problem_arguments(description).parse_args(argv)
+    options = dict(options or {})
+    if args.max_iter is not None:
+        options["max_iter"] = args.max_iter
+    problem = make_problem(vehicle_argument(args), n_elements=args.n_elements,
+                           n_frequencies=args.n_frequencies)
+    result = solve(problem, quiet=args.quiet, jit=default_jit(args.jit), options=options)
+    report_and_plot(result, args.out, stem)
+    if args.out:
+        print(f"  result: {save_result(result, os.path.join(args.out, 'result.json'))}")
+    return 0 if result.success else 1
