@@ -66,6 +66,7 @@ from mountopt.modal.system import (
 from mountopt.physics.model import PlanarModel
 from mountopt.plotting.modes import plot_modes
 from mountopt.vehicle.params import Vehicle
+from mountopt.vehicle.validation import check_budget
 
 __all__ = ["RIGID_LABELS", "ModalSystem", "Mode", "ModalResult", "assemble_system", "modes",
            "plot_modes"]
@@ -209,6 +210,29 @@ def _reduced_modes(sys: ModalSystem, omega: float, omega_max: float | None
     return lam, Phi @ Y[:m]
 
 
+FLOP_SECONDS = 1e-9
+"""Seconds per floating-point operation of the budget estimate (dense LAPACK on one core)."""
+
+
+def check_mode_budget(reps: dict[str, tuple[str, int]], rod_modes: int,
+                      f_max: float | None, expected: int | None = None) -> None:
+    """Refuse a mode search estimated above the memory or time budget, before it starts.
+
+    n DOFs = 8 + N per chain + ``rod_modes`` per rod; the dense eigen-solve of the
+    2n state holds about eight complex 2n×2n matrices and takes (2n)³ operations, and
+    each of the m modes expected (``expected``, default n) is refined by about ten Newton
+    steps of n³/3 operations (a rough model, :data:`FLOP_SECONDS` per operation).
+    """
+    n = 8 + sum(N if rep == "chain" else rod_modes if rep == "rod" else 0
+                for rep, N in reps.values())
+    nbytes = 8 * 16.0 * (2 * n) ** 2
+    m = n if expected is None else min(n, expected)
+    seconds = FLOP_SECONDS * ((2 * n) ** 3 + 10 * m * n ** 3 / 3)
+    check_budget(f"the mode search with {n} DOFs"
+                 + (f" up to {f_max:g} Hz" if f_max else ""), nbytes=nbytes, seconds=seconds,
+                 reduce="lower f_max or n_elements (or give n_modes / rod_modes)")
+
+
 def modes(vehicle_or_model: Vehicle | PlanarModel, n_elements: Any = None,
           mount_model: Any = None, f_max: float | None = None, n_modes: int | None = None,
           tol: float = 1e-10, max_iter: int = 100, basis: float = 4.0,
@@ -276,6 +300,10 @@ def modes(vehicle_or_model: Vehicle | PlanarModel, n_elements: Any = None,
                              "many internal modes; give f_max [Hz].")
     if rod_modes is None:
         rod_modes = default_rod_modes(rods, basis * float(f_max or 1.0))
+    # the modes below f_max: the rigid-body ones and each mount's internal ones (as a rod's)
+    expected = None if f_max is None else 12 + len(vehicle.mounts) * default_rod_modes(
+        vehicle.mounts, float(f_max))
+    check_mode_budget(reps, int(rod_modes), f_max, expected)
     sys = assemble_system(vehicle, mount_model=representation_models(reps),
                           n_elements=representation_n(reps),
                           rod_modes=rod_modes)

@@ -38,7 +38,7 @@ __all__ = ["Range", "FIELD_RANGES", "GRAVITY_RANGE", "SPEED_RANGE", "PLAUSIBILIT
            "T_MIN", "check_range", "check_field", "check_parameter", "check_parameters",
            "check_real", "field_key", "parameter_range", "check_int", "check_choice",
            "check_sequence", "check_interval", "check_budget", "MEMORY_BUDGET", "TIME_BUDGET",
-           "check_array"]
+           "check_array", "plausibility_checks", "check_plausible"]
 
 
 @dataclass(frozen=True)
@@ -521,6 +521,28 @@ def check_budget(what: str, *, nbytes: float = 0.0, seconds: float = 0.0,
                           f"{sec:.3g} s; {reduce} (or raise MOUNTOPT_TIME_BUDGET [s]).")
 
 
+_PLAUSIBILITY = {"on": True}
+
+
+def plausibility_checks(enabled: bool) -> Any:
+    """A context manager switching the whole-vehicle checks of :func:`check_plausible`.
+
+    For numerical experiments beyond any physical vehicle only (e.g. mounts 1e4 times
+    softer and lighter, so that the bodies clamp their ends); the field ranges stay.
+    """
+    import contextlib
+
+    @contextlib.contextmanager
+    def switch() -> Any:
+        old = _PLAUSIBILITY["on"]
+        _PLAUSIBILITY["on"] = bool(enabled)
+        try:
+            yield
+        finally:
+            _PLAUSIBILITY["on"] = old
+    return switch()
+
+
 def check_plausible(owner: str, *, m_p: float, I_p: float, m: float, I: float,  # noqa: E741
                     mounts: Sequence[tuple[str, float, float, float, float, float, float]],
                     gravity: float = 9.81) -> None:
@@ -532,6 +554,8 @@ def check_plausible(owner: str, *, m_p: float, I_p: float, m: float, I: float,  
         Per mount: its axial static stiffness A·E0/h, height, mass, direction
         and the moment arm a·e_y − b·e_x of its powertrain attachment.
     """
+    if not _PLAUSIBILITY["on"]:
+        return
     total = sum(mt[3] for mt in mounts)
     if m_p <= total:
         raise ParameterError(

@@ -14,6 +14,7 @@ from mountopt import Material, ParameterError, paper_2025
 from mountopt.modal import RIGID_LABELS, assemble_system, modes
 from mountopt.physics import PlanarModel
 from mountopt.plotting import plot_modes
+from mountopt.vehicle.validation import plausibility_checks
 
 
 def _undamped(v):
@@ -96,6 +97,14 @@ def mount_modulus(mat, omega):
     return mat.E0 + mat.E_alpha * z**mat.alpha + mat.E_beta * z**mat.beta
 
 
+@pytest.fixture
+def unchecked():
+    """Clamping mounts are crushed under the powertrain's weight: a numerical device,
+    not a vehicle (the whole-vehicle checks off, the field ranges kept)."""
+    with plausibility_checks(False):
+        yield
+
+
 def clamping(v, big=1e4):
     """Mounts 1e4 times lighter and softer (E/rho kept): to them the bodies are as heavy
     as 1e4 times their mass (beyond the mass range of a vehicle), so the ends are clamped."""
@@ -107,7 +116,7 @@ def clamping(v, big=1e4):
     return dataclasses.replace(v, mounts=tuple(light(mt) for mt in v.mounts))
 
 
-def test_internal_modes_match_clamped_chain_with_consistent_modulus():
+def test_internal_modes_match_clamped_chain_with_consistent_modulus(unchecked):
     """Very heavy bodies clamp the mount ends: lam^2 m + E(w*) g_n = 0, w* = Im lam.
 
     g_n = (N + 1) A/h * 2 (1 - cos(n pi/(N + 1))), m = rho A h / N; the
@@ -155,7 +164,7 @@ def test_condensed_dynamic_stiffness_is_planar_models(rep, N):
         np.testing.assert_allclose(cond, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
 
 
-def test_rod_internal_modes_match_clamped_rod():
+def test_rod_internal_modes_match_clamped_rod(unchecked):
     """Heavy bodies: lam = i (n pi/h) sqrt(E(w*)/rho), w* = Im lam, to 1e-7."""
     v = paper_2025()
     heavy = clamping(v)
