@@ -18,8 +18,10 @@ printed with each row; the machine's two cores are shared). Rows:
 - ``pareto``: ``mountopt pareto --problem tradeoff --n-points 6`` as a whole process
   (the compiled NLPs cached by an untimed run first);
 - ``explorer``: slider moves of the explorer (hf_force, compiled views) while "optimise
-  from here" runs: the 95th percentile of a move's time. A tree without the background
-  solve blocks the kernel for the whole solve: its column is that solve's duration.
+  from here" runs: the 95th percentile of a move's time, and the kernel's own CPU time
+  per move (the wall time exceeds it by the contention of a loaded machine). A tree
+  without the background solve blocks the kernel for the whole solve: its column is
+  that solve's duration.
 
 CPU time (this process and its children) is printed beside the wall time: on a loaded
 machine wall time exceeds it by the contention.
@@ -117,14 +119,15 @@ def _explorer_row(moves: int) -> dict:
                     nit=getattr(r, "nit", -1), success=bool(getattr(r, "success", False)))
     sliders = list(app.sliders.values())
     job = app.optimise()
-    times = []
+    times, cpus = [], []
     k = 0
     while job.running and len(times) < moves:
         s = sliders[k % len(sliders)]
         values = np.linspace(s.min, s.max, 7)[1:-1]
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         s.value = float(values[(k // len(sliders)) % len(values)])
         times.append(time.perf_counter() - t)
+        cpus.append(time.process_time() - c)
         k += 1
     still = job.running
     job.cancel()
@@ -132,7 +135,8 @@ def _explorer_row(moves: int) -> dict:
     return dict(p95=float(np.percentile(times, 95)) if times else float("nan"),
                 median=statistics.median(times) if times else float("nan"),
                 moves=len(times), during_solve=still or len(times) >= moves,
-                within=sum(t <= 0.150 for t in times))
+                within=sum(t <= 0.150 for t in times),
+                cpu_median=statistics.median(cpus) if cpus else float("nan"))
 
 
 def _process_row(row: str, tree: Path) -> dict:
@@ -203,7 +207,8 @@ def _cell(row: str, r: dict) -> str:
         if "blocked" in r:
             return f"blocked {r['blocked']:.1f} s"
         return (f"p95 {1e3 * r['p95']:.0f} ms ({r['within']}/{r['moves']} <= 150 ms"
-                f"{'' if r['during_solve'] else ', solve ended first'})")
+                f"{'' if r['during_solve'] else ', solve ended first'}; the kernel's CPU "
+                f"per move: median {1e3 * r['cpu_median']:.0f} ms)")
     if row in ("first_run", "pareto"):
         return f"{r['wall']:.1f} s (CPU {r['cpu']:.1f} s){'' if r['success'] else ' FAILED'}"
     s = (f"{r['ipopt']:.2f} s IPOPT, {r['wall']:.2f} s wall (CPU {r['cpu']:.1f}), "
