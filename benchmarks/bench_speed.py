@@ -75,6 +75,16 @@ def _script_options(name: str) -> dict:
     return dict(getattr(module, "IPOPT_OPTIONS", {}))
 
 
+def _wait_for_full_builds(since: float, timeout: float = 900.0) -> None:
+    """Wait while a background -O1 build started by this row runs (a tree that compiles
+    large NLPs at -O0 first): the rows time the steady state, the -O1 library."""
+    from mountopt.design.compiled import cache_directory
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and any(b.stat().st_mtime >= since - 1.0 for b in
+                                         cache_directory().glob("build-*")):
+        time.sleep(1.0)
+
+
 def _solve_row(row: str) -> dict:
     import importlib
 
@@ -84,7 +94,9 @@ def _solve_row(row: str) -> dict:
     jit = row != "hf_interpreted"
     options = _script_options(name)
     if jit:
+        since = time.time()
         solve(module.make_problem(), quiet=True, jit=True, options=options)   # compile/cache
+        _wait_for_full_builds(since)
     t, c = time.perf_counter(), _cpu()
     r = solve(module.make_problem(), quiet=True, jit=jit, options=options)
     wall, cpu = time.perf_counter() - t, _cpu() - c
@@ -107,8 +119,12 @@ def _solve_row(row: str) -> dict:
 def _explorer_row(moves: int) -> dict:
     import numpy as np
 
-    from mountopt.explorer.app import ExplorerApp
-    from mountopt.explorer.state import ExplorerState
+    try:
+        from mountopt.explorer.app import ExplorerApp
+        from mountopt.explorer.state import ExplorerState
+    except ImportError:                      # a tree from before the package's rename
+        from mountopt.explore.app import ExplorerApp
+        from mountopt.explore.state import ExplorerState
     app = ExplorerApp(ExplorerState())
     state = app.state
     if not hasattr(state, "optimise_in_background"):     # the kernel waits for the solve

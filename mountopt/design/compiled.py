@@ -16,6 +16,13 @@ from the NLP (a :func:`functools.partial` of a function of the NLP, e.g.
 when the library is compiled, so a cache hit neither builds nor serialises the
 derivative graph (``hf_force``: 0.7 s to build it, 0.4 s to serialise it).
 
+The first compile of a large NLP is the first run's wall time (``hf_force``: a
+12 MB C file, 16 s of gcc's CPU time at ``-O1``, 6.7 s at ``-O0``). Such a file
+is compiled at ``-O0`` for the run that needs it, and at ``-O1`` by a detached,
+niced ``gcc`` that outlives the run; later runs load the ``-O1`` library once it
+is there (its constraint Jacobian 22 ms against 65 ms at ``-O0``), the ``-O0``
+one until then. Both compute the same numbers (no fast-math).
+
 The library is keyed by a SHA-256 of the serialised NLP Function (the whole
 graph, constants included), of each override (a Function by its serialisation,
 a recipe by its name and the source of the module that defines it), the
@@ -31,6 +38,7 @@ import functools
 import hashlib
 import inspect
 import os
+import shlex
 import shutil
 import subprocess
 import tempfile
@@ -46,6 +54,15 @@ from mountopt.errors import CompileError
 __all__ = ["cache_directory", "compiled_nlp", "default_jit", "CompileError"]
 
 FLAGS = ("-O1", "-shared", "-fPIC")
+FAST_FLAGS = ("-O0", "-shared", "-fPIC")
+FAST_FIRST_BYTES = 2_000_000
+"""A generated C file larger than this (``hf_force``: 12 MB) is compiled with
+:data:`FAST_FLAGS` first and with :data:`FLAGS` in the background (see the module
+docstring); a smaller one with :data:`FLAGS` at once."""
+FAST_SUFFIX = ".O0"
+FULL_BUILD_PATIENCE = 3600.0
+"""Seconds after which a background build that left no library counts as dead (the
+next run then compiles with :data:`FLAGS` itself)."""
 
 
 def cache_directory(cache_dir: str | os.PathLike | None = None) -> Path:
@@ -95,8 +112,8 @@ def _key(nlp: ca.Function, hessian: str, compiler: str,
 
 def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory",
                  cache_dir: str | os.PathLike | None = None, compiler: str = "gcc",
-                 verbose: bool = False, overrides: Mapping[str, Override] | None = None
-                 ) -> tuple[ca.Function, dict[str, Any]]:
+                 verbose: bool = False, overrides: Mapping[str, Override] | None = None,
+                 fast_first: bool | None = None) -> tuple[ca.Function, dict[str, Any]]:
     """The NLP as a compiled external Function with its derivatives, from the cache.
 
     Parameters
@@ -118,12 +135,17 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
         ``functools.partial`` of a function of ``nlp``; called on a compile only, so
         the recipe must depend on nothing but ``nlp`` and its module's code). They
         must compute the same derivatives; they are part of the cache key.
+    fast_first : bool, optional
+        On a cache miss, compile with :data:`FAST_FLAGS` for this run and with
+        :data:`FLAGS` in a background process for the next ones (default: when the
+        generated C file is larger than :data:`FAST_FIRST_BYTES`).
 
     Returns
     -------
     (casadi.Function, dict)
         The external ``nlp`` and info: ``path``, ``cached`` (bool),
-        ``compile_time`` [s], ``functions``.
+        ``compile_time`` [s], ``functions`` (on a compile), ``optimisation`` (the
+        ``-O`` level of the loaded library).
     """
     if nlp.name() != "nlp":
         raise ValueError(f"compiled_nlp: the NLP Function must be named 'nlp'; got {nlp.name()!r}.")
@@ -137,41 +159,77 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
     directory = cache_directory(cache_dir)
     key = _key(nlp, hessian_approximation, compiler, overrides)
     so = directory / f"mountopt_nlp_{key}.so"
-    info: dict[str, Any] = {"path": str(so), "cached": so.exists(), "compile_time": 0.0}
-    if not so.exists():
-        if shutil.which(compiler) is None:
-            raise CompileError(f"jit=True needs a C compiler, and {compiler!r} was not found on "
-                               "PATH. Install gcc or solve with jit=False (interpreted).")
-        t0 = time.perf_counter()
-        probe = ca.nlpsol("probe", "ipopt", nlp,
-                          {"ipopt.hessian_approximation": hessian_approximation,
-                           "ipopt.print_level": 0, "print_time": False})
-        names = list(probe.get_function())
-        with tempfile.TemporaryDirectory(dir=directory) as tmp:
-            cname = f"mountopt_nlp_{key}.c"
-            cg = ca.CodeGenerator(cname, {"with_header": False})
-            cg.add(nlp)
-            for n in names:
-                f = overrides.get(n)
-                if f is not None and not isinstance(f, ca.Function):
-                    f = f()
-                    if f.name() != n:
-                        raise ValueError(f"compiled_nlp: the override made for {n!r} is "
-                                         f"named {f.name()!r}.")
-                cg.add(probe.get_function(n) if f is None else f)
-            cg.generate(tmp + os.sep)
-            out = Path(tmp) / (so.name + ".part")
-            cmd = [compiler, *FLAGS, str(Path(tmp) / cname), "-o", str(out), "-lm"]
-            if verbose:
-                print(f"mountopt: compiling {len(names) + 1} NLP functions ({' '.join(cmd)})")
-            res = subprocess.run(cmd, capture_output=True, text=True)
-            if res.returncode != 0:
-                raise CompileError(f"compiling the NLP failed ({' '.join(cmd)}):\n"
-                                   f"{res.stderr[-2000:]}")
-            os.replace(out, so)          # atomic: a concurrent run sees all or nothing
-        info["compile_time"] = time.perf_counter() - t0
-        info["functions"] = ["nlp", *names]
-    return ca.external("nlp", str(so)), info
+    fast = directory / f"mountopt_nlp_{key}.so{FAST_SUFFIX}"
+    info: dict[str, Any] = {"path": str(so), "cached": True, "compile_time": 0.0,
+                            "optimisation": FLAGS[0]}
+    if so.exists():
+        return ca.external("nlp", str(so)), info
+    if fast.exists():
+        builds = list(directory.glob(f"build-{key}-*"))
+        if any(time.time() - b.stat().st_mtime < FULL_BUILD_PATIENCE for b in builds):
+            # the full build of an earlier run is still going: its -O0 library meanwhile
+            info.update(path=str(fast), optimisation=FAST_FLAGS[0])
+            return ca.external("nlp", str(fast)), info
+        for b in builds:               # a full build that died: this run does it
+            shutil.rmtree(b, ignore_errors=True)
+        fast_first = False
+    if shutil.which(compiler) is None:
+        raise CompileError(f"jit=True needs a C compiler, and {compiler!r} was not found on "
+                           "PATH. Install gcc or solve with jit=False (interpreted).")
+    t0 = time.perf_counter()
+    probe = ca.nlpsol("probe", "ipopt", nlp,
+                      {"ipopt.hessian_approximation": hessian_approximation,
+                       "ipopt.print_level": 0, "print_time": False})
+    names = list(probe.get_function())
+    build = Path(tempfile.mkdtemp(prefix=f"build-{key}-", dir=directory))
+    cname = f"mountopt_nlp_{key}.c"
+    cg = ca.CodeGenerator(cname, {"with_header": False})
+    cg.add(nlp)
+    for n in names:
+        f = overrides.get(n)
+        if f is not None and not isinstance(f, ca.Function):
+            f = f()
+            if f.name() != n:
+                shutil.rmtree(build, ignore_errors=True)
+                raise ValueError(f"compiled_nlp: the override made for {n!r} is "
+                                 f"named {f.name()!r}.")
+        cg.add(probe.get_function(n) if f is None else f)
+    cg.generate(str(build) + os.sep)
+    source = build / cname
+    first = fast_first if fast_first is not None else (
+        source.stat().st_size > FAST_FIRST_BYTES)
+    target, flags = (fast, FAST_FLAGS) if first else (so, FLAGS)
+    out = build / (target.name + ".part")
+    cmd = [compiler, *flags, str(source), "-o", str(out), "-lm"]
+    if verbose:
+        print(f"mountopt: compiling {len(names) + 1} NLP functions ({' '.join(cmd)})"
+              + (f"; the {FLAGS[0]} build follows in the background" if first else ""))
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        shutil.rmtree(build, ignore_errors=True)
+        raise CompileError(f"compiling the NLP failed ({' '.join(cmd)}):\n"
+                           f"{res.stderr[-2000:]}")
+    os.replace(out, target)              # atomic: a concurrent run sees all or nothing
+    if first:
+        _full_build_in_background(compiler, source, so, build)
+    else:
+        shutil.rmtree(build, ignore_errors=True)
+    info.update(path=str(target), cached=False, compile_time=time.perf_counter() - t0,
+                functions=["nlp", *names], optimisation=flags[0])
+    return ca.external("nlp", str(target)), info
+
+
+def _full_build_in_background(compiler: str, source: Path, so: Path, build: Path) -> None:
+    """Compile ``source`` with :data:`FLAGS` into ``so`` in a detached, niced process
+    that outlives this one (the next run loads it); the build folder goes with it."""
+    part = build / (so.name + ".part")
+    script = (f"{shlex.join([compiler, *FLAGS, str(source), '-o', str(part), '-lm'])} && "
+              f"mv -f {shlex.quote(str(part))} {shlex.quote(str(so))}; "
+              f"rm -rf {shlex.quote(str(build))}")
+    nice = "nice -n 10 " if shutil.which("nice") else ""
+    # sh starts the build in the background and exits: the build is nobody's child here
+    subprocess.run(["sh", "-c", f"{nice}sh -c {shlex.quote(script)} </dev/null "
+                                ">/dev/null 2>&1 &"], check=False, start_new_session=True)
 
 
 def default_jit(flag: bool | None) -> bool:
