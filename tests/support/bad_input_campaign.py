@@ -497,6 +497,17 @@ def _cli_cases() -> list[Case]:
         (("fit-material", str(tmpdir() / "none.csv")), "none.csv"),
         (("fit-material", "data.csv", "--c1", "-1"), "--c1"),
         (("fit-material", "data.csv", "--starts", "0"), "--starts"),
+        (("fit-mount", str(tmpdir() / "none_k21.csv")), "none_k21.csv"),
+        (("fit-mount", "synthetic_block_shear", "--D", "-40mm"), "--D"),
+        (("fit-mount", "synthetic_block_shear", "--h", "2 m"), "--h"),
+        (("fit-mount", "synthetic_block_shear", "--free", "E_q"), "free"),
+        (("fit-mount", "synthetic_block_shear", "--starts", "0"), "--starts"),
+        (("update-model", "synthetic_vehicle_frf"), "--parameters"),
+        (("update-model", "synthetic_vehicle_frf", "--parameters", "nosuch"), "nosuch"),
+        (("update-model", str(tmpdir() / "none.uff"), "--parameters", "c_f"), "none.uff"),
+        (("export-uff", "--n-freq", "1"), "--n-freq"),
+        (("export-uff", "--f-min", "5000", "--f-max", "1"), "--f-min"),
+        (("export-uff", "--quantity", "jerk"), "--quantity"),
     ]
     return [Case("CLI", "mountopt " + " ".join(a), lambda a=a: cli(*a), (w,), cli=True)
             for a, w in runs]
