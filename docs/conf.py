@@ -46,6 +46,7 @@ html_theme = "pydata_sphinx_theme"
 html_title = f"mountopt {release}"
 html_theme_options = {
     "navigation_depth": 2,
+    "header_links_before_dropdown": 8,
     "show_toc_level": 2,
     "secondary_sidebar_items": ["page-toc"],
     "footer_start": ["copyright"],

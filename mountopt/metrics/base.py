@@ -461,8 +461,8 @@ class BandPeak(SampledPeak):
 
 class SpeedPeak(SampledPeak):
     """Max over the motor speed [rpm] of a run-up (grid coordinates in rpm; a metric
-    may lay several stretches of speed side by side, :class:`~mountopt.metrics.order_force.
-    OrderForce`)."""
+    may lay several stretches of speed side by side,
+    :class:`~mountopt.metrics.order_force.OrderForce`)."""
 
     axis: ClassVar[str] = "motor speed"
     axis_unit: ClassVar[str] = "rpm"
