@@ -140,7 +140,7 @@ def _cmd_update_model(args: argparse.Namespace) -> int:
         fr = model.frequency_response(measured.frequency, args.speed,
                                       measured.channels[0].excitation,
                                       params=model.parameters(up.vehicle))
-        axs = fr.compare(measured, ax="new")["axes"]
+        axs = fr.compare(measured)["axes"]
         axs[0].figure.tight_layout()
         axs[0].figure.savefig(out / "update_compare.png", dpi=120)
         plt.close(axs[0].figure)

@@ -253,7 +253,8 @@ class FrequencyResponse:
         return write_uff58(path, self.frequency, self.channels(quantity, include),
                            id2=f"mountopt model response, speed {self.speed:g} m/s")
 
-    def compare(self, measured: Any, ax: Any = None, weight: str = "coherence") -> Any:
+    def compare(self, measured: Any, ax: Any = None, weight: str = "coherence",
+                plot: bool = True) -> Any:
         """Misfit per measured channel and an overlay plot (model against measurement).
 
         Parameters
@@ -262,11 +263,12 @@ class FrequencyResponse:
             Measured channels (:func:`mountopt.io.read_frf`) of this response's
             excitation, on this response's frequency grid (compute the model at
             ``measured.frequency``).
-        ax : matplotlib Axes or array of two, optional
-            Draw magnitude and phase there (None: no plot is drawn unless
-            ``ax="new"``).
+        ax : pair of matplotlib Axes, optional
+            Draw magnitude and phase there (default a new figure).
         weight : {"coherence", "none"}
             Weight of each frequency in the misfit (the coherence where given).
+        plot : bool
+            Draw the overlay (False: the misfit only).
 
         Returns
         -------
@@ -275,12 +277,15 @@ class FrequencyResponse:
             "axes": the Axes or None}`` (see
             :func:`mountopt.physics.uff_export.channel_misfit`).
         """
+        from mountopt.errors import ParameterError
         from mountopt.physics.uff_export import channel_misfit
+        if not isinstance(plot, bool):
+            raise ParameterError(f"compare: plot must be True or False; got {plot!r}.")
         mis = channel_misfit(self, measured, weight=weight)
         axes = None
-        if ax is not None:
+        if plot:
             from mountopt.plotting.response import plot_comparison
-            axes = plot_comparison(self, measured, mis, ax=None if ax == "new" else ax)
+            axes = plot_comparison(self, measured, mis, ax=ax)
         return {"misfit": mis, "axes": axes}
 
     def plot(self, names: Any = None, quantity: str = "displacement", ax: Any = None,

@@ -185,12 +185,12 @@ def test_a_phase_in_radians_under_a_degree_header_is_refused(tmp_path):
 def test_compare_gives_zero_misfit_against_itself_and_the_misfit_of_a_known_error(response):
     chans = [c for c in response.channels("acceleration") if c.name in ("y_p", "front_vertical.S")]
     m = MeasuredFRF(frequency=F, channels=tuple(chans))
-    assert all(v < 1e-15 for v in response.compare(m)["misfit"].values())
+    assert all(v < 1e-15 for v in response.compare(m, plot=False)["misfit"].values())
     # a measurement 10 % larger everywhere and 0.05 rad behind: sqrt(ln(1.1)² + 0.05²)
     from dataclasses import replace
     off = MeasuredFRF(frequency=F, channels=tuple(replace(c, values=c.values * 1.1
                                                           * np.exp(-0.05j)) for c in chans))
-    mis = response.compare(off)["misfit"]
+    mis = response.compare(off, plot=False)["misfit"]
     assert mis[chans[0].label] == pytest.approx(np.hypot(np.log(1.1), 0.05), rel=1e-12)
 
 
@@ -207,3 +207,14 @@ def test_a_blocks_shear_force_is_its_own_record(tmp_path):
     assert np.array_equal(ch.values, fr.mount_forces["front_vertical.shear"])
     assert np.array_equal(fr.channel("front_horizontal.shear_force", "force"),
                           fr.mount_forces["front_horizontal.shear"])
+
+
+def test_compare_draws_model_and_measurement_per_channel(response):
+    import matplotlib.pyplot as plt
+    chans = [c for c in response.channels("acceleration") if c.name in ("y_p", "x_p")]
+    out = response.compare(MeasuredFRF(frequency=F, channels=tuple(chans)))
+    mag, phase = out["axes"]
+    # per channel: the measurement (dots) and the model (line), in magnitude and phase
+    assert len(mag.get_lines()) == len(phase.get_lines()) == 2 * len(chans)
+    assert np.allclose(mag.get_lines()[1].get_ydata(), np.abs(response.acceleration(chans[0].name)))
+    plt.close(mag.figure)
