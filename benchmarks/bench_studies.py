@@ -33,7 +33,7 @@ from mountopt.design import default_jit
 from mountopt.design.solve import solve
 from mountopt.metrics import PeakForce, RideComfort
 from mountopt.studies import Evaluate, pareto_front, sweep
-from mountopt.studies.sweep import with_speed
+from mountopt.studies.sweep_targets import with_speed
 
 E0 = "mounts.front_vertical.material.E0"
 nlp_module = importlib.import_module("mountopt.design.nlp")

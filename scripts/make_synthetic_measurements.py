@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mountopt.analysis.mount_fit import mount_stiffness
+from mountopt.analysis.material.mount_fit import mount_stiffness
 from mountopt.physics.measured_frf import MeasuredFRF
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.uff_export import Channel

@@ -163,7 +163,7 @@ MUTATIONS: tuple[Mutation, ...] = (
       "    ok = min(r_pk) > 1.0 or min(r_bw) > 1.0",
       CLA + "test_average_above_good_needs_both_the_peak_and_the_bandwidth",
       "claims: average_above_good holds on the bandwidth alone (and -> or)"),
-    M("M11", "mountopt/analysis/material_fit.py",
+    M("M11", "mountopt/analysis/material/material_fit.py",
       "    s2 = float(rv @ rv) / max(n - p, 1)",
       "    s2 = 2 * float(rv @ rv) / max(n - p, 1)",
       FIT + "test_noisy_fits_cover_the_truth_as_their_standard_errors_say",
@@ -438,7 +438,7 @@ MUTATIONS: tuple[Mutation, ...] = (
       MAT + "test_mount_internal_resonances_at_temperature_against_an_independent_root",
       "preset WLF: C1 = 8.86 (the universal constant at T_g + 50 K, not moved to 23 C)"),
     # ---- analysis ---------------------------------------------------------------------------
-    M("M74", "mountopt/analysis/material_fit.py", "    se = np.sqrt(np.abs(np.diag(cov)))",
+    M("M74", "mountopt/analysis/material/material_fit.py", "    se = np.sqrt(np.abs(np.diag(cov)))",
       "    se = np.abs(np.diag(cov))",
       FIT + "test_noisy_fits_cover_the_truth_as_their_standard_errors_say",
       "material fit: variances reported as standard errors"),

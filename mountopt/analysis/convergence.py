@@ -24,7 +24,6 @@ from typing import Any
 import numpy as np
 
 from mountopt.analysis.chain_deviation import (
-    METRICS,
     chain_force,
     check_excitation,
     check_metric,
@@ -33,15 +32,12 @@ from mountopt.analysis.chain_deviation import (
     model_mounts,
     relative_deviation,
 )
-from mountopt.analysis.convergence_order import OrderResult, convergence_order
 from mountopt.errors import ParameterError
 from mountopt.physics.model import PlanarModel
-from mountopt.plotting.convergence import plot_convergence, plot_order
+from mountopt.plotting.convergence import plot_convergence
 from mountopt.vehicle.params import Vehicle
 
-__all__ = ["METRICS", "ConvergenceResult", "OrderResult", "convergence",
-           "convergence_order", "n_sequence", "relative_deviation", "plot_convergence",
-           "plot_order"]
+__all__ = [ "ConvergenceResult", "convergence", "n_sequence"]
 
 
 def n_sequence(n_start: int, growth: float, n_max: int) -> list[int]:

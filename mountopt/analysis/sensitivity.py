@@ -41,13 +41,12 @@ from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
 from mountopt.metrics.point_response import check_response, response_magnitude_squared
 from mountopt.physics.model import PlanarModel
-from mountopt.plotting.sensitivity import plot_frequency_sensitivity, plot_tornado
+from mountopt.plotting.sensitivity import plot_tornado
 
 __all__ = [
     "SensitivityResult",
     "elasticities",
     "frequency_sensitivity",
-    "plot_frequency_sensitivity",
 ]
 
 

@@ -42,7 +42,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 def _cmd_frf(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from mountopt.physics.model import DOFS, PlanarModel
+    from mountopt.physics.model import PlanarModel
+    from mountopt.physics.topology import DOFS
     check_band("--f-min", "--f-max", args.f_min, args.f_max)
     model = PlanarModel(vehicle_from_args(args), args.mount_model, args.n_elements,
                         jit=bool(args.jit))
@@ -168,7 +169,7 @@ def _cmd_explore(args: argparse.Namespace) -> int:
 def _cmd_fit_material(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from mountopt.analysis.material_fit import fit
+    from mountopt.analysis.material.material_fit import fit
     from mountopt.io.vehicle_file import dump_material
     if args.t_ref is not None and args.t_ref_c is not None:
         raise flag_error("--t-ref", "give --t-ref [K] or --t-ref-c [°C], not both")

@@ -65,7 +65,7 @@ def _cmd_export_uff(args: argparse.Namespace) -> int:
 def _cmd_fit_mount(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from mountopt.analysis.mount_fit import fit_mount
+    from mountopt.analysis.material.mount_fit import fit_mount
     from mountopt.io.vehicle_file import dump_material
     vehicle = vehicle_from_args(args)
     names = [m.name for m in vehicle.mounts]

@@ -21,8 +21,7 @@ from mountopt.design.optimization_result import OptimizationResult
 from mountopt.io.problem_file import find_problem_file, is_problem_file
 
 __all__ = ["load_problem", "available_problems", "run_problem", "run_problem_file",
-           "is_problem_file", "find_problem_file", "problem_arguments", "vehicle_argument",
-           "report_and_plot", "solve_and_report"]
+           "problem_arguments", "vehicle_argument", "report_and_plot", "solve_and_report"]
 
 
 def load_problem(name: str) -> Any:

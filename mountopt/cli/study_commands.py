@@ -95,7 +95,8 @@ def _axis(text: str) -> tuple[str, np.ndarray]:
 
 def _problem(args: argparse.Namespace):
     """(DesignProblem, solve options) from a problem name of problems/ or a problem file."""
-    from mountopt.cli.problem_runner import find_problem_file, is_problem_file, load_problem
+    from mountopt.cli.problem_runner import load_problem
+    from mountopt.io.problem_file import find_problem_file, is_problem_file
     name = args.problem
     if is_problem_file(name):
         import dataclasses
@@ -126,7 +127,8 @@ def _solve_options(args: argparse.Namespace, base: dict) -> dict:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from mountopt.studies.sweep import Evaluate, sweep
+    from mountopt.studies.sweep import sweep
+    from mountopt.studies.sweep_targets import Evaluate
     axes = dict(_axis(a) for a in args.axis)
     if len(axes) != len(args.axis):
         raise ValueError("--axis: each name once")

@@ -51,7 +51,7 @@ import casadi as ca
 
 from mountopt.errors import CompileError
 
-__all__ = ["cache_directory", "compiled_nlp", "default_jit", "CompileError"]
+__all__ = ["cache_directory", "compiled_nlp", "default_jit"]
 
 FLAGS = ("-O1", "-shared", "-fPIC")
 FAST_FLAGS = ("-O0", "-shared", "-fPIC")

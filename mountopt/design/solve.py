@@ -64,16 +64,14 @@ from mountopt.design.solve_steps import (
     verified_message,
 )
 from mountopt.design.solver_options import (
-    DEFAULT_IPOPT_OPTIONS,
     SUCCESS_STATUSES,
-    OptionError,
     ipopt_options,
     options_for_start,
     user_option_names,
 )
+from mountopt.errors import OptionError
 
 __all__ = [
-    "DEFAULT_IPOPT_OPTIONS",
     "WARM_START_OPTIONS",
     "solve",
 ]

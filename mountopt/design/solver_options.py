@@ -31,7 +31,7 @@ import numpy as np
 from mountopt.errors import OptionError
 
 __all__ = ["DEFAULT_IPOPT_OPTIONS", "SUCCESS_STATUSES", "INFEASIBLE_START_OPTIONS",
-           "INFEASIBLE_START_VIOLATION", "OptionError", "ipopt_option_names", "ipopt_options",
+           "INFEASIBLE_START_VIOLATION", "ipopt_option_names", "ipopt_options",
            "check_option_value", "options_for_start", "start_options", "start_violation",
            "user_option_names"]
 

@@ -23,7 +23,7 @@ from mountopt.errors import DesignError, ParameterError
 from mountopt.vehicle.parameter_vector import close_names_hint, match_paths
 from mountopt.vehicle.validation import check_parameter, check_real
 
-__all__ = ["DesignError", "DesignVariable", "match_paths", "matching_paths"]
+__all__ = [ "DesignVariable", "matching_paths"]
 
 TIES = ("equal", "shift", "scale")
 

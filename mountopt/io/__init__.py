@@ -12,15 +12,14 @@ from mountopt.io.archive import (
 )
 from mountopt.io.problem_file import (
     ProblemSpec,
-    dump_problem,
     find_problem_file,
     is_problem_file,
     load_problem_file,
     loads_problem,
     problems_equal,
-    save_problem_file,
     shipped_problem_files,
 )
+from mountopt.io.problem_writer import dump_problem, save_problem_file
 from mountopt.io.tables import load_table, save_table
 from mountopt.io.vehicle_file import (
     dump_vehicle,

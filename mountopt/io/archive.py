@@ -34,13 +34,13 @@ import numpy as np
 
 from mountopt.design.constraints import ReportEntry
 from mountopt.design.optimization_result import Active, OptimizationResult, before_after_table
-from mountopt.errors import ConfigError, MissingDependencyError
+from mountopt.errors import ConfigError
 from mountopt.io.files import read_json
 from mountopt.metrics.base import PeakCheck
 from mountopt.vehicle.parameter_vector import flatten, unflatten
 from mountopt.vehicle.params import Vehicle
 
-__all__ = ["FORMAT_VERSION", "SavedResult", "MissingDependencyError", "save_result",
+__all__ = ["FORMAT_VERSION", "SavedResult", "save_result",
            "load_result", "result_to_dict", "result_from_dict", "to_jsonable", "save_json",
            "load_json", "version_metadata"]
 
@@ -199,7 +199,8 @@ def _vehicle_doc(v: Vehicle | None, with_text: bool = False) -> dict[str, Any] |
 
 
 def _problem_doc(problem: Any) -> tuple[str | None, str | None]:
-    from mountopt.io.problem_file import NotRepresentable, dump_problem
+    from mountopt.errors import NotRepresentable
+    from mountopt.io.problem_writer import dump_problem
     if problem is None:
         return None, "the result holds no problem."
     try:

@@ -90,14 +90,11 @@ from typing import Any
 from mountopt.design.problem import DesignProblem
 from mountopt.io.files import read_text
 from mountopt.io.problem_reader import ProblemReader
-from mountopt.io.problem_schema import METRIC_FIELD_UNITS, metric_types
-from mountopt.io.problem_writer import NotRepresentable, dump_problem, save_problem_file
+from mountopt.io.problem_writer import dump_problem
 from mountopt.io.vehicle_file import parse_toml
 
-__all__ = ["ProblemSpec", "NotRepresentable", "METRIC_FIELD_UNITS", "load_problem_file",
-           "problem_from_file",
-           "loads_problem", "dump_problem", "save_problem_file", "problems_equal",
-           "metric_types", "shipped_problem_files", "find_problem_file", "is_problem_file"]
+__all__ = ["ProblemSpec", "load_problem_file", "problem_from_file", "loads_problem",
+           "problems_equal", "shipped_problem_files", "find_problem_file", "is_problem_file"]
 
 
 @dataclass(frozen=True)

@@ -20,11 +20,10 @@ from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.problem import DesignProblem
 from mountopt.design.scenarios import Scenario
 from mountopt.design.variables import DesignVariable
-from mountopt.errors import DesignError, ParameterError
+from mountopt.errors import ConfigError, DesignError, ParameterError
 from mountopt.io.problem_schema import field_units, metric_types, name_unit, unit_known
-from mountopt.io.solver_table import SolverTableReader
+from mountopt.io.solver_table import read_solver_table
 from mountopt.io.vehicle_file import (
-    ConfigError,
     QuantityError,
     TableReader,
     load_vehicle,
@@ -49,12 +48,24 @@ _CONSTRAINT_KEYS = {"at_most": ("metric", "upper", "name"),
 _NUMBERISH = re.compile(r"^\s*[-+]?(\d|\.\d|inf|nan)", re.I)
 
 
-class ProblemReader(SolverTableReader, TableReader):
+class ProblemReader(TableReader):
     """Walks a problem document (the key/line machinery of :mod:`mountopt.io.vehicle_file`)."""
 
     def __init__(self, text: str, path: str | None) -> None:
         super().__init__(text, path)
         self.base = Path(path).parent if path else Path.cwd()
+
+    def dotted(self, raw: Any, key: str) -> list[tuple[str, Any]]:
+        """(dotted name, value) of a table whose keys are dotted names, quoted or not."""
+        if not isinstance(raw, dict):
+            raise self.error(key, f"must be a table; got {raw!r}.")
+        out = []
+        for k, v in raw.items():
+            if isinstance(v, dict):
+                out += [(f"{k}.{n}", x) for n, x in self.dotted(v, key)]
+            else:
+                out.append((k, v))
+        return out
 
     def keys(self, value: Any, key: str, known: tuple[str, ...],
              required: tuple[str, ...] = ()) -> dict:
@@ -118,7 +129,7 @@ class ProblemReader(SolverTableReader, TableReader):
                 key = (f"scenarios[{names.index(m.group(1))}]"
                        if m and m.group(1) in names else "scenarios")
                 raise self.error(key, str(err)) from None
-        opts = self.solver(doc.get("solver", {}), problem)
+        opts = read_solver_table(self, doc.get("solver", {}), problem)
         desc = self.typed(doc.get("description", ""), "description", str, "a string")
         return problem, opts, desc
 

@@ -19,15 +19,15 @@ from typing import Any
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
 from mountopt.design.problem import DesignProblem
 from mountopt.design.variables import DesignVariable
-from mountopt.errors import NotRepresentable
+from mountopt.errors import ConfigError, NotRepresentable
 from mountopt.io.problem_schema import SOLVER_KEYS, field_units, metric_types, name_unit, unit_known
-from mountopt.io.vehicle_file import ConfigError, dump_vehicle, load_vehicle, quantity_str
+from mountopt.io.vehicle_file import dump_vehicle, load_vehicle, quantity_str
 from mountopt.metrics.base import Metric
 from mountopt.vehicle.parameter_vector import match_paths
 from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.presets import PRESET_DIR
 
-__all__ = ["NotRepresentable", "dump_problem", "save_problem_file"]
+__all__ = [ "dump_problem", "save_problem_file"]
 
 _DISPLAY = {"m": "mm"}                 # unit written for a constraint bound in this SI unit
 

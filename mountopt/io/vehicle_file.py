@@ -73,7 +73,7 @@ from mountopt.vehicle.params import (
 )
 from mountopt.vehicle.presets import PRESET_DIR
 
-__all__ = ["ConfigError", "load_vehicle", "loads_vehicle", "dump_vehicle", "save_vehicle",
+__all__ = ["load_vehicle", "loads_vehicle", "dump_vehicle", "save_vehicle",
            "preset_path", "dump_material", "temperature_to_si"]
 
 # field -> (SI unit, unit written by dump_vehicle); "" means dimensionless (plain number).

@@ -21,7 +21,6 @@ from mountopt.metrics.base import (
     GraphContext,
     IndexPeak,
     Metric,
-    NumericParameters,
     PeakCheck,
     SampledPeak,
     SpeedPeak,
@@ -42,6 +41,7 @@ from mountopt.metrics.order_force import OrderForce
 from mountopt.metrics.point_response import ResponseMagnitude
 from mountopt.metrics.ride import RideComfort
 from mountopt.metrics.transient_metrics import Excursion, ShockVDV
+from mountopt.vehicle.parameter_vector import NumericParameters
 
 __all__ = ["Metric", "SampledPeak", "BandPeak", "SpeedPeak", "TimePeak", "IndexPeak",
            "GraphContext",

@@ -38,11 +38,9 @@ import numpy as np
 
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.model import PlanarModel
-from mountopt.vehicle.parameter_vector import NumericParameters
 
 __all__ = [
     "GraphContext",
-    "NumericParameters",
     "Metric",
     "SampledPeak",
     "BandPeak",

@@ -43,12 +43,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from mountopt.errors import ParameterError
-from mountopt.physics.iso2631 import WEIGHTINGS, positive_frequencies, weighting
+from mountopt.physics.iso2631 import positive_frequencies, weighting
 
 __all__ = [
-    "WEIGHTINGS",
     "COMFORT_SCALE",
-    "weighting",
     "quadrature_weights",
     "band_weights",
     "weighted_rms_weights",

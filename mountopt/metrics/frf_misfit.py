@@ -30,7 +30,8 @@ import numpy as np
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
 from mountopt.physics.measured_frf import MeasuredFRF
-from mountopt.physics.model import DOFS, EXCITATIONS, PlanarModel
+from mountopt.physics.model import EXCITATIONS, PlanarModel
+from mountopt.physics.topology import DOFS
 from mountopt.physics.uff_export import frequency_weights, log_residuals
 from mountopt.vehicle.validation import SPEED_RANGE, check_range
 

@@ -19,7 +19,8 @@ import numpy as np
 
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
-from mountopt.physics.model import DOFS, EXCITATIONS, PlanarModel
+from mountopt.physics.model import EXCITATIONS, PlanarModel
+from mountopt.physics.topology import DOFS
 
 __all__ = ["FORCE_TARGETS", "ResponseMagnitude", "check_response", "response_magnitude_squared"]
 

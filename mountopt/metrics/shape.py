@@ -26,7 +26,8 @@ import numpy as np
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext, Metric
 from mountopt.physics import iso8608
-from mountopt.physics.model import DOFS, PlanarModel
+from mountopt.physics.model import PlanarModel
+from mountopt.physics.topology import DOFS
 
 __all__ = ["BandLevel", "LevelRatio", "QUANTITIES"]
 

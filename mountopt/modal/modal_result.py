@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mountopt.physics.model import DOFS
+from mountopt.physics.topology import DOFS
 from mountopt.plotting.modes import plot_modes
 
 if TYPE_CHECKING:

@@ -52,7 +52,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from mountopt.errors import ParameterError
-from mountopt.modal.modal_result import RIGID_LABELS, ModalResult, Mode, describe_mode
+from mountopt.modal.modal_result import ModalResult, Mode, describe_mode
 from mountopt.modal.mount_system import mount_system_modes
 from mountopt.modal.rod import RodRemainder, default_rod_modes
 from mountopt.modal.system import (
@@ -64,12 +64,10 @@ from mountopt.modal.system import (
     representation_n,
 )
 from mountopt.physics.model import PlanarModel
-from mountopt.plotting.modes import plot_modes
 from mountopt.vehicle.params import Vehicle
 from mountopt.vehicle.validation import check_budget
 
-__all__ = ["RIGID_LABELS", "ModalSystem", "Mode", "ModalResult", "assemble_system", "modes",
-           "plot_modes"]
+__all__ = [ "modes"]
 
 
 # --------------------------------------------------------------------------- solver

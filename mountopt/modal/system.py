@@ -25,8 +25,8 @@ import scipy.sparse as sp
 
 from mountopt.errors import ParameterError
 from mountopt.modal.rod import RodRemainder, add_rod_ritz, material_modulus_complex
-from mountopt.physics.model import DOFS, PlanarModel
-from mountopt.physics.topology import elements, masses
+from mountopt.physics.model import PlanarModel
+from mountopt.physics.topology import DOFS, elements, masses
 from mountopt.vehicle.parameter_vector import NumericParameters, flatten
 from mountopt.vehicle.params import Material, Vehicle
 

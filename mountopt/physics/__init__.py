@@ -13,7 +13,7 @@ from mountopt.physics.elements import (
     spring_2x2,
 )
 from mountopt.physics.frequency_response import FrequencyResponse
-from mountopt.physics.model import DOFS, EXCITATIONS, PlanarModel, assemble
+from mountopt.physics.model import EXCITATIONS, PlanarModel, assemble
 from mountopt.physics.modulus_laws import complex_modulus, loss_factor
 from mountopt.physics.road_events import Bump, MeasuredProfile, Pothole, Ramp, RoadEvent, road_event
 from mountopt.physics.road_transient import Record
@@ -23,6 +23,7 @@ from mountopt.physics.statics import (
     static_deflection,
 )
 from mountopt.physics.time_response import TimeResponse
+from mountopt.physics.topology import DOFS
 
 __all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble", "FrequencyResponse",
            "complex_modulus", "loss_factor", "MOUNT_MODELS", "spring_2x2", "chain_2x2",

@@ -47,7 +47,7 @@ from mountopt.vehicle.validation import (
     check_range,
 )
 
-__all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "SHEAR_OUTPUTS", "assemble"]
+__all__ = ["PlanarModel", "EXCITATIONS", "SHEAR_OUTPUTS", "assemble"]
 
 SHEAR_OUTPUTS = ("Fsh_re", "Fsh_im", "qPsh_re", "qPsh_im", "qSsh_re", "qSsh_im")
 """The outputs of a model with bonded blocks: force on the frame and end displacements

@@ -32,7 +32,7 @@ from mountopt.errors import ParameterError
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, material_law
 from mountopt.vehicle.validation import FIELD_RANGES, check_array
 
-__all__ = ["LAWS", "complex_modulus", "zener_modulus", "law_modulus", "wlf_shift",
+__all__ = [ "complex_modulus", "zener_modulus", "law_modulus", "wlf_shift",
            "material_modulus", "mount_modulus", "loss_factor", "static_modulus"]
 
 _LN10 = math.log(10.0)

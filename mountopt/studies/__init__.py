@@ -6,7 +6,8 @@ from mountopt.studies.model_update import ModelUpdate, update_model
 from mountopt.studies.multistart import MultiStartResult, multistart, start_points
 from mountopt.studies.pareto import ParetoFront, load_front, pareto_front
 from mountopt.studies.reproduce import ReproduceResult, reproduce
-from mountopt.studies.sweep import Evaluate, SweepResult, load_sweep, sweep, with_speed
+from mountopt.studies.sweep import SweepResult, load_sweep, sweep
+from mountopt.studies.sweep_targets import Evaluate, with_speed
 from mountopt.studies.yield_check import Distribution, RobustCheck, robust_check
 
 __all__ = ["sweep", "Evaluate", "SweepResult", "load_sweep", "with_speed", "pareto_front",

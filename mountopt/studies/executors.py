@@ -35,7 +35,7 @@ from typing import Any
 
 from mountopt.errors import ExecutorError
 
-__all__ = ["SerialExecutor", "resolve_executor", "run_tasks", "ExecutorError"]
+__all__ = ["SerialExecutor", "resolve_executor", "run_tasks"]
 
 
 class SerialExecutor(cf.Executor):

@@ -37,7 +37,7 @@ from mountopt.studies.executors import chunks, run_tasks
 from mountopt.studies.records import records_frame, result_record
 from mountopt.vehicle.params import Vehicle
 
-__all__ = ["ParetoFront", "ParetoError", "pareto_front", "load_front"]
+__all__ = ["ParetoFront", "pareto_front", "load_front"]
 
 
 def _constraint(problem: DesignProblem, label: str | None) -> Constraint:

@@ -58,12 +58,11 @@ from mountopt.studies.sweep_targets import (
     evaluate_chain,
     optimise_chain,
     optimise_cold,
-    with_speed,
 )
 from mountopt.vehicle.parameter_vector import flatten, match_paths, unflatten
 from mountopt.vehicle.params import Vehicle
 
-__all__ = ["Evaluate", "SweepResult", "SweepError", "sweep", "load_sweep", "with_speed"]
+__all__ = [ "SweepResult", "sweep", "load_sweep"]
 
 
 # --------------------------------------------------------------------------- result

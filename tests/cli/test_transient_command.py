@@ -17,7 +17,8 @@ from mountopt.io.problem_file import load_problem_file, loads_problem
 from mountopt.metrics import Excursion, StaticSag
 from mountopt.physics.model import PlanarModel
 from mountopt.physics.road_events import Bump, Pothole
-from mountopt.studies.sweep import Evaluate, sweep
+from mountopt.studies.sweep import sweep
+from mountopt.studies.sweep_targets import Evaluate
 from mountopt.vehicle import paper_2025
 
 POTHOLE = Pothole(depth=0.05, length=0.5)

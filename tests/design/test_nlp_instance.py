@@ -13,7 +13,7 @@ from mountopt.design.nlp_instance import instance
 from mountopt.errors import DesignError
 from mountopt.metrics import PeakForce, RideComfort
 from mountopt.studies import sweep
-from mountopt.studies.sweep import with_speed
+from mountopt.studies.sweep_targets import with_speed
 
 
 def _problem() -> DesignProblem:

@@ -6,8 +6,9 @@ import math
 import pytest
 
 from mountopt.cli.main import main
+from mountopt.errors import ConfigError
 from mountopt.io import dump_vehicle, load_vehicle, loads_vehicle
-from mountopt.io.vehicle_file import ConfigError, preset_path
+from mountopt.io.vehicle_file import preset_path
 from mountopt.studies.block_comparison import compare_pads_blocks
 from mountopt.vehicle import paper_2025, paper_2025_blocks
 

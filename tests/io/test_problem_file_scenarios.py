@@ -11,12 +11,8 @@ from mountopt.problems import robust_hf
 from mountopt.cli.main import main
 from mountopt.errors import ConfigError
 from mountopt.io.archive import load_result, save_result
-from mountopt.io.problem_file import (
-    dump_problem,
-    load_problem_file,
-    loads_problem,
-    problems_equal,
-)
+from mountopt.io.problem_file import load_problem_file, loads_problem, problems_equal
+from mountopt.io.problem_writer import dump_problem
 
 SMALL = """
 name = "small_robust"

@@ -18,7 +18,8 @@ from mountopt import paper_2025
 from mountopt.design.constraints import MountSystemModeBounds
 from mountopt.errors import ParameterError
 from mountopt.modal import assemble_system, modes, mount_system_modes
-from mountopt.physics.model import DOFS, PlanarModel
+from mountopt.physics.model import PlanarModel
+from mountopt.physics.topology import DOFS
 
 _PT = [DOFS.index(d) for d in ("x_p", "y_p", "gamma")]
 

@@ -225,7 +225,8 @@ def test_metrics_sag_and_modes_respond_as_the_shifted_modulus_predicts(law):
 def test_temperature_axis_of_a_sweep_and_the_table():
     from mountopt.metrics import StaticSag
     from mountopt.metrics.force import PeakForce
-    from mountopt.studies.sweep import Evaluate, sweep
+    from mountopt.studies.sweep import sweep
+    from mountopt.studies.sweep_targets import Evaluate
     from mountopt.studies.temperature import first_internal_resonance
 
     base = paper_2025()

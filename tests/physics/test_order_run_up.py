@@ -336,12 +336,12 @@ def test_motor_orders_file_is_the_python_problem():
     from mountopt.problems import motor_orders
 
     from mountopt.io.problem_file import (
-        dump_problem,
         load_problem_file,
         loads_problem,
         problems_equal,
         shipped_problem_files,
     )
+    from mountopt.io.problem_writer import dump_problem
     spec = load_problem_file(shipped_problem_files()["motor_orders"])
     ref = motor_orders.make_problem()
     assert problems_equal(spec.problem, ref)

@@ -27,8 +27,9 @@ from mountopt.errors import ParameterError
 from mountopt.metrics.base import GraphContext
 from mountopt.metrics.transient_metrics import Excursion, ShockVDV
 from mountopt.physics import iso2631
-from mountopt.physics.model import DOFS, PlanarModel
+from mountopt.physics.model import PlanarModel
 from mountopt.physics.road_events import Bump, MeasuredProfile, Pothole, Ramp, road_event
+from mountopt.physics.topology import DOFS
 
 V = 15.0
 

@@ -515,7 +515,7 @@ def _cli_cases() -> list[Case]:
 
 def _sweep_target() -> Any:
     from mountopt.metrics.closed_form import MountMass, StaticSag
-    from mountopt.studies.sweep import Evaluate
+    from mountopt.studies.sweep_targets import Evaluate
     return Evaluate(vehicle(), {"sag": StaticSag(), "mass": MountMass()}, n_elements=2)
 
 

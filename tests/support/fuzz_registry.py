@@ -86,7 +86,7 @@ def _motor_kwargs() -> dict[str, Any]:
 
 
 def _dma() -> Any:
-    from mountopt.analysis.material_fit import SYNTHETIC_DMA, read_dma
+    from mountopt.analysis.material.material_fit import SYNTHETIC_DMA, read_dma
     return read_dma(SYNTHETIC_DMA)
 
 

@@ -19,9 +19,9 @@ the log-magnitude (a relative error) and the phase [rad] weighted alike, w_k
 the coherence where the data give one (else 1), solved by IPOPT through
 CasADi with exact derivatives from a few starts, the best kept. Unknowns:
 the law's fields (the two-fractional law holds ``tau``, as the DMA fit of
-:mod:`mountopt.analysis.material_fit` does: its (E_alpha, E_beta, tau)
+:mod:`mountopt.analysis.material.material_fit` does: its (E_alpha, E_beta, tau)
 are over-parameterised), and ρ, h or D when freed. Standard errors and
-correlations as :class:`~mountopt.analysis.material_fit.MaterialFit` gives
+correlations as :class:`~mountopt.analysis.material.material_fit.MaterialFit` gives
 them: cov = s²·(JᵀJ)⁻¹, s² = RSS/(n − p), n = 2 × frequencies, J the
 Jacobian of the weighted residuals with respect to the physical parameters.
 

@@ -44,7 +44,7 @@ __all__ = ["COLUMNS", "MaterialFit", "fit", "read_dma", "SYNTHETIC_DMA"]
 
 COLUMNS = ("frequency_hz", "temperature_c", "storage_pa", "loss_pa")
 """The columns of a DMA table: frequency [Hz], temperature [°C], E′ and E″ [Pa]."""
-SYNTHETIC_DMA = Path(__file__).resolve().parents[1] / "vehicle" / "data" / "synthetic_dma.csv"
+SYNTHETIC_DMA = Path(__file__).resolve().parents[2] / "vehicle" / "data" / "synthetic_dma.csv"
 """The shipped SYNTHETIC data set: not a measurement (its header and
 scripts/make_synthetic_dma.py state its parameters and noise)."""
 _K0 = 273.15
