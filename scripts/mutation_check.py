@@ -184,8 +184,8 @@ MUTATIONS: tuple[Mutation, ...] = (
       "    return lib.exp(-_LN10 * C1 * dT / (C2 - dT))", MAT + "test_wlf_hand_values",
       "WLF shift: C2 - dT in the denominator"),
     M("M16", "mountopt/physics/topology.py",
-      "        E = law_modulus(self.law_name, values, self.shift * omega)",
-      "        E = law_modulus(self.law_name, values, omega / self.shift)",
+      "        return law_modulus(self.law_name, values, self.shift * omega)",
+      "        return law_modulus(self.law_name, values, omega / self.shift)",
       MAT + "test_model_at_T_is_model_with_shifted_tau_against_oracle",
       "the elements' modulus at temperature: 1/a_T for a_T"),
     M("M17", "mountopt/physics/topology.py", "        return self.rho * self.A * self.h",
@@ -216,14 +216,14 @@ MUTATIONS: tuple[Mutation, ...] = (
       '    return _solve3(K, (0.0, -P["m"] * gravity, 0.0))',
       STA + "test_static_sag_matches_the_statically_determinate_hand_calculation",
       "static sag under the sprung mass's weight instead of the powertrain's"),
-    M("M24", "mountopt/physics/statics.py",
+    M("M24", "mountopt/modal/mount_system.py",
       "        return np.sqrt(np.maximum(scipy.linalg.eigh(K, M, eigvals_only=True), 0.0))"
       " / (2 * np.pi)",
       "        return np.sqrt(np.maximum(scipy.linalg.eigh(K, M, eigvals_only=True), 0.0))"
       " / np.pi",
       STA + "test_mode_frequencies_match_numpy_eig_of_a_hand_assembled_problem",
       "mount-system modes: omega/pi for omega/(2 pi)"),
-    M("M25", "mountopt/physics/statics.py", "    w2 = (2.0 * math.pi * f_bound) ** 2",
+    M("M25", "mountopt/design/mode_window.py", "    w2 = (2.0 * math.pi * f_bound) ** 2",
       "    w2 = (math.pi * f_bound) ** 2",
       STA + "test_mode_bound_formulations_switch_exactly_at_the_mode_frequency",
       "mode bound matrix: the bound's omega without the 2"),
@@ -267,7 +267,7 @@ MUTATIONS: tuple[Mutation, ...] = (
     M("M35", "mountopt/physics/order_run_up.py", "            f_cols.append(k * n / 60.0)",
       "            f_cols.append(k * n / 30.0)", _ORACLE_ORDER,
       "order frequency k*n/30 for k*n/60"),
-    M("M36", "mountopt/physics/order_run_up.py",
+    M("M36", "mountopt/physics/mount_resonances.py",
       "        phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real"
       " / np.pi",
       "        phase = (w * h * np.sqrt(rho / (np.asarray(re) + 1j * np.asarray(im)))).real"
