@@ -1,4 +1,6 @@
-"""Guards of the package's architecture: layers, import cycles, private names, a light import.
+"""Guards of the package's architecture: layers, import cycles, private names, a light import,
+and one name per role: module basenames unique outside plotting/, no re-export outside an
+``__init__.py``, no internal function of design/ with more than 8 parameters.
 
 The layers of ``mountopt/__init__.py`` point one way: a module may import its
 own layer and the layers below it, never one above. Imports inside functions
@@ -9,6 +11,7 @@ imports under ``if TYPE_CHECKING:`` are exempt.
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -207,3 +210,116 @@ def test_the_package_docstring_and_the_readme_state_the_guards_layers():
                            r"^\| `mountopt\.(\w+)` \|")
     assert doc == table == [layer for layer in LAYERS
                              if layer not in ("version", "interrupts", "console")]
+
+
+# ------------------------------------------------------------ one name per role
+
+
+def _repeated_basenames(paths) -> list[str]:
+    """Module basenames (``__init__`` aside) used by more than one module outside plotting/."""
+    seen: dict[str, list[str]] = {}
+    for p in paths:
+        rel = Path(p).relative_to(PACKAGE) if Path(p).is_absolute() else Path(p)
+        if rel.name == "__init__.py" or rel.parts[0] == "plotting":
+            continue
+        seen.setdefault(rel.name, []).append(str(rel))
+    return sorted(f"{name}: {where}" for name, where in seen.items() if len(where) > 1)
+
+
+def _reexports(source: str) -> list[str]:
+    """Names an ordinary module imports from mountopt and passes on: listed in its
+    ``__all__``, or imported at the top and never used in it."""
+    tree = ast.parse(source)
+    imported = {(a.asname or a.name): node.module for node in tree.body
+                if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("mountopt")
+                for a in node.names}
+    public: list[str] = []
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "__all__"
+                                                for t in node.targets):
+            public = [e.value for e in node.value.elts if isinstance(e, ast.Constant)]
+    used = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+    strings = " ".join(n.value for n in ast.walk(tree)
+                       if isinstance(n, ast.Constant) and isinstance(n.value, str))
+    out = [f"{name} (from {mod}, in __all__)" for name, mod in imported.items() if name in public]
+    out += [f"{name} (from {mod}, unused)" for name, mod in imported.items()
+            if name not in public and name not in used and name not in strings.split()
+            and not re.search(rf"\b{re.escape(name)}\b", strings)]
+    return out
+
+
+def _wide_internal_functions(source: str, limit: int = 8) -> list[str]:
+    """Internal functions (a ``_name``, a module function not in ``__all__``, a method of a
+    class not in ``__all__`` or a ``_method``) with more than ``limit`` parameters
+    (``self``/``cls`` not counted)."""
+    tree = ast.parse(source)
+    public: set[str] = set()
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "__all__"
+                                                for t in node.targets):
+            public = {e.value for e in node.value.elts if isinstance(e, ast.Constant)}
+
+    def width(f: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
+        a = f.args
+        names = [x.arg for x in (*a.posonlyargs, *a.args, *a.kwonlyargs)]
+        names += [x.arg for x in (a.vararg, a.kwarg) if x is not None]
+        return len(names) - (1 if names[:1] in (["self"], ["cls"]) else 0)
+
+    out = []
+    funcs = (ast.FunctionDef, ast.AsyncFunctionDef)
+    for node in tree.body:
+        if isinstance(node, funcs):
+            internal = node.name.startswith("_") or node.name not in public
+            if internal and width(node) > limit:
+                out.append(f"{node.name} ({width(node)} parameters)")
+        elif isinstance(node, ast.ClassDef):
+            for f in node.body:
+                if not isinstance(f, funcs):
+                    continue
+                internal = node.name not in public or (f.name.startswith("_")
+                                                       and f.name != "__init__")
+                if internal and width(f) > limit:
+                    out.append(f"{node.name}.{f.name} ({width(f)} parameters)")
+    return out
+
+
+def test_module_basenames_are_unique_outside_plotting():
+    assert _repeated_basenames(PACKAGE.rglob("*.py")) == []
+
+
+def test_no_module_but_an_init_re_exports_a_name():
+    found = {name: _reexports(path.read_text(encoding="utf-8"))
+             for name, path in MODULES.items() if path.name != "__init__.py"}
+    assert {k: v for k, v in found.items() if v} == {}
+
+
+def test_no_internal_function_of_design_takes_more_than_eight_parameters():
+    found = {name: _wide_internal_functions(path.read_text(encoding="utf-8"))
+             for name, path in MODULES.items() if name.startswith("mountopt.design")}
+    assert {k: v for k, v in found.items() if v} == {}
+
+
+def test_the_name_guards_see_made_up_offenders():
+    # the checks themselves can fail: made-up trees and modules that break each rule
+    assert _repeated_basenames(["physics/orders.py", "metrics/orders.py", "plotting/modes.py",
+                                "modal/modes.py", "cli/__init__.py", "io/__init__.py"]) \
+        == ["orders.py: ['physics/orders.py', 'metrics/orders.py']"]
+    module = ("from mountopt.physics.model import PlanarModel, DOFS\n"
+              "from mountopt.errors import ParameterError\n"
+              "from mountopt.vehicle import Vehicle\n"
+              "__all__ = ['solve', 'ParameterError']\n"
+              "def solve(m: 'Vehicle'):\n    return PlanarModel(m)\n")
+    assert _reexports(module) == ["ParameterError (from mountopt.errors, in __all__)",
+                                  "DOFS (from mountopt.physics.model, unused)"]
+    wide = ("__all__ = ['solve', 'Public']\n"
+            "def solve(a, b, c, d, e, f, g, h, i, j): ...\n"
+            "def _report(a, b, c, d, e, f, g, h, i): ...\n"
+            "def helper(a, b, c, d, e, f, g, h): ...\n"
+            "class Public:\n"
+            "    def run(self, a, b, c, d, e, f, g, h, i): ...\n"
+            "    def _step(self, a, b, c, d, e, f, g, h, *rest): ...\n"
+            "class _Hidden:\n"
+            "    def run(self, a, b, c, d, e, f, g, h, **kw): ...\n")
+    assert _wide_internal_functions(wide) == ["_report (9 parameters)",
+                                              "Public._step (9 parameters)",
+                                              "_Hidden.run (9 parameters)"]
