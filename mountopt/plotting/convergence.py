@@ -48,7 +48,7 @@ def plot_order(result: Any, ax: Any = None) -> Any:
     Parameters
     ----------
     result : OrderResult
-        From :func:`mountopt.analysis.convergence.convergence_order`.
+        From :func:`mountopt.analysis.convergence_order`.
     ax : matplotlib.axes.Axes, optional
         Axes to draw in; a new figure if None.
 
