@@ -83,15 +83,7 @@ WARM_START_OPTIONS: dict[str, Any] = {
     "warm_start_slack_bound_push": 1e-6,
     "warm_start_mult_bound_push": 1e-6,
 }
-"""IPOPT options added by ``solve(..., warm_start=result)`` (the user's ``options``
-override them). ``warm_start_init_point`` makes IPOPT start from the given x *and*
-multipliers; the ``*_bound_push`` values (default 1e-3 / 1e-2 for a cold start)
-keep the previous optimum, which sits on its active bounds, within 1e-6 of them
-instead of pushing it back into the interior. Measured (PeakForce, 20
-frequencies, 3 constraints, 2 variables; cold 54-65 iterations): warm starts
-at m_p +2 % / +10 % & k_f −10 % / +30 % took 5 / 9 / 10 iterations; pushes of
-1e-9 took 4 / 12 / 26, of 1e-3 6 / 8 / 9; ``mu_init`` (1e-6 ... 0.1) made no
-difference with the adaptive barrier strategy of the defaults."""
+"""IPOPT options of ``warm_start=result``: its x and multipliers, 1e-6 from its active bounds."""
 
 
 

@@ -52,21 +52,7 @@ DEFAULT_IPOPT_OPTIONS: dict[str, Any] = {
 SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 INFEASIBLE_START_OPTIONS: dict[str, Any] = {"mu_strategy": "monotone", "mu_init": 1e-3}
-"""The barrier strategy of a run whose start point violates a constraint row by more
-than :data:`INFEASIBLE_START_VIOLATION` (unless the user set ``mu_strategy``,
-``mu_oracle`` or ``mu_init``).
-
-From an infeasible start the probing oracle picks a large barrier parameter μ
-(0.2-1). Each of the n epigraph rows t² - |F(f)|² >= 0 then pulls the epigraph
-variable up with μ·2t/(t² - |F|²), so the barrier problem's minimiser sits
-near t ≈ 2μn, far above the peak (n = 3000 rows over six scenarios: t went
-from 1.7 to 190), and the limited-memory Hessian brings t back down by
-about 1 % per iteration. A monotone μ from 10⁻³ keeps t near the peak.
-Measured (compiled, N = 80, 500 frequencies; same optima): ``robust_hf`` 626 → 109
-iterations, ``hf_force_with_pothole`` 739 → 161. Feasible starts (``hf_force``,
-``ride_comfort``, ``motor_orders``) keep the probing oracle: there it takes
-112 / 50 / 166 iterations, monotone 68 / 77 / 529.
-"""
+"""Barrier strategy from an infeasible start (unless the user sets ``mu_strategy``/``mu_*``)."""
 
 INFEASIBLE_START_VIOLATION = 1e-4
 """Largest row violation of a start point still taken as feasible (IPOPT's default

@@ -58,9 +58,9 @@ EXCITATIONS = ("road", "powertrain_fx", "powertrain_fy", "powertrain_moment")
 
 _I = DOF_INDEX
 _TRANSLATION = ("y", "y_f", "y_r", "y_p")
+"""DOFs that a rigid vertical translation of the whole vehicle moves by 1."""
 SHIFT_HZ = 1.0
 """Corner of the quasi-static road translation taken out of the unknowns [Hz] (see assemble)."""
-"""DOFs that a rigid vertical translation of the whole vehicle moves by 1."""
 _N_DOF = len(DOFS)
 
 

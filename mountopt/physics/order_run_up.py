@@ -27,7 +27,7 @@ import numpy as np
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.mount_resonances import internal_resonances
 from mountopt.physics.order_response import OrderResponse
-from mountopt.physics.topology import shear_name
+from mountopt.physics.topology import DOFS, shear_name
 from mountopt.vehicle.motor import Motor, channel_weights, check_load
 from mountopt.vehicle.parameter_vector import ParameterView
 from mountopt.vehicle.validation import FIELD_RANGES, check_sequence
@@ -215,7 +215,7 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
         forces.update({shear_name(m): Fsh[i] for i, m in enumerate(blocks)})
         arms_t = [float(a) for a in frame_moment_arms(P, blocks, "shear")]
         moment = moment + sum(a * z for a, z in zip(arms_t, Fsh))
-    dofs = _dof_names(model)
+    dofs = DOFS
     return OrderResponse(
         rpm=n, orders=np.array(ks), load=lam, motor=motor,
         frequency=np.outer(ks, n) / 60.0, road_speed=np.asarray(motor.road_speed(n)),
@@ -223,11 +223,6 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
         responses={d: X[i] for i, d in enumerate(dofs)},
         mount_forces=forces, net_force=np.moveaxis(FT, 0, -1), net_moment=moment,
         resonances=internal_resonances(model, p))
-
-
-def _dof_names(model: Any) -> list[str]:
-    return list(model.dofs) if hasattr(model, "dofs") else [
-        "y", "theta", "y_f", "x_r", "y_r", "x_p", "y_p", "gamma"]
 
 
 def _motor_of(model: Any, motor: Motor | None) -> Motor:
