@@ -46,6 +46,12 @@ def _positive(owner: str, name: str, value: Any, unit: str) -> float:
     return check_range(f"{owner}: {name}", value, rng)
 
 
+SPECTRUM_SECONDS = 1e-7
+"""Seconds per (frequency, segment) term of a piecewise-linear spectrum in the budget
+estimate (measured: 4.2e-7 s with 300 frequencies × 20 000 segments on a loaded machine,
+load 11 on 2 cores)."""
+
+
 def _sinc(u: np.ndarray) -> np.ndarray:
     """sin(u)/u (1 at u = 0)."""
     return np.sinc(u / np.pi)
@@ -187,7 +193,7 @@ class _PiecewiseLinear(RoadEvent):
         dz, dt, mid = np.diff(zs), np.diff(t), 0.5 * (t[1:] + t[:-1])
         w = 2 * np.pi * np.atleast_1d(np.asarray(f_hz, dtype=float))
         check_budget(f"the spectrum of the {self.describe()} at {w.size} frequencies",
-                     seconds=3e-8 * w.size * dz.size,
+                     seconds=SPECTRUM_SECONDS * w.size * dz.size,
                      reduce="resample the profile (MeasuredProfile.resampled(dx)) or cut it")
         out = np.zeros(w.shape, dtype=complex)
         step = max(1, 2_000_000 // max(dz.size, 1))

@@ -355,7 +355,7 @@ PLAUSIBILITY: dict[str, str] = {
 MEMORY_BUDGET = 2.0e9
 """Bytes a transient, a Campbell map or a mode search may allocate (env
 ``MOUNTOPT_MEMORY_BUDGET`` overrides)."""
-TIME_BUDGET = 600.0
+TIME_BUDGET = 120.0
 """Estimated seconds a mode search may take before it is refused (env
 ``MOUNTOPT_TIME_BUDGET`` overrides)."""
 
