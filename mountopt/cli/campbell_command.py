@@ -28,7 +28,10 @@ def _run(args: argparse.Namespace) -> int:
     if not 0 < args.f_min < args.f_max:
         raise ParameterError(f"--f-min/--f-max must satisfy 0 < f_min < f_max [Hz]; got "
                              f"{args.f_min:g}, {args.f_max:g}.")
-    rpm = None if args.rpm is None else parse_rpm_range(args.rpm)
+    try:
+        rpm = None if args.rpm is None else parse_rpm_range(args.rpm)
+    except ParameterError as err:
+        raise ParameterError(f"--rpm: {err}") from None
     res, table = campbell_report(vehicle, args.out, rpm, load=args.load,
                                  quantity=args.quantity, band=(args.f_min, args.f_max),
                                  n_elements=args.n_elements, jit=bool(args.jit))
@@ -53,7 +56,11 @@ def add_campbell_parser(sub: Any, common: Any) -> None:
                    help="load fraction of the full-load traction curve (1)")
     p.add_argument("--quantity", default="mount", choices=["mount", "net", "moment"],
                    help="largest mount force (default), net force or net moment")
-    p.add_argument("--f-min", type=float, default=1000.0, help="band start [Hz] (1000)")
-    p.add_argument("--f-max", type=float, default=5000.0, help="band end [Hz] (5000)")
-    p.add_argument("--n-elements", type=int, default=80, help="N of chain mounts (80)")
+    from mountopt.cli.arguments import in_range
+    from mountopt.cli.common import N_ELEMENTS
+    from mountopt.vehicle.validation import FIELD_RANGES
+    band = in_range(FIELD_RANGES["OrderForce.band"])
+    p.add_argument("--f-min", type=band, default=1000.0, help="band start [Hz] (1000)")
+    p.add_argument("--f-max", type=band, default=5000.0, help="band end [Hz] (5000)")
+    p.add_argument("--n-elements", type=N_ELEMENTS, default=80, help="N of chain mounts (80)")
     p.set_defaults(func=_run)

@@ -30,7 +30,7 @@ from mountopt.physics.order_response import OrderResponse
 from mountopt.physics.topology import DOFS, shear_name
 from mountopt.vehicle.motor import Motor, channel_weights, check_load
 from mountopt.vehicle.parameter_vector import ParameterView
-from mountopt.vehicle.validation import FIELD_RANGES, check_sequence
+from mountopt.vehicle.validation import FIELD_RANGES, check_budget, check_sequence
 
 __all__ = ["points_function", "order_columns", "combine", "frame_moment_arms",
            "order_response"]
@@ -160,6 +160,12 @@ def _check_orders(motor: Motor, orders: Any) -> tuple[float, ...]:
     return ks
 
 
+BYTES_PER_POINT = 4096
+"""Bytes an (order, speed) point of a run-up holds (one or two columns of the model's
+outputs, as a frequency of a transient:
+:data:`mountopt.physics.road_transient.BYTES_PER_FREQUENCY`)."""
+
+
 def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
                    orders: Any = None, params: Any = None) -> OrderResponse:
     """The run-up of ``motor`` on ``model``: every order at every speed, in one call.
@@ -184,6 +190,9 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
     n = np.unique(motor.check_rpm(rpm))
     lam = check_load(load)
     ks = _check_orders(motor, orders)
+    check_budget(f"the run-up of {len(ks)} orders at {n.size} speeds", nbytes=BYTES_PER_POINT
+                 * 2 * len(ks) * n.size, reduce="take fewer speeds (a larger rpm step) or "
+                 "fewer orders")
     p = model.parameters(params)
     pts_k = [k for k in ks for _ in n]
     pts_n = np.tile(n, len(ks))
