@@ -286,7 +286,7 @@ _exempt(_KERNEL, "mountopt.complex_modulus", "mountopt.analysis.material.law_mod
         "mountopt.metrics.comfort.quadrature_weights",
         "mountopt.metrics.comfort.response_psd_pair", "mountopt.metrics.comfort.rms_from_pair",
         "mountopt.metrics.comfort.weighted_rms_from_pair",
-        "mountopt.metrics.comfort.weighted_rms_weights", "mountopt.metrics.comfort.weighting",
+        "mountopt.metrics.comfort.weighted_rms_weights",
         "mountopt.metrics.local_maxima", "mountopt.physics.iso8608.road_roughness",
         "mountopt.analysis.band_difference_db", "mountopt.analysis.relative_deviation",
         "mountopt.analysis.n_sequence", "mountopt.analysis.peaks",
@@ -319,6 +319,8 @@ _exempt(_INFRA, "mountopt.design.cache_directory", "mountopt.design.compiled_nlp
         "mountopt.studies.resolve_executor", "mountopt.studies.run_tasks",
         "mountopt.cli.available_problems", "mountopt.cli.problem_arguments",
         "mountopt.cli.vehicle_argument", "mountopt.studies.with_speed")
+_exempt(_BASE, "mountopt.metrics.IndexPeak", "mountopt.metrics.SampledPeak",
+        "mountopt.metrics.SpeedPeak", "mountopt.metrics.TimePeak")
 _exempt(_BASE, "mountopt.BandPeak", "mountopt.Metric", "mountopt.metrics.ParameterMetric",
         "mountopt.physics.RoadEvent", "mountopt.Constraint")
 _exempt(_CLI, "mountopt.cli.main")

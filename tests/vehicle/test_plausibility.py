@@ -62,11 +62,14 @@ def test_whole_vehicle_checks_name_the_quantity_and_the_likely_mistake():
                                  "temperature", "road event", "motor order"}
 
 
-def test_the_readme_range_table_lists_every_plausibility_limit():
+def test_the_range_table_of_the_manual_lists_every_plausibility_limit():
+    """The README's range table moved to docs/validation.md (linked from the README)."""
     from pathlib import Path
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "docs" / "validation.md").read_text(encoding="utf-8")
+    assert "docs/validation.md" in (root / "README.md").read_text(encoding="utf-8")
     for name, limit in PLAUSIBILITY.items():
-        assert limit in readme, f"README lacks the {name} limit: {limit!r}"
+        assert limit in text, f"docs/validation.md lacks the {name} limit: {limit!r}"
 
 
 def test_rotational_speeds_in_files_say_revolutions():
