@@ -611,6 +611,7 @@ def table(results: list[tuple[Case, str, str]]) -> str:
 
 
 def main() -> int:
+    os.chdir(tmp())                       # commands that write into the working directory
     results = run(all_cases(faults="--fast" not in sys.argv))
     print(table(results))
     bad = [(c, k, d) for c, k, d in results if k not in ("clear", "correct")]
