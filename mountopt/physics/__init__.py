@@ -15,6 +15,7 @@ from mountopt.physics.elements import (
 from mountopt.physics.frequency_response import FrequencyResponse
 from mountopt.physics.model import EXCITATIONS, PlanarModel, assemble
 from mountopt.physics.modulus_laws import complex_modulus, loss_factor
+from mountopt.physics.order_response import OrderResponse
 from mountopt.physics.road_events import Bump, MeasuredProfile, Pothole, Ramp, RoadEvent, road_event
 from mountopt.physics.road_transient import Record
 from mountopt.physics.statics import (
@@ -25,7 +26,7 @@ from mountopt.physics.statics import (
 from mountopt.physics.time_response import TimeResponse
 from mountopt.physics.topology import DOFS
 
-__all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble", "FrequencyResponse",
+__all__ = ["PlanarModel", "DOFS", "EXCITATIONS", "assemble", "FrequencyResponse", "OrderResponse",
            "complex_modulus", "loss_factor", "MOUNT_MODELS", "spring_2x2", "chain_2x2",
            "rod_2x2", "mount_2x2", "chain_profile", "GRAVITY", "powertrain_stiffness",
            "static_deflection", "RoadEvent", "Bump",

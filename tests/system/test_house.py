@@ -323,3 +323,14 @@ def test_the_name_guards_see_made_up_offenders():
     assert _wide_internal_functions(wide) == ["_report (9 parameters)",
                                               "Public._step (9 parameters)",
                                               "_Hidden.run (9 parameters)"]
+
+
+def test_every_face_name_comes_from_its_subpackages_face():
+    # mo.X is mountopt.<subpackage>.X, a name of that subpackage's __all__ (no detour
+    # through a module: OrderForce, OrderResponse and Motor included)
+    import importlib
+
+    import mountopt as mo
+    for name, where in mo._WHERE.items():
+        assert where.count(".") == 1, (name, where)
+        assert name in importlib.import_module(where).__all__, (name, where)
