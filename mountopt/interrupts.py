@@ -18,7 +18,10 @@ import os
 import signal
 import threading
 
-__all__ = ["INTERRUPTED", "relay_interrupts", "interrupt_taken", "caused_by_interrupt"]
+__all__ = ["INTERRUPTED", "relay_interrupts", "interrupt_taken", "caused_by_interrupt",
+           "die_with_parent"]
+
+_PR_SET_PDEATHSIG = 1
 
 INTERRUPTED = 130
 """Exit status of an interrupted command (128 + SIGINT, as a shell reports it)."""
@@ -66,3 +69,22 @@ def relay_interrupts() -> None:
     os.set_blocking(w, False)
     signal.set_wakeup_fd(w, warn_on_full_buffer=False)
     threading.Thread(target=_relay, args=(r,), daemon=True, name="mountopt-sigint").start()
+
+
+def die_with_parent(parent: int | None = None) -> None:
+    """Have this process killed (SIGKILL) when its parent dies (Linux; else nothing).
+
+    Here, in a module of the standard library only, so a spawned pool worker runs it
+    before its first heavy import (mountopt.studies would import the sweep machinery).
+
+    ``parent``: the pid the parent had when it started this process; if the
+    parent is already gone (a race with the kill), exit at once.
+    """
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError):            # pragma: no cover - not Linux
+        return
+    if parent is not None and os.getppid() != parent:
+        os._exit(1)

@@ -38,7 +38,7 @@ def _worker(conn: Any, problem: DesignProblem, kwargs: dict[str, Any], parent: i
     """The worker process: one solve, its result (or error message) sent back; it dies
     with the kernel that started it."""
     from mountopt.design.solve import solve
-    from mountopt.studies.lifeline import die_with_parent
+    from mountopt.interrupts import die_with_parent
     die_with_parent(parent)
     try:
         out: tuple[str, Any] = ("result", solve(problem, **kwargs))

@@ -89,7 +89,8 @@ def serve(vehicle_file: str | Path | None = None, port: int = 8866,
             raise ConfigError(f"--port {port}: the port is in use on localhost; give "
                               "another one.") from None
     from mountopt.explorer.state import writable_path
-    from mountopt.studies.lifeline import die_with_parent, reap_stale, record_group
+    from mountopt.interrupts import die_with_parent
+    from mountopt.studies.lifeline import reap_stale, record_group
     try:
         writable_path("--save", save_path)
     except ParameterError as err:

@@ -51,7 +51,7 @@ class SerialExecutor(cf.Executor):
 
 
 def _process_pool(n: int | None) -> cf.Executor:
-    from mountopt.studies.lifeline import die_with_parent
+    from mountopt.interrupts import die_with_parent
     n = n or os.cpu_count() or 1
     return cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
                                   initializer=die_with_parent, initargs=(os.getpid(),))

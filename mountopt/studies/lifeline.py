@@ -3,7 +3,7 @@
 A SIGKILL cannot be caught, so a killed ``mountopt robust-check --workers 2`` or
 ``mountopt explore`` cannot stop its children itself. Two measures:
 
-- :func:`die_with_parent` asks the Linux kernel to send a child SIGKILL when its
+- :func:`mountopt.interrupts.die_with_parent` asks the Linux kernel to send a child SIGKILL when its
   parent dies (``prctl(PR_SET_PDEATHSIG)``); pool workers call it as their
   initializer and the explorer's server before it starts.
 - :func:`record_group` keeps the process-group id of a server in a file named by
@@ -22,26 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["die_with_parent", "record_group", "reap_stale", "group_file"]
-
-_PR_SET_PDEATHSIG = 1
-
-
-def die_with_parent(parent: int | None = None) -> None:
-    """Have this process killed (SIGKILL) when its parent dies (Linux; else nothing).
-
-    ``parent``: the pid the parent had when it started this process; if the
-    parent is already gone (a race with the kill), exit at once.
-    """
-    try:
-        import ctypes
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
-    except (OSError, AttributeError):            # pragma: no cover - not Linux
-        return
-    if parent is not None and os.getppid() != parent:
-        os._exit(1)
-
+__all__ = ["record_group", "reap_stale", "group_file"]
 
 def group_file(name: str) -> Path:
     """The file that records the process group of ``name`` (e.g. ``"explore-8866"``)."""

@@ -176,7 +176,7 @@ def _vehicle_E0(E0: float) -> Any:
 
 
 def _dma_rows(rows: list[int]) -> Any:
-    from mountopt.analysis.material_fit import SYNTHETIC_DMA, read_dma
+    from mountopt.analysis.material.material_fit import SYNTHETIC_DMA, read_dma
     return read_dma(SYNTHETIC_DMA).iloc[rows]
 
 
@@ -310,7 +310,7 @@ def _version() -> tuple[int, str]:
 
 
 def _falling() -> Any:
-    from mountopt.analysis.material_fit import SYNTHETIC_DMA, read_dma
+    from mountopt.analysis.material.material_fit import SYNTHETIC_DMA, read_dma
     d = read_dma(SYNTHETIC_DMA)
     out = d.copy()
     for _, g in d.groupby("temperature_c"):
@@ -477,7 +477,9 @@ def killed_robust_check_leaves_no_worker() -> dict[str, Any]:
     kids = [k for k in _children(p.pid) if _alive(k)] or kids
     p.kill()
     p.wait()
-    time.sleep(3.0)
+    t_end = time.monotonic() + 10.0            # SIGKILL by the kernel: at once
+    while time.monotonic() < t_end and any(_alive(k) for k in kids):
+        time.sleep(0.2)
     left = [k for k in kids if _alive(k)]
     for k in left:
         with contextlib.suppress(ProcessLookupError):
