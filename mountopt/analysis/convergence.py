@@ -33,6 +33,7 @@ from mountopt.analysis.chain_deviation import (
     relative_deviation,
 )
 from mountopt.errors import ParameterError
+from mountopt.physics.frequency_response import RESPONSE_SPEED
 from mountopt.physics.model import PlanarModel
 from mountopt.plotting.convergence import plot_convergence
 from mountopt.vehicle.params import Vehicle
@@ -233,7 +234,7 @@ class ConvergenceResult:
 
 def convergence(model_or_vehicle: PlanarModel | Vehicle, criterion: float = 0.05,
                 band: tuple[float, float] = (0.1, 5000.0), excitation: str = "road",
-                speed: float = 30.0, n_start: int = 5, growth: float = 2.0,
+                speed: float = RESPONSE_SPEED, n_start: int = 5, growth: float = 2.0,
                 n_max: int = 640, n_freq: int = 400, metric: str = "peak",
                 reference: bool = True, stop: bool = True) -> ConvergenceResult:
     """Raise the number N of chain masses until |F_T| changes by less than ``criterion``.

@@ -25,6 +25,7 @@ from mountopt.analysis.chain_deviation import (
     relative_deviation,
 )
 from mountopt.errors import ParameterError
+from mountopt.physics.frequency_response import RESPONSE_SPEED
 from mountopt.physics.model import PlanarModel
 from mountopt.plotting.convergence import plot_order
 from mountopt.vehicle.params import Vehicle
@@ -104,7 +105,7 @@ def _min_cutoff_hz(vehicle: Vehicle, n: int, f_hz: float) -> float:
 def convergence_order(model_or_vehicle: PlanarModel | Vehicle,
                       band: tuple[float, float] = (1.0, 500.0),
                       n_values: Sequence[int] = (10, 20, 40, 80, 160, 320),
-                      excitation: str = "powertrain_fy", speed: float = 30.0,
+                      excitation: str = "powertrain_fy", speed: float = RESPONSE_SPEED,
                       n_freq: int = 200, metric: str = "pointwise") -> OrderResult:
     """Observed order p of the chain's error against the rod, error ∝ N^(−p).
 

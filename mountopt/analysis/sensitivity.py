@@ -38,7 +38,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import GraphContext, Metric
+from mountopt.metrics.base import DESIGN_SPEED, GraphContext, Metric
 from mountopt.metrics.point_response import check_response, response_magnitude_squared
 from mountopt.physics.model import PlanarModel
 from mountopt.plotting.sensitivity import plot_tornado
@@ -291,7 +291,7 @@ def _description(metric: Metric) -> str:
 
 def frequency_sensitivity(model: PlanarModel, dof_or_force: str,
                           params: Sequence[str] | None, f_hz: Any,
-                          excitation: str = "road", speed: float = 20.0,
+                          excitation: str = "road", speed: float = DESIGN_SPEED,
                           p: Any = None) -> np.ndarray:
     """Elasticities ∂ln|H(f)|/∂ln p of a frequency response over a grid.
 
@@ -300,7 +300,7 @@ def frequency_sensitivity(model: PlanarModel, dof_or_force: str,
     model : PlanarModel
         The model.
     dof_or_force : str
-        A DOF of :data:`mountopt.physics.model.DOFS`, or ``"FT"``, ``"FT_x"``,
+        A DOF of :data:`mountopt.physics.topology.DOFS`, or ``"FT"``, ``"FT_x"``,
         ``"FT_y"`` (transmitted force: norm, components).
     params : sequence of str or None
         Parameter names (columns), ``None`` for all.

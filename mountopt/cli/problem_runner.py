@@ -68,7 +68,7 @@ def run_problem_file(path: str, argv: Sequence[str] | None = None) -> int:
     Solves the problem file, prints the before/after table and the KKT check,
     and with ``--out`` writes ``result.json`` (:func:`mountopt.io.archive.save_result`)
     and the plots there. Returns 0 on success, 1 if the solve failed; a
-    malformed file raises :class:`~mountopt.io.vehicle_file.ConfigError` (a ValueError).
+    malformed file raises :class:`~mountopt.errors.ConfigError` (a ValueError).
     """
     from mountopt.io.archive import save_result
     from mountopt.io.problem_file import load_problem_file

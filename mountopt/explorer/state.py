@@ -42,7 +42,7 @@ from mountopt.explorer.background import BackgroundSolve
 from mountopt.explorer.campbell_view import campbell_view
 from mountopt.explorer.progress import IpoptProgress
 from mountopt.io.vehicle_file import save_vehicle
-from mountopt.metrics.base import Metric
+from mountopt.metrics.base import DESIGN_SPEED, Metric
 from mountopt.metrics.closed_form import StaticSag
 from mountopt.metrics.comfort import comfort_label
 from mountopt.metrics.force import PeakForce
@@ -255,7 +255,7 @@ class ExplorerState:
     """
 
     def __init__(self, vehicle: Vehicle | None = None, problem: DesignProblem | None = None, *,
-                 speed: float = 20.0, speed_range: tuple[float, float] = (5.0, 40.0),
+                 speed: float = DESIGN_SPEED, speed_range: tuple[float, float] = (5.0, 40.0),
                  temperature_range: tuple[float, float] = (KELVIN - 20.0, KELVIN + 80.0),
                  jit: bool | str = "auto") -> None:
         if vehicle is not None and not isinstance(vehicle, Vehicle):

@@ -70,7 +70,7 @@ Python back to this format, so that ``loads_problem(dump_problem(p)).problem``
 is the same problem (:func:`problems_equal`); a problem that holds something
 else (a Python function, an unknown constraint type) raises
 :class:`NotRepresentable`. Every malformed file raises
-:class:`~mountopt.io.vehicle_file.ConfigError` naming the key path
+:class:`~mountopt.errors.ConfigError` naming the key path
 (``constraints[2].metric.band``) and its line.
 
 This module is the public face; the work is done by :mod:`mountopt.io.problem_reader`

@@ -3,7 +3,7 @@
 The format is described in :mod:`mountopt.io.problem_file`, whose
 :func:`~mountopt.io.problem_file.loads_problem` drives :class:`ProblemReader`
 (package-internal). Every malformed entry raises
-:class:`~mountopt.io.vehicle_file.ConfigError` naming the key path and its line.
+:class:`~mountopt.errors.ConfigError` naming the key path and its line.
 """
 
 from __future__ import annotations

@@ -33,7 +33,7 @@ METRIC_FIELD_UNITS: dict[str, dict[str, tuple[str, str]]] = {
     "ShockVDV": {"speed": ("m/s", "m/s"), "seat_x": ("m", "mm"), "height": ("m", "mm"),
                  "length": ("m", "m")},
 }
-"""(SI unit, unit written by :func:`~mountopt.io.problem_file.dump_problem`) of the fields
+"""(SI unit, unit written by :func:`~mountopt.io.problem_writer.dump_problem`) of the fields
 with a unit, by class name."""
 
 SOLVER_KEYS = ("ipopt", "jit", "quiet", "refine", "max_refinements", "peak_rtol",

@@ -39,7 +39,10 @@ import numpy as np
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.model import PlanarModel
 
-__all__ = [
+DESIGN_SPEED = 20.0
+"""Forward speed [m/s] of the design metrics by default (force, ride, responses, fits)."""
+
+__all__ = ["DESIGN_SPEED",
     "GraphContext",
     "Metric",
     "SampledPeak",

@@ -11,7 +11,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import BandPeak, GraphContext, refined_grid
+from mountopt.metrics.base import DESIGN_SPEED, BandPeak, GraphContext, refined_grid
 from mountopt.physics.model import EXCITATIONS, PlanarModel
 from mountopt.vehicle.validation import SPEED_RANGE, check_range, check_real
 
@@ -44,7 +44,7 @@ class PeakForce(BandPeak):
     band: tuple[float, float] = (1000.0, 5000.0)
     n_frequencies: int = 500
     excitation: str = "powertrain_fy"
-    speed: float = 20.0
+    speed: float = DESIGN_SPEED
     spacing: str = "linear"
     name: str = "peak_force"
 

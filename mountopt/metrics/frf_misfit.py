@@ -28,7 +28,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import GraphContext, Metric
+from mountopt.metrics.base import DESIGN_SPEED, GraphContext, Metric
 from mountopt.physics.measured_frf import MeasuredFRF
 from mountopt.physics.model import EXCITATIONS, PlanarModel
 from mountopt.physics.topology import DOFS
@@ -75,7 +75,7 @@ class FRFMisfit(Metric):
     """
 
     measured: MeasuredFRF
-    speed: float = 20.0
+    speed: float = DESIGN_SPEED
     weight: str = "coherence"
     name: str = "frf_misfit"
     unit: str = ""

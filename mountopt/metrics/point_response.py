@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import GraphContext, Metric
+from mountopt.metrics.base import DESIGN_SPEED, GraphContext, Metric
 from mountopt.physics.model import EXCITATIONS, PlanarModel
 from mountopt.physics.topology import DOFS
 
@@ -29,7 +29,7 @@ FORCE_TARGETS = ("FT", "FT_x", "FT_y")
 
 
 def check_response(target: str) -> str:
-    """``target`` if it is a DOF of :data:`~mountopt.physics.model.DOFS` or one of
+    """``target`` if it is a DOF of :data:`~mountopt.physics.topology.DOFS` or one of
     :data:`FORCE_TARGETS`; else ParameterError."""
     if target not in DOFS and target not in FORCE_TARGETS:
         raise ParameterError(f"response must be a DOF {DOFS} or a transmitted force "
@@ -54,7 +54,7 @@ class ResponseMagnitude(Metric):
     Parameters
     ----------
     response : str
-        A DOF of :data:`mountopt.physics.model.DOFS`, or ``"FT"``, ``"FT_x"``,
+        A DOF of :data:`mountopt.physics.topology.DOFS`, or ``"FT"``, ``"FT_x"``,
         ``"FT_y"`` (transmitted force: norm, components).
     f_hz : float
         Frequency [Hz], > 0.
@@ -70,7 +70,7 @@ class ResponseMagnitude(Metric):
     response: str
     f_hz: float
     excitation: str = "road"
-    speed: float = 20.0
+    speed: float = DESIGN_SPEED
     name: str = ""
 
     def __post_init__(self) -> None:

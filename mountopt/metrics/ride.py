@@ -11,7 +11,7 @@ import numpy as np
 
 from mountopt.errors import ParameterError
 from mountopt.metrics import comfort
-from mountopt.metrics.base import GraphContext, Metric, refined_grid
+from mountopt.metrics.base import DESIGN_SPEED, GraphContext, Metric, refined_grid
 from mountopt.physics import iso8608
 from mountopt.physics.model import PlanarModel
 from mountopt.vehicle.validation import SPEED_RANGE, check_field, check_range, check_real
@@ -50,7 +50,7 @@ class RideComfort(Metric):
     """
 
     road: str | float = "average"
-    speeds: float | tuple[float, ...] = 20.0
+    speeds: float | tuple[float, ...] = DESIGN_SPEED
     weights: tuple[float, ...] | None = None
     seat_x: float = 0.0
     band: tuple[float, float] = (0.5, 80.0)

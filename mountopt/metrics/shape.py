@@ -41,7 +41,7 @@ class BandLevel(Metric):
     Parameters
     ----------
     dof : str
-        One of :data:`mountopt.physics.model.DOFS`.
+        One of :data:`mountopt.physics.topology.DOFS`.
     speed : float
         Forward speed [m/s].
     band : (float, float)

@@ -58,7 +58,10 @@ from mountopt.vehicle.validation import (
     check_real,
 )
 
-__all__ = ["Excursion", "ShockVDV"]
+EVENT_SPEED = 15.0
+"""Forward speed [m/s] over a road event by default."""
+
+__all__ = ["EVENT_SPEED", "Excursion", "ShockVDV"]
 
 
 def _normalise_event(owner: str, m: Any) -> None:
@@ -161,7 +164,7 @@ class Excursion(_RecordMixin, TimePeak):
     """
 
     event: Any = "pothole"
-    speed: float = 15.0
+    speed: float = EVENT_SPEED
     mount: str = ""
     clearance: float | None = None
     height: float | None = None
@@ -327,7 +330,7 @@ class ShockVDV(_RecordMixin, Metric):
     """
 
     event: Any = "bump"
-    speed: float = 15.0
+    speed: float = EVENT_SPEED
     seat_x: float = 0.0
     height: float | None = None
     length: float | None = None

@@ -1,7 +1,7 @@
 """Rod mounts in the modal system: their lowest clamped modes and the exact remainder.
 
 A ``rod`` mount (MODEL.md section 4) has infinitely many internal modes. In
-:func:`mountopt.modal.solver.assemble_system` it is represented exactly by its two
+:func:`mountopt.modal.system.assemble_system` it is represented exactly by its two
 end DOFs, its first ``rod_modes`` clamped-clamped modes η_n (shape
 sin(nπξ/h)) as internal DOFs with the consistent Ritz mass and stiffness
 (:func:`add_rod_ritz`), and the exact remainder Δ(λ) = D_rod(λ) − D_Ritz(λ)
@@ -91,7 +91,7 @@ class RodRemainder:
     """Δ(λ) of all rods with the moduli frozen at ω: ``self(λ)`` is its 8×8 block.
 
     Per rod, (Δ11, Δ12) = exact minus condensed Ritz end stiffness
-    (:meth:`mountopt.modal.solver.ModalSystem.rod_remainder`).
+    (:meth:`mountopt.modal.system.ModalSystem.rod_remainder`).
     """
 
     def __init__(self, sys: ModalSystem, omega: float) -> None:

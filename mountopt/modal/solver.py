@@ -2,7 +2,7 @@
 
 :func:`assemble_system` builds, from MODEL.md sections 1, 2 and 4, the mass
 matrix M, the viscous damping matrix C (suspension and tyre dampers) and the
-stiffness K(ω) of all DOFs: the 8 rigid DOFs of :data:`mountopt.physics.model.DOFS`,
+stiffness K(ω) of all DOFs: the 8 rigid DOFs of :data:`mountopt.physics.topology.DOFS`,
 then the internal DOFs of every mount, in vehicle order: the masses
 z_1 … z_N of a ``chain`` (z_1 next to the powertrain), none for a
 ``spring``. The mounts enter K(ω) through the complex modulus E(ω) of

@@ -2,7 +2,7 @@
 
 :func:`assemble_system` builds, from MODEL.md sections 1, 2 and 4, the mass
 matrix M, the viscous damping matrix C (suspension and tyre dampers) and the
-stiffness K(ω) of all DOFs: the 8 rigid DOFs of :data:`mountopt.physics.model.DOFS`,
+stiffness K(ω) of all DOFs: the 8 rigid DOFs of :data:`mountopt.physics.topology.DOFS`,
 then the internal DOFs of every mount, in vehicle order: the masses
 z_1 … z_N of a ``chain`` (z_1 next to the powertrain), none for a
 ``spring``, the clamped-mode amplitudes η_n of a ``rod``
@@ -39,7 +39,7 @@ class ModalSystem:
     Attributes
     ----------
     dofs : tuple of str
-        DOF names: the 8 of :data:`mountopt.physics.model.DOFS`, then
+        DOF names: the 8 of :data:`mountopt.physics.topology.DOFS`, then
         ``"<mount>.z<j>"`` for chain masses and ``"<mount>.eta<n>"`` for
         the clamped-mode amplitudes of rods.
     M : scipy.sparse.csr_matrix

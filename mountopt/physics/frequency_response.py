@@ -10,7 +10,11 @@ import numpy as np
 
 from mountopt.errors import ParameterError
 
-__all__ = ["FrequencyResponse", "MOUNT_COMPONENTS", "mount_force_norms", "mount_component"]
+__all__ = ["RESPONSE_SPEED", "FrequencyResponse", "MOUNT_COMPONENTS", "mount_force_norms",
+           "mount_component"]
+
+RESPONSE_SPEED = 30.0
+"""Forward speed [m/s] of a response by default (the road input's wheelbase delay)."""
 
 MOUNT_COMPONENTS = ("norm", "compression", "shear")
 """What one number per mount means: the vector norm |F_S,i| = sqrt(|F_c|² + |F_s|²) of a
@@ -93,7 +97,7 @@ class FrequencyResponse:
     transmitted_force: np.ndarray
     mount_forces: dict[str, np.ndarray] = field(default_factory=dict)
     excitation: str = "road"
-    speed: float = 30.0
+    speed: float = RESPONSE_SPEED
     mount_model: dict[str, str] = field(default_factory=dict)
     mount_displacements: dict[str, np.ndarray] = field(default_factory=dict)
     mount_angles: dict[str, float] = field(default_factory=dict)

@@ -28,7 +28,7 @@ import numpy as np
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
-from mountopt.physics.frequency_response import FrequencyResponse
+from mountopt.physics.frequency_response import RESPONSE_SPEED, FrequencyResponse
 from mountopt.physics.linsolve import solve_symmetric
 from mountopt.physics.topology import DOF_INDEX, DOFS, elements, masses, mount_data, shear_name
 from mountopt.vehicle.parameter_vector import (
@@ -385,7 +385,7 @@ class PlanarModel:
                                      f"{self.describe_changes(p)}.")
         return res
 
-    def outputs(self, f_hz: Any, speed: float = 30.0, excitation: str = "road",
+    def outputs(self, f_hz: Any, speed: float = RESPONSE_SPEED, excitation: str = "road",
                 params: Any = None) -> dict[str, np.ndarray]:
         """The raw outputs of ``frf_1`` (``X_re`` … ``qS_im``, rows × n_f) at ``f_hz`` [Hz]."""
         return self._evaluate(f_hz, speed, excitation, params)
@@ -435,7 +435,8 @@ class PlanarModel:
             return "the model's own vehicle parameters"
         return "parameters " + ", ".join(diff[:8]) + (" ..." if len(diff) > 8 else "")
 
-    def frequency_response(self, f_hz: Any, speed: float = 30.0, excitation: str = "road",
+    def frequency_response(self, f_hz: Any, speed: float = RESPONSE_SPEED,
+                           excitation: str = "road",
                            params: Any = None) -> FrequencyResponse:
         """Frequency response per unit input (MODEL.md section 5).
 
@@ -477,7 +478,7 @@ class PlanarModel:
                                  for i, n in enumerate(names)},
             mount_angles=angle)
 
-    def mount_profile(self, mount: str, f_hz: Any, speed: float = 30.0,
+    def mount_profile(self, mount: str, f_hz: Any, speed: float = RESPONSE_SPEED,
                       excitation: str = "road", params: Any = None) -> np.ndarray:
         """Displacement along a chain mount: the internal wave shape.
 

@@ -36,7 +36,7 @@ from mountopt.design.problem import DesignProblem
 from mountopt.design.solve import solve
 from mountopt.design.variables import DesignVariable
 from mountopt.errors import DesignError, FitError, ParameterError
-from mountopt.metrics.base import GraphContext
+from mountopt.metrics.base import DESIGN_SPEED, GraphContext
 from mountopt.metrics.frf_misfit import FRFMisfit
 from mountopt.physics.measured_frf import MeasuredFRF, read_frf
 from mountopt.physics.model import PlanarModel
@@ -172,7 +172,7 @@ def _jacobian(problem: DesignProblem, metric: FRFMisfit, values: dict[str, float
 
 
 def update_model(model: PlanarModel, measured: Any, parameters: Sequence[str],
-                 bounds: Mapping[str, Any] | None = None, *, speed: float = 20.0,
+                 bounds: Mapping[str, Any] | None = None, *, speed: float = DESIGN_SPEED,
                  weight: str = "coherence", jit: bool = False,
                  options: Mapping[str, Any] | None = None, quiet: bool = True) -> ModelUpdate:
     """Identify assumed parameters of ``model`` from measured FRFs by least squares.

@@ -21,6 +21,7 @@ from mountopt.metrics import (
     StaticSag,
 )
 from mountopt.physics import PlanarModel
+from mountopt.plotting import plot_frequency_sensitivity
 
 
 @pytest.fixture(scope="module")
@@ -173,7 +174,7 @@ def test_plots(model):
     names = ["m_p", "mounts.front_vertical.D", "k_f"]
     f = np.geomspace(1.0, 1000.0, 30)
     S = sens.frequency_sensitivity(model, "FT", names, f, "powertrain_fy")
-    ax2 = sens.plot_frequency_sensitivity(f, S, names)
+    ax2 = plot_frequency_sensitivity(f, S, names)
     assert len(ax2.get_lines()) == 3 + 1
     ax2.figure.canvas.draw()
     plt.close("all")

@@ -12,10 +12,10 @@ import dataclasses
 
 import pytest
 
+from mountopt.cli import load_problem
 from mountopt.design import Constraint
 from mountopt.io import load_problem_file, problems_equal
 from mountopt.metrics import Excursion, OrderForce, PeakForce, RideComfort
-from mountopt.cli import load_problem
 
 SHIPPED = ["hf_force", "ride_comfort", "motor_orders", "hf_force_with_pothole", "robust_hf"]
 
