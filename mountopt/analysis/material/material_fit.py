@@ -40,7 +40,8 @@ from mountopt.physics.modulus_laws import law_modulus, wlf_shift
 from mountopt.vehicle.params import LAW_FIELDS, LAWS, PRESET_WLF, Material
 from mountopt.vehicle.validation import FIELD_RANGES, check_choice, check_int, check_range
 
-__all__ = ["COLUMNS", "MaterialFit", "fit", "read_dma", "SYNTHETIC_DMA"]
+__all__ = ["COLUMNS", "MaterialFit", "fit", "read_dma", "SYNTHETIC_DMA", "fit_statistics",
+           "singular_note", "CONDITION_LIMIT"]
 
 COLUMNS = ("frequency_hz", "temperature_c", "storage_pa", "loss_pa")
 """The columns of a DMA table: frequency [Hz], temperature [°C], E′ and E″ [Pa]."""
@@ -53,6 +54,8 @@ _UNITS = {"E0": "Pa", "E_alpha": "Pa", "E_beta": "Pa", "E_inf": "Pa", "tau": "s"
 _SHIFTS = ("wlf", "none")
 CORRELATION_LIMIT = 0.9999
 """|correlation| of two fitted parameters above which the fit is flagged (success False)."""
+CONDITION_LIMIT = 1e6
+"""Condition number of the column-scaled Jacobian above which a fit is nearly singular."""
 FALLING_STORAGE = -0.02
 """Slope d ln E'/d ln f below which the storage modulus falls with frequency (no passive law)."""
 
@@ -238,6 +241,51 @@ def _starts(law: str, d: pd.DataFrame, fr: np.ndarray, n: int,
     return out
 
 
+def fit_statistics(rv: np.ndarray, J: np.ndarray,
+                   n: int) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    """Linearised statistics of a least-squares fit at its optimum.
+
+    cov = s²·(JᵀJ)⁻¹ with s² = RSS/(n − p) (Bates and Watts, *Nonlinear Regression
+    Analysis and Its Applications*, 1988, ch. 2); a singular JᵀJ gives an infinite
+    covariance rather than an exception.
+
+    Parameters
+    ----------
+    rv : numpy.ndarray
+        Residuals at the optimum, shape (m,).
+    J : numpy.ndarray
+        Their Jacobian with respect to the p fitted parameters, shape (m, p).
+    n : int
+        Number of observations (for the degrees of freedom n − p).
+
+    Returns
+    -------
+    cond : float
+        Condition number of J with its columns scaled to unit norm.
+    cov, se, corr : numpy.ndarray
+        Covariance (p, p), standard errors (p,), correlation (p, p).
+    """
+    p = J.shape[1]
+    s2 = float(rv @ rv) / max(n - p, 1)
+    Jn = J / np.maximum(np.linalg.norm(J, axis=0), 1e-300)      # column-scaled
+    cond = float(np.linalg.cond(Jn))
+    try:
+        cov = s2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        cov = np.full((p, p), np.inf)
+    se = np.sqrt(np.abs(np.diag(cov)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(se, se)
+    return cond, cov, se, corr
+
+
+def singular_note(cond: float) -> str:
+    """The note a fit carries when its scaled Jacobian's condition ``cond`` is too large."""
+    return (f"the Jacobian is nearly singular (condition {cond:.2g} after column "
+            "scaling): some parameters are not determined by the data and their "
+            "standard errors are not meaningful")
+
+
 def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float | None = None,
         *, C1: float | None = None, C2: float | None = None, tau: float = 1e-9,
         rho: float = 1100.0, starts: int = 4, tol: float = 1e-12,
@@ -418,24 +466,13 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
     rv, J = res_fun(tvals)
     rv, J = np.asarray(rv).ravel(), np.asarray(J)
     n, p = rv.size, len(names)
-    s2 = float(rv @ rv) / max(n - p, 1)
-    Jn = J / np.maximum(np.linalg.norm(J, axis=0), 1e-300)      # column-scaled
-    cond = float(np.linalg.cond(Jn))
+    cond, cov, se, corr = fit_statistics(rv, J, n)
     notes = []
     if law == "two_fractional" and abs(values_free["alpha"] - values_free["beta"]) < 1e-3:
         notes.append("the two fractional orders coincide (alpha = beta): E_alpha and E_beta "
                      "act as one element and their split is not determined by the data")
-    if not cond < 1e6:
-        notes.append(f"the Jacobian is nearly singular (condition {cond:.2g} after column "
-                     "scaling): some parameters are not determined by the data and their "
-                     "standard errors are not meaningful")
-    try:
-        cov = s2 * np.linalg.inv(J.T @ J)
-    except np.linalg.LinAlgError:
-        cov = np.full((p, p), np.inf)
-    se = np.sqrt(np.abs(np.diag(cov)))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(se, se)
+    if not cond < CONDITION_LIMIT:
+        notes.append(singular_note(cond))
     # parameters the data cannot resolve: the fit is flagged (success=False), not hidden
     unresolved = [k for k, v, e in zip(names, tvals, se) if not (e <= abs(v))]
     if unresolved:
@@ -446,7 +483,7 @@ def fit(data: Any, law: str = "two_fractional", shift: str = "wlf", T_ref: float
     if p > 1 and off[i, j] > CORRELATION_LIMIT:
         notes.append(f"correlation of {names[i]} and {names[j]} is {corr[i, j]:.6g} (|r| > "
                      f"{CORRELATION_LIMIT:g}): the data determine only a combination of them")
-    if unresolved or (p > 1 and off[i, j] > CORRELATION_LIMIT) or not cond < 1e6:
+    if unresolved or (p > 1 and off[i, j] > CORRELATION_LIMIT) or not cond < CONDITION_LIMIT:
         success = False
     values = {k: float(allp[k]) if k in fixed else values_free[k]
               for k in (*LAW_FIELDS[law], *(("C1", "C2") if wlf else ()))}

@@ -44,6 +44,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
+from mountopt.analysis.material.material_fit import CONDITION_LIMIT, fit_statistics, singular_note
 from mountopt.errors import FitError, ParameterError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.bonded_block import modulus_factor
@@ -460,24 +461,13 @@ def fit_mount(data: Any, mount: Mount, law: str | None = None, direction: str = 
     tv = np.asarray(to_theta(zopt)).ravel()
     rv, J, ru = (np.asarray(x) for x in res_fun(tv))
     rv, ru = rv.ravel(), ru.ravel()
-    s2 = float(rv @ rv) / max(n - p, 1)
-    Jn = J / np.maximum(np.linalg.norm(J, axis=0), 1e-300)
-    cond = float(np.linalg.cond(Jn))
+    cond, cov, se, corr = fit_statistics(rv, J, n)
     notes = []
-    if not cond < 1e6:
-        notes.append(f"the Jacobian is nearly singular (condition {cond:.2g} after column "
-                     "scaling): some parameters are not determined by the data and their "
-                     "standard errors are not meaningful")
+    if not cond < CONDITION_LIMIT:
+        notes.append(singular_note(cond))
     if "D" in names and any(k in names for k in ("E0", "E_alpha", "E_beta", "E_inf")):
         notes.append("D enters k_21 only through A·E: it is not determined together with the "
                      "moduli")
-    try:
-        cov = s2 * np.linalg.inv(J.T @ J)
-    except np.linalg.LinAlgError:
-        cov = np.full((p, p), np.inf)
-    se = np.sqrt(np.abs(np.diag(cov)))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(se, se)
     fitted = dict(zip(names, tv.tolist()))
     law_vals = {k: fitted.get(k, fixed.get(k, getattr(base, k) if base.law == law else None))
                 for k in fields}
