@@ -4,6 +4,8 @@ the ``--vehicle / --out / --jit`` options, the output directory and saving a plo
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
+from typing import Any
 
 from mountopt.cli.arguments import flag_error, in_range, integer, real
 from mountopt.vehicle.validation import SPEED_RANGE
@@ -11,7 +13,7 @@ from mountopt.vehicle.validation import SPEED_RANGE
 __all__ = ["HZ", "N_ELEMENTS", "SPEED", "PRESETS", "preset_label", "vehicle_file_from_args",
            "check_band",
            "vehicle_from_args", "add_common",
-           "save_plot", "out_dir"]
+           "save_plot", "out_dir", "write_fitted_material"]
 
 HZ = real(0.0, 1e6, "Hz")                   # a frequency: > 0, at most 1 MHz
 N_ELEMENTS = integer(0, 5000)
@@ -89,6 +91,45 @@ def save_plot(ax, path) -> None:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     print(f"wrote {path}")
+
+
+def write_fitted_material(res: Any, out: str, stem: str, note: str, *, plot: bool) -> Path:
+    """Write a fit's material, table and (with ``plot``) figure into ``out`` (created).
+
+    Parameters
+    ----------
+    res : MaterialFit or MountFit
+        The fit: its ``material``, ``table()`` and ``plot()``.
+    out : str
+        The ``--out`` directory.
+    stem : str
+        Prefix of the files ``<stem>_material.toml`` (a ``[vehicle.mounts.material]``
+        snippet carrying ``note``), ``<stem>_fit_table.csv`` and ``<stem>_fit.png``.
+    note : str
+        Provenance written as the snippet's comment.
+    plot : bool
+        Also draw the fit (off-screen).
+
+    Returns
+    -------
+    pathlib.Path
+        The material file.
+    """
+    from mountopt.io.vehicle_file import dump_material
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{stem}_material.toml"
+    path.write_text(dump_material(res.material, note), encoding="utf-8")
+    res.table().to_csv(folder / f"{stem}_fit_table.csv")
+    if plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        axs = res.plot()
+        axs[0].figure.tight_layout()
+        axs[0].figure.savefig(folder / f"{stem}_fit.png", dpi=120)
+        plt.close(axs[0].figure)
+    return path
 
 
 def out_dir(args: argparse.Namespace):

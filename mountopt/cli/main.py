@@ -21,6 +21,7 @@ from mountopt.cli.common import (
     preset_label,
     vehicle_file_from_args,
     vehicle_from_args,
+    write_fitted_material,
 )
 from mountopt.cli.study_commands import add_studies_parsers
 from mountopt.errors import MountoptError
@@ -170,7 +171,6 @@ def _cmd_fit_material(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from mountopt.analysis.material.material_fit import fit
-    from mountopt.io.vehicle_file import dump_material
     if args.t_ref is not None and args.t_ref_c is not None:
         raise flag_error("--t-ref", "give --t-ref [K] or --t-ref-c [°C], not both")
     T_ref = args.t_ref if args.t_ref_c is None else args.t_ref_c + 273.15
@@ -181,25 +181,13 @@ def _cmd_fit_material(args: argparse.Namespace) -> int:
     print(f"rms of the log residuals {res.rms:.4g}; IPOPT: {res.status}")
     for note in res.extra.get("notes", []):
         print(f"note: {note}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     name = Path(args.data).stem
     note = (f"fitted by mountopt fit-material to {Path(args.data).name}: law {args.law}, "
             f"shift {args.shift}, rms of the log residuals {res.rms:.3g}, IPOPT "
             f"{res.status}\nrho is not measured by a DMA: set it.")
-    (out / f"{name}_material.toml").write_text(dump_material(res.material, note),
-                                               encoding="utf-8")
-    res.table().to_csv(out / f"{name}_fit_table.csv")
-    res.to_frame().to_csv(out / f"{name}_fit_points.csv", index=False)
-    print(f"wrote {out / (name + '_material.toml')} and the fit tables")
-    if not args.no_plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        axs = res.plot()
-        axs[0].figure.tight_layout()
-        axs[0].figure.savefig(out / f"{name}_fit.png", dpi=120)
-        plt.close(axs[0].figure)
+    path = write_fitted_material(res, args.out, name, note, plot=not args.no_plot)
+    res.to_frame().to_csv(path.parent / f"{name}_fit_points.csv", index=False)
+    print(f"wrote {path} and the fit tables")
     return 0 if res.success else 1
 
 

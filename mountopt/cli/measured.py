@@ -10,7 +10,14 @@ from typing import Any
 import numpy as np
 
 from mountopt.cli.arguments import flag_error, integer
-from mountopt.cli.common import HZ, N_ELEMENTS, SPEED, check_band, vehicle_from_args
+from mountopt.cli.common import (
+    HZ,
+    N_ELEMENTS,
+    SPEED,
+    check_band,
+    vehicle_from_args,
+    write_fitted_material,
+)
 from mountopt.vehicle.validation import FIELD_RANGES, check_range
 
 __all__ = ["add_measured_parsers", "length"]
@@ -66,7 +73,6 @@ def _cmd_fit_mount(args: argparse.Namespace) -> int:
     import dataclasses
 
     from mountopt.analysis.material.mount_fit import fit_mount
-    from mountopt.io.vehicle_file import dump_material
     vehicle = vehicle_from_args(args)
     names = [m.name for m in vehicle.mounts]
     mount_name = args.mount or names[0]
@@ -90,22 +96,12 @@ def _cmd_fit_mount(args: argparse.Namespace) -> int:
           + (", ".join(f"{x:.0f} Hz" for x in res.resonances()) or "none"))
     for note in res.notes:
         print(f"note: {note}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     stem = Path(str(args.data)).stem
     note = (f"fitted by mountopt fit-mount to {Path(str(args.data)).name}: law {res.material.law},"
             f" {res.direction}, {res.representation} k_21, D = {part.D:g} m, h = {part.h:g} m, "
             f"rms {res.rms:.3g}, IPOPT {res.status}")
-    (out / f"{stem}_material.toml").write_text(dump_material(res.material, note),
-                                               encoding="utf-8")
-    res.table().to_csv(out / f"{stem}_fit_table.csv")
-    if not args.no_plot:
-        plt = _agg()
-        axs = res.plot()
-        axs[0].figure.tight_layout()
-        axs[0].figure.savefig(out / f"{stem}_fit.png", dpi=120)
-        plt.close(axs[0].figure)
-    print(f"wrote {out / (stem + '_material.toml')} (a [vehicle.mounts.material] snippet), "
+    path = write_fitted_material(res, args.out, stem, note, plot=not args.no_plot)
+    print(f"wrote {path} (a [vehicle.mounts.material] snippet), "
           "the table" + ("" if args.no_plot else " and the plot"))
     return 0 if res.success else 1
 
