@@ -10,8 +10,10 @@ from collections.abc import Sequence
 from typing import Any
 
 from mountopt.design.constraints import Constraint
+from mountopt.errors import DesignError
 
-__all__ = ["parameter_index", "constraint_sides", "limit_keys", "limit_map", "limit_value"]
+__all__ = ["parameter_index", "constraint_sides", "limit_keys", "limit_map", "limit_value",
+           "real_value"]
 
 
 def parameter_index(items: Sequence[Any], obj: Any) -> int:
@@ -55,3 +57,24 @@ def limit_map(cons: Sequence[Any]) -> dict[str, tuple[int, str]]:
 def limit_value(con: Constraint, side: str) -> float:
     """The constraint's own bound ``side`` (a multiple of the baseline if relative)."""
     return float(getattr(con, side))
+
+
+def real_value(where: str, key: Any, value: Any, unit: str = "") -> float:
+    """``float(value)`` of an override given by name, or a DesignError saying which.
+
+    Parameters
+    ----------
+    where : str
+        The keyword the override came in (``"limits"``, ``"fixed"``).
+    key : Any
+        The name (label or path pattern) it was given under.
+    value : Any
+        The value given.
+    unit : str, optional
+        Appended to "a real number" in the message (e.g. ``" [SI]"``).
+    """
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise DesignError(f"{where}: the value of {key!r} must be a real number{unit}; got "
+                          f"{value!r}.") from None

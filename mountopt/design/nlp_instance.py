@@ -24,7 +24,13 @@ from typing import Any
 import numpy as np
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
-from mountopt.design.limits import limit_keys, limit_map, limit_value, parameter_index
+from mountopt.design.limits import (
+    limit_keys,
+    limit_map,
+    limit_value,
+    parameter_index,
+    real_value,
+)
 from mountopt.design.nlp import NLP, build_nlp, constraint_scope, objective_scope
 from mountopt.design.problem import DesignProblem
 from mountopt.errors import DesignError, ParameterError
@@ -203,11 +209,7 @@ def _given_limits(problem: DesignProblem, cons: list[Any],
         if ci < 0:
             raise DesignError(f"limits: the label {key!r} names several constraints; give "
                               "them distinct names (name=...).")
-        try:
-            val = float(val)
-        except (TypeError, ValueError):
-            raise DesignError(f"limits: the value of {key!r} must be a real number; got "
-                              f"{val!r}.") from None
+        val = real_value("limits", key, val)
         con = cons[ci]
         if val == limit_value(con, side):
             given[(ci, side)] = val

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from mountopt.design.constraints import Constraint, MountSystemModeBounds
-from mountopt.design.limits import limit_map
+from mountopt.design.limits import limit_map, real_value
 from mountopt.design.problem_cache import ProblemCache
 from mountopt.design.scenarios import ResolvedScenario, Scenario, resolve_scenario
 from mountopt.design.variables import DesignVariable, matching_paths, resolve_path
@@ -258,11 +258,7 @@ class DesignProblem:
                     raise DesignError(f"fixed: {n!r} is driven by the design variable "
                                       f"{driven[n]!r}; fixed= overrides only non-design "
                                       "parameters (change the variable's bounds instead).")
-                try:
-                    fv = float(val)
-                except (TypeError, ValueError):
-                    raise DesignError(f"fixed: the value of {pat!r} must be a real number [SI]; "
-                                      f"got {val!r}.") from None
+                fv = real_value("fixed", pat, val, " [SI]")
                 out[n] = fv
                 p[self.names.index(n)] = fv
         return out, p

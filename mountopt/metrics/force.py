@@ -13,7 +13,7 @@ import numpy as np
 from mountopt.errors import ParameterError
 from mountopt.metrics.base import DESIGN_SPEED, BandPeak, GraphContext, refined_grid
 from mountopt.physics.model import EXCITATIONS, PlanarModel
-from mountopt.vehicle.validation import SPEED_RANGE, check_range, check_real
+from mountopt.vehicle.validation import SPEED_RANGE, check_choice, check_range, check_real
 
 __all__ = ["PeakForce"]
 
@@ -64,9 +64,7 @@ class PeakForce(BandPeak):
                                  f"{self.n_frequencies!r}.")
         object.__setattr__(self, "speed", check_range("PeakForce: speed", self.speed,
                                                       SPEED_RANGE))
-        if self.excitation not in EXCITATIONS:
-            raise ParameterError(f"PeakForce: excitation must be one of {EXCITATIONS}; got "
-                                 f"{self.excitation!r}.")
+        check_choice("PeakForce: excitation", self.excitation, EXCITATIONS)
         if self.spacing not in ("linear", "log"):
             raise ParameterError(f"PeakForce: spacing must be 'linear' or 'log'; got "
                                  f"{self.spacing!r}.")

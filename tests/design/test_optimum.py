@@ -179,8 +179,12 @@ def test_errors_name_the_offending_entry(base):
         solve(prob, fixed={"m_p": -1.0}, quiet=True)
     with pytest.raises(DesignError, match=r"'sag'.*labels are \['static_sag', 'ride_comfort'"):
         solve(prob, limits={"sag": 1e-3}, quiet=True)
-    with pytest.raises(DesignError, match="number"):
+    with pytest.raises(DesignError, match=r"^limits: the value of 'static_sag' must be a real "
+                                          r"number; got 'low'\.$"):
         solve(prob, limits={"static_sag": "low"}, quiet=True)
+    with pytest.raises(DesignError, match=r"^fixed: the value of 'm_p' must be a real number "
+                                          r"\[SI\]; got 'heavy'\.$"):
+        solve(prob, fixed={"m_p": "heavy"}, quiet=True)
     with pytest.raises(DesignError, match="not in this sensitivity"):
         optimum_sensitivity(r0, parameters=["m_p"]).check_resolve("k_f")
     with pytest.raises(DesignError, match="design variable's field"):
