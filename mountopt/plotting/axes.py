@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["LABELS", "axes", "unit", "log_axis"]
+__all__ = ["LABELS", "axes", "stacked_axes", "unit", "log_axis"]
 
 
 LABELS = {"y": "sprung bounce y", "theta": "sprung pitch θ", "y_f": "front hop y_f",
@@ -20,6 +20,14 @@ def axes(ax: Any, figsize: tuple[float, float] | None = (7, 4.5)) -> Any:
         import matplotlib.pyplot as plt
         _, ax = plt.subplots(figsize=figsize)
     return ax
+
+
+def stacked_axes(ax: Any, rows: int, figsize: tuple[float, float]) -> np.ndarray:
+    """``ax`` as a flat array, or ``rows`` Axes of a new figure stacked over one shared x axis."""
+    if ax is None:
+        import matplotlib.pyplot as plt
+        _, ax = plt.subplots(rows, 1, figsize=figsize, sharex=True)
+    return np.asarray(ax).ravel()
 
 
 def unit(fr: Any, name: str, quantity: str) -> str:

@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+from mountopt.plotting.axes import stacked_axes
+
 __all__ = ["plot_material_fit", "plot_modulus_curves", "plot_force_by_temperature",
            "plot_mount_fit"]
 
@@ -142,11 +144,7 @@ def plot_mount_fit(fit: Any, ax: Any = None) -> Any:
     -------
     numpy.ndarray of two Axes
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    ax = np.asarray(ax).ravel()
+    ax = stacked_axes(ax, 2, (8, 6))
     f = fit.frequency
     fine = np.geomspace(f[0], f[-1], 2000)
     k = fit.model_stiffness(fine)

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from mountopt.plotting.axes import LABELS, axes, unit
+from mountopt.plotting.axes import LABELS, axes, stacked_axes, unit
 
 __all__ = ["plot_frf", "plot_transmitted_force", "plot_comparison"]
 
@@ -77,11 +77,7 @@ def plot_comparison(fr: Any, measured: Any, misfit: dict[str, float], ax: Any = 
     -------
     numpy.ndarray of two Axes
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
-    ax = np.asarray(ax).ravel()
+    ax = stacked_axes(ax, 2, (9, 7))
     f = measured.frequency
     for k, ch in enumerate(measured.channels):
         colour = f"C{k % 10}"

@@ -6,6 +6,8 @@ from typing import Any
 
 import numpy as np
 
+from mountopt.plotting.axes import stacked_axes
+
 __all__ = ["plot_time_response"]
 
 
@@ -28,10 +30,7 @@ def plot_time_response(tr: Any, axes: Any = None, t_max: float | None = None,
     -------
     numpy.ndarray of matplotlib Axes
     """
-    if axes is None:
-        import matplotlib.pyplot as plt
-        _, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    axes = np.asarray(axes).ravel()
+    axes = stacked_axes(axes, 3, (8, 8))
     t = tr.time
     if t_max is None:
         last = 0.5
