@@ -29,7 +29,7 @@ from mountopt.physics.model import EXCITATIONS, PlanarModel
 from mountopt.vehicle.params import Vehicle
 
 __all__ = ["METRICS", "relative_deviation", "check_metric", "check_excitation", "model_mounts",
-           "frequency_grid", "chain_force", "fit_order"]
+           "frequency_grid", "chain_force", "rod_force", "fit_order"]
 
 METRICS = ("peak", "pointwise")
 
@@ -98,6 +98,14 @@ def chain_force(vehicle: Vehicle, models: dict[str, str], n: int, f: np.ndarray,
     """|F_T| on ``f`` with the mounts as ``models`` (the chains at ``n`` masses)."""
     model = PlanarModel(vehicle, mount_model=dict(models), n_elements=n, jit=jit)
     return model.frequency_response(f, speed, excitation).transmitted_force_norm
+
+
+def rod_force(vehicle: Vehicle, models: dict[str, str], f: np.ndarray, speed: float,
+              excitation: str, jit: bool) -> np.ndarray:
+    """|F_T| on ``f`` with every chain of ``models`` replaced by the exact rod: the reference
+    the chains converge to."""
+    return chain_force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
+                       0, f, speed, excitation, jit)
 
 
 def fit_order(n: np.ndarray, err: np.ndarray) -> float:

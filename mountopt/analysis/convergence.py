@@ -31,6 +31,7 @@ from mountopt.analysis.chain_deviation import (
     frequency_grid,
     model_mounts,
     relative_deviation,
+    rod_force,
 )
 from mountopt.errors import ParameterError
 from mountopt.physics.frequency_response import RESPONSE_SPEED
@@ -298,8 +299,7 @@ def convergence(model_or_vehicle: PlanarModel | Vehicle, criterion: float = 0.05
     rod_time = float("nan")
     if reference:
         t0 = time.perf_counter()
-        rod = chain_force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
-                          0, f, speed, excitation, jit)
+        rod = rod_force(vehicle, models, f, speed, excitation, jit)
         rod_time = time.perf_counter() - t0
 
     ns: list[int] = []

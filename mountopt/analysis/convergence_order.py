@@ -23,6 +23,7 @@ from mountopt.analysis.chain_deviation import (
     frequency_grid,
     model_mounts,
     relative_deviation,
+    rod_force,
 )
 from mountopt.errors import ParameterError
 from mountopt.physics.frequency_response import RESPONSE_SPEED
@@ -144,8 +145,7 @@ def convergence_order(model_or_vehicle: PlanarModel | Vehicle,
     if "chain" not in models.values():
         raise ParameterError("convergence_order: the model has no chain mount.")
     f = frequency_grid(band, n_freq)
-    rod = chain_force(vehicle, {k: ("rod" if v == "chain" else v) for k, v in models.items()},
-                      0, f, speed, excitation, jit)
+    rod = rod_force(vehicle, models, f, speed, excitation, jit)
     err = np.array([relative_deviation(chain_force(vehicle, models, int(n), f, speed,
                                                    excitation, jit), rod, metric) for n in ns])
     local = np.log(err[:-1] / err[1:]) / np.log(ns[1:] / ns[:-1])
