@@ -41,7 +41,7 @@ from mountopt.vehicle.params import LAW_FIELDS, LAWS, PRESET_WLF, Material
 from mountopt.vehicle.validation import FIELD_RANGES, check_choice, check_int, check_range
 
 __all__ = ["COLUMNS", "MaterialFit", "fit", "read_dma", "SYNTHETIC_DMA", "fit_statistics",
-           "singular_note", "CONDITION_LIMIT"]
+           "singular_note", "parameter_rows", "CONDITION_LIMIT"]
 
 COLUMNS = ("frequency_hz", "temperature_c", "storage_pa", "loss_pa")
 """The columns of a DMA table: frequency [Hz], temperature [°C], E′ and E″ [Pa]."""
@@ -182,12 +182,7 @@ class MaterialFit:
 
     def table(self) -> pd.DataFrame:
         """Parameter, value, standard error, relative error, unit, held."""
-        rows = []
-        for k, v in self.values.items():
-            se = self.std_errors[k]
-            rows.append(dict(parameter=k, value=v, std_error=se,
-                             rel_error=se / abs(v) if v else math.nan, unit=_UNITS[k],
-                             held=k in self.held))
+        rows = parameter_rows(self.values, self.std_errors, self.held, _UNITS)
         rows.append(dict(parameter="T_ref", value=self.material.T_ref, std_error=0.0,
                          rel_error=0.0, unit="K", held=True))
         return pd.DataFrame(rows).set_index("parameter")
@@ -277,6 +272,19 @@ def fit_statistics(rv: np.ndarray, J: np.ndarray,
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(se, se)
     return cond, cov, se, corr
+
+
+def parameter_rows(values: dict[str, float], std_errors: dict[str, float],
+                   held: tuple[str, ...], units: dict[str, str]) -> list[dict[str, Any]]:
+    """One row per parameter of a fit's table: parameter, value, standard error, relative
+    error (nan for a zero value), unit, held."""
+    rows = []
+    for k, v in values.items():
+        se = std_errors[k]
+        rows.append(dict(parameter=k, value=v, std_error=se,
+                         rel_error=se / abs(v) if v else math.nan, unit=units[k],
+                         held=k in held))
+    return rows
 
 
 def singular_note(cond: float) -> str:

@@ -44,7 +44,12 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from mountopt.analysis.material.material_fit import CONDITION_LIMIT, fit_statistics, singular_note
+from mountopt.analysis.material.material_fit import (
+    CONDITION_LIMIT,
+    fit_statistics,
+    parameter_rows,
+    singular_note,
+)
 from mountopt.errors import FitError, ParameterError
 from mountopt.physics import complex_pairs as cc
 from mountopt.physics.bonded_block import modulus_factor
@@ -172,16 +177,12 @@ class MountFit:
     def table(self, truth: dict[str, float] | None = None) -> pd.DataFrame:
         """Parameter, value, standard error, relative error, unit, held (and the true
         value and the error in standard errors, when ``truth`` is given)."""
-        rows = []
-        for k, v in self.values.items():
-            se = self.std_errors[k]
-            row = dict(parameter=k, value=v, std_error=se,
-                       rel_error=se / abs(v) if v else math.nan, unit=_UNITS[k],
-                       held=k in self.held)
+        rows = parameter_rows(self.values, self.std_errors, self.held, _UNITS)
+        for row in rows:
+            k, v, se = row["parameter"], row["value"], row["std_error"]
             if truth is not None and k in truth:
                 row["true"] = truth[k]
                 row["error_in_se"] = (v - truth[k]) / se if se > 0 else math.nan
-            rows.append(row)
         return pd.DataFrame(rows).set_index("parameter")
 
     def model_stiffness(self, f_hz: Any = None) -> np.ndarray:
