@@ -151,14 +151,11 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
     speed = _speed(fixed.pop(SPEED)) if SPEED in fixed else None
     fx, p0 = problem.fixed_vector(fixed)
     vehicle = unflatten(problem.vehicle, p0) if fx else problem.vehicle
-    if fx:
-        for b in problem.bound:
-            for val in (b.var.lower, b.var.upper):
-                try:
-                    problem.vehicle_at({b.var.label: val}, p0)
-                except ParameterError as err:
-                    raise DesignError(f"fixed: with {fx} the vehicle is invalid at the "
-                                      f"bound {val!r} of {b.var.label!r}: {err}") from None
+    bad = problem.invalid_bound(p0) if fx else None
+    if bad is not None:
+        label, val, err = bad
+        raise DesignError(f"fixed: with {fx} the vehicle is invalid at the "
+                          f"bound {val!r} of {label!r}: {err}")
     metrics = [m if speed is None else m.at_speed(speed) for _, m in problem.terms]
     cons = [dataclasses.replace(c, metric=c.metric.at_speed(speed))
             if speed is not None and isinstance(c, Constraint) else c

@@ -28,6 +28,7 @@ from mountopt.metrics.base import Metric
 from mountopt.physics.model import PlanarModel
 from mountopt.vehicle.parameter_vector import flatten, unflatten
 from mountopt.vehicle.params import Vehicle
+from mountopt.vehicle.validation import plausibility_checks
 
 __all__ = ["DesignProblem"]
 
@@ -120,14 +121,34 @@ class DesignProblem:
         labels = [b.var.label for b in self.bound]
         if len(set(labels)) != len(labels):
             raise DesignError(f"DesignProblem: variable names must be unique; got {labels}.")
-        for b in self.bound:               # every value in the bounds must be a valid vehicle
+        bad = self.invalid_bound()
+        if bad is not None:
+            label, v, err = bad
+            raise DesignError(f"DesignVariable {label!r}: at its bound {v!r} the "
+                              f"vehicle is invalid: {err}")
+        self._check_scenarios()
+
+    def invalid_bound(self, base: np.ndarray | None = None
+                      ) -> tuple[str, float, ParameterError] | None:
+        """The first bound at which the vehicle is invalid, or None.
+
+        Each bound of each variable, the others at their values in ``base`` (default: the
+        problem's vehicle), must give a vehicle valid field by field. The whole-vehicle
+        plausibility (a crushed mount, ...) is a property of a design, not of a corner of
+        the box, and is left out here; the optimum's vehicle is checked with it.
+
+        Returns
+        -------
+        (label, bound, error) of the first invalid bound, or None.
+        """
+        for b in self.bound:
             for v in (b.var.lower, b.var.upper):
                 try:
-                    self.vehicle_at({b.var.label: v})
+                    with plausibility_checks(False):
+                        self.vehicle_at({b.var.label: v}, base)
                 except ParameterError as err:
-                    raise DesignError(f"DesignVariable {b.var.label!r}: at its bound {v!r} the "
-                                      f"vehicle is invalid: {err}") from None
-        self._check_scenarios()
+                    return b.var.label, v, err
+        return None
 
     def _check_scenarios(self) -> None:
         self.scenarios = _sequence_of("scenarios", self.scenarios, Scenario)

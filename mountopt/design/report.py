@@ -216,7 +216,7 @@ def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any],
     if ok:
         try:
             vehicle = problem.vehicle_at(last, inst.p0)
-        except ParameterError as err:  # pragma: no cover - bounds are checked up front
+        except ParameterError as err:  # e.g. an optimum that crushes a mount (plausibility)
             ok, message = False, f"FAILED: the optimum is not a valid vehicle: {err}"
     p_after = problem.parameters(last, inst.p0) if finite else inst.p0
     if finite:
