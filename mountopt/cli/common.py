@@ -13,7 +13,7 @@ from mountopt.vehicle.validation import SPEED_RANGE
 __all__ = ["HZ", "N_ELEMENTS", "SPEED", "PRESETS", "preset_label", "vehicle_file_from_args",
            "check_band",
            "vehicle_from_args", "add_common",
-           "save_plot", "out_dir", "write_fitted_material"]
+           "save_plot", "out_dir", "write_fitted_material", "add_mount_model"]
 
 HZ = real(0.0, 1e6, "Hz")                   # a frequency: > 0, at most 1 MHz
 N_ELEMENTS = integer(0, 5000)
@@ -81,6 +81,12 @@ def add_common(p: argparse.ArgumentParser, out_default: str | None = None) -> No
     p.add_argument("--jit", action="store_true", default=None,
                    help="compile with gcc (studies and optimisations: the default when "
                         "gcc exists)")
+
+
+def add_mount_model(p: argparse.ArgumentParser, default: str) -> None:
+    """Add ``--mount-model`` (``default``) and ``--n-elements`` (N of a chain mount) to ``p``."""
+    p.add_argument("--mount-model", default=default, choices=["chain", "spring", "rod"])
+    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
 
 
 def save_plot(ax, path) -> None:

@@ -16,6 +16,7 @@ from mountopt.cli.common import (
     N_ELEMENTS,
     SPEED,
     add_common,
+    add_mount_model,
     check_band,
     out_dir,
     preset_label,
@@ -219,8 +220,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--excitation", default="road",
                    choices=["road", "powertrain_fx", "powertrain_fy", "powertrain_moment"])
     p.add_argument("--speed", type=SPEED, default=30.0, help="forward speed [m/s]")
-    p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
+    add_mount_model(p, "chain")
     p.add_argument("--f-min", type=HZ, default=0.1, help="[Hz]")
     p.add_argument("--f-max", type=HZ, default=5000.0, help="[Hz]")
     p.add_argument("--n-freq", type=integer(2, 10**6), default=1000)
@@ -247,8 +247,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("modes", help="natural modes with the mounts' internal DOFs")
     add_common(p)
-    p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
+    add_mount_model(p, "chain")
     p.add_argument("--f-max", type=HZ, default=2000.0, help="highest mode [Hz]")
     p.set_defaults(func=_cmd_modes)
 

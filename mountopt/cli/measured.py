@@ -12,8 +12,8 @@ import numpy as np
 from mountopt.cli.arguments import flag_error, integer
 from mountopt.cli.common import (
     HZ,
-    N_ELEMENTS,
     SPEED,
+    add_mount_model,
     check_band,
     vehicle_from_args,
     write_fitted_material,
@@ -153,8 +153,7 @@ def add_measured_parsers(sub: Any, common: Any) -> None:
     p.add_argument("--quantity", default="acceleration", choices=["displacement",
                                                                    "acceleration"])
     p.add_argument("--speed", type=SPEED, default=30.0, help="forward speed [m/s]")
-    p.add_argument("--mount-model", default="rod", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
+    add_mount_model(p, "rod")
     p.add_argument("--f-min", type=HZ, default=1.0, help="[Hz]")
     p.add_argument("--f-max", type=HZ, default=5000.0, help="[Hz]")
     p.add_argument("--n-freq", type=integer(2, 10**5), default=400)
@@ -188,7 +187,6 @@ def add_measured_parsers(sub: Any, common: Any) -> None:
     p.add_argument("--parameters", required=True,
                    help="comma-separated parameter names, e.g. c_f,c_r,mounts.*.material.E0")
     p.add_argument("--speed", type=SPEED, default=20.0, help="forward speed [m/s]")
-    p.add_argument("--mount-model", default="rod", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
+    add_mount_model(p, "rod")
     p.add_argument("--no-plot", action="store_true")
     p.set_defaults(func=_cmd_update_model)

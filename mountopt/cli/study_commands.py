@@ -15,6 +15,7 @@ from mountopt.cli.common import (
     N_ELEMENTS,
     SPEED,
     add_common,
+    add_mount_model,
     check_band,
     out_dir,
     save_plot,
@@ -216,8 +217,7 @@ def add_studies_parsers(sub: Any) -> None:
     add_common(p)
     p.add_argument("--metric", default="peak_force",
                    choices=["peak_force", "ride_comfort", "static_sag", "mount_mass"])
-    p.add_argument("--mount-model", default="chain", choices=["chain", "spring", "rod"])
-    p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
+    add_mount_model(p, "chain")
     metric_options(p)
     p.add_argument("--params", nargs="+", default=None, help="parameters (default all)")
     p.add_argument("--rows", type=integer(1), default=15, help="rows printed")
