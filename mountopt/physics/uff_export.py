@@ -349,7 +349,16 @@ def channel_misfit(fr: Any, measured: Any, weight: str = "coherence") -> dict[st
             raise ParameterError(f"compare: channel {ch.label!r} is per unit of "
                                  f"{ch.excitation!r}, the response per unit of "
                                  f"{fr.excitation!r}.")
-        rm, rp = log_residuals(fr.channel(ch.name, ch.quantity), ch.values)
+        model = fr.channel(ch.name, ch.quantity)
+        for what, values in (("the model's response", model), ("the measurement", ch.values)):
+            zero = np.flatnonzero(np.abs(values) == 0.0)
+            if zero.size:
+                raise ParameterError(
+                    f"compare: channel {ch.label!r}: {what} is exactly 0 at {zero.size} of "
+                    f"{f.size} frequencies (first at {f[zero[0]]:.6g} Hz), where a log-magnitude "
+                    "misfit is undefined; compare channels that move (a point held by the "
+                    "rigid frame does not).")
+        rm, rp = log_residuals(model, ch.values)
         w = wf * (ch.coherence if (weight == "coherence" and ch.coherence is not None) else 1.0)
         out[ch.label] = float(np.sqrt(np.sum(w * (rm**2 + rp**2)) / np.sum(w)))
     return out

@@ -194,6 +194,20 @@ def test_compare_gives_zero_misfit_against_itself_and_the_misfit_of_a_known_erro
     assert mis[chans[0].label] == pytest.approx(np.hypot(np.log(1.1), 0.05), rel=1e-12)
 
 
+def test_compare_refuses_a_channel_that_does_not_move(response):
+    # the horizontal mounts' frame ends sit on the rigid frame: exactly 0, no log-magnitude
+    still = [c for c in response.channels("acceleration") if c.name == "front_horizontal.S"]
+    assert still and not np.any(still[0].values)
+    with pytest.raises(mo.MountoptError, match=r"front_horizontal\.S.*model's response is "
+                                               r"exactly 0 at 23 of 23"):
+        response.compare(MeasuredFRF(frequency=F, channels=tuple(still)), plot=False)
+    from dataclasses import replace
+    moving = [c for c in response.channels("acceleration") if c.name == "y_p"][0]
+    gap = replace(moving, values=np.where(F > 100.0, 0.0, moving.values))
+    with pytest.raises(mo.MountoptError, match=r"the measurement is exactly 0 .* Hz"):
+        response.compare(MeasuredFRF(frequency=F, channels=(gap,)), plot=False)
+
+
 def test_a_blocks_shear_force_is_its_own_record(tmp_path):
     from dataclasses import replace
     v = mo.paper_2025()
