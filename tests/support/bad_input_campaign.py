@@ -700,17 +700,24 @@ def run(cases: list[Case] | None = None) -> list[Outcome]:
     return [classify(c) for c in (all_cases() if cases is None else cases)]
 
 
-def table(outcomes: list[Outcome]) -> str:
-    counts = Counter((o.case.category, o.kind) for o in outcomes)
-    head = f"{'category':<22}" + "".join(f"{k:>9}" for k in OUTCOMES) + f"{'total':>8}"
+def count_table(counts: Counter, categories: tuple[str, ...], outcomes: tuple[str, ...],
+                widths: tuple[int, int] = (22, 9)) -> str:
+    """Counts by (category, outcome) as a text table with row and column totals."""
+    wc, wk = widths
+    head = f"{'category':<{wc}}" + "".join(f"{k:>{wk}}" for k in outcomes) + f"{'total':>8}"
     rows = [head, "-" * len(head)]
-    for cat in CATEGORIES:
-        n = [counts[(cat, k)] for k in OUTCOMES]
-        rows.append(f"{cat:<22}" + "".join(f"{x:>9}" for x in n) + f"{sum(n):>8}")
-    tot = [sum(counts[(c, k)] for c in CATEGORIES) for k in OUTCOMES]
+    for cat in categories:
+        n = [counts[(cat, k)] for k in outcomes]
+        rows.append(f"{cat:<{wc}}" + "".join(f"{x:>{wk}}" for x in n) + f"{sum(n):>8}")
+    tot = [sum(counts[(c, k)] for c in categories) for k in outcomes]
     rows.append("-" * len(head))
-    rows.append(f"{'all':<22}" + "".join(f"{x:>9}" for x in tot) + f"{sum(tot):>8}")
+    rows.append(f"{'all':<{wc}}" + "".join(f"{x:>{wk}}" for x in tot) + f"{sum(tot):>8}")
     return "\n".join(rows)
+
+
+def table(outcomes: list[Outcome]) -> str:
+    return count_table(Counter((o.case.category, o.kind) for o in outcomes),
+                       CATEGORIES, OUTCOMES)
 
 
 def main() -> int:

@@ -43,6 +43,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import fuzz_registry as fz  # noqa: E402
+from bad_input_campaign import count_table  # noqa: E402
 
 import mountopt as mo  # noqa: E402
 from mountopt.errors import MountoptError  # noqa: E402
@@ -600,16 +601,8 @@ def run(cases: list[Case]) -> list[tuple[Case, str, str]]:
 
 
 def table(results: list[tuple[Case, str, str]]) -> str:
-    counts = Counter((c.category, k) for c, k, _ in results)
-    head = f"{'category':<12}" + "".join(f"{k:>10}" for k in OUTCOMES) + f"{'total':>8}"
-    rows = [head, "-" * len(head)]
-    for cat in CATEGORIES:
-        n = [counts[(cat, k)] for k in OUTCOMES]
-        rows.append(f"{cat:<12}" + "".join(f"{x:>10}" for x in n) + f"{sum(n):>8}")
-    tot = [sum(counts[(c, k)] for c in CATEGORIES) for k in OUTCOMES]
-    rows.append("-" * len(head))
-    rows.append(f"{'all':<12}" + "".join(f"{x:>10}" for x in tot) + f"{sum(tot):>8}")
-    return "\n".join(rows)
+    return count_table(Counter((c.category, k) for c, k, _ in results), CATEGORIES, OUTCOMES,
+                       widths=(12, 10))
 
 
 def main() -> int:
