@@ -179,6 +179,29 @@ class GraphContext:
             self._calls[k] = dict(zip(self.model.frf_1.name_out(), out))
         return self._calls[k]
 
+    def event_response(self, f: np.ndarray, speed: float, excitation: str = "road"
+                       ) -> dict[str, ca.MX]:
+        """Outputs of ``model.frf(n)`` at the numeric frequencies ``f`` [Hz] and the constant
+        speed ``speed`` [m/s] of a road event (constants of the graph, not run-time
+        parameters: they fix the event's record), one call for every metric of the graph
+        that asks for the same (frequencies, speed, excitation), whatever its scope.
+
+        The transients of the four mounts through one pothole then share one response
+        and its derivatives (the same numbers as four calls, bit for bit). The excitation
+        weights are the unscoped NLP parameter ``"excitation.event.<excitation>"``.
+        """
+        fa = np.asarray(f, dtype=float).ravel()
+        v = float(speed)
+        if not (math.isfinite(v) and v > 0):
+            raise ParameterError(f"speed must be finite and > 0 m/s; got {speed!r}.")
+        k = ("event", fa.tobytes(), v, excitation)
+        if k not in self._calls:
+            u = self.parameter(f"excitation.event.{excitation}",
+                               PlanarModel.excitation_vector(excitation))
+            out = self.model.frf(fa.size)(self.p, ca.DM(fa[None, :]), ca.MX(v), u)
+            self._calls[k] = dict(zip(self.model.frf_1.name_out(), out))
+        return self._calls[k]
+
     def parameter_column(self) -> tuple[ca.MX, np.ndarray]:
         """(q, q0): every registered NLP parameter stacked in one column, and its defaults.
 

@@ -233,7 +233,8 @@ class Excursion(_RecordMixin, TimePeak):
     def samples(self, ctx: GraphContext, f: Any) -> ca.MX:
         rec = self.record_for(ctx.model)
         fk = rec.frequencies
-        o = ctx.response(fk, ca.MX(self.speed), "road")     # the event's speed, fixed
+        # the event's speed, fixed; one response for every mount's excursion
+        o = ctx.event_response(fk, self.speed)
         Z = self.road_event.spectrum(fk, self.speed)
         zr, zi = ca.DM(Z.real[None, :]), ca.DM(Z.imag[None, :])
         out = 0
@@ -367,7 +368,7 @@ class ShockVDV(_RecordMixin, Metric):
     def symbolic(self, ctx: GraphContext) -> Any:
         rec, t, w = self._grid(ctx.model)
         f = rec.frequencies
-        o = ctx.response(f, ca.MX(self.speed), "road")      # the event's speed, fixed
+        o = ctx.event_response(f, self.speed)               # the event's speed, fixed
         seat = ca.DM(ctx.model.point_rows(self.seat_x)[1][None, :])   # u_y (section 14)
         hr, hi = ca.mtimes(seat, o["X_re"]), ca.mtimes(seat, o["X_im"])
         c = self._weights(rec)

@@ -270,6 +270,30 @@ def test_excursion_value_and_gradient_against_oracle_fd(kv):
         assert J[k] == pytest.approx(fd, rel=1e-5), path
 
 
+def test_excursions_of_two_mounts_share_one_road_response_with_their_own_values(kv):
+    """Two mounts' excursions through one event, built in two scopes (two constraints of an
+    NLP), make one call of the mapped model; each keeps its own rows (the oracle's)."""
+    veh, model = kv
+    ev = Pothole(depth=0.05, length=0.5)
+    p = ca.MX.sym("p", len(model.p0))
+    ctx = GraphContext(model, p)
+    rows, refs = [], []
+    for k, mount in enumerate(("front_vertical", "rear_vertical")):
+        metric = Excursion(ev, V, mount=mount, n_times=80)
+        with ctx.scope(f"constraint{k}"):
+            rows.append(metric.samples(ctx, metric.grid_parameter(ctx, f"grid{k}")))
+        refs.append(_oracle_excursion_samples(veh, mount, metric.record_for(model),
+                                              metric.time_grid(model), ev))
+    q, q0 = ctx.parameter_column()
+    fn = ca.Function("s", [p, q], rows)
+    calls = [k for k in range(fn.n_instructions())
+             if fn.instruction_id(k) == ca.OP_CALL]
+    assert len(calls) == 1
+    for got, ref in zip(fn(model.p0, q0), refs):
+        assert np.allclose(np.array(got).ravel(), ref, rtol=1e-8, atol=1e-12 * ref.max())
+    assert not np.allclose(refs[0], refs[1], rtol=1e-3)      # two different mounts' rows
+
+
 def test_shock_vdv_graph_equals_numeric_and_transient(preset):
     model = PlanarModel(preset, mount_model="spring")
     ev = Bump(height=0.03, length=1.0)
