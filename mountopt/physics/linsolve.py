@@ -33,7 +33,7 @@ def _is_zero(z: cc.C) -> bool:
 
 
 def solve_symmetric(K: list[list[cc.C]], rhs: list[cc.C],
-                    order: list[int]) -> tuple[list[Any], list[Any]]:
+                    order: list[int], scale: bool = True) -> tuple[list[Any], list[Any]]:
     """Solve K x = rhs for complex symmetric K given as pairs.
 
     Parameters
@@ -43,6 +43,12 @@ def solve_symmetric(K: list[list[cc.C]], rhs: list[cc.C],
     rhs : list of (re, im)
     order : list of int
         Elimination order (a permutation of range(n)); the undamped DOFs last.
+    scale : bool
+        Scale symmetrically by |K_ii|^(−1/2) first. Without pivoting the scaling changes
+        neither the order nor the relative size of the pivots, only the rounding; the
+        frame's condensed system (entries from compliances to stiffnesses, no overflow
+        in double) is solved unscaled, which saves about 300 operations per frequency,
+        and the rigid model keeps its scaled graph (and its numbers) unchanged.
 
     Returns
     -------
@@ -50,7 +56,7 @@ def solve_symmetric(K: list[list[cc.C]], rhs: list[cc.C],
         The solution, in the original DOF order.
     """
     n = len(K)
-    s = [1.0 / ca.sqrt(ca.sqrt(cc.abs2(K[i][i]))) for i in range(n)]
+    s = [1.0 / ca.sqrt(ca.sqrt(cc.abs2(K[i][i]))) if scale else 1.0 for i in range(n)]
     pos = {dof: k for k, dof in enumerate(order)}
     # Lower triangle in elimination order, scaled; None marks a structural zero.
     S: dict[tuple[int, int], cc.C | None] = {}

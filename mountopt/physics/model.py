@@ -214,7 +214,7 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
 
 
 def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, frame: Any,
-                   omega: Any, outer: Any = None) -> tuple[list[list[cc.C]], list[cc.C]]:
+                   receptance: Any) -> tuple[list[list[cc.C]], list[cc.C], list]:
     """The system of the rigid DOFs X and one force g_e per sprung attachment, the frame's
     modal coordinates eliminated exactly (MODEL.md section 14).
 
@@ -236,16 +236,15 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
     the g's are eliminated first without pivoting. ``K``, ``rhs``: the system of
     :func:`assemble` with the frame and ``attachments`` (its rigid block and rigid loads
     are read).
-    Returns the condensed (K, rhs); :func:`frame_coordinates` recovers η. ``outer(a, b)``,
-    when given, forms the products c_ej·c_e'j (the model passes them in from outside
-    the per-frequency graph: they do not depend on ω).
+    ``receptance(e, e')`` returns H_ee' (e' ≤ e, a pair): the model forms H outside the
+    per-frequency graph, as one product of matrices over all frequencies
+    (:func:`modal_weights`), and passes it in. Returns the condensed (K, rhs) and the
+    attachments the modes move, each as (c_e, u_e/D22_e, 1/D22_e, ℓ_e, its index in
+    ``attachments``), in the order of the unknowns g_e; η = Λ⁻¹·Cg is formed outside too.
     """
     n_m = frame.n_modes
-    w2 = omega * omega
-    inv_lam = [cc.inv((4 * math.pi ** 2 * fj * fj - w2, 4 * math.pi * zj * fj * omega))
-               for fj, zj in zip(frame.frequencies, frame.damping)]
     att, rest = [], []
-    for g_other, D12, D22, g_s, load in attachments:
+    for index, (g_other, D12, D22, g_s, load) in enumerate(attachments):
         c = [g_s.get(_N_DOF + j, 0.0) for j in range(n_m)]
         dinv = cc.inv(D22)
         ratio = cc.mul(D12, dinv)
@@ -258,7 +257,7 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
         if all(isinstance(x, (int, float)) and x == 0 for x in c):
             rest.append((v, D22, load))    # a point the modes do not move (tabulated zeros)
         else:
-            att.append((c, v, dinv, load))
+            att.append((c, v, dinv, load, index))
     r = len(att)
     zero = (0.0, 0.0)
     Kc = [[K[i][j] for j in range(_N_DOF)] + [zero] * r for i in range(_N_DOF)]
@@ -270,35 +269,41 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
             for j, vj in v.items():
                 Kc[i][j] = cc.add(Kc[i][j], cc.mul(ui, vj))
             rc[i] = cc.add(rc[i], cc.mul(vi, load))
-    for e, (c, v, dinv, load) in enumerate(att):
+    for e, (_, v, dinv, load, _) in enumerate(att):
         k = _N_DOF + e
         for i, vi in v.items():
             Kc[i][k] = Kc[k][i] = cc.neg(vi)
         rc[k] = cc.neg(cc.mul(load, dinv))
         for e2 in range(e + 1):
-            c2 = att[e2][0]
-            h = (0.0, 0.0)
-            for j in range(n_m):
-                cj = c[j] * c2[j] if outer is None else outer(c[j], c2[j])
-                if not (isinstance(cj, (int, float)) and cj == 0):
-                    h = cc.add(h, cc.scale(cj, inv_lam[j]))
+            h = receptance(e, e2)
             if e2 == e:
                 h = cc.add(h, dinv)
             Kc[k][_N_DOF + e2] = Kc[_N_DOF + e2][k] = cc.neg(h)
-    return Kc, rc, (att, inv_lam)
+    return Kc, rc, att
+
+
+def modal_weights(frame: Any, f: Any) -> tuple[Any, Any]:
+    """(Re, Im) of Λ_j⁻¹ = 1/(ω_j² − ω² + 2iζ_jω_jω) for every mode (rows) and every
+    frequency of the row ``f`` [Hz] (columns), as matrices (CasADi MX or numbers)."""
+    w = 2 * math.pi * np.asarray(frame.frequencies, dtype=float)[:, None]
+    zeta = np.asarray(frame.damping, dtype=float)[:, None]
+    omega = 2 * math.pi * f
+    n = f.shape[1]
+    lam_re = ca.repmat(ca.DM(w * w), 1, n) - ca.repmat(omega * omega, w.size, 1)
+    lam_im = ca.mtimes(ca.DM(2.0 * zeta * w), omega)
+    den = lam_re * lam_re + lam_im * lam_im
+    return lam_re / den, -lam_im / den
 
 
 class _FrameConstants:
     """The ω-independent numbers of a frame's condensation taken out of the per-frequency
     graph: every p-dependent modal entry c_ej of a sprung projection (the beam's shapes at
-    the mounts' points) is replaced, in place, by a symbol, and :meth:`outer` gives a
-    symbol for each product c_ej·c_e'j of :func:`condense_frame`; :meth:`values` are the
-    expressions of both in p."""
+    the mounts' points) is replaced, in place, by a symbol; :meth:`values` are their
+    expressions in p."""
 
     def __init__(self, attachments: list, blocks: dict[str, Any]) -> None:
         self._syms: list[ca.SX] = []
         self._exprs: list[ca.SX] = []
-        self._prods: dict[tuple[str, str], tuple[ca.SX, ca.SX]] = {}
         seen: set[int] = set()
         for g in [a[3] for a in attachments] + [b[4] for b in blocks.values()]:
             if id(g) in seen:
@@ -312,44 +317,18 @@ class _FrameConstants:
                     self._exprs.append(v)
                     g[i] = s
 
-    def outer(self, a: Any, b: Any) -> Any:
-        """a·b, as a symbol of the products when both are hoisted entries."""
-        if not (isinstance(a, ca.SX) and isinstance(b, ca.SX) and a.is_symbolic()
-                and b.is_symbolic()):
-            return a * b
-        key = (a.name(), b.name())
-        if key not in self._prods:
-            self._prods[key] = (ca.SX.sym(f"cc_{len(self._prods)}"), a * b)
-        return self._prods[key][0]
+    def symbols(self) -> ca.SX:
+        """The symbols of the hoisted entries."""
+        return ca.vertcat(*self._syms) if self._syms else ca.SX(0, 1)
 
-    def symbols(self) -> tuple[ca.SX, ca.SX]:
-        """(c, cc): the symbols of the entries and of their products."""
-        return (ca.vertcat(*self._syms) if self._syms else ca.SX(0, 1),
-                ca.vertcat(*[s for s, _ in self._prods.values()]) if self._prods
-                else ca.SX(0, 1))
+    def values(self) -> ca.SX:
+        """The hoisted entries as expressions of p."""
+        return ca.vertcat(*self._exprs) if self._exprs else ca.SX(0, 1)
 
-    def values(self) -> tuple[ca.SX, ca.SX]:
-        """(c, cc) as expressions of p."""
-        c, _ = self.symbols()
-        cv = ca.vertcat(*self._exprs) if self._exprs else ca.SX(0, 1)
-        ccv = (ca.substitute(ca.vertcat(*[e for _, e in self._prods.values()]), c, cv)
-               if self._prods else ca.SX(0, 1))
-        return cv, ccv
-
-
-def frame_coordinates(state: Any, g_re: list[Any], g_im: list[Any]) -> tuple[list, list]:
-    """η_j = Λ_j⁻¹·Σ_e c_ej·g_e from the forces g of :func:`condense_frame` (re, im lists)."""
-    att, inv_lam = state
-    re, im = [], []
-    for j, il in enumerate(inv_lam):
-        s = (0.0, 0.0)
-        for e, (c, _, _, _) in enumerate(att):
-            if not (isinstance(c[j], (int, float)) and c[j] == 0):
-                s = cc.add(s, cc.scale(c[j], (g_re[e], g_im[e])))
-        z = cc.mul(il, s)
-        re.append(z[0])
-        im.append(z[1])
-    return re, im
+    def in_p(self, expr: Any) -> ca.SX:
+        """``expr`` (of the symbols) as an expression of p."""
+        expr = ca.SX(expr)
+        return ca.substitute(expr, self.symbols(), self.values()) if self._syms else expr
 
 
 def _dot(g: dict[int, Any], x: tuple[Any, Any]) -> cc.C:
@@ -488,17 +467,34 @@ class PlanarModel:
         attachments: list = []
         K, rhs, blocks = assemble(P, self.mounts, omega, V, u, self.frame, attachments)
         ua = u[0] / (1.0 + (f / SHIFT_HZ) ** 4)           # a·u_road of assemble
+        g_of: dict[int, cc.C] = {}          # a moved attachment's index -> its force g_e
         if self.n_modes:            # the frame's modes condensed out exactly: 8 + r DOFs
             hoisted = _FrameConstants(attachments, blocks)
-            Kc, rc, state = condense_frame(K, rhs, attachments, self.frame, omega,
-                                           hoisted.outer)
-            r = len(Kc) - _N_DOF
+            pairs: list[tuple[int, int]] = []
+            h_re, h_im = [], []
+
+            def receptance(e: int, e2: int) -> cc.C:
+                # H_ee' is an input of the per-frequency graph (formed in _frame_map)
+                pairs.append((e, e2))
+                h_re.append(ca.SX.sym(f"H_re_{e}_{e2}"))
+                h_im.append(ca.SX.sym(f"H_im_{e}_{e2}"))
+                return h_re[-1], h_im[-1]
+
+            Kc, rc, att = condense_frame(K, rhs, attachments, self.frame, receptance)
+            r = len(att)
             sol_re, sol_im = solve_symmetric(
-                Kc, rc, [*range(_N_DOF, _N_DOF + r), *_ELIMINATION_ORDER])
-            e_re, e_im = frame_coordinates(state, sol_re[_N_DOF:], sol_im[_N_DOF:])
-            re, im = sol_re[:_N_DOF] + e_re, sol_im[:_N_DOF] + e_im
+                Kc, rc, [*range(_N_DOF, _N_DOF + r), *_ELIMINATION_ORDER], scale=False)
+            for e, a_e in enumerate(att):
+                g_of[a_e[4]] = (sol_re[_N_DOF + e], sol_im[_N_DOF + e])
+            # η enters the outputs as symbols: their parts in η are added outside
+            # (η = Λ⁻¹·C·g over all frequencies at once, in _frame_map)
+            eta_re = ca.SX.sym("eta_re", self.n_modes)
+            eta_im = ca.SX.sym("eta_im", self.n_modes)
+            re = sol_re[:_N_DOF] + ca.vertsplit(eta_re)
+            im = sol_im[:_N_DOF] + ca.vertsplit(eta_im)
         else:
             re, im = solve_symmetric(K, rhs, _ELIMINATION_ORDER)
+        attached = {id(a_e[3]): i for i, a_e in enumerate(attachments)}
         xr_rel, xi = ca.vertcat(*re), ca.vertcat(*im)
         t = ca.DM([1.0 if d in _TRANSLATION else 0.0 for d in self.dofs])
         xr = xr_rel + ua * t
@@ -509,9 +505,13 @@ class PlanarModel:
         for name in (*self.mounts, *(shear_name(b) for b in self.blocks)):
             D11, D12, Dsum, gP, gS, ex, ey = blocks[name]
             qP, qS = _dot(gP, (xr_rel, xi)), _dot(gS, (xr_rel, xi))
-            # F_S = −(D21 q_P + D22 q_S) with q = q' + u_road·e_y at both ends
-            F = cc.sub(cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS))),
-                       cc.scale(ua * ey, Dsum))
+            if attached.get(id(gS)) in g_of:
+                # the unknown g_e of condense_frame is this force: −(D12 q_P' + D22 q_S') + ℓ
+                F = g_of[attached[id(gS)]]
+            else:
+                # F_S = −(D21 q_P + D22 q_S) with q = q' + u_road·e_y at both ends
+                F = cc.sub(cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS))),
+                           cc.scale(ua * ey, Dsum))
             Fb = F
             if self.n_modes:        # blocked: the frame end moves with the rigid motion only
                 qS_rig = _dot({i: c for i, c in gS.items() if i < _N_DOF}, (xr_rel, xi))
@@ -554,28 +554,78 @@ class PlanarModel:
         if not self.n_modes:
             return ca.Function("frf_1", [p, f, V, u], outs, ["p", "f", "V", "u"], onames,
                                dict(self._opts))
-        # With a frame, what does not depend on ω (the mode shapes at the attachments and
-        # their products) is one Function of p, evaluated once per call and passed to the
-        # per-frequency Function (mapped over the frequencies) as inputs c, cc; its common
-        # subexpressions are merged (ca.cse: the same operations, fewer of them).
-        c, cc_ = hoisted.symbols()
-        self._frame_fns = (
-            ca.Function("frame_constants", [p], list(hoisted.values()), ["p"], ["c", "cc"]),
-            ca.Function("frf_frame", [p, c, cc_, f, V, u], ca.cse(outs),
-                        ["p", "c", "cc", "f", "V", "u"], onames, dict(self._opts)))
+        # With a frame, what does not depend on ω (the mode shapes at the attachments, their
+        # products, the outputs' coefficients of η) is one Function of p, evaluated once
+        # per call; what is linear in the modal weights Λ⁻¹ (the receptance H, η and the
+        # outputs' parts in η) is formed in _frame_map as products of matrices over all
+        # frequencies at once; the per-frequency Function solves for X and g (its common
+        # subexpressions merged by ca.cse: the same operations, fewer of them).
+        eta = ca.vertcat(eta_re, eta_im)
+        modal, coefficients = [], []
+        for k in range(0, len(outs), 2):
+            o_re, o_im = outs[k], outs[k + 1]
+            if not ca.depends_on(ca.vertcat(o_re, o_im), eta):
+                continue
+            M = ca.jacobian(o_re, eta_re)
+            if (ca.depends_on(M, ca.vertcat(f, V, u, eta)) or ca.depends_on(o_re, eta_im)
+                    or ca.depends_on(o_im, eta_re)
+                    or not ca.is_equal(ca.simplify(ca.jacobian(o_im, eta_im) - M),
+                                       ca.SX.zeros(*M.shape), 1)):
+                raise AssertionError(f"PlanarModel: output {onames[k]} is not real-linear "
+                                     "in the modal coordinates")
+            modal.append(k)
+            coefficients.append(hoisted.in_p(M))
+        outs = [ca.substitute(o, eta, ca.SX.zeros(eta.shape)) for o in outs]
+        g_att = [g_of[a_e[4]] for a_e in att]
+        outs += [ca.vertcat(*[z[0] for z in g_att]) if g_att else ca.SX(0, 1),
+                 ca.vertcat(*[z[1] for z in g_att]) if g_att else ca.SX(0, 1)]
+        n_m = self.n_modes
+        CC = ca.SX(len(pairs), n_m)
+        for row, (e, e2) in enumerate(pairs):
+            for j in range(n_m):
+                CC[row, j] = att[e][0][j] * att[e2][0][j]
+        C = ca.SX(n_m, r)
+        for e, a_e in enumerate(att):
+            for j in range(n_m):
+                C[j, e] = a_e[0][j]
+        c = hoisted.symbols()
+        h_re = ca.vertcat(*h_re) if h_re else ca.SX(0, 1)
+        h_im = ca.vertcat(*h_im) if h_im else ca.SX(0, 1)
+        pre = ca.Function("frame_constants", [p],
+                          [hoisted.values(), hoisted.in_p(CC), hoisted.in_p(C), *coefficients],
+                          ["p"], ["c", "CC", "C", *[f"M_{onames[k]}" for k in modal]])
+        inner = ca.Function("frf_frame", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
+                            ["p", "c", "H_re", "H_im", "f", "V", "u"],
+                            [*onames, "g_re", "g_im"], dict(self._opts))
+        self._frame_fns = (pre, inner, modal)
         return self._frame_map("frf_1", 1, 1, None)
 
-    def _frame_map(self, name: str, n: int, m: int, reduce: list[int] | None) -> ca.Function:
+    def _frame_map(self, name: str, n: int, m: int, shared: tuple[str, ...] | None
+                   ) -> ca.Function:
         """(p, f 1×n, V 1×m, u 4×m) -> outputs of the frame's per-frequency Function, its
-        ω-independent inputs formed once from p (mapped ``n`` times with ``reduce`` shared,
-        or called once when ``reduce`` is None)."""
-        pre, inner = self._frame_fns
-        if reduce is not None:
-            inner = inner.map(name + "_map", "serial", n, reduce, [])
+        ω-independent inputs formed once from p, the receptance H = CC·Λ⁻¹ at the
+        attachments and η = Λ⁻¹ ∘ (C·g) as products of matrices over the ``n`` frequencies
+        (the per-frequency Function mapped ``n`` times with the inputs ``shared`` shared,
+        or called once when ``shared`` is None)."""
+        pre, inner, modal = self._frame_fns
+        names = inner.name_in()
+        if shared is not None:
+            inner = inner.map(name + "_map", "serial", n, [names.index(s) for s in shared],
+                              [])
         p = ca.MX.sym("p", pre.size1_in(0))
         f, V, u = ca.MX.sym("f", 1, n), ca.MX.sym("V", 1, m), ca.MX.sym("u", len(EXCITATIONS), m)
-        outs = inner(p, *pre(p), f, V, u)
-        return ca.Function(name, [p, f, V, u], outs, ["p", "f", "V", "u"], inner.name_out())
+        c, CC, C, *Ms = pre(p)
+        w_re, w_im = modal_weights(self.frame, f)
+        outs = inner(p, c, ca.mtimes(CC, w_re), ca.mtimes(CC, w_im), f, V, u)
+        Cg_re, Cg_im = ca.mtimes(C, outs[-2]), ca.mtimes(C, outs[-1])
+        eta_re = w_re * Cg_re - w_im * Cg_im
+        eta_im = w_re * Cg_im + w_im * Cg_re
+        outs = list(outs[:-2])
+        for k, M in zip(modal, Ms):
+            outs[k] = outs[k] + ca.mtimes(M, eta_re)
+            outs[k + 1] = outs[k + 1] + ca.mtimes(M, eta_im)
+        return ca.Function(name, [p, f, V, u], outs, ["p", "f", "V", "u"],
+                           inner.name_out()[:-2])
 
     def frf(self, n: int, points: bool = False) -> ca.Function:
         """The per-frequency Function mapped over ``n`` frequencies (cached).
@@ -587,8 +637,8 @@ class PlanarModel:
         key = (n, "points") if points else n
         if key not in self._mapped:
             if self.n_modes:
-                self._mapped[key] = (self._frame_map("frf_points", n, n, [0, 1, 2]) if points
-                                     else self._frame_map("frf", n, 1, [0, 1, 2, 4, 5]))
+                self._mapped[key] = (self._frame_map("frf_points", n, n, ("p", "c")) if points
+                                     else self._frame_map("frf", n, 1, ("p", "c", "V", "u")))
             elif points:
                 self._mapped[key] = self.frf_1.map("frf_points", "serial", n, [0], [])
             else:
