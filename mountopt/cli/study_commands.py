@@ -22,11 +22,20 @@ from mountopt.cli.common import (
     vehicle_from_args,
 )
 from mountopt.metrics.base import DESIGN_SPEED
+from mountopt.metrics.receiver import RECEIVER_DIRECTIONS, RECEIVER_QUANTITIES
 from mountopt.physics.elements import MOUNT_MODELS
+from mountopt.physics.iso5349 import HAND_ARM_WEIGHTINGS
 from mountopt.physics.model import EXCITATIONS
 from mountopt.vehicle.validation import FIELD_RANGES
 
 __all__ = ["add_studies_parsers"]
+
+STUDY_METRICS = ("peak_force", "ride_comfort", "static_sag", "mount_mass", "receiver",
+                 "order_receiver")
+"""The metrics of ``sensitivity --metric`` and ``sweep --metric`` (:func:`metrics_from_args`):
+``receiver`` is a receiver point's band peak (:class:`~mountopt.metrics.receiver.ReceiverResponse`
+over ``--f-min``..``--f-max``), ``order_receiver`` its worst level along the vehicle's motor
+orders over 1000-6000 rpm (:class:`~mountopt.metrics.receiver.OrderReceiver`)."""
 
 
 def _cmd_optimum_sensitivity(args: argparse.Namespace) -> int:
@@ -156,17 +165,26 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def metrics_from_args(names: Sequence[str], args: argparse.Namespace) -> dict:
     from mountopt.metrics.closed_form import MountMass, StaticSag
     from mountopt.metrics.force import PeakForce
+    from mountopt.metrics.receiver import OrderReceiver, ReceiverResponse
     from mountopt.metrics.ride import RideComfort
+    weighting = None if args.weighting == "none" else args.weighting
+    receiver = dict(point=args.point, quantity=args.quantity, direction=args.direction,
+                    weighting=weighting)
     make = {"peak_force": lambda: PeakForce(band=(args.f_min, args.f_max),
                                             n_frequencies=args.n_frequencies,
                                             excitation=args.excitation, speed=args.speed),
             "ride_comfort": lambda: RideComfort(road=args.road, speeds=args.speed,
                                                 seat_x=args.seat_x),
-            "static_sag": StaticSag, "mount_mass": MountMass}
+            "static_sag": StaticSag, "mount_mass": MountMass,
+            "receiver": lambda: ReceiverResponse(band=(args.f_min, args.f_max),
+                                                 n_frequencies=args.n_frequencies,
+                                                 excitation=args.excitation,
+                                                 speed=args.speed, **receiver),
+            "order_receiver": lambda: OrderReceiver(rpm=(1000.0, 6000.0), **receiver)}
     bad = [n for n in names if n not in make]
     if bad:
         raise ValueError(f"--metric {bad}: choose from {sorted(make)}")
-    if "peak_force" in names:
+    if "peak_force" in names or "receiver" in names:
         check_band("--f-min", "--f-max", args.f_min, args.f_max)
     return {n: make[n]() for n in names}
 
@@ -190,12 +208,23 @@ def _cmd_pareto(args: argparse.Namespace) -> int:
 def metric_options(p: argparse.ArgumentParser) -> None:
     """The fields of the metrics of ``metrics_from_args`` (sensitivity and sweep alike)."""
     p.add_argument("--excitation", default="powertrain_fy", choices=EXCITATIONS)
-    p.add_argument("--f-min", type=HZ, default=1000.0, help="peak_force band start [Hz]")
-    p.add_argument("--f-max", type=HZ, default=5000.0, help="peak_force band end [Hz]")
+    p.add_argument("--f-min", type=HZ, default=1000.0,
+                   help="peak_force and receiver band start [Hz]")
+    p.add_argument("--f-max", type=HZ, default=5000.0,
+                   help="peak_force and receiver band end [Hz]")
     p.add_argument("--road", default="C", help="ride_comfort: ISO 8608 class (C)")
     p.add_argument("--speed", type=SPEED, default=DESIGN_SPEED, help="forward speed [m/s]")
     p.add_argument("--seat-x", type=in_range(FIELD_RANGES["Point.x"]), default=0.0,
                    help="ride_comfort: seat position from the sprung centre of mass [m]")
+    p.add_argument("--point", default="handlebar",
+                   help="receiver, order_receiver: a receiver point of the vehicle "
+                        "(handlebar, footpeg, seat or one of its [[receivers]])")
+    p.add_argument("--quantity", default="acceleration", choices=RECEIVER_QUANTITIES,
+                   help="receiver, order_receiver: the response")
+    p.add_argument("--direction", default="y", choices=RECEIVER_DIRECTIONS,
+                   help="receiver, order_receiver: the axis (both: the magnitude of x and y)")
+    p.add_argument("--weighting", default="none", choices=("none", *HAND_ARM_WEIGHTINGS),
+                   help="receiver, order_receiver: none or the ISO 5349-1 hand-arm W_h")
 
 
 def study(p: argparse.ArgumentParser) -> None:
@@ -217,8 +246,7 @@ def add_studies_parsers(sub: Any) -> None:
     p = sub.add_parser("sensitivity", help="ranked elasticities d ln J / d ln p of a metric "
                                            "to every parameter (AD), tornado plot")
     add_common(p)
-    p.add_argument("--metric", default="peak_force",
-                   choices=["peak_force", "ride_comfort", "static_sag", "mount_mass"])
+    p.add_argument("--metric", default="peak_force", choices=STUDY_METRICS)
     add_mount_model(p, "chain")
     metric_options(p)
     p.add_argument("--params", nargs="+", default=None, help="parameters (default all)")
@@ -242,7 +270,7 @@ def add_studies_parsers(sub: Any) -> None:
                    help="NAME=START:STOP:N[:log] or NAME=v1,v2,... (SI); NAME a parameter "
                         "path or 'speed'; give one or two")
     p.add_argument("--metric", nargs="+", default=["peak_force", "ride_comfort"],
-                   help="metrics to evaluate: peak_force ride_comfort static_sag mount_mass")
+                   help=f"metrics to evaluate: {' '.join(STUDY_METRICS)}")
     p.add_argument("--problem", default=None,
                    help="optimise at each point instead: a problem name or FILE.toml")
     p.add_argument("--mount-model", default="chain", choices=MOUNT_MODELS)

@@ -133,3 +133,40 @@ def test_modes_and_convergence_tables_are_saved(tmp_path, capsys):
                  "--f-max", "5000", "--n-max", "20", "--all", "--out", str(tmp_path)]) == 0
     conv = pd.read_csv(tmp_path / "convergence.csv")
     assert list(conv["N"]) == [5, 10, 20] and conv["change"].iloc[1:].gt(0).all()
+
+
+def test_receiver_metrics_as_sweep_columns_are_the_oracle(tmp_path, capsys):
+    """``--metric receiver`` with the flags of the point, the quantity and W_h: each column
+    value is the peak over the band of |W_h·(−ω²)·u_y| at the handlebar, u_y from the dense
+    oracle (no package code) on the beam preset with that mount position."""
+    import dataclasses
+
+    import oracle
+    import pandas as pd
+
+    from mountopt.physics.iso5349 import hand_arm_weighting
+    vehicle = mo.paper_2025_beam()
+    name = "mounts.front_vertical.on_frame.x"
+    rc = main(["sweep", "--axis", f"{name}=0.28,0.36", "--metric", "receiver",
+               "--preset", "beam", "--weighting", "Wh", "--point", "handlebar",
+               "--f-min", "200", "--f-max", "900", "--n-frequencies", "7",
+               "--mount-model", "spring", "--executor", "serial", "--no-progress",
+               "--out", str(tmp_path)])
+    assert rc == 0
+    df = pd.read_csv(tmp_path / "sweep.csv")
+    f = np.linspace(200.0, 900.0, 7)
+    for x, got in zip(df[name], df["receiver"]):
+        mounts = tuple(dataclasses.replace(m, on_frame=dataclasses.replace(m.on_frame, x=x))
+                       if m.name == "front_vertical" else m for m in vehicle.mounts)
+        o = oracle.response(dataclasses.replace(vehicle, mounts=mounts), f, 20.0,
+                            "powertrain_fy", mount_model="spring")
+        u_y = o["receivers"]["handlebar"][:, 1]
+        level = np.abs(hand_arm_weighting(f) * (2 * np.pi * f) ** 2 * u_y)
+        assert got == pytest.approx(float(level.max()), rel=1e-9)
+
+
+def test_receiver_metric_with_an_unknown_point_is_one_line(capsys):
+    assert main(["sensitivity", "--metric", "order_receiver", "--point", "tank",
+                 "--mount-model", "spring"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "tank" in err and "handlebar" in err
