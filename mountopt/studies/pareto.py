@@ -11,10 +11,20 @@ solution and multipliers.
 Without explicit levels the front is bracketed by two *anchor* solves: the
 problem without the ε-constraint (the loosest useful ε: the second metric at
 the first metric's optimum) and the problem that minimises the second metric
-subject to the other constraints (the tightest feasible ε).
+subject to the other constraints (the tightest feasible ε). The front is then
+traced from both ends (two chains): the looser levels loose to
+tight from the problem's initial design, the tightest third tight to loose from
+the tight anchor's design, so that no chain starts cold in the middle of the
+front.
 
 The levels are split into chains of consecutive points (the tasks), the same
-for every executor, so serial, process-pool and Dask runs agree.
+for every executor, so serial, process-pool and Dask runs agree. A warm start
+along the front crosses a real change of the limit, so its bounds, slacks and
+multipliers are pushed :data:`FRONT_WARM_START_OPTIONS` (10⁻³) into the
+interior rather than :data:`~mountopt.design.solve.WARM_START_OPTIONS`' 10⁻⁶:
+with 10⁻⁶ the barrier parameter IPOPT starts from is ~10⁻¹¹ and the iterates
+crawl along the old active set (``tradeoff``, 6 points, the second and third
+point: 92 and 137 iterations against 36 and 37, to the same optima).
 """
 
 from __future__ import annotations
@@ -38,7 +48,21 @@ from mountopt.studies.records import records_frame, result_record
 from mountopt.text import Tabulated
 from mountopt.vehicle.params import Vehicle
 
-__all__ = ["ParetoFront", "pareto_front", "load_front"]
+__all__ = ["FRONT_WARM_START_OPTIONS", "ParetoFront", "pareto_front", "load_front"]
+
+FRONT_WARM_START_OPTIONS: dict[str, float] = {
+    "warm_start_bound_push": 1e-3,
+    "warm_start_slack_bound_push": 1e-3,
+    "warm_start_mult_bound_push": 1e-3,
+}
+"""IPOPT options of a point warm-started from its neighbour on the front (the user's
+``options`` override them).
+
+Measured on ``mountopt pareto --problem tradeoff --n-points 6`` (compiled): the
+looser points loose to tight take 45/36/37/30 iterations with these against
+45/92/137/33 with 10⁻⁶, to the same optima (objectives equal to 8 digits)."""
+
+ANCHORS = ("loose", "tight")
 
 
 def _constraint(problem: DesignProblem, label: str | None) -> Constraint:
@@ -67,12 +91,14 @@ def _objective_metric(problem: DesignProblem) -> Metric:
 
 
 def _front_chain(problem: DesignProblem, label: str, levels: list[tuple[int, float]],
-                 solve_kwargs: dict, fallbacks: Sequence[dict | None] = (None,)) -> list[dict]:
+                 solve_kwargs: dict,
+                 fallbacks: Sequence[tuple[str, dict | None]] = (("initial design", None),)
+                 ) -> list[dict]:
     """Worker: solve at each level of a chain, warm-started from the previous one.
 
-    A warm-started solve that fails is retried from each of ``fallbacks``
-    (design values; None: the problem's initial design) until one succeeds;
-    the record says which start gave the point."""
+    The first level, and a warm-started solve that fails, is solved from each of
+    ``fallbacks`` (a name and design values; None: the problem's initial design)
+    until one succeeds; the record says which start gave the point."""
     from mountopt.design.solve import solve
     out, prev = [], None
     for i, level in levels:
@@ -80,15 +106,14 @@ def _front_chain(problem: DesignProblem, label: str, levels: list[tuple[int, flo
         starts: list[tuple[str, dict]] = []
         if prev is not None and prev.success:
             starts.append(("warm start from the previous level", {"warm_start": prev}))
-        for k, x0 in enumerate(fallbacks):
-            starts.append(("initial design" if x0 is None else f"fallback start {k}",
-                           {} if x0 is None else {"x0": x0}))
+        starts += [(name, {} if x0 is None else {"x0": x0}) for name, x0 in fallbacks]
         r, err, how, nit = None, None, "", 0
         for name, extra in starts:
             how = name
             kw = {**solve_kwargs, **extra}
             if "warm_start" in kw:
                 kw.pop("x0", None)
+                kw["options"] = {**FRONT_WARM_START_OPTIONS, **(kw.get("options") or {})}
             kw["limits"] = {**(solve_kwargs.get("limits") or {}), label: level}
             try:
                 r = solve(problem, **kw)
@@ -123,6 +148,25 @@ def _anchor(problem: DesignProblem, which: str, label: str, solve_kwargs: dict) 
                              mount_model=problem.mount_model, n_elements=problem.n_elements,
                              name=f"{problem.name}_anchor_tight")
     return solve(prob, **solve_kwargs)
+
+
+def _anchored_chains(pairs: Sequence[tuple[int, float]]) -> list[list[tuple[int, float]]]:
+    """The two chains of an anchored front, ``pairs`` its levels' (index, value) loose to
+    tight: the loose chain (the looser levels, loose to tight, its first point from the
+    problem's initial design) and the tight chain (the tightest ``len(pairs) // 3``
+    levels, at least one, tight to loose, its first point from the tight anchor's design).
+
+    Each chain starts where a design is known to be good, so none starts cold in the
+    middle of the front (``tradeoff``, 6 points, chains of 3 from the initial design: the
+    fourth point took 238 iterations to a local optimum 55 % above the one the loose
+    chain reaches in 30). The tight chain is the shorter: its first point starts from
+    another NLP's optimum (cold multipliers), the costlier start.
+    """
+    pairs = list(pairs)
+    if len(pairs) < 2:
+        return [pairs]
+    n_tight = max(1, len(pairs) // 3)
+    return [pairs[:-n_tight], pairs[-n_tight:][::-1]]
 
 
 @dataclass
@@ -290,8 +334,9 @@ def _dominated(records: list[dict], c: str) -> None:
 
 def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
                  levels: Sequence[float] | None = None, n_points: int = 6,
-                 executor: Any = None, chain_length: int = 3, progress: bool = True,
-                 tight_margin: float = 0.02, **solve_kwargs: Any) -> ParetoFront:
+                 executor: Any = None, chain_length: int | None = None,
+                 progress: bool = True, tight_margin: float = 0.02,
+                 **solve_kwargs: Any) -> ParetoFront:
     """Trace a Pareto front by the ε-constraint method.
 
     Parameters
@@ -311,8 +356,12 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
     n_points : int
         Levels when ``levels`` is not given.
     executor : see :mod:`mountopt.studies.executors`
-    chain_length : int
-        Levels per chain (task), solved loose to tight with warm starts.
+    chain_length : int, optional
+        Levels per chain (task), solved loose to tight with warm starts, the
+        first of each chain from the problem's initial design. Default: with
+        ``levels``, 3; with the anchors' levels, two chains: the looser levels
+        from the loose end, the tightest third (at least one level) tight to
+        loose from the tight anchor's design.
     progress : bool
     tight_margin : float
         Relative margin of the tightest automatic level above the minimum.
@@ -343,8 +392,8 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
     if levels is None:
         if int(n_points) < 2:
             raise ParetoError(f"pareto_front: n_points must be >= 2; got {n_points!r}.")
-        loose, tight = run_tasks(_anchor, [(problem, "loose", con.label, solve_kwargs),
-                                           (problem, "tight", con.label, solve_kwargs)],
+        loose, tight = run_tasks(_anchor, [(problem, w, con.label, solve_kwargs)
+                                           for w in ANCHORS],
                                  executor, progress=progress, description="Pareto anchors")
         anchors = {"loose": loose, "tight": tight}
         for name, r in anchors.items():
@@ -365,11 +414,19 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
         raise ParetoError(f"pareto_front: levels must be finite and > 0; got {levels!r}.")
     order = np.argsort(-lev, kind="stable")      # loose to tight
     pairs = [(int(i), float(lev[i])) for i in order]
-    fallbacks: list[dict | None] = [None]
+    initial: tuple[str, dict | None] = ("initial design", None)
     if anchors:
-        fallbacks.append(anchors["tight"].x)
-    tasks = [(problem, con.label, c, solve_kwargs, fallbacks)
-             for c in chunks(pairs, chain_length)]
+        at_tight = ("the tight anchor's design", anchors["tight"].x)
+        if chain_length is None:
+            chains = _anchored_chains(pairs)
+            tails = [(initial, at_tight), (at_tight, initial)]
+        else:
+            chains = chunks(pairs, chain_length)
+            tails = [(initial, at_tight)] * len(chains)
+    else:
+        chains = chunks(pairs, 3 if chain_length is None else chain_length)
+        tails = [(initial,)] * len(chains)
+    tasks = [(problem, con.label, c, solve_kwargs, f) for c, f in zip(chains, tails)]
     out = run_tasks(_front_chain, tasks, executor, progress=progress,
                     units=[len(t[2]) for t in tasks], description="Pareto front")
     by_index = {rec["index"]: rec for recs in out for rec in recs}

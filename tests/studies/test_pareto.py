@@ -83,6 +83,11 @@ def test_anchors_bracket_the_front():
     assert fr.records[-1]["peak_force"] == pytest.approx(1.02 * tight.objective_after,
                                                          rel=1e-4)
     assert fr.success.all()
+    # traced from both ends: the tightest level from the tight anchor's design, the
+    # others loose to tight from the initial design
+    assert [r["start"] for r in fr.records] == ["initial design",
+                                                "warm start from the previous level",
+                                                "the tight anchor's design"]
 
 
 def test_pareto_errors_name_the_problem():
