@@ -5,7 +5,6 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy.signal import find_peaks as _find_peaks
 
 __all__ = ["peaks", "band_difference_db"]
 
@@ -30,10 +29,12 @@ def peaks(f_hz: Any, magnitude: Any, max_peaks: int = 3, min_prominence_db: floa
     list of (frequency [Hz], value)
         A maximum at the end of the grid is not a peak and is not returned.
     """
+    from scipy.signal import find_peaks  # imported here: scipy.signal costs ~1 s to import
+
     f = np.asarray(f_hz, dtype=float)
     y = np.asarray(magnitude, dtype=float)
     db = 20 * np.log10(np.maximum(y, 1e-300))
-    idx, _ = _find_peaks(db, prominence=min_prominence_db)
+    idx, _ = find_peaks(db, prominence=min_prominence_db)
     if band is not None:
         keep = (f[idx] >= band[0]) & (f[idx] <= band[1])
         idx = idx[keep]

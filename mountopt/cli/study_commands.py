@@ -227,11 +227,11 @@ def metric_options(p: argparse.ArgumentParser) -> None:
                    help="receiver, order_receiver: none or the ISO 5349-1 hand-arm W_h")
 
 
-def study(p: argparse.ArgumentParser) -> None:
-    """The options of a study of many solves."""
-    p.add_argument("--executor", default="process",
-                   help="serial, process (default: a pool, one worker per core) or a "
-                        "worker count")
+def study(p: argparse.ArgumentParser, executor: str = "process") -> None:
+    """The options of a study of many solves (``executor``: the default of ``--executor``)."""
+    p.add_argument("--executor", default=executor,
+                   help="serial, process (a pool, one worker per core) or a worker count "
+                        f"(default: {executor})")
     p.add_argument("--n-elements", type=N_ELEMENTS, default=80)
     p.add_argument("--n-frequencies", type=integer(2, 10**6), default=500,
                    help="grid points of the 1-5 kHz band (problems of problems/)")
@@ -289,5 +289,9 @@ def add_studies_parsers(sub: Any) -> None:
     p.add_argument("--levels", default=None,
                    help="comma-separated limits (default: between the two anchor optima)")
     p.add_argument("--n-points", type=integer(2, 1000), default=6)
-    study(p)
+    # serial by default: the front is two warm-started chains after two anchors, and a pool
+    # of two spawned workers pays an interpreter, the imports and the NLP build per worker
+    # and per phase (tradeoff, 6 points, load 4.6: 68 s wall / 28 s CPU pooled against
+    # 31 s / 17 s serial)
+    study(p, executor="serial")
     p.set_defaults(func=_cmd_pareto)

@@ -372,6 +372,14 @@ def to_si(value: Any, si: str) -> float:
                             f"a plain number in SI [{si or 'dimensionless'}]; got {value!r}.")
     if not isinstance(value, str):
         return float(value)
+    return _string_to_si(value, si)
+
+
+@functools.lru_cache(maxsize=4096)
+def _string_to_si(value: str, si: str) -> float:
+    """:func:`to_si` of a quantity string, remembered: a pure function of the two strings,
+    and pint's parse is the cost of reading a file (the shipped problems' files read the
+    same few hundred quantities again for every problem built from them)."""
     ureg = unit_registry()
     if not value.strip():
         raise QuantityError(f"empty quantity string; expected e.g. {_example_value(si)!r}.")
