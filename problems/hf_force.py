@@ -5,7 +5,9 @@ the mounts' internal (standing-wave) resonances carry force into the frame.
 
 - Objective: max over 1-5 kHz of |F_T| per unit vertical force on the
   powertrain (``powertrain_fy``), in epigraph form on 500 frequencies,
-  verified afterwards on a grid twice as fine and by a local search.
+  verified afterwards on a grid twice as fine and by a local search. IPOPT
+  takes 64 of the 500 rows at a time (``working_rows``,
+  :mod:`mountopt.design.working_set`), every frequency verified at the optimum.
 - Constraints: static sag of the powertrain <= 5 mm; ride comfort (ISO 2631-1
   Wk, road class C, 20 m/s) at most 5 % worse than the preset; powertrain
   rigid-body modes on the mounts within 5-14 Hz (above the sprung pitch mode

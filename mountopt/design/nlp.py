@@ -33,7 +33,8 @@ from mountopt.design.constraints import Constraint
 from mountopt.design.problem import DesignProblem
 from mountopt.metrics.base import GraphContext, SampledPeak
 
-__all__ = ["NLP", "RUNTIME_PARAMETERS", "build_nlp", "objective_scope", "constraint_scope"]
+__all__ = ["NLP", "RUNTIME_PARAMETERS", "build_nlp", "objective_scope", "constraint_scope",
+           "working_rows"]
 
 RUNTIME_PARAMETERS = ("fixed", "objective_scale", "constraint_scale")
 """NLP parameters set per solve from an NLPInstance (besides the metrics' speeds)."""
@@ -76,6 +77,10 @@ class NLP:
     (:meth:`~mountopt.metrics.base.SampledPeak.point_samples`): for each stretch
     ``row(x, p, f) -> e``, its row at one grid point ``f``, the name of the grid parameter
     and the stretch's rows within the block."""
+    working: dict[str, int] = field(default_factory=dict)
+    """Grid keys of the epigraphs that take a working set of rows (``build_nlp(problem,
+    working=True)``), with the size of their whole grid (their block has
+    :func:`working_rows` rows)."""
 
     def param_vector(self, values: dict[str, np.ndarray] | None = None) -> np.ndarray:
         vals = dict(self.param_values)
@@ -96,14 +101,38 @@ def _tiles(stretches: list[slice], block: slice) -> bool:
     return bool(stretches) and end == block.stop - block.start
 
 
-def build_nlp(problem: DesignProblem) -> NLP:
-    """The NLP of ``problem``, built on first use and kept in ``problem.cache``."""
-    if problem.cache.nlp is None:
-        problem.cache.nlp = _build(problem)
-    return problem.cache.nlp
+def working_rows(metric: Any, n: int) -> int | None:
+    """The rows at a time of the epigraph of an objective ``metric`` on a grid of ``n``
+    points (None: a row at every point): its ``working_rows`` when it is a pointwise band
+    peak (row i depends on grid point i alone, so a subset of the grid gives the same
+    rows) and that is fewer than ``n``."""
+    rows = getattr(metric, "working_rows", None)
+    if (rows is None or not isinstance(metric, SampledPeak) or not metric.pointwise
+            or rows >= n):
+        return None
+    return int(rows)
 
 
-def _build(problem: DesignProblem) -> NLP:
+def build_nlp(problem: DesignProblem, working: bool = False) -> NLP:
+    """The NLP of ``problem``, built on first use and kept in ``problem.cache``.
+
+    ``working=True``: the NLP the solver runs, in which the epigraph of a band-peak
+    objective with :func:`working_rows` has that many rows, on a grid parameter of that
+    size (:mod:`mountopt.design.working_set`); the same NLP as the default one when no
+    objective has. Its variables and other rows are those of the default NLP."""
+    if not working:
+        if problem.cache.nlp is None:
+            problem.cache.nlp = _build(problem, False)
+        return problem.cache.nlp
+    if problem.cache.working_nlp is None:
+        full = build_nlp(problem)
+        problem.cache.working_nlp = _build(problem, True) if any(
+            working_rows(t["metric"], t["n_grid"]) for t in full.terms if "n_grid" in t
+        ) else full
+    return problem.cache.working_nlp
+
+
+def _build(problem: DesignProblem, working: bool) -> NLP:
     model = problem.model
     nz = len(problem.bound)
     n_p = len(problem.names)
@@ -132,6 +161,7 @@ def _build(problem: DesignProblem) -> NLP:
     t_syms, J, terms = [], 0.0, []
     g_expr, lbg, ubg, g_names, blocks = [], [], [], [], []
     point_rows: dict[int, list[tuple[Any, ca.MX, str, slice]]] = {}
+    reduced: dict[str, int] = {}
     for k, (w, m) in enumerate(problem.terms):
         base = float(m.numeric(model, problem.p0))
         sc = abs(base) if base != 0 else 1.0
@@ -140,12 +170,23 @@ def _build(problem: DesignProblem) -> NLP:
             if isinstance(m, SampledPeak):
                 key = f"grid.{objective_scope(k, m)}"
                 t = ca.MX.sym(f"t{k}")
-                f = m.grid_parameter(ctx, key)
-                e = m.samples(ctx, f) / s_obj[k] ** 2 - t**2
-                n = int(np.size(m.sample_grid(model)))
+                grid = np.asarray(m.sample_grid(model), dtype=float)
+                n = int(grid.size)
+                term["n_grid"] = n
+                rows_at_a_time = working_rows(m, n) if working else None
                 f1 = ca.MX.sym(f"{key}.point")           # the same rows at one grid point
-                point_rows[len(blocks)] = [(sample(f1) / s_obj[k] ** 2 - t**2, f1, key, rows)
-                                           for rows, sample in m.point_samples(ctx)]
+                if rows_at_a_time:         # a working set: evenly spread until chosen
+                    reduced[key] = n
+                    n = rows_at_a_time
+                    f = ctx.parameter(key, grid[np.round(np.linspace(0, grid.size - 1, n))
+                                                .astype(int)])
+                    point_rows[len(blocks)] = [(m.samples(ctx, f1) / s_obj[k] ** 2 - t**2,
+                                                f1, key, slice(0, n))]
+                else:
+                    f = m.grid_parameter(ctx, key)
+                    point_rows[len(blocks)] = [(sample(f1) / s_obj[k] ** 2 - t**2, f1, key,
+                                                rows) for rows, sample in m.point_samples(ctx)]
+                e = m.samples(ctx, f) / s_obj[k] ** 2 - t**2
                 start = sum(int(ca.MX(x).numel()) for x in g_expr)
                 g_expr.append(e)
                 lbg.append(np.full(n, -np.inf))
@@ -226,5 +267,5 @@ def _build(problem: DesignProblem) -> NLP:
               x_names=x_names, g_names=g_names, blocks=blocks,
               param_slices=param_slices, param_values=pvals, terms=terms,
               fun_scale=fun_scale, baselines=baselines, aux_slices=aux_slices,
-              row_scales=row_scales, points=points)
+              row_scales=row_scales, points=points, working=reduced)
     return nlp

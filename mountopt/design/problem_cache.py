@@ -51,6 +51,7 @@ class ProblemCache:
     """The objects a problem derives: its NLPs and their solvers (not pickled)."""
 
     nlp: Any = None                  # mountopt.design.nlp.NLP
+    working_nlp: Any = None          # the NLP the solver runs (build_nlp(working=True))
     robust_nlp: Any = None           # mountopt.design.robust_nlp.RobustNLP
     plain: SolverCache = field(default_factory=SolverCache)
     robust: SolverCache = field(default_factory=SolverCache)
@@ -58,5 +59,6 @@ class ProblemCache:
     @property
     def empty(self) -> bool:
         """Nothing built yet."""
-        return (self.nlp is None and self.robust_nlp is None and not self.plain.solvers
+        return (self.nlp is None and self.working_nlp is None and self.robust_nlp is None
+                and not self.plain.solvers
                 and not self.robust.solvers)

@@ -344,6 +344,18 @@ class RobustSolve:
                 missed: list[Miss]) -> np.ndarray:
         return self._feasible_epigraph(x, grids, 1.001)
 
+    def grow(self, x: np.ndarray, grids: list[dict[str, np.ndarray]], lam_g: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray] | None:
+        return None                    # the robust NLP takes every grid point as a row
+
+    def carry(self, x: np.ndarray, lam_g: np.ndarray,
+              before: list[dict[str, np.ndarray]], grids: list[dict[str, np.ndarray]]
+              ) -> np.ndarray:
+        return lam_g
+
+    def rows_note(self) -> str:
+        return ""
+
     def _feasible_epigraph(self, x: np.ndarray, grids: list[dict[str, np.ndarray]],
                            margin_: float) -> np.ndarray:
         """x with every copy's epigraph variables (and T) at least on its grid peak."""

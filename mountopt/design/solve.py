@@ -69,6 +69,7 @@ from mountopt.design.solver_options import (
     options_for_start,
     user_option_names,
 )
+from mountopt.design.working_set import MAX_ROUNDS
 from mountopt.errors import OptionError
 
 __all__ = [
@@ -170,13 +171,27 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
     run = _build(problem, settings, warm_start, x0)
     start = run.form.start(start_design(problem, x0), warm_start)
     run.timing.build = run.timing.wall()
-    refinements, nit = 0, 0
+    refinements, nit, rounds = 0, 0, 0
     while True:
         step = _ipopt(run, start)
         nit += step.nit
         if not step.ok:
             message = failure_message(step.status, step.stats)
             break
+        grown = run.form.grow(step.x, start.grids, np.array(step.sol["lam_g"]).ravel())
+        if grown is not None:               # grid points above t entered the working set
+            if rounds >= MAX_ROUNDS:
+                message = (f"IPOPT converged ({step.status}), but after {rounds} working-set "
+                           "rounds grid points outside the epigraph's working rows still "
+                           "exceed its peak: the design is not verified. Raise "
+                           "working_rows.")
+                step.ok, step.status = False, step.status + " (working set not settled)"
+                break
+            rounds += 1
+            start.x, start.lam_g = grown
+            start.lam_x = np.array(step.sol["lam_x"]).ravel()
+            start.warm = True
+            continue
         missed = [m for m in run.form.peak_checks(step.x, start.grids, verify_factor)
                   if m.check.excess > peak_rtol]
         if not missed:
@@ -188,15 +203,18 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
             message = unresolved_message(step.status, worst, refinements, peak_rtol)
             step.ok, step.status = False, step.status + " (peak not resolved)"
             break
+        before = [dict(g) for g in start.grids]
         _move_grids(start, missed)
         start.x = run.form.restart(step.x, start.grids, missed)
         start.lam_x = np.array(step.sol["lam_x"]).ravel()
-        start.lam_g = np.array(step.sol["lam_g"]).ravel()
+        start.lam_g = run.form.carry(step.x, np.array(step.sol["lam_g"]).ravel(), before,
+                                     start.grids)
         refinements += 1
         if not quiet:
             names = ", ".join(f"{m.scenario}:{m.key}" if m.scenario else m.key for m in missed)
             print(f"mountopt: band peak missed by the grid ({names}); moved grid points onto "
                   f"it, re-solving (refinement {refinements}).")
+    message += run.form.rows_note()
     summary = RunSummary(ok=step.ok, status=step.status, message=message, nit=nit,
                          refinements=refinements, settings=settings,
                          build_time=run.timing.build, solve_time=run.timing.solve,
@@ -312,7 +330,11 @@ def _ipopt(run: _Run, start: Start) -> _Step:
     if start.lam_x is not None:
         args.update(lam_x0=start.lam_x, lam_g0=start.lam_g)
     check = form.solvers.compiled if form.solvers.compiled is not None else form.fun
-    opts = options_for_start(run.opts, run.user, check, start.x, args["p"], bounds)
+    base = run.opts
+    if start.warm:                     # a working-set round: from the optimum and its duals
+        base = {**run.opts, **{k: v for k, v in WARM_START_OPTIONS.items()
+                               if k not in run.user}}
+    opts = options_for_start(base, run.user, check, start.x, args["p"], bounds)
     solver, info = _solver(run, opts)
     run.cinfo = run.cinfo or info
     t0 = time.perf_counter()

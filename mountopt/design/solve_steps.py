@@ -91,6 +91,7 @@ class Start:
     lam_x: np.ndarray | None = None
     lam_g: np.ndarray | None = None
     moved: list[dict[str, set[int]]] = field(default_factory=list)
+    warm: bool = False            # from a working-set round's optimum (IPOPT's warm start)
 
     def __post_init__(self) -> None:
         if not self.moved:
@@ -145,6 +146,20 @@ class Formulation(Protocol):
     def restart(self, x: np.ndarray, grids: list[dict[str, np.ndarray]],
                 missed: list[Miss]) -> np.ndarray:
         """x with its epigraph variables feasible on the moved grids."""
+
+    def grow(self, x: np.ndarray, grids: list[dict[str, np.ndarray]], lam_g: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray] | None:
+        """After an optimum: grid points above an epigraph's t that enter its working set
+        (:mod:`mountopt.design.working_set`): the next start's x and multipliers, or
+        None."""
+
+    def carry(self, x: np.ndarray, lam_g: np.ndarray,
+              before: list[dict[str, np.ndarray]], grids: list[dict[str, np.ndarray]]
+              ) -> np.ndarray:
+        """The row multipliers of the next start after grid points moved."""
+
+    def rows_note(self) -> str:
+        """What the result's message says of a working set ("" without one)."""
 
     def report(self, sol: dict[str, Any], grids: list[dict[str, np.ndarray]],
                run: RunSummary) -> Any:

@@ -34,6 +34,12 @@ class PeakForce(BandPeak):
         Forward speed [m/s] (enters only the road excitation's wheelbase delay).
     spacing : {"linear", "log"}
         Grid spacing.
+    working_rows : int, optional
+        As an objective, the epigraph's rows at a time: the optimiser keeps this many of
+        the ``n_frequencies`` grid points as rows, chosen near the peaks and refined on
+        the whole grid until every point holds (:mod:`mountopt.design.working_set`); the
+        optimum is that of the whole grid. None (default): a row at every grid point.
+        The metric's value does not depend on it.
 
     Notes
     -----
@@ -47,6 +53,7 @@ class PeakForce(BandPeak):
     speed: float = DESIGN_SPEED
     spacing: str = "linear"
     name: str = "peak_force"
+    working_rows: int | None = None
 
     def __post_init__(self) -> None:
         try:
@@ -65,6 +72,13 @@ class PeakForce(BandPeak):
         object.__setattr__(self, "speed", check_range("PeakForce: speed", self.speed,
                                                       SPEED_RANGE))
         check_choice("PeakForce: excitation", self.excitation, EXCITATIONS)
+        if self.working_rows is not None and (
+                isinstance(self.working_rows, bool)
+                or not isinstance(self.working_rows, (int, np.integer))
+                or self.working_rows < 8):
+            raise ParameterError(f"PeakForce: working_rows must be an integer >= 8 (rows of "
+                                 f"the epigraph at a time) or None (every grid point); got "
+                                 f"{self.working_rows!r}.")
         if self.spacing not in ("linear", "log"):
             raise ParameterError(f"PeakForce: spacing must be 'linear' or 'log'; got "
                                  f"{self.spacing!r}.")

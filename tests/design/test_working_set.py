@@ -1,0 +1,95 @@
+"""The band-peak epigraph on a working set of grid points: the rows it picks and grows, and
+a solve on a working set that has the optimum of the whole grid (a KKT point of the whole
+NLP, checked by central differences of its numeric twin)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import mountopt as mo
+from mountopt.design import DesignProblem, DesignVariable, at_most, kkt_check, solve
+from mountopt.design.nlp import build_nlp
+from mountopt.design.working_set import grown_rows, initial_rows
+from mountopt.errors import ParameterError
+from mountopt.metrics import PeakForce, StaticSag
+
+
+def test_the_first_rows_hold_the_band_edges_and_every_peak_with_its_neighbours():
+    f = np.linspace(0.0, 1.0, 101)
+    s = 1.0 + np.cos(6 * np.pi * f) ** 2 * np.exp(-f)     # maxima at 0, 1/6, 2/6, ... 1
+    rows = initial_rows(s, 50)
+    assert rows.size == 50 and np.all(np.diff(rows) > 0)
+    peaks = [i for i in range(1, 100) if s[i] >= s[i - 1] and s[i] >= s[i + 1]]
+    assert len(peaks) == 5
+    for i in [0, 100, *peaks, *(p - 1 for p in peaks), *(p + 1 for p in peaks)]:
+        assert i in rows
+    # the other 29 spread: no gap wider than twice their even spacing
+    assert np.max(np.diff(rows)) <= 2 * 100 / 29
+    # fewer rows: the highest peaks first, at most half the rows near peaks
+    few = initial_rows(s, 12)
+    assert few.size == 12 and {0, 1, 100, 16, 17, 18} <= set(few)
+
+
+def test_points_above_t_enter_with_their_neighbours_in_place_of_the_lowest_rows():
+    n, m = 200, 20
+    s = np.full(n, 0.5)
+    rows = initial_rows(s, m)
+    s[rows[:3]] = [0.99, 1.0, 0.98]        # rows at t² or near it must stay
+    s[rows[-1]] = 0.1                      # the lowest row: the first to go
+    assert grown_rows(s, 1.0, rows, m) is None          # every point holds
+    s[57 if 57 not in rows else 58] = 1.0 + 1e-7          # within GROW_RTOL: holds
+    assert grown_rows(s, 1.0, rows, m) is None
+    spike = 101 if 101 not in rows and 100 not in rows and 102 not in rows else 121
+    s[spike - 1: spike + 2] = [1.05, 1.2, 1.1]           # a peak between the rows
+    new = grown_rows(s, 1.0, rows, m)
+    assert new is not None and new.size == m and np.all(np.diff(new) > 0)
+    assert {spike - 1, spike, spike + 1} <= set(new)
+    assert set(rows[:3]) <= set(new)
+    assert rows[-1] not in new
+    # with those rows in, every point holds again
+    assert grown_rows(s, 1.2, new, m) is None
+
+
+def test_working_rows_are_validated():
+    with pytest.raises(ParameterError, match="working_rows"):
+        PeakForce(working_rows=3)
+    with pytest.raises(ParameterError, match="working_rows"):
+        PeakForce(working_rows=12.5)
+
+
+def _problem(working_rows):
+    return DesignProblem(
+        mo.paper_2025(),
+        [DesignVariable("mounts.*.material.E0", 2e6, 2e7, name="E0"),
+         DesignVariable("mounts.front_vertical.D", 0.02, 0.08,
+                        ties=("mounts.rear_vertical.D",), name="D_v"),
+         DesignVariable("mounts.front_vertical.h", 0.02, 0.08,
+                        ties=("mounts.rear_vertical.h",), name="h_v")],
+        PeakForce(n_frequencies=80, working_rows=working_rows),
+        [at_most(StaticSag(), 0.006)], n_elements=4, name="small_peak")
+
+
+def test_a_working_set_solve_has_the_optimum_of_the_whole_grid():
+    whole = solve(_problem(None), quiet=True)
+    assert whole.success, whole.message
+    prob = _problem(12)
+    work = build_nlp(prob, working=True)
+    assert len(work.g_names) == 12 + 1 and len(build_nlp(prob).g_names) == 80 + 1
+    r = solve(prob, quiet=True)
+    assert r.success, r.message
+    assert "12 of 80" in r.message
+    assert r.fun == pytest.approx(whole.fun, rel=1e-6)
+    assert r.objective_after == pytest.approx(whole.objective_after, rel=1e-6)
+    for k, v in whole.x.items():
+        assert r.x[k] == pytest.approx(v, rel=1e-4), k
+    # the solution is that of the whole NLP: 80 epigraph rows, each holding, the
+    # multipliers zero off the working rows, a KKT point by central differences
+    assert r.solution["g"].size == 81 and r.g_names == whole.g_names
+    assert np.max(r.solution["g"][:80]) <= 1e-6 * r.solution["x"][3] ** 2
+    assert np.count_nonzero(r.solution["lam_g"][:80]) <= 12
+    kkt = kkt_check(r)
+    assert kkt.ok, kkt
+    # a warm start from it keeps the optimum
+    again = solve(prob, quiet=True, warm_start=r)
+    assert again.success and again.fun == pytest.approx(r.fun, rel=1e-6)
