@@ -15,8 +15,11 @@ along those orders, instead of per unit force (``hf_force``).
   5-14 Hz, mount mass <= 0.5 kg, vertical mounts >= 0.5 m apart) and ride
   comfort (ISO 2631-1 Wk, road class C, 20 m/s) at most 5 % worse than the preset.
 - Design: the 10 variables of ``hf_force``.
+- IPOPT: the adaptive barrier with the LOQO oracle (:data:`IPOPT_OPTIONS`) instead of
+  the package's probing default.
 
-The problem is defined once, in ``motor_orders.toml``; :func:`make_problem` reads it.
+The problem is defined once, in ``motor_orders.toml`` (its IPOPT options too);
+:func:`make_problem` and :data:`IPOPT_OPTIONS` read it.
 
 Run: ``mountopt optimize motor_orders --out results/`` or ``python problems/motor_orders.py``.
 """
@@ -28,11 +31,27 @@ from pathlib import Path
 
 from mountopt.cli import solve_and_report
 from mountopt.design import DesignProblem
-from mountopt.io.problem_file import problem_from_file
+from mountopt.io.problem_file import load_problem_file, problem_from_file
 from mountopt.vehicle import Vehicle
 
 FILE = Path(__file__).with_suffix(".toml")
 """The problem file: the one definition of this problem."""
+
+IPOPT_OPTIONS = dict(load_problem_file(FILE).solve_options.get("options") or {})
+"""IPOPT options of this problem's script and file (``[solver.ipopt]``, over the package's
+defaults): the LOQO barrier oracle.
+
+Measured (issue 21; compiled, N = 80, 81 speeds, from the preset): the probing oracle of
+the defaults takes 195 iterations and two grid refinements (113 + 41 + 41; each pass ends
+in a long tail at the smallest barrier parameter), this one 88 and none, to the same
+objective (grid peak 1.7e-7 relative above, the verified peak 3.3e-4 below: the probing
+run's refined peak was left 3.3e-4 above its grid). With the order-force rows
+differentiated one speed at a time (last digits of the Jacobian changed) the LOQO path is
+the same; the probing path went to 264 iterations with a peak unresolved after three
+refinements. Neither oracle resolves the peaks at 79 or 83 speeds: the horizontal mounts
+are free within a flat valley of the optimum, and a resonance of the order-24 force slides
+into the next gap of the grid after each refinement (docs/results.md).
+"""
 
 
 def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
@@ -50,7 +69,8 @@ def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = Non
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Solve, print the before/after table and the KKT check, write the plots."""
-    return solve_and_report(make_problem, argv, __doc__.splitlines()[0], "motor_orders")
+    return solve_and_report(make_problem, argv, __doc__.splitlines()[0], "motor_orders",
+                            options=IPOPT_OPTIONS)
 
 
 if __name__ == "__main__":

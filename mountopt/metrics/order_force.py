@@ -308,6 +308,19 @@ class OrderForce(SpeedPeak):
         return self._squares(ctx.model, ctx.p, list(lay.orders[seg]), n,
                              list(lay.mounts[seg]))
 
+    def point_samples(self, ctx: GraphContext) -> list[tuple[slice, Any]]:
+        """Each segment (one order at one mount) of a peak's grid: a row at one speed
+        (rms: none). The optimiser differentiates these rows one speed at a time, in
+        reverse (:func:`~mountopt.design.jacobian.point_jacobian`)."""
+        if self.aggregate == "rms":
+            return []
+        lay = self.layout(ctx.model)
+        ends = np.cumsum(np.r_[0, lay.counts])
+        return [(slice(int(a), int(b)),
+                 lambda x, s=s: self._squares(ctx.model, ctx.p, [float(lay.orders[s])],
+                                              x - s * SEGMENT_OFFSET, [int(lay.mounts[s])]))
+                for s, (a, b) in enumerate(zip(ends[:-1], ends[1:]))]
+
     def numeric_samples(self, model: Any, p: np.ndarray, f: np.ndarray) -> np.ndarray:
         lay = self.layout(model)
         pd = ca.DM(np.asarray(p, dtype=float))

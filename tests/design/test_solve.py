@@ -466,6 +466,20 @@ def test_a_success_claimed_under_loose_tolerances_is_refused_if_infeasible(prese
     assert "violated" in r.status and "static_sag" in r.message
 
 
+def _assert_casadis_jacobian(nlp, x, p):
+    """The NLP's block-by-block Jacobian (design.jacobian) at (x, p): g exactly the NLP's,
+    dg/dx CasADi's of the whole g to 1e-12."""
+    from mountopt.design.jacobian import constraint_jacobian
+
+    xs, ps = ca.MX.sym("x", nlp.x0.size), ca.MX.sym("p", p.size)
+    whole = ca.Function("whole", [xs, ps], [ca.jacobian(nlp.fun(xs, ps)[1], xs)])
+    g, jac = constraint_jacobian(nlp)(x, p)
+    ref = np.array(ca.densify(whole(x, p)))
+    assert np.array_equal(np.array(g).ravel(), np.array(nlp.fun(x, p)[1]).ravel())
+    assert np.abs(ref).max() > 0
+    assert np.allclose(np.array(ca.densify(jac)), ref, rtol=1e-12, atol=1e-12 * abs(ref).max())
+
+
 def test_pointwise_rows_differentiated_one_point_at_a_time_are_casadis_jacobian(preset):
     """A band-peak objective whose grid is declared in two pointwise stretches and a
     band-peak constraint (one stretch): their rows differentiated one grid point at a time,
@@ -474,7 +488,6 @@ def test_pointwise_rows_differentiated_one_point_at_a_time_are_casadis_jacobian(
     import dataclasses
 
     from mountopt.design import Constraint
-    from mountopt.design.jacobian import constraint_jacobian
     from mountopt.design.nlp_instance import instance
 
     @dataclasses.dataclass(frozen=True)
@@ -495,8 +508,6 @@ def test_pointwise_rows_differentiated_one_point_at_a_time_are_casadis_jacobian(
     nlp, inst = build_nlp(prob), instance(prob)
     stretches = sorted(len(s) for s in nlp.points.values())
     assert stretches == [1, 2]
-    xs, ps = ca.MX.sym("x", nlp.x0.size), ca.MX.sym("p", nlp.param_vector().size)
-    whole = ca.Function("whole", [xs, ps], [ca.jacobian(nlp.fun(xs, ps)[1], xs)])
     rng = np.random.default_rng(3)
     values = inst.parameter_values()
     for moved in (False, True):
@@ -505,14 +516,42 @@ def test_pointwise_rows_differentiated_one_point_at_a_time_are_casadis_jacobian(
                 g = nlp.param_values[key].copy()
                 g[1:-1] += 0.2 * np.diff(g)[1:] * rng.uniform(0, 1, g.size - 2)
                 values[key] = g
-        p = nlp.param_vector(values)
-        x = inst.x0 + 0.03 * rng.standard_normal(inst.x0.size)
-        g, jac = constraint_jacobian(nlp)(x, p)
-        ref = np.array(ca.densify(whole(x, p)))
-        assert np.array_equal(np.array(g).ravel(), np.array(nlp.fun(x, p)[1]).ravel())
-        assert np.abs(ref).max() > 0
-        assert np.allclose(np.array(ca.densify(jac)), ref, rtol=1e-12,
-                           atol=1e-12 * abs(ref).max())
+        _assert_casadis_jacobian(nlp, inst.x0 + 0.03 * rng.standard_normal(inst.x0.size),
+                                 nlp.param_vector(values))
+
+
+def test_order_force_rows_differentiated_one_speed_at_a_time_are_casadis_jacobian(preset):
+    """An order-force objective declares one pointwise stretch per order and mount: its
+    rows differentiated one speed at a time, in reverse (design.jacobian.point_jacobian),
+    equal CasADi's forward Jacobian of the whole g, also after a refinement moved grid
+    points within their segments (the grid is an NLP parameter)."""
+    from mountopt.design.nlp_instance import instance
+    from mountopt.metrics import OrderForce
+    from mountopt.vehicle import paper_motor
+
+    orders = OrderForce(motor=paper_motor(), rpm=(2000.0, 6000.0), band=(100.0, 2000.0),
+                        n_speeds=7)
+    prob = DesignProblem(
+        preset, [DV("mounts.*.D", 0.02, 0.06), DV("mounts.*.material.E0", 2e6, 15e6),
+                 DV("mounts.front_vertical.h", 0.015, 0.08)],
+        orders, [at_most(StaticSag(), 5e-3)], n_elements=3)
+    nlp, inst = build_nlp(prob), instance(prob)
+    lay = orders.layout(prob.model)
+    (stretches,) = nlp.points.values()
+    assert [rows.stop - rows.start for *_, rows in stretches] == list(lay.counts)
+    assert len(stretches) > 1
+    rng = np.random.default_rng(5)
+    values = inst.parameter_values()
+    (key,) = [k for k in nlp.param_values if k.startswith("grid.")]
+    for moved in (False, True):
+        if moved:                    # a refinement's grid: inner points moved in their gaps
+            g = nlp.param_values[key].copy()
+            ends = np.cumsum(np.r_[0, lay.counts])
+            for a, b in zip(ends[:-1], ends[1:]):
+                g[a + 1:b - 1] += 0.3 * np.diff(g[a:b])[1:] * rng.uniform(0, 1, b - a - 2)
+            values[key] = g
+        _assert_casadis_jacobian(nlp, inst.x0 + 0.03 * rng.standard_normal(inst.x0.size),
+                                 nlp.param_vector(values))
 
 
 def test_the_compiled_librarys_key_follows_the_pointwise_rows(preset):
