@@ -125,8 +125,9 @@ def group_jacobians(nlp: Any, groups: RowGroups) -> tuple[ca.Function, ca.Functi
         g_s, j_s = [], []
         for row, key, rows in nlp.points[b]:        # the block's stretches, in order
             grid = p[nlp.param_slices[key]][rows.start:rows.stop]
+            n_p = int(row.numel_in(1))              # p's leading entries (NLP.points)
             g_b, j_b = point_jacobian(row, rows.stop - rows.start)(
-                x, p, ca.reshape(grid, 1, -1))
+                x, p if n_p == p.numel() else p[:n_p], ca.reshape(grid, 1, -1))
             g_s.append(g_b)
             j_s.append(j_b)
         g_b, j_b = ca.vertcat(*g_s), ca.vertcat(*j_s)

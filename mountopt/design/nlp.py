@@ -14,7 +14,8 @@ both NLP parameters.
 
 Every number that can change between solves is an NLP parameter, so the graph
 (and the compiled-NLP cache key) holds none of them: the non-design vehicle
-fields, the objective and row scales, the band-peak grids (``"grid.<scope>"``),
+fields, the objective and row scales, the band-peak grids (``"grid.<scope>"``, and what
+is computed from a grid alone: :attr:`NLP.derived`),
 the speeds (``"speed.<scope>"``) and the excitation weights
 (``"excitation.<scope>"``) of every metric, one scope per objective term
 (``objective<k>.<name>``) and constraint (``constraint<i>.<label>``). The
@@ -75,16 +76,32 @@ class NLP:
     points: dict[int, list[tuple[ca.Function, str, slice]]] = field(default_factory=dict)
     """Per block (position in :attr:`blocks`) of a band peak with pointwise stretches
     (:meth:`~mountopt.metrics.base.SampledPeak.point_samples`): for each stretch
-    ``row(x, p, f) -> e``, its row at one grid point ``f``, the name of the grid parameter
-    and the stretch's rows within the block."""
+    ``row(x, p, f) -> e``, its row at one grid point ``f`` (``p``: the leading entries of
+    the NLP's p, all but the :attr:`derived` ones), the name of the grid parameter and the
+    stretch's rows within the block."""
     working: dict[str, int] = field(default_factory=dict)
     """Grid keys of the epigraphs that take a working set of rows (``build_nlp(problem,
     working=True)``), with the size of their whole grid (their block has
     :func:`working_rows` rows)."""
+    derived: dict[str, tuple[str, Any]] = field(default_factory=dict)
+    """NLP parameters set from another one: name -> (source, fn), value fn(source's value)
+    (:meth:`~mountopt.metrics.base.GraphContext.derived_parameter`: an excursion's cos/sin
+    matrices of its time grid)."""
+    _derived_memo: dict[tuple[str, bytes], np.ndarray] = field(default_factory=dict,
+                                                               repr=False)
 
     def param_vector(self, values: dict[str, np.ndarray] | None = None) -> np.ndarray:
         vals = dict(self.param_values)
         vals.update(values or {})
+        for name, (source, fn) in self.derived.items():
+            if name not in (values or {}) and source in (values or {}):
+                key = (name, np.asarray(vals[source], dtype=float).tobytes())
+                if key not in self._derived_memo:
+                    if len(self._derived_memo) > 64:
+                        self._derived_memo.clear()
+                    self._derived_memo[key] = np.ravel(fn(np.asarray(vals[source],
+                                                                     dtype=float)))
+                vals[name] = self._derived_memo[key]
         if not self.param_slices:
             return np.zeros(0)
         return np.concatenate([np.asarray(vals[k], dtype=float).ravel()
@@ -236,10 +253,13 @@ def _build(problem: DesignProblem, working: bool) -> NLP:
         g_names += names
         blocks.append((con, slice(start, start + len(names))))
     x = ca.vertcat(z, *t_syms, *aux_syms)
-    pkeys = list(ctx.nlp_parameters)
-    psyms = [ctx.nlp_parameters[k][0] for k in pkeys] + [P_fixed, s_obj, s_con]
-    pvals = {k: ctx.nlp_parameters[k][1] for k in pkeys}
-    pkeys += list(RUNTIME_PARAMETERS)
+    # the parameters set from others (NLP.derived) last: the result's lam_p leaves them out
+    derived = [k for k in ctx.nlp_parameters if k in ctx.derived]
+    pkeys = [k for k in ctx.nlp_parameters if k not in ctx.derived]
+    psyms = ([ctx.nlp_parameters[k][0] for k in pkeys] + [P_fixed, s_obj, s_con]
+             + [ctx.nlp_parameters[k][0] for k in derived])
+    pvals = {k: ctx.nlp_parameters[k][1] for k in pkeys + derived}
+    pkeys += [*RUNTIME_PARAMETERS, *derived]
     pvals["fixed"] = problem.p0.copy()
     pvals["objective_scale"] = np.array([t["scale"] for t in terms])
     pvals["constraint_scale"] = np.array([row_scales.get(ci, 1.0)
@@ -251,7 +271,10 @@ def _build(problem: DesignProblem, working: bool) -> NLP:
     P = ca.vertcat(*psyms)
     g = ca.vertcat(*g_expr) if g_expr else ca.MX(0, 1)
     fun = ca.Function("nlp", [x, P], [J, g], ["x", "p"], ["f", "g"])
-    points = {b: [(ca.Function("row_at_point", [x, P, f1], [e1], ["x", "p", "f"], ["e"]),
+    # a row at one point takes p without the derived parameters (its leading entries):
+    # the map of its Jacobian over the grid copies its p once per point
+    P_rows = ca.vertcat(*psyms[:len(psyms) - len(derived)]) if derived else P
+    points = {b: [(ca.Function("row_at_point", [x, P_rows, f1], [e1], ["x", "p", "f"], ["e"]),
                    key, rows) for e1, f1, key, rows in stretches]
               for b, stretches in point_rows.items()
               if _tiles([rows for *_, rows in stretches], blocks[b][1])}
@@ -267,5 +290,6 @@ def _build(problem: DesignProblem, working: bool) -> NLP:
               x_names=x_names, g_names=g_names, blocks=blocks,
               param_slices=param_slices, param_values=pvals, terms=terms,
               fun_scale=fun_scale, baselines=baselines, aux_slices=aux_slices,
-              row_scales=row_scales, points=points, working=reduced)
+              row_scales=row_scales, points=points, working=reduced,
+              derived=dict(ctx.derived))
     return nlp

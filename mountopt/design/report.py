@@ -220,6 +220,8 @@ def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any],
     g = np.array(sol["g"]).ravel()
     lam_x, lam_g = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
     lam_p = np.array(sol["lam_p"]).ravel()
+    if nlp.derived:     # not the multipliers of parameters set from a grid (they are last)
+        lam_p = lam_p[:min(nlp.param_slices[k].start for k in nlp.derived)]
     nz = len(problem.bound)
     finite = bool(np.all(np.isfinite(x)))
     last = problem.design_values(x[:nz], clip=clip) if finite else {}

@@ -28,7 +28,7 @@ All quantities SI; frequencies in Hz.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -89,6 +89,7 @@ class GraphContext:
         self._calls: dict[Any, dict[str, ca.MX]] = {}
         self._scope = ""
         self.nlp_parameters: dict[str, tuple[ca.MX, np.ndarray]] = {}
+        self.derived: dict[str, tuple[str, Callable[[np.ndarray], np.ndarray]]] = {}
 
     def __getitem__(self, name: str) -> ca.MX:
         return self.p[self._idx[name]]
@@ -121,6 +122,25 @@ class GraphContext:
         if name not in self.nlp_parameters:
             sym = ca.MX.sym(name, *((value.shape[0], 1) if value.ndim == 1 else value.shape))
             self.nlp_parameters[name] = (sym, value)
+        return self.nlp_parameters[name][0]
+
+    def parameter_name(self, sym: Any) -> str | None:
+        """The name of the registered NLP parameter ``sym`` (None: not one, e.g. numbers)."""
+        if not isinstance(sym, ca.MX) or not sym.is_symbolic():
+            return None
+        return next((k for k, (s, _) in self.nlp_parameters.items()
+                     if ca.is_equal(s, sym, 0)), None)
+
+    def derived_parameter(self, name: str, source: str,
+                          fn: Callable[[np.ndarray], np.ndarray]) -> ca.MX:
+        """An NLP parameter (a column) whose value is ``fn`` of the value of the parameter
+        ``source``: whatever sets ``source`` (a moved band-peak grid) sets it too
+        (:meth:`mountopt.design.nlp.NLP.param_vector`), so a graph can take a function of
+        a grid that is constant during a solve as a number instead of computing it in
+        every evaluation."""
+        if name not in self.nlp_parameters:
+            self.derived[name] = (source, fn)
+            self.parameter(name, np.ravel(fn(self.nlp_parameters[source][1])))
         return self.nlp_parameters[name][0]
 
     def speed(self, value: Any) -> ca.MX:

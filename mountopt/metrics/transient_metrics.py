@@ -29,6 +29,7 @@ when both are doubled at another design.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -46,6 +47,7 @@ from mountopt.physics.road_transient import (
     Record,
     check_record,
     choose_record,
+    time_matrices,
     time_samples,
     wheelbase,
 )
@@ -237,14 +239,33 @@ class Excursion(_RecordMixin, TimePeak):
         o = ctx.event_response(fk, self.speed)
         Z = self.road_event.spectrum(fk, self.speed)
         zr, zi = ca.DM(Z.real[None, :]), ca.DM(Z.imag[None, :])
+        mats = self._time_matrices(ctx, f, fk)
         out = 0
         for sfx, i in self._parts(ctx.model):      # δ² summed over the components
             dr = o[f"qP{sfx}_re"][i, :] - o[f"qS{sfx}_re"][i, :]
             di = o[f"qP{sfx}_im"][i, :] - o[f"qS{sfx}_im"][i, :]
             y = time_samples(f, fk, (zr * dr - zi * di).T, (zr * di + zi * dr).T,
-                             rec.duration)
+                             rec.duration, matrices=mats)
             out = y * y if isinstance(out, int) else out + y * y
         return out
+
+    @staticmethod
+    def _time_matrices(ctx: GraphContext, f: Any, fk: np.ndarray) -> tuple[Any, Any] | None:
+        """The cos/sin matrices of a grid that is an NLP parameter, as NLP parameters set
+        from it (:func:`~mountopt.physics.road_transient.time_matrices`; None for any other
+        grid): n_t × K cosines and sines per evaluation otherwise (the pothole problem:
+        4 × 200 × 253 of each, 8 ms of its 13 ms per g), recomputed although the grid is
+        fixed during a solve."""
+        key = ctx.parameter_name(f)
+        if key is None:
+            return None
+        n, k = int(f.numel()), fk.size
+
+        def part(j: int) -> Callable[[np.ndarray], np.ndarray]:
+            return lambda grid: time_matrices(grid, fk)[j].ravel(order="F")
+
+        return tuple(ca.reshape(ctx.derived_parameter(f"{name}.{key}", key, part(j)), n, k)
+                     for j, name in enumerate(("cos_map", "sin_map")))
 
     def _spectrum(self, model: PlanarModel, p: np.ndarray) -> list[np.ndarray]:
         key = (id(model), np.asarray(p, dtype=float).tobytes())

@@ -52,6 +52,7 @@ from mountopt.physics.time_response import TimeResponse
 from mountopt.vehicle.validation import FIELD_RANGES, check_budget, check_field, check_range
 
 __all__ = ["Record", "choose_record", "check_record", "event_time", "time_samples",
+           "time_matrices",
            "synthesize", "road_channels", "static_limit", "transient_response", "wheelbase",
            "prepared_event", "DEFAULT_TOLERANCE", "F_CAP"]
 
@@ -164,8 +165,21 @@ def static_limit(n_dofs: int, translation: tuple[int, ...]) -> dict[str, np.ndar
     return {"X": X0}
 
 
+def time_matrices(t: np.ndarray, f: np.ndarray, from_rest: bool = True
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """The matrices (cos 2πf_k t_j − 1, sin 2πf_k t_j) of :func:`time_samples` at the times
+    ``t`` [s] (n_t × K, the ``− 1`` only ``from_rest``), bit for bit those that
+    :func:`time_samples` computes on a CasADi graph: the same products t_j·2πf_k, CasADi's
+    own cos and sin (the C library's, as the compiled graph's; numpy's differ in the last
+    bit). A graph that takes them as parameters (``matrices=``) evaluates no trigonometric
+    function: they depend on the time grid alone, set once per solve."""
+    ph = ca.DM(np.outer(np.asarray(t, dtype=float).ravel(), 2 * np.pi * np.asarray(f)))
+    shift = 1.0 if from_rest else 0.0
+    return np.array(ca.cos(ph) - shift), np.array(ca.sin(ph))
+
+
 def time_samples(t: Any, f: np.ndarray, zh_re: Any, zh_im: Any, duration: float,
-                 from_rest: bool = True) -> Any:
+                 from_rest: bool = True, matrices: Any = None) -> Any:
     """y(t_j) = (2/T) Σ_k [(cos 2πf_k t_j − 1)·u_k − sin(2πf_k t_j)·v_k], u + iv = H·Z.
 
     Parameters
@@ -181,8 +195,15 @@ def time_samples(t: Any, f: np.ndarray, zh_re: Any, zh_im: Any, duration: float,
     from_rest : bool
         Subtract the value at t = 0 (the ``− 1``; a displacement-like output).
         False for an acceleration (the plain Fourier series).
+    matrices : tuple of casadi.MX, optional
+        The two matrices of :func:`time_matrices` at ``t`` (for the same ``from_rest``),
+        e.g. NLP parameters, in place of the cos and sin of the graph (same numbers).
     """
     shift = 1.0 if from_rest else 0.0
+    if matrices is not None:
+        C, S = matrices
+        return (2.0 / duration) * (ca.mtimes(C, ca.reshape(zh_re, -1, 1))
+                                   - ca.mtimes(S, ca.reshape(zh_im, -1, 1)))
     if any(isinstance(a, (ca.MX, ca.SX)) for a in (t, zh_re, zh_im)):
         tt = t if isinstance(t, (ca.MX, ca.SX)) else ca.DM(np.asarray(t, dtype=float))
         ph = ca.mtimes(ca.reshape(tt, -1, 1), ca.DM(2 * np.pi * f[None, :]))

@@ -455,6 +455,32 @@ def test_the_compiled_jacobian_assembled_block_by_block_is_casadis_jacobian(pres
     assert np.allclose(np.array(ca.densify(jac)), ref, rtol=1e-12, atol=1e-12 * abs(ref).max())
 
 
+def test_excursion_rows_follow_a_moved_time_grid_through_their_cos_sin_parameters(preset):
+    """The excursion rows take the cos/sin matrices of their time grid as NLP parameters
+    set from the grid (NLP.derived): at a grid a refinement moved, the NLP's rows are the
+    numeric twin's (no graph) at that grid, and not those of the grid it was built on."""
+    from mountopt.design.nlp_instance import instance
+    from mountopt.metrics import Excursion
+    from mountopt.physics.road_events import Pothole
+
+    exc = Excursion(Pothole(depth=0.05, length=0.5), 15.0, mount="rear_vertical", n_times=12)
+    prob = DesignProblem(preset, [DV("mounts.*.D", 0.02, 0.06)], MountMass(),
+                         [at_most(exc, 0.02)], n_elements=3)
+    nlp, inst = build_nlp(prob), instance(prob)
+    (key, (source, _fn)), = [(k, v) for k, v in nlp.derived.items() if k.startswith("cos")]
+    grid = nlp.param_values[source].copy()
+    grid[[3, 7]] += 0.4 * (grid[1] - grid[0])          # two points moved onto "peaks"
+    x = inst.x0 + 0.2
+    sl = nlp.blocks[-1][1]
+    for grids in ({}, {source: grid}):
+        p = nlp.param_vector({**grids, **inst.parameter_values()})
+        g = np.array(nlp.fun(x, p)[1]).ravel()[sl]
+        ref = numeric_nlp(prob, x, grids, inst)[1][sl]
+        assert np.allclose(g, ref, rtol=1e-9, atol=1e-12 * abs(ref).max())
+    stale = numeric_nlp(prob, x, {}, inst)[1][sl]
+    assert not np.allclose(g, stale, rtol=1e-6)
+
+
 def test_a_success_claimed_under_loose_tolerances_is_refused_if_infeasible(preset):
     """IPOPT told to accept anything stops at the infeasible start (sag 3.5 mm > 3 mm);
     the re-evaluation of the constraints refuses the design."""
