@@ -52,6 +52,10 @@ __all__ = ["OrderForce", "SEGMENT_OFFSET", "OrderLayout"]
 SEGMENT_OFFSET = 1.0e7
 """Offset [rpm] between the segments of the run-up coordinate (above any n_max)."""
 
+FEW_POINTS = 4
+"""Up to this many points, :meth:`OrderForce.numeric_samples` evaluates each through its
+segment's one-point Function (the local searches of the peak check)."""
+
 
 @dataclass(frozen=True)
 class OrderLayout:
@@ -327,9 +331,30 @@ class OrderForce(SpeedPeak):
         if self.aggregate == "rms":
             sq = self._squares(model, pd, self._rms_points(lay), lay.grid, [], lay.weights)
         else:
-            ks, n, mts = self._decode(lay, np.asarray(f, dtype=float).ravel())
+            x = np.asarray(f, dtype=float).ravel()
+            ks, n, mts = self._decode(lay, x)
+            if x.size <= FEW_POINTS:                   # a local search's points
+                seg = np.floor(x / SEGMENT_OFFSET + 1e-9).astype(int)
+                return np.array([float(self._point_squares(model, int(sg))(pd, ni))
+                                 for sg, ni in zip(seg, n)])
             sq = self._squares(model, pd, ks, n, mts)
         return np.asarray(ca.DM(sq)).ravel()
+
+    def _point_squares(self, model: Any, sg: int) -> ca.Function:
+        """``(p, n) -> squared level`` of segment ``sg`` at one speed n [rpm]: the graph of
+        :meth:`_squares` made once into a Function (kept on the model, as
+        :func:`~mountopt.physics.order_run_up.points_function` keeps its maps). The local
+        searches of :meth:`check` call it a point at a time; building the squares from
+        numbers each time costs about 20 times as much."""
+        cache = model.__dict__.setdefault("_order_point_squares", {})
+        key = (self, sg)
+        if key not in cache:
+            lay = self.layout(model)
+            p = ca.MX.sym("p", len(model.parameter_names))
+            n = ca.MX.sym("n")
+            sq = self._squares(model, p, [float(lay.orders[sg])], n, [int(lay.mounts[sg])])
+            cache[key] = ca.Function("order_point_squares", [p, n], [sq], ["p", "n"], ["sq"])
+        return cache[key]
 
     # ---------------------------------------------------------------- the speed axis
     def fine_grid(self, lay: OrderLayout, grid: np.ndarray, factor: int) -> np.ndarray:

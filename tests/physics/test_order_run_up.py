@@ -264,6 +264,27 @@ def test_order_force_quantities_and_rms(preset):
         assert rms.numeric(model, model.p0) == pytest.approx(ref, rel=1e-10)
 
 
+def test_order_force_at_a_few_speeds_equals_the_order_response(preset):
+    """A peak check's local search asks for a point or two at a time (one compiled row of
+    the segment each, OrderForce._point_squares): the squared levels equal the run-up's
+    order response at those speeds, for every quantity and each (order, mount) segment."""
+    from mountopt.metrics.order_force import FEW_POINTS
+    model = PlanarModel(preset, n_elements=N_SMALL)
+    n = np.array([2600.0, 4400.0])                      # order 24 in band: 2500-6000 rpm
+    assert n.size <= FEW_POINTS
+    res = model.order_response(rpm=n, orders=[24.0])
+    names = list(model.mounts)
+    for q in ("mount", "net", "moment"):
+        of = OrderForce(orders=(24.0,), quantity=q, n_speeds=41)
+        lay = of.layout(model)
+        for sg in range(lay.orders.size):
+            got = of.numeric_samples(model, model.p0, sg * 1e7 + n)
+            ref = (np.abs(res.mount_forces[names[lay.mounts[sg]]][0]) if q == "mount"
+                   else res.level(q)[0])
+            assert got == pytest.approx(ref ** 2, rel=1e-10)
+    assert len(model.__dict__["_order_point_squares"]) == 4 + 1 + 1   # its rows were used
+
+
 def test_epigraph_optimum_equals_the_dense_grid_maximum(preset):
     from mountopt.design import DesignProblem, DesignVariable
     model_n = 6
