@@ -126,10 +126,20 @@ FRAME_PRESETS = ("uniform_beam",)
 
 @functools.lru_cache(maxsize=1)
 def unit_registry() -> Any:
-    """The module's pint UnitRegistry, created on first use (~0.5 s)."""
+    """The module's pint UnitRegistry, created on first use.
+
+    Its parsed definitions are kept on disk (pint's ``cache_folder``, in ``pint/`` of
+    the compiled-NLP cache directory, :func:`mountopt.design.compiled.cache_directory`):
+    parsing pint's definition files costs ~0.5 s of every process that reads a vehicle
+    or problem file, loading them ~0.04 s. A cache that cannot be used (unwritable,
+    half-written by a concurrent process) falls back to parsing."""
     import pint
 
-    return pint.UnitRegistry()
+    try:
+        from mountopt.design.compiled import cache_directory
+        return pint.UnitRegistry(cache_folder=cache_directory() / "pint")
+    except Exception:  # noqa: BLE001 - any failure of the cache: parse the definitions
+        return pint.UnitRegistry()
 
 
 # --------------------------------------------------------------------------- reading
