@@ -249,8 +249,8 @@ class Excursion(_RecordMixin, TimePeak):
             out = y * y if isinstance(out, int) else out + y * y
         return out
 
-    @staticmethod
-    def _time_matrices(ctx: GraphContext, f: Any, fk: np.ndarray) -> tuple[Any, Any] | None:
+    def _time_matrices(self, ctx: GraphContext, f: Any, fk: np.ndarray
+                       ) -> tuple[Any, Any] | None:
         """The cos/sin matrices of a grid that is an NLP parameter, as NLP parameters set
         from it (:func:`~mountopt.physics.road_transient.time_matrices`; None for any other
         grid): n_t × K cosines and sines per evaluation otherwise (the pothole problem:
@@ -261,8 +261,17 @@ class Excursion(_RecordMixin, TimePeak):
             return None
         n, k = int(f.numel()), fk.size
 
+        memo = self._records.setdefault("time_matrices", {})
+
         def part(j: int) -> Callable[[np.ndarray], np.ndarray]:
-            return lambda grid: time_matrices(grid, fk)[j].ravel(order="F")
+            def matrix(grid: np.ndarray) -> np.ndarray:
+                key = (np.asarray(grid, dtype=float).tobytes(), fk.tobytes())
+                if key not in memo:         # both at once: each parameter takes one
+                    if len(memo) > 8:
+                        memo.clear()
+                    memo[key] = time_matrices(grid, fk)
+                return memo[key][j].ravel(order="F")
+            return matrix
 
         return tuple(ca.reshape(ctx.derived_parameter(f"{name}.{key}", key, part(j)), n, k)
                      for j, name in enumerate(("cos_map", "sin_map")))
