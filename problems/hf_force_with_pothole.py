@@ -7,7 +7,10 @@ snubber clearance: through a half-sine pothole 50 mm deep and 0.5 m long at
 motion relative to the frame along the mount axis) stays below 8 mm at all
 times (MODEL.md section 12, :class:`~mountopt.metrics.transient_metrics.Excursion`:
 one epigraph row per time sample, verified on a grid twice as fine and by a
-local search around every maximum, grid points moved onto missed peaks).
+local search around every maximum, grid points moved onto missed peaks). The
+rows cover the first 0.5 s of the record (``window``), where the peaks are: the
+tyres leave the pothole at 0.13 s, and after 0.5 s the free decay stays below
+4 % of the peak at the optimum (23 % at the preset).
 
 - Objective, design variables and the other constraints: those of :mod:`hf_force`.
 - Added: ``excursion.<mount> <= 8 mm`` for each of the four mounts.
@@ -42,7 +45,8 @@ def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = Non
     """:mod:`hf_force` plus the pothole clearance, as :data:`FILE`, on ``vehicle``
     (default the file's, the paper preset: then one excursion constraint per mount of
     ``vehicle``, as the file's); ``n_elements``, the peak's ``n_frequencies`` and the
-    excursions' ``n_times`` default to the file's (80, 500, 200)."""
+    excursions' ``n_times`` default to the file's (80, 500, 50: every 10 ms over the
+    first 0.5 s of the record)."""
     problem = problem_from_file(FILE, vehicle, n_elements=n_elements,
                                 sizes={"PeakForce": {"n_frequencies": n_frequencies},
                                        "Excursion": {"n_times": n_times}})
