@@ -53,6 +53,7 @@ class ProblemCache:
     nlp: Any = None                  # mountopt.design.nlp.NLP
     working_nlp: Any = None          # the NLP the solver runs (build_nlp(working=True))
     robust_nlp: Any = None           # mountopt.design.robust_nlp.RobustNLP
+    robust_working: Any = None       # the robust NLP IPOPT runs (working=True)
     plain: SolverCache = field(default_factory=SolverCache)
     robust: SolverCache = field(default_factory=SolverCache)
 
@@ -60,5 +61,5 @@ class ProblemCache:
     def empty(self) -> bool:
         """Nothing built yet."""
         return (self.nlp is None and self.working_nlp is None and self.robust_nlp is None
-                and not self.plain.solvers
+                and self.robust_working is None and not self.plain.solvers
                 and not self.robust.solvers)

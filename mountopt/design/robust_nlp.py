@@ -140,17 +140,25 @@ def _copies(problem: DesignProblem) -> list[tuple[str, dict, dict, bool, bool]]:
     return out
 
 
-def build_robust_nlp(problem: DesignProblem) -> RobustNLP:
-    """The robust NLP of ``problem`` (with scenarios), built once, in ``problem.cache``."""
+def build_robust_nlp(problem: DesignProblem, working: bool = False) -> RobustNLP:
+    """The robust NLP of ``problem`` (with scenarios), built once, in ``problem.cache``;
+    ``working=True``: the one IPOPT runs, on the working plain NLP
+    (``build_nlp(problem, working=True)``: band-peak epigraphs on working sets of rows,
+    :mod:`mountopt.design.working_set`)."""
     if not problem.scenarios:
         raise DesignError("build_robust_nlp: the problem has no scenarios.")
     if problem.cache.robust_nlp is None:
-        problem.cache.robust_nlp = _build(problem)
-    return problem.cache.robust_nlp
+        problem.cache.robust_nlp = _build(problem, build_nlp(problem))
+    if not working:
+        return problem.cache.robust_nlp
+    if problem.cache.robust_working is None:
+        work = build_nlp(problem, working=True)
+        problem.cache.robust_working = (problem.cache.robust_nlp if work is build_nlp(problem)
+                                        else _build(problem, work))
+    return problem.cache.robust_working
 
 
-def _build(problem: DesignProblem) -> RobustNLP:
-    nlp = build_nlp(problem)
+def _build(problem: DesignProblem, nlp: Any) -> RobustNLP:
     nz, nx1 = len(problem.bound), len(nlp.x_names)
     ny = nx1 - nz
     n_p1 = int(nlp.fun.size1_in(1))

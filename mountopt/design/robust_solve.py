@@ -38,6 +38,7 @@ from mountopt.design.robust_nlp import (
     robust_instance,
 )
 from mountopt.design.solve_steps import Miss, RunSummary, SolveSettings, Start
+from mountopt.design.working_set import WorkingSet
 from mountopt.errors import DesignError
 
 __all__ = ["ScenarioReport", "RobustResult", "YieldRound", "RobustSolve", "ACTIVE_RTOL",
@@ -286,13 +287,103 @@ class RobustSolve:
         self.problem, self.settings = problem, settings
         self.rnlp = rnlp = build_robust_nlp(problem)
         self.nlp = build_nlp(problem)
-        self.fun = rnlp.fun
+        # the robust NLP IPOPT runs: on the working plain NLP when a band-peak objective
+        # takes a working set of rows (one per copy, :mod:`mountopt.design.working_set`)
+        self.work = build_robust_nlp(problem, working=True)
+        self.fun = self.work.fun
         self.x_names, self.g_names = rnlp.x_names, rnlp.g_names
         self.solvers = problem.cache.robust
         self.rinst: RobustInstance | None = None
+        self.ws: list[WorkingSet] = []
 
     def jacobian(self) -> Any:
-        return self.rnlp.jac_g
+        return self.work.jac_g
+
+    # ---------------------------------------------------------------- working sets
+    def _row_map(self) -> np.ndarray:
+        """The row of the robust NLP of every row of the working robust NLP."""
+        parts = [np.arange(self.rnlp.epigraph_rows.stop)]
+        for cw, cf, ws in zip(self.work.copies, self.rnlp.copies, self.ws):
+            full_rows = ws.row_map()[cw.rows]
+            parts.append(cf.g_slice.start + np.searchsorted(cf.rows, full_rows))
+        return np.concatenate(parts).astype(int)
+
+    def _rows_changed(self) -> None:
+        if self.ws:
+            rm = self._row_map()
+            self.lbg, self.ubg = self._rinst.lbg[rm], self._rinst.ubg[rm]
+
+    def _choose(self, x: np.ndarray, grids: list[dict[str, np.ndarray]]) -> None:
+        """Every copy's working rows at the robust x."""
+        if self.work is self.rnlp:
+            return
+        self.ws = []
+        for j, inst in enumerate(self._rinst.insts):
+            ws = WorkingSet.of(self.problem, inst, clip=False)
+            assert ws is not None
+            ws.choose(copy_x(self.problem, self.rnlp, j, x), grids[j])
+            self.ws.append(ws)
+        self._rows_changed()
+
+    def _carry(self, lam: np.ndarray, old: np.ndarray) -> np.ndarray:
+        full = np.zeros(len(self.rnlp.g_names))
+        full[old] = lam
+        return full[self._row_map()]
+
+    def grow(self, x: np.ndarray, grids: list[dict[str, np.ndarray]], lam_g: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray] | None:
+        """The grid points above t in each objective copy enter its working set (the next
+        start: x with every copy's t feasible, the multipliers carried over), or None."""
+        if not self.ws:
+            return None
+        old = self._row_map()
+        changed = [ws.update(copy_x(self.problem, self.rnlp, j, x), grids[j])
+                   for j, (c, ws) in enumerate(zip(self.rnlp.copies, self.ws)) if c.objective]
+        if not any(changed):
+            return None
+        self._rows_changed()
+        return self._feasible_epigraph(x, grids, 1.001), self._carry(lam_g, old)
+
+    def carry(self, x: np.ndarray, lam_g: np.ndarray,
+              before: list[dict[str, np.ndarray]], grids: list[dict[str, np.ndarray]]
+              ) -> np.ndarray:
+        if not self.ws:
+            return lam_g
+        old = self._row_map()
+        for j, ws in enumerate(self.ws):
+            ws.follow(copy_x(self.problem, self.rnlp, j, x), grids[j], before[j])
+        self._rows_changed()
+        return self._carry(lam_g, old)
+
+    def rows_note(self) -> str:
+        if not self.ws:
+            return ""
+        ws = self.ws[0]
+        sizes = ", ".join(f"{r.size} of {ws.work.working[k]}" for k, r in ws.rows.items())
+        return (f" Epigraph rows: {sizes} grid points at a time per scenario, every point "
+                f"verified at the optimum ({max(w.rounds for w in self.ws)} working-set "
+                "round(s)).")
+
+    def _lift(self, sol: dict[str, Any], grids: list[dict[str, np.ndarray]]
+              ) -> dict[str, Any]:
+        """IPOPT's solution of the working robust NLP on the rows of the robust NLP (each
+        objective copy's epigraph rows re-evaluated on its whole grid, multipliers zero
+        off the working rows)."""
+        rm = self._row_map()
+        g = np.zeros(len(self.rnlp.g_names))
+        g[rm] = np.array(sol["g"]).ravel()
+        lam_g = np.zeros(g.size)
+        lam_g[rm] = np.array(sol["lam_g"]).ravel()
+        x = np.array(sol["x"]).ravel()
+        for j, (cf, ws) in enumerate(zip(self.rnlp.copies, self.ws)):
+            if not cf.objective:
+                continue
+            for key, (smp, t2) in ws.samples(copy_x(self.problem, self.rnlp, j, x),
+                                              grids[j]).items():
+                sl = ws.block(self.nlp, key)
+                at = np.searchsorted(cf.rows, np.arange(sl.start, sl.stop))
+                g[cf.g_slice.start + at] = smp - t2
+        return {**sol, "g": g, "lam_g": lam_g}
 
     def structure(self, result: Any) -> tuple[list[str], list[str]]:
         return list(result.x_names), list(result.g_names)
@@ -313,17 +404,25 @@ class RobustSolve:
                    if k.startswith("grid.")}
         if warm_start is None:
             grids = [{k: v.copy() for k, v in default.items()} for _ in self.rnlp.copies]
+            self._choose(rinst.x0, grids)
             return Start(x=rinst.x0.copy(), grids=grids,
                          moved=[{k: set() for k in default} for _ in grids])
         grids = [{k: np.array(v) for k, v in g.items()} for g in warm_start.scenario_grids]
         x = np.clip(np.asarray(warm_start.solution["x"], dtype=float), rinst.lbx, rinst.ubx)
+        lam_g = np.asarray(warm_start.solution["lam_g"], dtype=float)
+        self._choose(x, grids)
+        if self.ws:
+            lam_g = lam_g[self._row_map()]
         return Start(x=self._feasible_epigraph(x, grids, 1.0), grids=grids,
                      lam_x=np.asarray(warm_start.solution["lam_x"], dtype=float),
-                     lam_g=np.asarray(warm_start.solution["lam_g"], dtype=float),
-                     moved=[{k: set() for k in default} for _ in grids])
+                     lam_g=lam_g, moved=[{k: set() for k in default} for _ in grids])
 
     def parameters(self, grids: list[dict[str, np.ndarray]]) -> np.ndarray:
-        return parameter_vector(self.problem, self._rinst, grids)
+        if not self.ws:
+            return parameter_vector(self.problem, self._rinst, grids)
+        work = self.ws[0].work
+        return np.concatenate([work.param_vector({**ws.grids(g), **inst.parameter_values()})
+                               for g, inst, ws in zip(grids, self._rinst.insts, self.ws)])
 
     @property
     def _rinst(self) -> RobustInstance:
@@ -344,17 +443,6 @@ class RobustSolve:
                 missed: list[Miss]) -> np.ndarray:
         return self._feasible_epigraph(x, grids, 1.001)
 
-    def grow(self, x: np.ndarray, grids: list[dict[str, np.ndarray]], lam_g: np.ndarray
-             ) -> tuple[np.ndarray, np.ndarray] | None:
-        return None                    # the robust NLP takes every grid point as a row
-
-    def carry(self, x: np.ndarray, lam_g: np.ndarray,
-              before: list[dict[str, np.ndarray]], grids: list[dict[str, np.ndarray]]
-              ) -> np.ndarray:
-        return lam_g
-
-    def rows_note(self) -> str:
-        return ""
 
     def _feasible_epigraph(self, x: np.ndarray, grids: list[dict[str, np.ndarray]],
                            margin_: float) -> np.ndarray:
@@ -381,6 +469,8 @@ class RobustSolve:
         one design's report at the nominal vehicle, and the aggregate."""
         problem, rnlp, rinst = self.problem, self.rnlp, self._rinst
         nz = rnlp.nz
+        if self.ws:
+            sol = self._lift(sol, grids)
         x = np.array(sol["x"]).ravel()
         lam_x, lam_g = np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()
         scen, extra_ok = self._scenario_reports(x, lam_x, lam_g, grids, run)

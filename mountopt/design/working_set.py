@@ -139,14 +139,17 @@ class WorkingSet:
     work: NLP
     rows: dict[str, np.ndarray] = field(default_factory=dict)
     rounds: int = 0
+    clip: bool = True             # the design of x clipped to the bounds (a scenario: not)
 
     @classmethod
-    def of(cls, problem: DesignProblem, inst: NLPInstance) -> WorkingSet | None:
-        """The working set of ``problem`` (None if no objective takes one)."""
+    def of(cls, problem: DesignProblem, inst: NLPInstance, clip: bool = True
+           ) -> WorkingSet | None:
+        """The working set of ``problem`` with the numbers ``inst`` (None if no objective
+        takes one)."""
         work = build_nlp(problem, working=True)
         if not work.working:
             return None
-        return cls(problem=problem, inst=inst, full=build_nlp(problem), work=work)
+        return cls(problem=problem, inst=inst, full=build_nlp(problem), work=work, clip=clip)
 
     # ------------------------------------------------------------------ numbers
     def samples(self, x: np.ndarray, grids: Mapping[str, np.ndarray]
@@ -154,7 +157,7 @@ class WorkingSet:
         """By grid key, the rows |F(f_i)|²/s² on the whole grid at the design of x and t²."""
         problem, inst = self.problem, self.inst
         nz = len(problem.bound)
-        p = problem.parameters(problem.design_values(x[:nz]), inst.p0)
+        p = problem.parameters(problem.design_values(x[:nz], clip=self.clip), inst.p0)
         out = {}
         for k, term in enumerate(self.full.terms):
             key = term.get("grid_key")
@@ -172,7 +175,7 @@ class WorkingSet:
             m = self._size(key)
             rows = initial_rows(s, m)
             if lam_g is not None:
-                sl = self._block(self.full, key)
+                sl = self.block(self.full, key)
                 lam = np.asarray(lam_g, dtype=float)[sl]
                 act = [int(i) for i in np.flatnonzero(lam != 0)[np.argsort(-lam[lam != 0])]]
                 rows = _fill([*act, *rows], s.size, m)
@@ -184,16 +187,20 @@ class WorkingSet:
         t² enter; returns the multipliers of the new working rows (those of the rows kept,
         zero for the new ones), or None when every point holds."""
         old = self.row_map()
+        if not self.update(x, grids):
+            return None
+        return self._carry(np.asarray(lam_g, dtype=float), old)
+
+    def update(self, x: np.ndarray, grids: Mapping[str, np.ndarray]) -> bool:
+        """The points above t² at x enter (:func:`grown_rows`); whether any did."""
         changed = False
         for key, (s, t2) in self.samples(x, grids).items():
             new = grown_rows(s, t2, self.rows[key], self._size(key))
             if new is not None:
                 self.rows[key] = new
                 changed = True
-        if not changed:
-            return None
-        self.rounds += 1
-        return self._carry(np.asarray(lam_g, dtype=float), old)
+        self.rounds += changed
+        return changed
 
     def moved(self, x: np.ndarray, grids: Mapping[str, np.ndarray],
               before: Mapping[str, np.ndarray], lam_g: np.ndarray) -> np.ndarray:
@@ -201,20 +208,27 @@ class WorkingSet:
         as they were): the moved points enter each working set as its first rows, the
         rows kept follow by their value at x; returns the multipliers carried over."""
         old = self.row_map()
+        self.follow(x, grids, before)
+        return self._carry(np.asarray(lam_g, dtype=float), old, before, grids)
+
+    def follow(self, x: np.ndarray, grids: Mapping[str, np.ndarray],
+               before: Mapping[str, np.ndarray]) -> None:
+        """The rows after the whole grids moved from ``before``: the moved points first,
+        then the rows kept, highest at x first."""
         for key, (s, _t2) in self.samples(x, grids).items():
             g = np.asarray(grids[key])
             new = [int(i) for i in np.flatnonzero(~np.isin(g, before[key]))]
             kept = np.flatnonzero(np.isin(g, np.asarray(before[key])[self.rows[key]]))
             self.rows[key] = _fill([*new, *kept[np.argsort(-s[kept])]], g.size,
                                    self._size(key))
-        return self._carry(np.asarray(lam_g, dtype=float), old, before, grids)
 
     # ------------------------------------------------------------------ maps
     def _size(self, key: str) -> int:
-        sl = self._block(self.work, key)
+        sl = self.block(self.work, key)
         return sl.stop - sl.start
 
-    def _block(self, nlp: NLP, key: str) -> slice:
+    def block(self, nlp: NLP, key: str) -> slice:
+        """The rows of ``nlp`` of the epigraph on the grid ``key``."""
         for owner, sl in nlp.blocks:
             if isinstance(owner, tuple) and nlp.terms[owner[1]].get("grid_key") == key:
                 return sl
@@ -242,7 +256,7 @@ class WorkingSet:
         full[old] = lam
         if before is not None and grids is not None:
             for key in self.rows:
-                sl = self._block(self.full, key)
+                sl = self.block(self.full, key)
                 src = full[sl]
                 f_old, f_new = np.asarray(before[key]), np.asarray(grids[key])
                 on = np.flatnonzero(src)
@@ -280,7 +294,7 @@ class WorkingSet:
         g = np.zeros(len(self.full.g_names))
         g[rm] = np.array(sol["g"]).ravel()
         for key, (s, t2) in self.samples(x, grids).items():
-            sl = self._block(self.full, key)
+            sl = self.block(self.full, key)
             g[sl] = s - t2
         lam_g = np.zeros(g.size)
         lam_g[rm] = np.array(sol["lam_g"]).ravel()

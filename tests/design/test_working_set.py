@@ -4,12 +4,15 @@ NLP, checked by central differences of its numeric twin)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 import mountopt as mo
 from mountopt.design import DesignProblem, DesignVariable, at_most, kkt_check, solve
 from mountopt.design.nlp import build_nlp
+from mountopt.design.scenarios import Scenario
 from mountopt.design.working_set import grown_rows, initial_rows
 from mountopt.errors import ParameterError
 from mountopt.metrics import PeakForce, StaticSag
@@ -93,3 +96,24 @@ def test_a_working_set_solve_has_the_optimum_of_the_whole_grid():
     # a warm start from it keeps the optimum
     again = solve(prob, quiet=True, warm_start=r)
     assert again.success and again.fun == pytest.approx(r.fun, rel=1e-6)
+
+
+def test_a_robust_solve_on_working_sets_has_the_optimum_of_the_whole_grids():
+    def robust(rows):
+        return dataclasses.replace(_problem(rows), scenarios=(
+            Scenario("soft", scale={"mounts.*.material.E0": 0.85}),
+            Scenario("stiff", scale={"mounts.*.material.E0": 1.15})))
+
+    whole = solve(robust(None), quiet=True)
+    assert whole.success, whole.message
+    r = solve(robust(12), quiet=True)
+    assert r.success, r.message
+    assert "12 of 80" in r.message
+    assert r.fun == pytest.approx(whole.fun, rel=1e-6)
+    assert r.objective_after == pytest.approx(whole.objective_after, rel=1e-6)
+    for a, b in zip(r.scenarios, whole.scenarios):
+        assert a.objective == pytest.approx(b.objective, rel=1e-6), a.name
+    # the robust NLP's rows: every scenario's 80 epigraph rows, a KKT point there
+    assert r.g_names == whole.g_names and r.solution["g"].size == len(whole.g_names)
+    kkt = kkt_check(r)
+    assert kkt.ok, kkt
