@@ -29,6 +29,8 @@ when both are doubled at another design.
 from __future__ import annotations
 
 import math
+import pickle
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -101,6 +103,23 @@ def _check_common(owner: str, speed: Any, tol: Any) -> float:
     return check_range(f"{owner}: speed", speed, FIELD_RANGES["transient.speed"])
 
 
+_CHOSEN: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+"""Records chosen on a model (while it lives), by event, speed, tolerance and channels."""
+
+
+def _chosen_record(model: PlanarModel, event: RoadEvent, speed: float, tol: float,
+                   channels: tuple[str, ...]) -> Record:
+    """:func:`~mountopt.physics.road_transient.choose_record` at the model's own vehicle,
+    once per model for the same event, speed, tolerance and channels: the excursions of
+    the four mounts through one pothole choose one record (0.16 s each), the same one (the
+    choice reads every mount's channel)."""
+    memo = _CHOSEN.setdefault(model, {})
+    key = (pickle.dumps(event), float(speed), float(tol), tuple(channels))
+    if key not in memo:
+        memo[key] = choose_record(model, event, speed, None, tol, channels=channels)
+    return memo[key]
+
+
 class _RecordMixin:
     """Resolve the record of a transient metric once per model (``_records`` is a memo of
     derived values keyed by the model, never state: the metric's value does not depend
@@ -118,8 +137,8 @@ class _RecordMixin:
         """The metric's record on ``model`` (given, or chosen at the model's own vehicle)."""
         key = (model.p0.tobytes(), repr(sorted(model.mounts.items())))
         if key not in self._records:
-            rec = self.record or choose_record(model, self.road_event, self.speed, None,
-                                               self.tol, channels=self._channels)
+            rec = self.record or _chosen_record(model, self.road_event, self.speed, self.tol,
+                                                self._channels)
             check_record(self.road_event, self.speed, rec, wheelbase(model))
             self._records[key] = rec
         return self._records[key]

@@ -294,6 +294,31 @@ def test_excursions_of_two_mounts_share_one_road_response_with_their_own_values(
     assert not np.allclose(refs[0], refs[1], rtol=1e-3)      # two different mounts' rows
 
 
+def test_the_excursions_of_every_mount_choose_one_record_on_a_model(kv, monkeypatch):
+    """The automatic record reads every mount's channel: the excursions of all mounts through
+    one event choose it once per model (not once per mount), and it is choose_record's."""
+    from mountopt.metrics import transient_metrics
+    from mountopt.physics.road_transient import choose_record
+
+    veh, _ = kv
+    model = PlanarModel(veh, mount_model="spring")
+    ev = Pothole(depth=0.05, length=0.5)
+    calls = []
+
+    def counted(*args, **kwargs):
+        calls.append(args[1:3])
+        return choose_record(*args, **kwargs)
+
+    monkeypatch.setattr(transient_metrics, "choose_record", counted)
+    recs = [Excursion(ev, V, mount=m.name, n_times=20).record_for(model) for m in veh.mounts]
+    assert len(calls) == 1 and len(recs) == len(veh.mounts) >= 2
+    ref = choose_record(model, ev, V, None, 1e-3, channels=("delta",))
+    assert all(r == ref for r in recs)
+    other = Excursion(ev, 2 * V, mount=veh.mounts[0].name, n_times=20).record_for(model)
+    assert len(calls) == 2 and other == choose_record(model, ev, 2 * V, None, 1e-3,
+                                                      channels=("delta",))
+
+
 def test_shock_vdv_graph_equals_numeric_and_transient(preset):
     model = PlanarModel(preset, mount_model="spring")
     ev = Bump(height=0.03, length=1.0)
