@@ -73,9 +73,15 @@ def _problem(working_rows):
         [at_most(StaticSag(), 0.006)], n_elements=4, name="small_peak")
 
 
-def test_a_working_set_solve_has_the_optimum_of_the_whole_grid():
-    whole = solve(_problem(None), quiet=True)
-    assert whole.success, whole.message
+@pytest.fixture(scope="module")
+def whole():
+    """The small problem solved with a row at every one of its 80 grid points."""
+    r = solve(_problem(None), quiet=True)
+    assert r.success, r.message
+    return r
+
+
+def test_a_working_set_solve_has_the_optimum_of_the_whole_grid(whole):
     prob = _problem(12)
     work = build_nlp(prob, working=True)
     assert len(work.g_names) == 12 + 1 and len(build_nlp(prob).g_names) == 80 + 1
@@ -115,5 +121,20 @@ def test_a_robust_solve_on_working_sets_has_the_optimum_of_the_whole_grids():
         assert a.objective == pytest.approx(b.objective, rel=1e-6), a.name
     # the robust NLP's rows: every scenario's 80 epigraph rows, a KKT point there
     assert r.g_names == whole.g_names and r.solution["g"].size == len(whole.g_names)
+    kkt = kkt_check(r)
+    assert kkt.ok, kkt
+
+
+def test_grid_points_moved_onto_a_missed_peak_enter_the_working_set(whole):
+    # 20 points (210 Hz apart) miss the resonance: the refinement moves points onto it,
+    # and they become rows; the optimum is the one the 80-point grid finds
+    prob = dataclasses.replace(_problem(8), objective=PeakForce(n_frequencies=20,
+                                                                working_rows=8))
+    r = solve(prob, quiet=True)
+    assert r.success and r.refinements >= 1, r.message
+    assert r.fun == pytest.approx(whole.fun, rel=1e-6)
+    moved = r.grids["grid.objective0.peak_force"]
+    assert not np.allclose(moved, np.linspace(1000.0, 5000.0, 20))
+    assert r.objective_fine == pytest.approx(r.fun, rel=1e-3)
     kkt = kkt_check(r)
     assert kkt.ok, kkt
