@@ -136,20 +136,16 @@ def build_nlp(problem: DesignProblem, working: bool = False) -> NLP:
     ``working=True``: the NLP the solver runs, in which the epigraph of a band-peak
     objective with :func:`working_rows` has that many rows, on a grid parameter of that
     size (:mod:`mountopt.design.working_set`); the same NLP as the default one when no
-    objective has. Its variables and other rows are those of the default NLP."""
-    if not working:
-        if problem.cache.nlp is None:
-            problem.cache.nlp = _build(problem, False)
-        return problem.cache.nlp
-    if problem.cache.working_nlp is None:
-        full = build_nlp(problem)
-        problem.cache.working_nlp = _build(problem, True) if any(
-            working_rows(t["metric"], t["n_grid"]) for t in full.terms if "n_grid" in t
-        ) else full
-    return problem.cache.working_nlp
+    objective has. Its variables and other rows are those of the default NLP, and both
+    are built in one pass on the same graph."""
+    if problem.cache.nlp is None:
+        problem.cache.nlp, problem.cache.working_nlp = _build(problem)
+    return problem.cache.working_nlp if working else problem.cache.nlp
 
 
-def _build(problem: DesignProblem, working: bool) -> NLP:
+def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
+    """The NLP of ``problem`` and its working NLP (the same object without a working
+    set)."""
     model = problem.model
     nz = len(problem.bound)
     n_p = len(problem.names)
@@ -178,6 +174,9 @@ def _build(problem: DesignProblem, working: bool) -> NLP:
     t_syms, J, terms = [], 0.0, []
     g_expr, lbg, ubg, g_names, blocks = [], [], [], [], []
     point_rows: dict[int, list[tuple[Any, ca.MX, str, slice]]] = {}
+    # blocks of the working NLP that differ: {block: (rows, grid symbol, its default, row
+    # at one point, the point's symbol)}
+    work_blocks: dict[int, tuple[ca.MX, ca.MX, np.ndarray, ca.MX, ca.MX]] = {}
     reduced: dict[str, int] = {}
     for k, (w, m) in enumerate(problem.terms):
         base = float(m.numeric(model, problem.p0))
@@ -190,20 +189,21 @@ def _build(problem: DesignProblem, working: bool) -> NLP:
                 grid = np.asarray(m.sample_grid(model), dtype=float)
                 n = int(grid.size)
                 term["n_grid"] = n
-                rows_at_a_time = working_rows(m, n) if working else None
+                f = m.grid_parameter(ctx, key)
                 f1 = ca.MX.sym(f"{key}.point")           # the same rows at one grid point
-                if rows_at_a_time:         # a working set: evenly spread until chosen
-                    reduced[key] = n
-                    n = rows_at_a_time
-                    f = ctx.parameter(key, grid[np.round(np.linspace(0, grid.size - 1, n))
-                                                .astype(int)])
-                    point_rows[len(blocks)] = [(m.samples(ctx, f1) / s_obj[k] ** 2 - t**2,
-                                                f1, key, slice(0, n))]
-                else:
-                    f = m.grid_parameter(ctx, key)
-                    point_rows[len(blocks)] = [(sample(f1) / s_obj[k] ** 2 - t**2, f1, key,
-                                                rows) for rows, sample in m.point_samples(ctx)]
+                point_rows[len(blocks)] = [(sample(f1) / s_obj[k] ** 2 - t**2, f1, key, rows)
+                                           for rows, sample in m.point_samples(ctx)]
                 e = m.samples(ctx, f) / s_obj[k] ** 2 - t**2
+                rows_at_a_time = working_rows(m, n)
+                if rows_at_a_time:         # the working NLP's rows: evenly spread until chosen
+                    reduced[key] = n
+                    f_w = ca.MX.sym(key, rows_at_a_time)
+                    f1_w = ca.MX.sym(f"{key}.point")
+                    pick = np.round(np.linspace(0, n - 1, rows_at_a_time)).astype(int)
+                    work_blocks[len(blocks)] = (m.samples(ctx, f_w) / s_obj[k] ** 2 - t**2, f_w,
+                                                grid[pick],
+                                                m.samples(ctx, f1_w) / s_obj[k] ** 2 - t**2,
+                                                f1_w)
                 start = sum(int(ca.MX(x).numel()) for x in g_expr)
                 g_expr.append(e)
                 lbg.append(np.full(n, -np.inf))
@@ -264,32 +264,67 @@ def _build(problem: DesignProblem, working: bool) -> NLP:
     pvals["objective_scale"] = np.array([t["scale"] for t in terms])
     pvals["constraint_scale"] = np.array([row_scales.get(ci, 1.0)
                                           for ci in range(len(problem.constraints))])
-    offs, param_slices = 0, {}
-    for k, sym in zip(pkeys, psyms):
-        param_slices[k] = slice(offs, offs + int(sym.numel()))
-        offs += int(sym.numel())
-    P = ca.vertcat(*psyms)
-    g = ca.vertcat(*g_expr) if g_expr else ca.MX(0, 1)
-    fun = ca.Function("nlp", [x, P], [J, g], ["x", "p"], ["f", "g"])
-    # a row at one point takes p without the derived parameters (its leading entries):
-    # the map of its Jacobian over the grid copies its p once per point
-    P_rows = ca.vertcat(*psyms[:len(psyms) - len(derived)]) if derived else P
-    points = {b: [(ca.Function("row_at_point", [x, P_rows, f1], [e1], ["x", "p", "f"], ["e"]),
-                   key, rows) for e1, f1, key, rows in stretches]
-              for b, stretches in point_rows.items()
-              if _tiles([rows for *_, rows in stretches], blocks[b][1])}
     n_t = len(t_syms)
-    fun_scale = (terms[0]["scale"] / terms[0]["weight"]
-                 if len(terms) == 1 and terms[0]["weight"] != 0 else 1.0)
     n_aux = n_x - nz - n_t
-    nlp = NLP(fun=fun, x0=np.zeros(n_x),
-              lbx=np.r_[lbz, np.zeros(n_t), np.full(n_aux, -np.inf)],
-              ubx=np.r_[ubz, np.full(n_t, np.inf), np.full(n_aux, np.inf)],
-              lbg=np.concatenate(lbg) if lbg else np.zeros(0),
-              ubg=np.concatenate(ubg) if ubg else np.zeros(0),
-              x_names=x_names, g_names=g_names, blocks=blocks,
-              param_slices=param_slices, param_values=pvals, terms=terms,
-              fun_scale=fun_scale, baselines=baselines, aux_slices=aux_slices,
-              row_scales=row_scales, points=points, working=reduced,
-              derived=dict(ctx.derived))
-    return nlp
+    common = dict(x0=np.zeros(n_x), lbx=np.r_[lbz, np.zeros(n_t), np.full(n_aux, -np.inf)],
+                  ubx=np.r_[ubz, np.full(n_t, np.inf), np.full(n_aux, np.inf)],
+                  x_names=x_names, terms=terms,
+                  fun_scale=(terms[0]["scale"] / terms[0]["weight"]
+                             if len(terms) == 1 and terms[0]["weight"] != 0 else 1.0),
+                  baselines=baselines, aux_slices=aux_slices, row_scales=row_scales,
+                  derived=dict(ctx.derived))
+
+    def assemble(g_parts: list[Any], sizes: list[int], psym: list[ca.MX],
+                 stretches: dict[int, list[tuple[Any, ca.MX, str, slice]]],
+                 values: dict[str, np.ndarray], working: dict[str, int]) -> NLP:
+        """The NLP of the rows ``g_parts`` (one per block, ``sizes`` rows each) on the
+        parameters ``psym`` (in the order of ``pkeys``)."""
+        offs, slices = 0, {}
+        for key, sym in zip(pkeys, psym):
+            slices[key] = slice(offs, offs + int(sym.numel()))
+            offs += int(sym.numel())
+        P = ca.vertcat(*psym)
+        g = ca.vertcat(*g_parts) if g_parts else ca.MX(0, 1)
+        fun = ca.Function("nlp", [x, P], [J, g], ["x", "p"], ["f", "g"])
+        # a row at one point takes p without the derived parameters (its leading entries):
+        # the map of its Jacobian over the grid copies its p once per point
+        P_rows = ca.vertcat(*psym[:len(psym) - len(derived)]) if derived else P
+        bounds, names, starts, lo, hi = [], [], np.cumsum([0, *sizes]), [], []
+        for b, (owner, sl) in enumerate(blocks):
+            bounds.append((owner, slice(int(starts[b]), int(starts[b + 1]))))
+            if b in work_blocks and working:
+                m = terms[owner[1]]["metric"]
+                names += [f"{m.name}.epigraph[{i}]" for i in range(sizes[b])]
+                lo.append(np.full(sizes[b], -np.inf))
+                hi.append(np.zeros(sizes[b]))
+            else:
+                names += g_names[sl]
+                lo.append(lbg[b])
+                hi.append(ubg[b])
+        points = {b: [(ca.Function("row_at_point", [x, P_rows, f1], [e1], ["x", "p", "f"],
+                                   ["e"]), key, rows) for e1, f1, key, rows in st]
+                  for b, st in stretches.items()
+                  if _tiles([rows for *_, rows in st], bounds[b][1])}
+        return NLP(fun=fun, lbg=np.concatenate(lo) if lo else np.zeros(0),
+                   ubg=np.concatenate(hi) if hi else np.zeros(0), g_names=names,
+                   blocks=bounds, param_slices=slices, param_values=values, points=points,
+                   working=working, **common)
+
+    sizes = [sl.stop - sl.start for _, sl in blocks]
+    nlp = assemble(g_expr, sizes, psyms, point_rows, pvals, {})
+    if not work_blocks:
+        return nlp, nlp
+    # the working NLP: the same graph, the working epigraphs on their own grid symbols
+    wsyms, wvals = list(psyms), dict(pvals)
+    for b, (_e, f_w, default, _e1, _f1) in work_blocks.items():
+        key = terms[blocks[b][0][1]]["grid_key"]
+        wsyms[pkeys.index(key)] = f_w
+        wvals[key] = default
+    wrows = dict(point_rows)
+    for b, (_e, f_w, _d, e1, f1) in work_blocks.items():
+        wrows[b] = [(e1, f1, terms[blocks[b][0][1]]["grid_key"], slice(0, int(f_w.numel())))]
+    work = assemble([work_blocks[b][0] if b in work_blocks else g for b, g in
+                     enumerate(g_expr)],
+                    [int(work_blocks[b][1].numel()) if b in work_blocks else n_b
+                     for b, n_b in enumerate(sizes)], wsyms, wrows, wvals, reduced)
+    return nlp, work
