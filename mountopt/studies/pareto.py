@@ -5,8 +5,8 @@ constraints, to an ε-constraint on a second metric (e.g. the peak force above
 1 kHz). Solving it for a sequence of limits ε, loose to tight, traces the
 front of designs that no other design beats in both metrics. Each limit only
 changes a bound of the one NLP (``solve(problem, limits={...})``): nothing is
-rebuilt or recompiled, and each point starts from its looser neighbour's
-solution and multipliers.
+rebuilt or recompiled, and each point starts from its neighbour's solution and
+multipliers (the looser one; on an anchored front's tight chain, the tighter).
 
 Without explicit levels the front is bracketed by two *anchor* solves: the
 problem without the ε-constraint (the loosest useful ε: the second metric at
