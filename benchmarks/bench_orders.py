@@ -65,10 +65,12 @@ def optimisation_rows(name: str = "motor_orders") -> list[tuple]:
 
     from mountopt.design.solve import solve
     rows = []
-    problem = importlib.import_module(f"mountopt.problems.{name}").make_problem()
+    module = importlib.import_module(f"mountopt.problems.{name}")
+    problem = module.make_problem()
+    options = dict(getattr(module, "IPOPT_OPTIONS", {}))    # the script's, as it solves
     for label in ("jit (first)", "jit (again)"):
         t0, c0 = time.perf_counter(), time.process_time()
-        r = solve(problem, quiet=True, jit=True)
+        r = solve(problem, quiet=True, jit=True, options=options)
         rows.append((label, r.build_time, r.nit, r.refinements, r.solve_time,
                      time.perf_counter() - t0, time.process_time() - c0, r.success, r.fun,
                      r.objective_before, problem.objective.unit))
