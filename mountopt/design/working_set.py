@@ -140,6 +140,8 @@ class WorkingSet:
     rows: dict[str, np.ndarray] = field(default_factory=dict)
     rounds: int = 0
     clip: bool = True             # the design of x clipped to the bounds (a scenario: not)
+    last: tuple[bytes, dict[str, tuple[np.ndarray, float]]] | None = field(
+        default=None, repr=False)     # the last samples, by x and grids
 
     @classmethod
     def of(cls, problem: DesignProblem, inst: NLPInstance, clip: bool = True
@@ -157,6 +159,11 @@ class WorkingSet:
         """By grid key, the rows |F(f_i)|²/s² on the whole grid at the design of x and t²."""
         problem, inst = self.problem, self.inst
         nz = len(problem.bound)
+        memo = b"".join([np.asarray(x, dtype=float).tobytes(),
+                         *(np.asarray(grids[k], dtype=float).tobytes()
+                           for k in sorted(self.work.working))])
+        if self.last is not None and self.last[0] == memo:     # the last grow's, at lift
+            return self.last[1]
         p = problem.parameters(problem.design_values(x[:nz], clip=self.clip), inst.p0)
         out = {}
         for k, term in enumerate(self.full.terms):
@@ -165,6 +172,7 @@ class WorkingSet:
                 s = inst.metrics[k].numeric_samples(problem.model, p, grids[key])
                 out[key] = (np.asarray(s, dtype=float) / inst.term_scales[k] ** 2,
                             float(x[term["t_index"]]) ** 2)
+        self.last = (memo, out)
         return out
 
     def choose(self, x: np.ndarray, grids: Mapping[str, np.ndarray],
