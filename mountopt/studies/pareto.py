@@ -12,10 +12,10 @@ Without explicit levels the front is bracketed by two *anchor* solves: the
 problem without the ε-constraint (the loosest useful ε: the second metric at
 the first metric's optimum) and the problem that minimises the second metric
 subject to the other constraints (the tightest feasible ε). The front is then
-traced from both ends (two chains): the looser levels loose to
-tight from the problem's initial design, the tightest third tight to loose from
-the tight anchor's design, so that no chain starts cold in the middle of the
-front.
+traced from both ends (two chains): the looser levels loose to tight from the
+loose anchor's optimum (which is the loosest point's), the tightest third tight
+to loose from the tight anchor's design, so that no chain starts cold in the
+middle of the front.
 
 The levels are split into chains of consecutive points (the tasks), the same
 for every executor, so serial, process-pool and Dask runs agree. A warm start
@@ -92,13 +92,14 @@ def _objective_metric(problem: DesignProblem) -> Metric:
 
 def _front_chain(problem: DesignProblem, label: str, levels: list[tuple[int, float]],
                  solve_kwargs: dict,
-                 fallbacks: Sequence[tuple[str, dict | None]] = (("initial design", None),)
+                 fallbacks: Sequence[tuple[str, dict]] = (("initial design", {}),)
                  ) -> list[dict]:
     """Worker: solve at each level of a chain, warm-started from the previous one.
 
     The first level, and a warm-started solve that fails, is solved from each of
-    ``fallbacks`` (a name and design values; None: the problem's initial design)
-    until one succeeds; the record says which start gave the point."""
+    ``fallbacks`` (a name and the start's keywords of ``solve``: ``{}`` the problem's
+    initial design, ``x0=`` or ``warm_start=``) until one succeeds; the record says which
+    start gave the point. Every warm start takes :data:`FRONT_WARM_START_OPTIONS`."""
     from mountopt.design.solve import solve
     out, prev = [], None
     for i, level in levels:
@@ -106,7 +107,7 @@ def _front_chain(problem: DesignProblem, label: str, levels: list[tuple[int, flo
         starts: list[tuple[str, dict]] = []
         if prev is not None and prev.success:
             starts.append(("warm start from the previous level", {"warm_start": prev}))
-        starts += [(name, {} if x0 is None else {"x0": x0}) for name, x0 in fallbacks]
+        starts += list(fallbacks)
         r, err, how, nit = None, None, "", 0
         for name, extra in starts:
             how = name
@@ -132,6 +133,33 @@ def _front_chain(problem: DesignProblem, label: str, levels: list[tuple[int, flo
     return out
 
 
+def _as_front_start(problem: DesignProblem, anchor: Any) -> Any:
+    """The loose anchor's optimum as a warm start of the front's NLP, or None.
+
+    The loose anchor is the front's problem without the ε-constraint: the front's NLP
+    has its variables and rows and the ε-constraint's rows besides. This is the anchor's
+    result with its x and multipliers by name, the ε-rows' multipliers zero. At the
+    loosest level (the ε-metric at this optimum) the point is feasible and optimal, so
+    the loosest point is the anchor's optimum confirmed rather than solved again
+    (``tradeoff``: 21 iterations instead of 45 from the initial design, the objective
+    equal to 2e-9, the loose chain 148 -> 125 iterations to the same points)."""
+    import dataclasses
+
+    from mountopt.design.nlp import build_nlp
+    nlp = build_nlp(problem)
+    sol = anchor.solution
+    xi = {n: k for k, n in enumerate(anchor.x_names)}
+    gi = {n: k for k, n in enumerate(anchor.g_names)}
+    if set(xi) != set(nlp.x_names) or not set(gi) <= set(nlp.g_names):
+        return None
+    x = np.array([sol["x"][xi[n]] for n in nlp.x_names], dtype=float)
+    lam_x = np.array([sol["lam_x"][xi[n]] for n in nlp.x_names], dtype=float)
+    lam_g = np.array([sol["lam_g"][gi[n]] if n in gi else 0.0 for n in nlp.g_names],
+                     dtype=float)
+    return dataclasses.replace(anchor, solution={"x": x, "lam_x": lam_x, "lam_g": lam_g},
+                               x_names=list(nlp.x_names), g_names=list(nlp.g_names), grids={})
+
+
 def _anchor(problem: DesignProblem, which: str, label: str, solve_kwargs: dict) -> Any:
     """Worker: the anchor solves bracketing the front."""
     from mountopt.design.solve import solve
@@ -153,7 +181,7 @@ def _anchor(problem: DesignProblem, which: str, label: str, solve_kwargs: dict) 
 def _anchored_chains(pairs: Sequence[tuple[int, float]]) -> list[list[tuple[int, float]]]:
     """The two chains of an anchored front, ``pairs`` its levels' (index, value) loose to
     tight: the loose chain (the looser levels, loose to tight, its first point from the
-    problem's initial design) and the tight chain (the tightest ``len(pairs) // 3``
+    loose anchor's optimum) and the tight chain (the tightest ``len(pairs) // 3``
     levels, at least one, tight to loose, its first point from the tight anchor's design).
 
     Each chain starts where a design is known to be good, so none starts cold in the
@@ -360,8 +388,8 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
         Levels per chain (task), solved loose to tight with warm starts, the
         first of each chain from the problem's initial design. Default: with
         ``levels``, 3; with the anchors' levels, two chains: the looser levels
-        from the loose end, the tightest third (at least one level) tight to
-        loose from the tight anchor's design.
+        from the loose anchor's optimum, the tightest third (at least one
+        level) tight to loose from the tight anchor's design.
     progress : bool
     tight_margin : float
         Relative margin of the tightest automatic level above the minimum.
@@ -414,15 +442,17 @@ def pareto_front(problem: DesignProblem, *, constraint: str | None = None,
         raise ParetoError(f"pareto_front: levels must be finite and > 0; got {levels!r}.")
     order = np.argsort(-lev, kind="stable")      # loose to tight
     pairs = [(int(i), float(lev[i])) for i in order]
-    initial: tuple[str, dict | None] = ("initial design", None)
+    initial: tuple[str, dict] = ("initial design", {})
     if anchors:
-        at_tight = ("the tight anchor's design", anchors["tight"].x)
-        if chain_length is None:
-            chains = _anchored_chains(pairs)
-            tails = [(initial, at_tight), (at_tight, initial)]
-        else:
-            chains = chunks(pairs, chain_length)
-            tails = [(initial, at_tight)] * len(chains)
+        at_tight = ("the tight anchor's design", {"x0": anchors["tight"].x})
+        start = _as_front_start(problem, anchors["loose"])
+        at_loose = [] if start is None else [("the loose anchor's optimum",
+                                              {"warm_start": start})]
+        chains = (_anchored_chains(pairs) if chain_length is None
+                  else chunks(pairs, chain_length))
+        tails = [(*at_loose, initial, at_tight) if c[0] == pairs[0] else
+                 (at_tight, initial) if chain_length is None else (initial, at_tight)
+                 for c in chains]
     else:
         chains = chunks(pairs, 3 if chain_length is None else chain_length)
         tails = [(initial,)] * len(chains)

@@ -84,8 +84,10 @@ def test_anchors_bracket_the_front():
                                                          rel=1e-4)
     assert fr.success.all()
     # traced from both ends: the tightest level from the tight anchor's design, the
-    # others loose to tight from the initial design
-    assert [r["start"] for r in fr.records] == ["initial design",
+    # others loose to tight from the loose anchor's optimum (the loosest point's, which
+    # IPOPT confirms in fewer iterations than the anchor took)
+    assert fr.records[0]["nit"] < loose.nit
+    assert [r["start"] for r in fr.records] == ["the loose anchor's optimum",
                                                 "warm start from the previous level",
                                                 "the tight anchor's design"]
 
