@@ -199,8 +199,8 @@ class GraphContext:
             self._calls[k] = dict(zip(self.model.frf_1.name_out(), out))
         return self._calls[k]
 
-    def event_response(self, f: np.ndarray, speed: float, excitation: str = "road"
-                       ) -> dict[str, ca.MX]:
+    def event_response(self, f: np.ndarray, speed: float, excitation: str = "road",
+                       outputs: tuple[str, ...] | None = None) -> dict[str, ca.MX]:
         """Outputs of ``model.frf(n)`` at the numeric frequencies ``f`` [Hz] and the constant
         speed ``speed`` [m/s] of a road event (constants of the graph, not run-time
         parameters: they fix the event's record), one call for every metric of the graph
@@ -208,18 +208,23 @@ class GraphContext:
 
         The transients of the four mounts through one pothole then share one response
         and its derivatives (the same numbers as four calls, bit for bit). The excitation
-        weights are the unscoped NLP parameter ``"excitation.event.<excitation>"``.
+        weights are the unscoped NLP parameter ``"excitation.event.<excitation>"``;
+        ``outputs`` names the outputs the caller reads (default all): a call computes only
+        them (:meth:`~mountopt.physics.model.PlanarModel.frf_outputs`), and callers that
+        name the same share it.
         """
         fa = np.asarray(f, dtype=float).ravel()
         v = float(speed)
         if not (math.isfinite(v) and v > 0):
             raise ParameterError(f"speed must be finite and > 0 m/s; got {speed!r}.")
-        k = ("event", fa.tobytes(), v, excitation)
+        k = ("event", fa.tobytes(), v, excitation, None if outputs is None else tuple(outputs))
         if k not in self._calls:
             u = self.parameter(f"excitation.event.{excitation}",
                                PlanarModel.excitation_vector(excitation))
-            out = self.model.frf(fa.size)(self.p, ca.DM(fa[None, :]), ca.MX(v), u)
-            self._calls[k] = dict(zip(self.model.frf_1.name_out(), out))
+            fn = (self.model.frf(fa.size) if outputs is None
+                  else self.model.frf_outputs(fa.size, tuple(outputs)))
+            out = fn(self.p, ca.DM(fa[None, :]), ca.MX(v), u)
+            self._calls[k] = dict(zip(fn.name_out(), out))
         return self._calls[k]
 
     def parameter_column(self) -> tuple[ca.MX, np.ndarray]:

@@ -254,8 +254,10 @@ class Excursion(_RecordMixin, TimePeak):
     def samples(self, ctx: GraphContext, f: Any) -> ca.MX:
         rec = self.record_for(ctx.model)
         fk = rec.frequencies
-        # the event's speed, fixed; one response for every mount's excursion
-        o = ctx.event_response(fk, self.speed)
+        # the event's speed, fixed; one response for every mount's excursion, its deflections
+        sfx = ("", "sh") if getattr(ctx.model, "blocks", ()) else ("",)
+        o = ctx.event_response(fk, self.speed, outputs=tuple(
+            f"{q}{s}_{c}" for s in sfx for q in ("qP", "qS") for c in ("re", "im")))
         Z = self.road_event.spectrum(fk, self.speed)
         zr, zi = ca.DM(Z.real[None, :]), ca.DM(Z.imag[None, :])
         mats = self._time_matrices(ctx, f, fk)

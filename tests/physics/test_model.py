@@ -243,3 +243,26 @@ def test_a_remembered_parameter_vector_is_a_copy_and_a_bad_one_still_raises():
     for _ in range(2):
         with pytest.raises(ParameterError, match="mounts.front_vertical.h"):
             model.parameters(bad)
+
+
+def test_frf_cut_to_some_outputs_gives_the_same_numbers_and_derivatives():
+    """frf_outputs(n, names): the per-frequency Function cut to the outputs named (their
+    derivatives then compute no other output) gives frf(n)'s numbers and Jacobian (frf is
+    checked against the oracle above) bit for bit, made once per (n, names)."""
+    veh = paper_2025()
+    model = PlanarModel(veh, "chain", 6)
+    f = np.linspace(1.0, 120.0, 7)
+    names = ("qP_re", "qS_im")
+    cut, whole = model.frf_outputs(f.size, names), model.frf(f.size)
+    p = ca.MX.sym("p", len(model.p0))
+    args = (p, ca.DM(f).T, 15.0, ca.DM([1, 0, 0, 0]))
+    a = ca.vertcat(*[ca.vec(o) for o in cut(*args)])
+    full = dict(zip(whole.name_out(), whole(*args)))
+    b = ca.vertcat(*[ca.vec(full[n]) for n in names])
+    fa = ca.Function("a", [p], [a, ca.jacobian(a, p)])
+    fb = ca.Function("b", [p], [b, ca.jacobian(b, p)])
+    for u, v in zip(fa(model.p0), fb(model.p0)):
+        assert np.array_equal(np.array(ca.densify(u)), np.array(ca.densify(v)))
+    assert cut.name_out() == list(names) and model.frf_outputs(f.size, names) is cut
+    with pytest.raises(ParameterError, match="qP_x"):
+        model.frf_outputs(f.size, ("qP_x",))
