@@ -178,8 +178,10 @@ def _reports(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray]
 
 def _metrics(problem: DesignProblem, inst: NLPInstance, p: np.ndarray,
              grids: dict[str, np.ndarray], fine: bool = False,
-             factor: int = 2) -> dict[str, float]:
-    out: dict[str, float] = {}
+             factor: int = 2, known: dict[str, float] | None = None) -> dict[str, float]:
+    """Every objective and constraint metric at p (``fine``: on grids ``factor`` times as
+    fine; ``known``: values already computed, by metric name)."""
+    out: dict[str, float] = dict(known or {})
     nlp = build_nlp(problem)
     items = [(m, t.get("grid_key")) for m, t in zip(inst.metrics, nlp.terms)]
     for ci, con in enumerate(inst.constraints):
@@ -256,9 +258,14 @@ def report(problem: DesignProblem, inst: NLPInstance, sol: dict[str, Any],
                            "optimised design is returned.")
     default_grids = {k: v for k, v in nlp.param_values.items() if k in grids}
     before = _metrics(problem, inst, inst.p0, default_grids)
-    fine = _metrics(problem, inst, p_after, grids, fine=True, factor=factor) if finite else {}
     peaks = band_peaks(problem, inst)
     peak_checks = check_peaks(problem, inst, x, grids, factor, clip) if finite else {}
+    # a band peak on its default grid: the peak check's fine grid is the metric's own
+    known = {peaks[k].name: pc.fine_peak for k, pc in peak_checks.items()
+             if math.isfinite(pc.fine_peak) and k in default_grids
+             and np.array_equal(np.sort(np.asarray(grids[k], dtype=float)), default_grids[k])}
+    fine = (_metrics(problem, inst, p_after, grids, fine=True, factor=factor, known=known)
+            if finite else {})
     for key, pc in peak_checks.items():       # the continuous maximum, not the fine grid's
         m = peaks[key]
         fine[m.name] = max(fine.get(m.name, 0.0), pc.refined_peak)
