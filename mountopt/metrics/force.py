@@ -37,7 +37,7 @@ class PeakForce(BandPeak):
     working_rows : int, optional
         As an objective, the epigraph's rows at a time: the optimiser keeps this many of
         the ``n_frequencies`` grid points as rows, chosen near the peaks and refined on
-        the whole grid until every point holds (:mod:`mountopt.design.working_set`); the
+        the whole grid until every point holds (``mountopt.design.working_set``); the
         optimum is that of the whole grid. None (default): a row at every grid point.
         The metric's value does not depend on it.
 
