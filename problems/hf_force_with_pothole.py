@@ -10,7 +10,9 @@ one epigraph row per time sample, verified on a grid twice as fine and by a
 local search around every maximum, grid points moved onto missed peaks). The
 rows cover the first 0.5 s of the record (``window``), where the peaks are: the
 tyres leave the pothole at 0.13 s, and after 0.5 s the free decay stays below
-4 % of the peak at the optimum (23 % at the preset).
+4 % of the peak at the optimum (23 % at the preset). The peak check reads the
+record after the window too: a tail above the window's peak leaves the design
+unverified.
 
 - Objective, design variables and the other constraints: those of :mod:`hf_force`.
 - Added: ``excursion.<mount> <= 8 mm`` for each of the four mounts.

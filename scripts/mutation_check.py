@@ -505,6 +505,11 @@ MUTATIONS: tuple[Mutation, ...] = (
       "    weighting = None",
       "tests/cli/test_main.py::test_receiver_metrics_as_sweep_columns_are_the_oracle",
       "CLI receiver metrics: --weighting Wh ignored"),
+    M("M90", "mountopt/metrics/transient_metrics.py",
+      "        if tail <= out.refined_peak:",
+      "        if True:",
+      "tests/physics/test_road_transient.py",
+      "Excursion: the record after the window left unchecked"),
     # ---- survivors that cannot change a user-visible number (argued) --------------------
     M("M75", "mountopt/design/scenarios.py", "            shift[index[n]] *= val",
       "            shift[index[n]] *= 1.0", _SCEN,

@@ -198,7 +198,8 @@ def solve(problem: DesignProblem, *, fixed: Mapping[str, float] | None = None,
             message = verified_message(step.status, run.scenario_copies, any(start.grids),
                                        refinements, settings)
             break
-        if not (refine and refinements < max_refinements):
+        if not (refine and refinements < max_refinements
+                and any(m.check.points.size for m in missed)):   # none to move: unresolved
             worst = max(missed, key=lambda m: m.check.excess)
             message = unresolved_message(step.status, worst, refinements, peak_rtol)
             step.ok, step.status = False, step.status + " (peak not resolved)"

@@ -213,6 +213,11 @@ def check_warm_start(form: Formulation, prev: Any, x0: Any) -> None:
 def unresolved_message(status: str, worst: Miss, refinements: int, peak_rtol: float) -> str:
     """The message of a converged solve whose band peak stays unresolved."""
     where = f" in scenario {worst.scenario!r}" if worst.scenario else ""
+    if not worst.check.points.size:         # a peak no grid point can take
+        return (f"IPOPT converged ({status}), but{where} the peak of {worst.key!r} at "
+                f"{worst.check.where}, outside its grid, exceeds the grid maximum by "
+                f"{100 * worst.check.excess:.3f} % (> {100 * peak_rtol:.3f} %): the design "
+                "is not verified. Widen the grid (e.g. an Excursion's window).")
     return (f"IPOPT converged ({status}), but{where} the band peak {worst.key!r} between "
             f"grid points exceeds the grid maximum by {100 * worst.check.excess:.3f} % "
             f"(> {100 * peak_rtol:.3f} %) after {refinements} refinement(s): the design is "

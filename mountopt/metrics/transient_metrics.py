@@ -28,6 +28,7 @@ when both are doubled at another design.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import pickle
 import weakref
@@ -39,7 +40,7 @@ import casadi as ca
 import numpy as np
 
 from mountopt.errors import ParameterError
-from mountopt.metrics.base import GraphContext, Metric, TimePeak, refined_grid
+from mountopt.metrics.base import GraphContext, Metric, PeakCheck, TimePeak, refined_grid
 from mountopt.physics import iso2631
 from mountopt.physics.frequency_response import MOUNT_COMPONENTS
 from mountopt.physics.iso2631 import weighting
@@ -166,8 +167,10 @@ class Excursion(_RecordMixin, TimePeak):
         The grid covers [0, window) [s] (default: the whole record). The peak
         excursion through an event comes while the tyres are in it and in the
         first cycles after; a window of a few tenths of a second puts the
-        rows where it is (:meth:`record_change` and :meth:`check` still see
-        only the window; :func:`full_record_peak` looks at the whole record).
+        rows where it is. :meth:`check` also looks at the record after the
+        window: a tail above the window's peak is a miss no grid point can
+        take, so the optimiser reports the design unverified
+        (:meth:`full_record_peak` gives the whole record's maximum).
     tol : float
         Relative tolerance of the automatic record.
     record : Record, optional
@@ -333,13 +336,33 @@ class Excursion(_RecordMixin, TimePeak):
         """:meth:`sample_grid`, by the name of its axis."""
         return self.sample_grid(model)
 
-    def full_record_peak(self, model: PlanarModel, p: np.ndarray) -> tuple[float, float]:
-        """(max |δ| over the whole record at 20 samples per period of f_max [m], its time [s])."""
+    def full_record_peak(self, model: PlanarModel, p: np.ndarray, start: float = 0.0
+                         ) -> tuple[float, float]:
+        """(max |δ| over the record from ``start`` [s] on, at 20 samples per period of
+        f_max [m], its time [s])."""
         rec = self.record_for(model)
         t = np.arange(int(20 * rec.f_max * rec.duration)) * (1.0 / (20 * rec.f_max))
+        t = t[t >= start] if start > 0 else t
         s = self.numeric_samples(model, p, t)
         i = int(np.argmax(s))
         return math.sqrt(float(s[i])), float(t[i])
+
+    def check(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray | None = None,
+              factor: int = 2, xtol: float | None = None) -> PeakCheck:
+        """:meth:`TimePeak.check <mountopt.metrics.base.SampledPeak.check>` over the window;
+        with a window shorter than the record, the record after it too: a tail above the
+        window's refined peak becomes the check's peak, with no grid point to move there
+        (the rows cover the window only), so a solve calls the design unverified."""
+        out = super().check(model, p, grid, factor, xtol)
+        rec = self.record_for(model)
+        end = self._span(rec)
+        if end >= rec.duration:
+            return out
+        tail, at = self.full_record_peak(model, p, start=end)
+        if tail <= out.refined_peak:
+            return out
+        return dataclasses.replace(out, refined_peak=tail, at=at, points=np.zeros(0),
+                                   label=f"{at:.4g} s, after the {end:.3g} s window")
 
     def record_change(self, model: PlanarModel, p: np.ndarray) -> float:
         """Relative change of the value on the fine grid when record and bandwidth double."""

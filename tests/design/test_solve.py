@@ -607,3 +607,21 @@ def test_the_compiled_librarys_key_follows_the_pointwise_rows(preset):
         funs.append(form.fun.serialize())
         keys.append(_key(form.fun, "limited-memory", "gcc", {"nlp_jac_g": recipe}))
     assert funs[0] == funs[1] and keys[0] != keys[1]
+
+
+def test_an_excursion_tail_after_its_window_leaves_the_design_unverified(preset):
+    """A windowed excursion constraint whose record rises above the window's peak after
+    it: IPOPT converges, but the check sees the tail, no grid point can take it, and the
+    solve says so (success False, the time and the window in the message) instead of
+    refining in vain."""
+    from mountopt.metrics import Excursion
+    from mountopt.physics.road_events import Pothole
+
+    exc = Excursion(Pothole(depth=0.05, length=0.5), 15.0, mount="rear_vertical", n_times=8,
+                    window=0.02)
+    prob = DesignProblem(preset, [DV("mounts.*.material.E0", 2e6, 15e6)], MountMass(),
+                         [at_most(exc, 0.1), at_most(StaticSag(), 5e-3)],
+                         mount_model="spring")
+    res = solve(prob, jit=False, quiet=True)
+    assert not res.success and "peak not resolved" in res.status
+    assert "after the 0.02 s window" in res.message and res.refinements == 0

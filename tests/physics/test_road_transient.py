@@ -406,3 +406,23 @@ def test_piecewise_linear_spectrum_of_a_ramp_equals_the_ramp():
     closed = -0.1 * (1 - np.exp(-1j * w * tau)) / (tau * w**2)
     assert np.allclose(r.spectrum(f, V), closed, rtol=1e-10, atol=0)
     assert np.allclose(m.spectrum(f, V), closed, rtol=1e-10, atol=0)
+
+
+def test_a_window_before_the_peak_is_checked_against_the_whole_record(kv):
+    """With rows over a window that ends before the excursion's peak, the check reports
+    the record's peak after the window (the oracle's on a 2^15-point grid, to the check's
+    sampling of 20 points per period of f_max), with no grid point to move there; with
+    the window over the whole record it is the plain check."""
+    veh, model = kv
+    ev = Pothole(depth=0.05, length=0.5)
+    whole = Excursion(ev, V, mount="rear_vertical", n_times=160)
+    rec = whole.record_for(model)
+    t = np.arange(2**15) * (rec.duration / 2**15)
+    ref = np.sqrt(_oracle_excursion_samples(veh, "rear_vertical", rec, t, ev))
+    early = Excursion(ev, V, mount="rear_vertical", n_times=8, window=0.02)
+    chk = early.check(model, model.p0)
+    assert chk.grid_peak < 0.5 * ref.max()
+    assert chk.refined_peak == pytest.approx(ref[t >= 0.02].max(), rel=1e-4)
+    assert chk.points.size == 0 and "after the 0.02 s window" in chk.where
+    full = Excursion(ev, V, mount="rear_vertical", n_times=160, window=rec.duration)
+    assert full.check(model, model.p0) == whole.check(model, model.p0)
