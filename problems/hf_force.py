@@ -46,7 +46,8 @@ defaults): the quality-function oracle.
 
 Measured (issue 21; compiled, N = 80, 500 frequencies, from the preset, a feasible start):
 the probing oracle of the defaults takes 112 iterations, this one 50, to the same optimum
-(objective equal to 11 digits, on the fine grid too). It is no package default: on
+(objective equal to 11 digits, on the fine grid too); on the working set of 64 rows
+(``working_rows``) 76 and 63, the objective equal to 2·10⁻¹². It is no package default: on
 ``ride_comfort`` it takes 147 iterations against 50, and on ``motor_orders`` its path ends
 where the band peaks are not resolved after three grid refinements.
 """
