@@ -54,6 +54,16 @@ def test_points_above_t_enter_with_their_neighbours_in_place_of_the_lowest_rows(
     assert grown_rows(s, 1.2, new, m) is None
 
 
+def test_without_working_rows_the_solver_runs_the_problems_nlp():
+    prob = _problem(None)
+    assert build_nlp(prob, working=True) is build_nlp(prob)
+    assert build_nlp(prob).working == {}
+    # as many rows as grid points or more: no working set either
+    wide = dataclasses.replace(_problem(None), objective=PeakForce(n_frequencies=80,
+                                                                   working_rows=80))
+    assert build_nlp(wide, working=True) is build_nlp(wide)
+
+
 def test_working_rows_are_validated():
     with pytest.raises(ParameterError, match="working_rows"):
         PeakForce(working_rows=3)
