@@ -11,8 +11,8 @@ h set both, and its shear waves resonate from about 0.65 kHz (MODEL.md section 1
 - Added: the mount system decoupled, max(|c_xy|, |c_xγ|, |c_yγ|) <= 0.05
   (MODEL.md section 16, :class:`~mountopt.metrics.decoupling.Decoupling`: three
   smooth rows c² <= 0.05², no eigenvectors).
-- IPOPT: :data:`hf_force.IPOPT_OPTIONS` (the quality-function barrier oracle), as
-  :mod:`hf_force`.
+- IPOPT: :data:`hf_force.IPOPT_OPTIONS` (the quality-function barrier oracle), and
+  the epigraph on 64 of its 500 rows at a time (``working_rows``), as :mod:`hf_force`.
 
 The problem is defined once, in ``hf_force_blocks.toml``; :func:`make_problem` reads it.
 
