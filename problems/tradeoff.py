@@ -5,7 +5,11 @@ force of :mod:`hf_force` being at most ε times the preset's, for
 ε in :data:`LEVELS`, with the engineering constraints of :mod:`hf_force`.
 Each point is warm-started from the previous, looser one; the NLP is the
 same for every ε (ε only changes a bound, ``solve(limits=...)``), so it is
-built and compiled once. :func:`front` is :func:`mountopt.studies.pareto.pareto_front`
+built and compiled once. The ε-constraint's 500 rows |F(f_i)|² <= ε² are kept 64 at a
+time (``working_rows``, :mod:`mountopt.design.working_set`: the points near or above
+the bound are rows, every frequency verified at each optimum), and the tight anchor
+of ``mountopt pareto`` (the peak force as the objective) takes its working set too.
+:func:`front` is :func:`mountopt.studies.pareto.pareto_front`
 at :data:`LEVELS`; ``mountopt pareto`` chooses the levels from two anchor
 solves instead.
 
@@ -37,8 +41,8 @@ def make_problem(vehicle: Vehicle | None = None, *, level: float = 0.4, n_elemen
         variables=design_variables(),
         objective=RideComfort(road="average", speeds=20.0),
         constraints=[*engineering_constraints(),
-                     Constraint(PeakForce(n_frequencies=n_frequencies), upper=level,
-                                relative=True, name="peak_force")],
+                     Constraint(PeakForce(n_frequencies=n_frequencies, working_rows=64),
+                                upper=level, relative=True, name="peak_force")],
         n_elements=n_elements, name="tradeoff")
 
 

@@ -119,10 +119,10 @@ def _tiles(stretches: list[slice], block: slice) -> bool:
 
 
 def working_rows(metric: Any, n: int) -> int | None:
-    """The rows at a time of the epigraph of an objective ``metric`` on a grid of ``n``
-    points (None: a row at every point): its ``working_rows`` when it is a pointwise band
-    peak (row i depends on grid point i alone, so a subset of the grid gives the same
-    rows) and that is fewer than ``n``."""
+    """The rows at a time of the epigraph of an objective ``metric`` (or of the rows of a
+    band-peak constraint on it) on a grid of ``n`` points (None: a row at every point):
+    its ``working_rows`` when it is a pointwise band peak (row i depends on grid point i
+    alone, so a subset of the grid gives the same rows) and that is fewer than ``n``."""
     rows = getattr(metric, "working_rows", None)
     if (rows is None or not isinstance(metric, SampledPeak) or not metric.pointwise
             or rows >= n):
@@ -134,9 +134,10 @@ def build_nlp(problem: DesignProblem, working: bool = False) -> NLP:
     """The NLP of ``problem``, built on first use and kept in ``problem.cache``.
 
     ``working=True``: the NLP the solver runs, in which the epigraph of a band-peak
-    objective with :func:`working_rows` has that many rows, on a grid parameter of that
-    size (:mod:`mountopt.design.working_set`); the same NLP as the default one when no
-    objective has. Its variables and other rows are those of the default NLP, and both
+    objective with :func:`working_rows` (and a band-peak constraint's rows, ``Constraint``
+    of such a metric) has that many rows, on a grid parameter of that size
+    (:mod:`mountopt.design.working_set`); the same NLP as the default one when no
+    objective or constraint has. Its variables and other rows are those of the default NLP, and both
     are built in one pass on the same graph."""
     if problem.cache.nlp is None:
         problem.cache.nlp, problem.cache.working_nlp = _build(problem)
@@ -178,6 +179,7 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
     # at one point, the point's symbol)}
     work_blocks: dict[int, tuple[ca.MX, ca.MX, np.ndarray, ca.MX, ca.MX]] = {}
     reduced: dict[str, int] = {}
+    work_keys: dict[int, str] = {}      # the grid key of each block in work_blocks
     for k, (w, m) in enumerate(problem.terms):
         base = float(m.numeric(model, problem.p0))
         sc = abs(base) if base != 0 else 1.0
@@ -197,6 +199,7 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
                 rows_at_a_time = working_rows(m, n)
                 if rows_at_a_time:         # the working NLP's rows: evenly spread until chosen
                     reduced[key] = n
+                    work_keys[len(blocks)] = key
                     f_w = ca.MX.sym(key, rows_at_a_time)
                     f1_w = ca.MX.sym(f"{key}.point")
                     pick = np.round(np.linspace(0, n - 1, rows_at_a_time)).astype(int)
@@ -244,6 +247,19 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
                 point_rows[len(blocks)] = [
                     (sample(f1) / con.scale(1.0) ** 2 / s_con[ci] ** 2, f1, key, rows)
                     for rows, sample in con.metric.point_samples(ctx)]
+                n = len(names)
+                rows_at_a_time = working_rows(con.metric, n)
+                if rows_at_a_time:      # a band-peak constraint on a working set of its rows
+                    reduced[key] = n
+                    work_keys[len(blocks)] = key
+                    f_w = ca.MX.sym(key, rows_at_a_time)
+                    f1_w = ca.MX.sym(f"{key}.point")
+                    grid = np.asarray(con.metric.sample_grid(model), dtype=float)
+                    pick = np.round(np.linspace(0, n - 1, rows_at_a_time)).astype(int)
+                    rs = con.scale(1.0) ** 2 * s_con[ci] ** 2
+                    work_blocks[len(blocks)] = (con.metric.samples(ctx, f_w) / rs, f_w,
+                                                grid[pick],
+                                                con.metric.samples(ctx, f1_w) / rs, f1_w)
         if isinstance(con, Constraint):
             e = e / s_con[ci] ** 2 if isinstance(con.metric, SampledPeak) else e / s_con[ci]
         start = sum(int(ca.MX(x).numel()) for x in g_expr)
@@ -292,7 +308,11 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
         bounds, names, starts, lo, hi = [], [], np.cumsum([0, *sizes]), [], []
         for b, (owner, sl) in enumerate(blocks):
             bounds.append((owner, slice(int(starts[b]), int(starts[b + 1]))))
-            if b in work_blocks and working:
+            if b in work_blocks and working and not isinstance(owner, tuple):
+                names += [f"{owner.label}[{i}]" for i in range(sizes[b])]
+                lo.append(np.full(sizes[b], -np.inf))
+                hi.append(np.full(sizes[b], ubg[b][0]))
+            elif b in work_blocks and working:
                 m = terms[owner[1]]["metric"]
                 names += [f"{m.name}.epigraph[{i}]" for i in range(sizes[b])]
                 lo.append(np.full(sizes[b], -np.inf))
@@ -317,12 +337,11 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
     # the working NLP: the same graph, the working epigraphs on their own grid symbols
     wsyms, wvals = list(psyms), dict(pvals)
     for b, (_e, f_w, default, _e1, _f1) in work_blocks.items():
-        key = terms[blocks[b][0][1]]["grid_key"]
-        wsyms[pkeys.index(key)] = f_w
-        wvals[key] = default
+        wsyms[pkeys.index(work_keys[b])] = f_w
+        wvals[work_keys[b]] = default
     wrows = dict(point_rows)
     for b, (_e, f_w, _d, e1, f1) in work_blocks.items():
-        wrows[b] = [(e1, f1, terms[blocks[b][0][1]]["grid_key"], slice(0, int(f_w.numel())))]
+        wrows[b] = [(e1, f1, work_keys[b], slice(0, int(f_w.numel())))]
     work = assemble([work_blocks[b][0] if b in work_blocks else g for b, g in
                      enumerate(g_expr)],
                     [int(work_blocks[b][1].numel()) if b in work_blocks else n_b

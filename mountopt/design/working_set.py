@@ -22,6 +22,12 @@ the whole grid:
    KKT point of the whole NLP (:func:`~mountopt.design.kkt.kkt_check` checks
    it there), and its t is the grid peak to 5e-7.
 
+A band-peak constraint ``Constraint(PeakForce(working_rows=M), upper=...)`` (rows
+|F(f_i)|²/s² <= b at every grid point, b its bound) takes a working set the same way,
+with b in place of t²: the points near or above b are rows (at the start the band
+edges and peaks), the points outside above b(1 + :data:`GROW_RTOL`) at the optimum
+enter and IPOPT re-solves warm; at the end every point of the whole grid holds.
+
 The solution is then lifted onto the whole NLP (:meth:`WorkingSet.lift`: every row's
 value, the multipliers scattered, zero off the set), so that the report, the peak
 checks, the KKT check and a warm start see the NLP of the problem as without a
@@ -38,8 +44,10 @@ from typing import Any
 
 import numpy as np
 
+from mountopt.design.constraints import Constraint
+from mountopt.design.limits import parameter_index
 from mountopt.design.nlp import NLP, build_nlp
-from mountopt.design.nlp_instance import NLPInstance
+from mountopt.design.nlp_instance import NLPInstance, grid_key
 from mountopt.design.problem import DesignProblem
 from mountopt.metrics.base import local_maxima
 
@@ -172,6 +180,13 @@ class WorkingSet:
                 s = inst.metrics[k].numeric_samples(problem.model, p, grids[key])
                 out[key] = (np.asarray(s, dtype=float) / inst.term_scales[k] ** 2,
                             float(x[term["t_index"]]) ** 2)
+        for owner, sl in self.full.blocks:      # band-peak constraints: rows and bound
+            key = self._key(self.full, owner)
+            if key in self.work.working and not isinstance(owner, tuple):
+                ci = parameter_index(problem.constraints, owner)
+                s = inst.constraints[ci].numeric_rows(problem.model, p, inst.baselines[ci],
+                                                      grids[key])
+                out[key] = (np.asarray(s, dtype=float), float(inst.ubg[sl][0]))
         self.last = (memo, out)
         return out
 
@@ -231,14 +246,29 @@ class WorkingSet:
                                    self._size(key))
 
     # ------------------------------------------------------------------ maps
+    def _constraint(self, key: str) -> bool:
+        """Whether the working rows on the grid ``key`` are a constraint's (their bound
+        is ubg; an epigraph's rows are |F|²/s² - t² <= 0)."""
+        return not any(t.get("grid_key") == key for t in self.full.terms)
+
     def _size(self, key: str) -> int:
         sl = self.block(self.work, key)
         return sl.stop - sl.start
 
+    def _key(self, nlp: NLP, owner: Any) -> str | None:
+        """The grid key of the block of ``owner`` (an epigraph or a band-peak constraint;
+        None for another block)."""
+        if isinstance(owner, tuple):
+            return nlp.terms[owner[1]].get("grid_key")
+        if isinstance(owner, Constraint):
+            return grid_key(self.problem, parameter_index(self.problem.constraints, owner))
+        return None
+
     def block(self, nlp: NLP, key: str) -> slice:
-        """The rows of ``nlp`` of the epigraph on the grid ``key``."""
+        """The rows of ``nlp`` of the epigraph (or band-peak constraint) on the grid
+        ``key``."""
         for owner, sl in nlp.blocks:
-            if isinstance(owner, tuple) and nlp.terms[owner[1]].get("grid_key") == key:
+            if self._key(nlp, owner) == key:
                 return sl
         raise KeyError(key)
 
@@ -246,8 +276,7 @@ class WorkingSet:
         """The row of the whole NLP of every row of the working NLP."""
         parts = []
         for (owner, _ws), (_o, fs) in zip(self.work.blocks, self.full.blocks):
-            key = (self.work.terms[owner[1]].get("grid_key")
-                   if isinstance(owner, tuple) else None)
+            key = self._key(self.work, owner)
             if key in self.work.working:
                 parts.append(fs.start + self.rows[key])
             else:
@@ -303,7 +332,7 @@ class WorkingSet:
         g[rm] = np.array(sol["g"]).ravel()
         for key, (s, t2) in self.samples(x, grids).items():
             sl = self.block(self.full, key)
-            g[sl] = s - t2
+            g[sl] = s if self._constraint(key) else s - t2
         lam_g = np.zeros(g.size)
         lam_g[rm] = np.array(sol["lam_g"]).ravel()
         lam_p_w = np.array(sol["lam_p"]).ravel()

@@ -38,8 +38,10 @@ class PeakForce(BandPeak):
         As an objective, the epigraph's rows at a time: the optimiser keeps this many of
         the ``n_frequencies`` grid points as rows, chosen near the peaks and refined on
         the whole grid until every point holds (``mountopt.design.working_set``); the
-        optimum is that of the whole grid. None (default): a row at every grid point.
-        The metric's value does not depend on it.
+        optimum is that of the whole grid. As a band-peak constraint
+        (``Constraint(PeakForce(...), upper=...)``), the same for its rows |F|² <= bound²:
+        the points near or above the bound are rows. None (default): a row at every grid
+        point. The metric's value does not depend on it.
 
     Notes
     -----

@@ -10,7 +10,14 @@ import numpy as np
 import pytest
 
 import mountopt as mo
-from mountopt.design import DesignProblem, DesignVariable, at_most, kkt_check, solve
+from mountopt.design import (
+    Constraint,
+    DesignProblem,
+    DesignVariable,
+    at_most,
+    kkt_check,
+    solve,
+)
 from mountopt.design.nlp import build_nlp
 from mountopt.design.scenarios import Scenario
 from mountopt.design.working_set import grown_rows, initial_rows
@@ -148,3 +155,46 @@ def test_grid_points_moved_onto_a_missed_peak_enter_the_working_set(whole):
     assert r.objective_fine == pytest.approx(r.fun, rel=1e-3)
     kkt = kkt_check(r)
     assert kkt.ok, kkt
+
+
+def _eps_problem(working_rows):
+    """Least static sag with the HF peak force at most 0.8 x the preset's: the constraint
+    binds (a stiffer mount sags less and passes more force)."""
+    return dataclasses.replace(
+        _problem(None), objective=StaticSag(),
+        constraints=[Constraint(PeakForce(n_frequencies=80, working_rows=working_rows),
+                                upper=0.8, relative=True, name="peak_force")],
+        name="small_eps")
+
+
+def test_a_band_peak_constraint_on_a_working_set_has_the_optimum_of_the_whole_grid():
+    whole = solve(_eps_problem(None), quiet=True)
+    assert whole.success, whole.message
+    prob = _eps_problem(12)
+    assert len(build_nlp(prob, working=True).g_names) == 12
+    assert len(build_nlp(prob).g_names) == 80
+    r = solve(prob, quiet=True)
+    assert r.success, r.message
+    assert "12 of 80" in r.message
+    assert r.fun == pytest.approx(whole.fun, rel=1e-6)
+    for k, v in whole.x.items():
+        assert r.x[k] == pytest.approx(v, rel=1e-4), k
+    # the constraint binds: the peak on the whole grid is the bound, 0.8 x the preset's
+    peak = next(c for c in r.constraints if c.name == "peak_force")
+    before = next(c for c in r.constraints_before if c.name == "peak_force")
+    assert peak.value == pytest.approx(0.8 * before.value, rel=1e-6)
+    assert peak.upper == pytest.approx(0.8 * before.value, rel=1e-12)
+    # the whole NLP's 80 rows, each within its bound, multipliers only on working rows,
+    # a KKT point of the whole NLP by central differences of its numeric twin
+    assert r.solution["g"].size == 80 and r.g_names == whole.g_names
+    ub = 0.8 ** 2
+    assert np.max(r.solution["g"]) <= ub * (1 + 1e-6)
+    assert np.count_nonzero(r.solution["lam_g"]) <= 12
+    kkt = kkt_check(r)
+    assert kkt.ok, kkt
+    # a warm start under a tighter bound: the rows follow the new bound
+    tight = solve(prob, quiet=True, warm_start=r, limits={"peak_force": 0.7})
+    ref = solve(_eps_problem(None), quiet=True, limits={"peak_force": 0.7})
+    assert tight.success and ref.success, (tight.message, ref.message)
+    assert tight.fun == pytest.approx(ref.fun, rel=1e-6)
+    assert kkt_check(tight).ok
