@@ -136,9 +136,10 @@ def build_nlp(problem: DesignProblem, working: bool = False) -> NLP:
     ``working=True``: the NLP the solver runs, in which the epigraph of a band-peak
     objective with :func:`working_rows` (and a band-peak constraint's rows, ``Constraint``
     of such a metric) has that many rows, on a grid parameter of that size
-    (:mod:`mountopt.design.working_set`); the same NLP as the default one when no
-    objective or constraint has. Its variables and other rows are those of the default NLP, and both
-    are built in one pass on the same graph."""
+    (:mod:`mountopt.design.working_set`; a constraint's only without ``scenarios``); the
+    same NLP as the default one when no objective or constraint has. Its variables and
+    other rows are those of the default NLP, and both are built in one pass on the same
+    graph."""
     if problem.cache.nlp is None:
         problem.cache.nlp, problem.cache.working_nlp = _build(problem)
     return problem.cache.working_nlp if working else problem.cache.nlp
@@ -248,8 +249,10 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
                     (sample(f1) / con.scale(1.0) ** 2 / s_con[ci] ** 2, f1, key, rows)
                     for rows, sample in con.metric.point_samples(ctx)]
                 n = len(names)
-                rows_at_a_time = working_rows(con.metric, n)
-                if rows_at_a_time:      # a band-peak constraint on a working set of its rows
+                # a band-peak constraint on a working set of its rows (a plain problem
+                # only: the robust solve grows and lifts the objective copies' sets alone)
+                rows_at_a_time = None if problem.scenarios else working_rows(con.metric, n)
+                if rows_at_a_time:
                     reduced[key] = n
                     work_keys[len(blocks)] = key
                     f_w = ca.MX.sym(key, rows_at_a_time)

@@ -198,3 +198,8 @@ def test_a_band_peak_constraint_on_a_working_set_has_the_optimum_of_the_whole_gr
     assert tight.success and ref.success, (tight.message, ref.message)
     assert tight.fun == pytest.approx(ref.fun, rel=1e-6)
     assert kkt_check(tight).ok
+    # with scenarios the constraint keeps a row at every point (the robust solve's working
+    # sets are its objective copies')
+    robust = dataclasses.replace(prob, scenarios=(
+        Scenario("soft", scale={"mounts.*.material.E0": 0.85}),))
+    assert build_nlp(robust, working=True) is build_nlp(robust)
