@@ -51,6 +51,14 @@ the same; the probing path went to 264 iterations with a peak unresolved after t
 refinements. Neither oracle resolves the peaks at 79 or 83 speeds: the horizontal mounts
 are free within a flat valley of the optimum, and a resonance of the order-24 force slides
 into the next gap of the grid after each refinement (docs/results.md).
+
+Tried and not adopted: the epigraph on a working set of rows (``working_rows`` in
+``[objective]``, shared among the 12 segments). The first working solve alone takes as
+many iterations as the 732 rows (91 at 160 rows) and lands in another basin (objective
+0.44 against 0.10 of the optimum); the working-set rounds then hop between basins:
+160 rows 408 iterations in 7 rounds, the objective 6.9e-6 relative above; 96 rows not
+settled after 8 rounds; 256 and 400 rows 291 and 477 iterations with a peak unresolved
+after 3 refinements (compiled, load 3, against 88 iterations, 2.2 s IPOPT).
 """
 
 

@@ -122,12 +122,21 @@ def working_rows(metric: Any, n: int) -> int | None:
     """The rows at a time of the epigraph of an objective ``metric`` (or of the rows of a
     band-peak constraint on it) on a grid of ``n`` points (None: a row at every point):
     its ``working_rows`` when it is a pointwise band peak (row i depends on grid point i
-    alone, so a subset of the grid gives the same rows) and that is fewer than ``n``."""
+    alone, so a subset of the grid gives the same rows; or within each stretch of its grid,
+    :attr:`~mountopt.metrics.base.SampledPeak.stretchwise`) and that is fewer than ``n``."""
     rows = getattr(metric, "working_rows", None)
-    if (rows is None or not isinstance(metric, SampledPeak) or not metric.pointwise
-            or rows >= n):
+    if (rows is None or not isinstance(metric, SampledPeak)
+            or not (metric.pointwise or metric.stretchwise) or rows >= n):
         return None
     return int(rows)
+
+
+def _stretch_pick(counts: np.ndarray, whole: list[tuple[slice, Any]]) -> np.ndarray:
+    """Indices into a grid whose stretches are ``whole`` (:meth:`point_samples`): ``counts``
+    points of each, spread evenly over it (its end points included)."""
+    return np.concatenate([rows.start + np.round(np.linspace(0, rows.stop - rows.start - 1,
+                                                             c)).astype(int)
+                           for (rows, _), c in zip(whole, counts)])
 
 
 def build_nlp(problem: DesignProblem, working: bool = False) -> NLP:
@@ -181,6 +190,7 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
     work_blocks: dict[int, tuple[ca.MX, ca.MX, np.ndarray, ca.MX, ca.MX]] = {}
     reduced: dict[str, int] = {}
     work_keys: dict[int, str] = {}      # the grid key of each block in work_blocks
+    work_points: dict[int, list[tuple[Any, ca.MX, str, slice]]] = {}   # stretchwise ones
     for k, (w, m) in enumerate(problem.terms):
         base = float(m.numeric(model, problem.p0))
         sc = abs(base) if base != 0 else 1.0
@@ -204,10 +214,17 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
                     f_w = ca.MX.sym(key, rows_at_a_time)
                     f1_w = ca.MX.sym(f"{key}.point")
                     pick = np.round(np.linspace(0, n - 1, rows_at_a_time)).astype(int)
+                    if m.pointwise:
+                        e1_w = m.samples(ctx, f1_w) / s_obj[k] ** 2 - t**2
+                    else:               # a row at one point per stretch of the working grid
+                        e1_w = None
+                        pick = _stretch_pick(m.working_counts(model, rows_at_a_time),
+                                             m.point_samples(ctx))
+                        work_points[len(blocks)] = [
+                            (sample(f1_w) / s_obj[k] ** 2 - t**2, f1_w, key, rows)
+                            for rows, sample in m.point_samples(ctx, rows_at_a_time)]
                     work_blocks[len(blocks)] = (m.samples(ctx, f_w) / s_obj[k] ** 2 - t**2, f_w,
-                                                grid[pick],
-                                                m.samples(ctx, f1_w) / s_obj[k] ** 2 - t**2,
-                                                f1_w)
+                                                grid[pick], e1_w, f1_w)
                 start = sum(int(ca.MX(x).numel()) for x in g_expr)
                 g_expr.append(e)
                 lbg.append(np.full(n, -np.inf))
@@ -250,8 +267,10 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
                     for rows, sample in con.metric.point_samples(ctx)]
                 n = len(names)
                 # a band-peak constraint on a working set of its rows (a plain problem
-                # only: the robust solve grows and lifts the objective copies' sets alone)
-                rows_at_a_time = None if problem.scenarios else working_rows(con.metric, n)
+                # only: the robust solve grows and lifts the objective copies' sets alone;
+                # a stretchwise metric's constraint rows: not yet)
+                rows_at_a_time = (None if problem.scenarios or not con.metric.pointwise
+                                  else working_rows(con.metric, n))
                 if rows_at_a_time:
                     reduced[key] = n
                     work_keys[len(blocks)] = key
@@ -344,7 +363,7 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
         wvals[work_keys[b]] = default
     wrows = dict(point_rows)
     for b, (_e, f_w, _d, e1, f1) in work_blocks.items():
-        wrows[b] = [(e1, f1, work_keys[b], slice(0, int(f_w.numel())))]
+        wrows[b] = work_points.get(b) or [(e1, f1, work_keys[b], slice(0, int(f_w.numel())))]
     work = assemble([work_blocks[b][0] if b in work_blocks else g for b, g in
                      enumerate(g_expr)],
                     [int(work_blocks[b][1].numel()) if b in work_blocks else n_b

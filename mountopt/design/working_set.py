@@ -195,14 +195,17 @@ class WorkingSet:
         """Pick the rows at x (:func:`initial_rows`; with ``lam_g`` of the whole NLP, the
         rows with a multiplier first)."""
         for key, (s, _t2) in self.samples(x, grids).items():
-            m = self._size(key)
-            rows = initial_rows(s, m)
-            if lam_g is not None:
-                sl = self.block(self.full, key)
-                lam = np.asarray(lam_g, dtype=float)[sl]
-                act = [int(i) for i in np.flatnonzero(lam != 0)[np.argsort(-lam[lam != 0])]]
-                rows = _fill([*act, *rows], s.size, m)
-            self.rows[key] = rows
+            lam = (None if lam_g is None
+                   else np.asarray(lam_g, dtype=float)[self.block(self.full, key)])
+            parts = []
+            for a, b, m in self.stretches(key):
+                rows = initial_rows(s[a:b], m)
+                if lam is not None:
+                    la = lam[a:b]
+                    act = [int(i) for i in np.flatnonzero(la != 0)[np.argsort(-la[la != 0])]]
+                    rows = _fill([*act, *rows], b - a, m)
+                parts.append(a + rows)
+            self.rows[key] = np.concatenate(parts)
 
     def grow(self, x: np.ndarray, grids: Mapping[str, np.ndarray], lam_g: np.ndarray
              ) -> np.ndarray | None:
@@ -218,9 +221,15 @@ class WorkingSet:
         """The points above t² at x enter (:func:`grown_rows`); whether any did."""
         changed = False
         for key, (s, t2) in self.samples(x, grids).items():
-            new = grown_rows(s, t2, self.rows[key], self._size(key))
-            if new is not None:
-                self.rows[key] = new
+            parts, grew = [], False
+            for a, b, m in self.stretches(key):
+                rows = self.rows[key]
+                mine = rows[(rows >= a) & (rows < b)] - a
+                new = grown_rows(s[a:b], t2, mine, m)
+                grew |= new is not None
+                parts.append(a + (mine if new is None else new))
+            if grew:
+                self.rows[key] = np.concatenate(parts)
                 changed = True
         self.rounds += changed
         return changed
@@ -240,16 +249,36 @@ class WorkingSet:
         then the rows kept, highest at x first."""
         for key, (s, _t2) in self.samples(x, grids).items():
             g = np.asarray(grids[key])
-            new = [int(i) for i in np.flatnonzero(~np.isin(g, before[key]))]
-            kept = np.flatnonzero(np.isin(g, np.asarray(before[key])[self.rows[key]]))
-            self.rows[key] = _fill([*new, *kept[np.argsort(-s[kept])]], g.size,
-                                   self._size(key))
+            moved = ~np.isin(g, before[key])
+            was = np.isin(g, np.asarray(before[key])[self.rows[key]])
+            parts = []
+            for a, b, m in self.stretches(key):
+                new = [int(i) for i in np.flatnonzero(moved[a:b])]
+                kept = np.flatnonzero(was[a:b])
+                parts.append(a + _fill([*new, *kept[np.argsort(-s[a:b][kept])]], b - a, m))
+            self.rows[key] = np.concatenate(parts)
 
     # ------------------------------------------------------------------ maps
     def _constraint(self, key: str) -> bool:
         """Whether the working rows on the grid ``key`` are a constraint's (their bound
         is ubg; an epigraph's rows are |F|²/s² - t² <= 0)."""
         return not any(t.get("grid_key") == key for t in self.full.terms)
+
+    def stretches(self, key: str) -> list[tuple[int, int, int]]:
+        """The stretches of the whole grid ``key`` whose rows a working set picks apart
+        (an :class:`~mountopt.metrics.order_force.OrderForce`'s segments:
+        :attr:`~mountopt.metrics.base.SampledPeak.stretchwise`): (start, stop, working
+        rows) of each; one stretch, the whole grid, for a pointwise band peak."""
+        n = self.work.working[key]                  # the whole grid's points
+        for term in self.full.terms:
+            m = term.get("metric")
+            if term.get("grid_key") == key and not m.pointwise:
+                model = self.problem.model
+                whole = m.working_counts(model, n)
+                ends = np.cumsum(np.r_[0, whole])
+                return [(int(a), int(b), int(c)) for a, b, c in
+                        zip(ends[:-1], ends[1:], m.working_counts(model, self._size(key)))]
+        return [(0, n, self._size(key))]
 
     def _size(self, key: str) -> int:
         sl = self.block(self.work, key)

@@ -393,6 +393,10 @@ class SampledPeak(Metric):
     """Whether sample i of :meth:`samples` depends on grid point i alone, by one expression
     for every point (then the optimiser differentiates each row on its own, in reverse:
     :mod:`mountopt.design.jacobian`)."""
+    stretchwise: ClassVar[bool] = False
+    """Whether sample i depends on grid point i alone within each stretch of
+    :meth:`point_samples` (by one expression per stretch), so that a working set of rows,
+    :meth:`working_counts` of them in each stretch, gives the same rows."""
 
     def sample_grid(self, model: PlanarModel) -> np.ndarray:
         """The default grid [axis unit] on ``model`` (its size is the number of rows)."""
@@ -402,16 +406,34 @@ class SampledPeak(Metric):
         """Squared magnitudes (column, one per point of the grid ``f``)."""
         raise NotImplementedError
 
-    def point_samples(self, ctx: GraphContext) -> list[tuple[slice, Any]]:
+    def point_samples(self, ctx: GraphContext, n: int | None = None
+                      ) -> list[tuple[slice, Any]]:
         """Stretches of the grid on which sample i depends on grid point i alone, by one
         expression: ``[(rows, sample)]`` with ``sample(f1)`` the squared magnitude at the
         one point ``f1`` (a 1×1 MX) of ``rows`` (empty: the samples are not pointwise).
         The optimiser differentiates such rows one at a time, in reverse
-        (:mod:`mountopt.design.jacobian`). Default: the whole grid if :attr:`pointwise`."""
+        (:mod:`mountopt.design.jacobian`). ``n``: on a grid of that many points (a
+        working set of rows); default the metric's grid. Default: the whole grid if
+        :attr:`pointwise`."""
         if not self.pointwise:
             return []
-        n = int(np.size(self.sample_grid(ctx.model)))
+        n = int(np.size(self.sample_grid(ctx.model))) if n is None else int(n)
         return [(slice(0, n), lambda f1: self.samples(ctx, f1))]
+
+    def check_working_rows(self) -> None:
+        """Validate the metric's ``working_rows`` (if it has one): an integer >= 8 or None
+        (ParameterError naming the metric)."""
+        rows = getattr(self, "working_rows", None)
+        if rows is not None and (isinstance(rows, bool)
+                                 or not isinstance(rows, (int, np.integer)) or rows < 8):
+            raise ParameterError(f"{type(self).__name__}: working_rows must be an integer "
+                                 f">= 8 (rows of the epigraph at a time) or None (every grid "
+                                 f"point); got {rows!r}.")
+
+    def working_counts(self, model: PlanarModel, m: int) -> np.ndarray:
+        """Grid points of each stretch of :meth:`point_samples` on a working set of ``m``
+        rows (:mod:`mountopt.design.working_set`); default one stretch, ``[m]``."""
+        return np.array([int(m)])
 
     def numeric_samples(self, model: PlanarModel, p: np.ndarray, f: np.ndarray) -> np.ndarray:
         """Squared magnitudes at the grid points ``f``, numerically."""

@@ -74,13 +74,7 @@ class PeakForce(BandPeak):
         object.__setattr__(self, "speed", check_range("PeakForce: speed", self.speed,
                                                       SPEED_RANGE))
         check_choice("PeakForce: excitation", self.excitation, EXCITATIONS)
-        if self.working_rows is not None and (
-                isinstance(self.working_rows, bool)
-                or not isinstance(self.working_rows, (int, np.integer))
-                or self.working_rows < 8):
-            raise ParameterError(f"PeakForce: working_rows must be an integer >= 8 (rows of "
-                                 f"the epigraph at a time) or None (every grid point); got "
-                                 f"{self.working_rows!r}.")
+        self.check_working_rows()
         if self.spacing not in ("linear", "log"):
             raise ParameterError(f"PeakForce: spacing must be 'linear' or 'log'; got "
                                  f"{self.spacing!r}.")

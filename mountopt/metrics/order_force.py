@@ -115,6 +115,13 @@ class OrderForce(SpeedPeak):
         is about the same on every order (peak); quadrature points per order (rms).
     load : float
         Load fraction λ ∈ [0, 1] of the traction curve.
+    working_rows : int, optional
+        As a peak objective, the epigraph's rows at a time, as for
+        :class:`~mountopt.metrics.force.PeakForce`: the optimiser keeps this many grid
+        points as rows, shared among the segments in proportion to their points (each
+        segment at least its two end points and one inside, :meth:`working_counts`), and
+        grows them on the whole grid until every point holds; the optimum is that of the
+        whole grid. None (default): a row at every grid point. Peak aggregate only.
     """
 
     motor: Motor | None = None
@@ -128,10 +135,12 @@ class OrderForce(SpeedPeak):
     name: str = "order_force"
     spacing: str = "linear"
     component: str = "norm"
+    working_rows: int | None = None
     _layouts: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     """A memo of :meth:`layout` per model structure (derived, never state)."""
 
     field_units = {"rpm": ("rpm", "rpm"), "band": ("Hz", "Hz")}
+    stretchwise: ClassVar[bool] = True     # a row per speed within each segment (peak)
     quantities: ClassVar[tuple[str, ...]] = QUANTITIES
     """The values ``quantity`` may take."""
 
@@ -154,6 +163,10 @@ class OrderForce(SpeedPeak):
         object.__setattr__(self, "n_speeds", check_int(f"{where}: n_speeds", self.n_speeds,
                                                        3, 10000))
         object.__setattr__(self, "load", check_load(self.load))
+        self.check_working_rows()
+        if self.working_rows is not None and self.aggregate != "peak":
+            raise ParameterError(f"{where}: working_rows needs aggregate='peak' (the rms has "
+                                 f"no grid of rows); got aggregate={self.aggregate!r}.")
         if self.motor is not None:
             self._segments(self.motor)            # bad orders / rpm fail here
 
@@ -306,20 +319,53 @@ class OrderForce(SpeedPeak):
         if self.aggregate == "rms":
             return self._squares(ctx.model, ctx.p, self._rms_points(lay), lay.grid, [],
                                  lay.weights)
-        seg = np.repeat(np.arange(lay.orders.size), lay.counts)   # the grid's structure
+        n_f = int(f.numel()) if isinstance(f, ca.MX) else int(np.size(f))
+        seg = np.repeat(np.arange(lay.orders.size), self._counts(ctx.model, n_f))
         x = f if isinstance(f, ca.MX) else ca.DM(np.asarray(f, dtype=float).reshape(-1, 1))
         n = ca.reshape(x, 1, seg.size) - ca.DM(seg[None, :] * SEGMENT_OFFSET)
         return self._squares(ctx.model, ctx.p, list(lay.orders[seg]), n,
                              list(lay.mounts[seg]))
 
-    def point_samples(self, ctx: GraphContext) -> list[tuple[slice, Any]]:
-        """Each segment (one order at one mount) of a peak's grid: a row at one speed
-        (rms: none). The optimiser differentiates these rows one speed at a time, in
-        reverse (:func:`~mountopt.design.jacobian.point_jacobian`)."""
+    def working_counts(self, model: Any, m: int) -> np.ndarray:
+        """Grid points of each segment on a working set of ``m`` rows (peak): each
+        segment's share of ``m`` in proportion to its points, at least three (its end
+        points and one inside; all of a shorter segment's), at most all of its points;
+        they add up to ``m`` (ParameterError when ``m`` is below the minimum)."""
+        lay = self.layout(model)
+        c = lay.counts
+        lo = np.minimum(c, 3)
+        if m < lo.sum() or m > c.sum():
+            raise ParameterError(f"{type(self).__name__}: working_rows must lie in "
+                                 f"[{int(lo.sum())}, {int(c.sum())}] on this model (at least "
+                                 f"three rows of each of its {c.size} segments); got {m}.")
+        out = np.clip(np.floor(m * c / c.sum()).astype(int), lo, c)
+        while out.sum() != m:                      # the rest to the largest shortfalls
+            gap = m * c / c.sum() - out
+            if out.sum() < m:
+                gap[out >= c] = -np.inf
+                out[int(np.argmax(gap))] += 1
+            else:
+                gap[out <= lo] = np.inf
+                out[int(np.argmin(gap))] -= 1
+        return out
+
+    def _counts(self, model: Any, n: int) -> np.ndarray:
+        """Points of each segment on a grid of ``n`` points: the whole grid's, or a
+        working set's (:meth:`working_counts`)."""
+        c = self.layout(model).counts
+        return c if n == int(c.sum()) else self.working_counts(model, n)
+
+    def point_samples(self, ctx: GraphContext, n: int | None = None
+                      ) -> list[tuple[slice, Any]]:
+        """Each segment (one order at one mount) of a peak's grid (of ``n`` points: a
+        working set's; default the whole grid): a row at one speed (rms: none). The
+        optimiser differentiates these rows one speed at a time, in reverse
+        (:func:`~mountopt.design.jacobian.point_jacobian`)."""
         if self.aggregate == "rms":
             return []
         lay = self.layout(ctx.model)
-        ends = np.cumsum(np.r_[0, lay.counts])
+        counts = lay.counts if n is None else self._counts(ctx.model, int(n))
+        ends = np.cumsum(np.r_[0, counts])
         return [(slice(int(a), int(b)),
                  lambda x, s=s: self._squares(ctx.model, ctx.p, [float(lay.orders[s])],
                                               x - s * SEGMENT_OFFSET, [int(lay.mounts[s])]))

@@ -203,3 +203,62 @@ def test_a_band_peak_constraint_on_a_working_set_has_the_optimum_of_the_whole_gr
     robust = dataclasses.replace(prob, scenarios=(
         Scenario("soft", scale={"mounts.*.material.E0": 0.85}),))
     assert build_nlp(robust, working=True) is build_nlp(robust)
+
+
+def _order_problem(working_rows):
+    from mountopt.metrics import OrderForce
+    from mountopt.vehicle import paper_motor
+    return DesignProblem(
+        mo.paper_2025(),
+        [DesignVariable("mounts.*.D", 0.02, 0.06, name="D"),
+         DesignVariable("mounts.*.material.E0", 2e6, 15e6, name="E0"),
+         DesignVariable("mounts.front_vertical.h", 0.015, 0.08, name="h_fv")],
+        OrderForce(motor=paper_motor(), rpm=(2000.0, 6000.0), band=(100.0, 2000.0),
+                   n_speeds=15, working_rows=working_rows),
+        [at_most(StaticSag(), 5e-3)], n_elements=3, name="small_orders")
+
+
+def test_order_force_working_rows_are_validated():
+    from mountopt.metrics import OrderForce
+    with pytest.raises(ParameterError, match="working_rows"):
+        OrderForce(working_rows=4)
+    with pytest.raises(ParameterError, match="aggregate"):
+        OrderForce(working_rows=16, aggregate="rms")
+    prob = _order_problem(16)
+    metric = prob.terms[0][1]
+    lay = metric.layout(prob.model)
+    # each segment keeps its end points and one inside, the rest in proportion
+    counts = metric.working_counts(prob.model, 3 * lay.counts.size + 5)
+    assert counts.sum() == 3 * lay.counts.size + 5
+    assert np.all(counts >= np.minimum(lay.counts, 3)) and np.all(counts <= lay.counts)
+    with pytest.raises(ParameterError, match="working_rows"):
+        metric.working_counts(prob.model, 3 * lay.counts.size - 1)
+
+
+def test_an_order_force_working_set_solve_has_the_optimum_of_the_whole_grid():
+    whole = solve(_order_problem(None), quiet=True)
+    assert whole.success, whole.message
+    prob = _order_problem(None)
+    metric = prob.terms[0][1]
+    lay = metric.layout(prob.model)
+    n, m = int(lay.counts.sum()), 6 * int(lay.counts.size)
+    prob = _order_problem(m)
+    work = build_nlp(prob, working=True)
+    # the working NLP's rows at one speed per segment, in the segments' order
+    counts = metric.working_counts(prob.model, m)
+    (stretches,) = work.points.values()
+    assert [rows.stop - rows.start for *_, rows in stretches] == list(counts)
+    assert len(work.g_names) == m + 1 and len(build_nlp(prob).g_names) == n + 1
+    r = solve(prob, quiet=True)
+    assert r.success, r.message
+    assert f"{m} of {n}" in r.message
+    assert r.fun == pytest.approx(whole.fun, rel=1e-6)
+    assert r.objective_fine == pytest.approx(whole.objective_fine, rel=1e-6)
+    # the whole NLP's rows each hold at the lifted solution, multipliers only on working
+    # rows, and it is a KKT point of the whole NLP
+    t = r.solution["x"][3]
+    assert r.solution["g"].size == n + 1 and r.g_names == whole.g_names
+    assert np.max(r.solution["g"][:n]) <= 1e-6 * t ** 2
+    assert np.count_nonzero(r.solution["lam_g"][:n]) <= m
+    kkt = kkt_check(r)
+    assert kkt.ok, kkt
