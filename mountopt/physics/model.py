@@ -594,29 +594,32 @@ class PlanarModel:
         pre = ca.Function("frame_constants", [p],
                           [hoisted.values(), hoisted.in_p(CC), hoisted.in_p(C), *coefficients],
                           ["p"], ["c", "CC", "C", *[f"M_{onames[k]}" for k in modal]])
-        inner = ca.Function("frf_frame", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
-                            ["p", "c", "H_re", "H_im", "f", "V", "u"],
-                            [*onames, "g_re", "g_im"], dict(self._opts))
-        self._frame_fns = (pre, inner, modal)
+        core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
+                           ["p", "c", "H_re", "H_im", "f", "V", "u"], [*onames, "g_re", "g_im"])
+        if not self.jit:
+            self._frame_fns = (pre, core, modal, False)
+            return self._frame_map("frf_1", 1, 1, None)
+        # Compiled, the modal stage runs per frequency inside the generated code (its
+        # products are cheap there; over all frequencies as interpreted matrices they cost
+        # more than they save): the same stage on one frequency's column.
+        consts = [ca.SX.sym(nm, sp) for nm, sp in
+                  zip(pre.name_out()[1:], [pre.sparsity_out(i) for i in range(1, pre.n_out())])]
+        full = self._modal_stage(f, consts[0], consts[1], consts[2:], modal,
+                                 lambda hr, hi: core(p, c, hr, hi, f, V, u))
+        inner = ca.Function("frf_frame", [p, c, *consts, f, V, u], ca.cse(full),
+                            ["p", "c", *pre.name_out()[1:], "f", "V", "u"], list(onames),
+                            dict(self._opts))
+        self._frame_fns = (pre, inner, modal, True)
         return self._frame_map("frf_1", 1, 1, None)
 
-    def _frame_map(self, name: str, n: int, m: int, shared: tuple[str, ...] | None
-                   ) -> ca.Function:
-        """(p, f 1×n, V 1×m, u 4×m) -> outputs of the frame's per-frequency Function, its
-        ω-independent inputs formed once from p, the receptance H = CC·Λ⁻¹ at the
-        attachments and η = Λ⁻¹ ∘ (C·g) as products of matrices over the ``n`` frequencies
-        (the per-frequency Function mapped ``n`` times with the inputs ``shared`` shared,
-        or called once when ``shared`` is None)."""
-        pre, inner, modal = self._frame_fns
-        names = inner.name_in()
-        if shared is not None:
-            inner = inner.map(name + "_map", "serial", n, [names.index(s) for s in shared],
-                              [])
-        p = ca.MX.sym("p", pre.size1_in(0))
-        f, V, u = ca.MX.sym("f", 1, n), ca.MX.sym("V", 1, m), ca.MX.sym("u", len(EXCITATIONS), m)
-        c, CC, C, *Ms = pre(p)
+    def _modal_stage(self, f: Any, CC: Any, C: Any, Ms: list[Any], modal: list[int],
+                     call: Any) -> list[Any]:
+        """The outputs with the frame's modes: H = CC·Λ⁻¹ at the attachments, the
+        per-frequency solve ``call(H_re, H_im)`` (its outputs and g), η = Λ⁻¹ ∘ (C·g), and
+        each output ``modal[i]`` plus Ms[i]·η; on the row ``f`` of any number of frequencies
+        (MX over a grid, or SX on one)."""
         w_re, w_im = modal_weights(self.frame, f)
-        outs = inner(p, c, ca.mtimes(CC, w_re), ca.mtimes(CC, w_im), f, V, u)
+        outs = call(ca.mtimes(CC, w_re), ca.mtimes(CC, w_im))
         Cg_re, Cg_im = ca.mtimes(C, outs[-2]), ca.mtimes(C, outs[-1])
         eta_re = w_re * Cg_re - w_im * Cg_im
         eta_im = w_re * Cg_im + w_im * Cg_re
@@ -624,8 +627,33 @@ class PlanarModel:
         for k, M in zip(modal, Ms):
             outs[k] = outs[k] + ca.mtimes(M, eta_re)
             outs[k + 1] = outs[k + 1] + ca.mtimes(M, eta_im)
-        return ca.Function(name, [p, f, V, u], outs, ["p", "f", "V", "u"],
-                           inner.name_out()[:-2])
+        return outs
+
+    def _frame_map(self, name: str, n: int, m: int, shared: tuple[str, ...] | None
+                   ) -> ca.Function:
+        """(p, f 1×n, V 1×m, u 4×m) -> outputs of the frame's per-frequency Function, its
+        ω-independent inputs formed once from p (the per-frequency Function mapped ``n``
+        times with the inputs ``shared`` shared, or called once when ``shared`` is None).
+        Interpreted, the modal stage (:meth:`_modal_stage`) runs here, as products of
+        matrices over the ``n`` frequencies; compiled, inside the per-frequency Function."""
+        pre, inner, modal, inside = self._frame_fns
+        names = inner.name_in()
+        if shared is not None:
+            if inside:
+                shared = (*shared, *pre.name_out()[1:])
+            inner = inner.map(name + "_map", "serial", n, [names.index(s) for s in shared],
+                              [])
+        p = ca.MX.sym("p", pre.size1_in(0))
+        f, V, u = ca.MX.sym("f", 1, n), ca.MX.sym("V", 1, m), ca.MX.sym("u", len(EXCITATIONS), m)
+        c, CC, C, *Ms = pre(p)
+        if inside:
+            outs = inner(p, c, CC, C, *Ms, f, V, u)
+            onames = inner.name_out()
+        else:
+            outs = self._modal_stage(f, CC, C, Ms, modal,
+                                     lambda hr, hi: inner(p, c, hr, hi, f, V, u))
+            onames = inner.name_out()[:-2]
+        return ca.Function(name, [p, f, V, u], outs, ["p", "f", "V", "u"], onames)
 
     def frf(self, n: int, points: bool = False) -> ca.Function:
         """The per-frequency Function mapped over ``n`` frequencies (cached).

@@ -160,3 +160,20 @@ def test_orders_transient_modes_and_sensitivity_read_the_frame():
 
     fd = x0 * (np.log(ft(x0 + h)) - np.log(ft(x0 - h))) / (2 * h)
     assert np.allclose(s.ravel(), fd, rtol=1e-5)
+
+
+@pytest.mark.skipif(__import__("shutil").which("gcc") is None, reason="needs gcc")
+def test_compiled_frame_model_equals_dense_oracle():
+    """Compiled, the modal stage runs inside the per-frequency function (interpreted, over
+    all frequencies outside it): the same numbers, against the oracle."""
+    base = paper_2025_blocks()
+    veh = dataclasses.replace(base, frame=_random_frame(base))
+    model = PlanarModel(veh, mount_model="chain", n_elements=4, jit=True)
+    r = model.frequency_response(F, excitation="powertrain_fy")
+    o = oracle.response(veh, F, 30.0, "powertrain_fy", mount_model="chain", n_elements=4)
+    X = np.column_stack([r[d] for d in model.dofs])
+    assert _rel(X, np.column_stack([o["x"], o["eta"]])) < 1e-9
+    for k, Fo in o["mount_force"].items():
+        assert _rel(r.mount_forces[k], Fo) < 1e-9
+    for k, uo in o["receivers"].items():
+        assert _rel(r.receivers[k], uo) < 1e-9
