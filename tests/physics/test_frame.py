@@ -34,6 +34,18 @@ def _rel(a, b):
     return float(np.max(np.abs(a - b))) / (scale if scale > 0 else 1.0)
 
 
+def _assert_oracle(model, r, o):
+    """Every DOF (rigid and modal), mount force, blocked force and receiver of the response
+    ``r`` equals the oracle's ``o`` to 1e-9."""
+    X = np.column_stack([r[d] for d in model.dofs])
+    assert _rel(X, np.column_stack([o["x"], o["eta"]])) < 1e-9
+    for k, Fo in o["mount_force"].items():
+        assert _rel(r.mount_forces[k], Fo) < 1e-9
+        assert _rel(r.blocked_forces[k], o["blocked_force"][k]) < 1e-9
+    for k, uo in o["receivers"].items():
+        assert _rel(r.receivers[k], uo) < 1e-9
+
+
 @pytest.mark.parametrize("case", ["beam_pads_spring", "random_blocks_chain"])
 def test_frame_model_equals_dense_oracle(case):
     if case == "beam_pads_spring":
@@ -47,14 +59,8 @@ def test_frame_model_equals_dense_oracle(case):
     model = PlanarModel(veh, mount_model=rep, n_elements=N)
     for exc in ("road", "powertrain_fy"):
         r = model.frequency_response(F, excitation=exc)
-        o = oracle.response(veh, F, 30.0, exc, mount_model=rep, n_elements=N)
-        X = np.column_stack([r[d] for d in model.dofs])
-        assert _rel(X, np.column_stack([o["x"], o["eta"]])) < 1e-9
-        for k, Fo in o["mount_force"].items():
-            assert _rel(r.mount_forces[k], Fo) < 1e-9
-            assert _rel(r.blocked_forces[k], o["blocked_force"][k]) < 1e-9
-        for k, uo in o["receivers"].items():
-            assert _rel(r.receivers[k], uo) < 1e-9
+        _assert_oracle(model, r, oracle.response(veh, F, 30.0, exc, mount_model=rep,
+                                                 n_elements=N))
 
 
 def test_attachment_the_modes_do_not_move_equals_dense_oracle():
@@ -69,11 +75,8 @@ def test_attachment_the_modes_do_not_move_equals_dense_oracle():
         fr.frequencies, fr.damping, shapes, dict(zip(fr.points, fr.coordinates))))
     model = PlanarModel(veh, mount_model="chain", n_elements=4)
     r = model.frequency_response(F, excitation="road")
-    o = oracle.response(veh, F, 30.0, "road", mount_model="chain", n_elements=4)
-    X = np.column_stack([r[d] for d in model.dofs])
-    assert _rel(X, np.column_stack([o["x"], o["eta"]])) < 1e-9
-    for k, Fo in o["mount_force"].items():
-        assert _rel(r.mount_forces[k], Fo) < 1e-9
+    _assert_oracle(model, r, oracle.response(veh, F, 30.0, "road", mount_model="chain",
+                                             n_elements=4))
 
 
 def test_zero_modes_is_bit_identical_and_receiver_is_rigid_kinematics():
@@ -170,10 +173,5 @@ def test_compiled_frame_model_equals_dense_oracle():
     veh = dataclasses.replace(base, frame=_random_frame(base))
     model = PlanarModel(veh, mount_model="chain", n_elements=4, jit=True)
     r = model.frequency_response(F, excitation="powertrain_fy")
-    o = oracle.response(veh, F, 30.0, "powertrain_fy", mount_model="chain", n_elements=4)
-    X = np.column_stack([r[d] for d in model.dofs])
-    assert _rel(X, np.column_stack([o["x"], o["eta"]])) < 1e-9
-    for k, Fo in o["mount_force"].items():
-        assert _rel(r.mount_forces[k], Fo) < 1e-9
-    for k, uo in o["receivers"].items():
-        assert _rel(r.receivers[k], uo) < 1e-9
+    _assert_oracle(model, r, oracle.response(veh, F, 30.0, "powertrain_fy",
+                                             mount_model="chain", n_elements=4))
