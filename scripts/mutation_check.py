@@ -475,7 +475,7 @@ MUTATIONS: tuple[Mutation, ...] = (
       "tests/design/test_uncertainty.py::test_wait_and_judge_matches_hand_solved_roots",
       "wait-and-judge: beta/N for beta/(N+1)"),
     # ---- the flexible frame and the rider (MODEL.md section 14, ISO 5349-1) -------------
-    M("M84", "mountopt/physics/model.py",
+    M("M84", "mountopt/physics/frame_condensation.py",
       "    lam_im = ca.mtimes(ca.DM(2.0 * zeta * w), omega)",
       "    lam_im = ca.mtimes(ca.DM(1.0 * zeta * w), omega)",
       "tests/physics/test_frame.py::test_frame_model_equals_dense_oracle",
