@@ -121,6 +121,45 @@ def _chosen_record(model: PlanarModel, event: RoadEvent, speed: float, tol: floa
     return memo[key]
 
 
+_MEMO_TIMES = 1024
+"""A time grid of at least this many points (the record after an excursion's window: 3795
+points by 253 frequencies on ``hf_force_with_pothole``) keeps its cos/sin matrices
+(:func:`_numeric_matrices`)."""
+
+_NUMERIC_MATRICES: dict[tuple[bytes, bytes], tuple[np.ndarray, np.ndarray]] = {}
+_EVENT_OUTPUTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _numeric_matrices(t: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(cos 2πf_k t_j − 1, sin 2πf_k t_j) as :func:`~mountopt.physics.road_transient.
+    time_samples` computes them with numpy (the same products, so the same samples bit for
+    bit), kept for the last two grids: the peak check of every mount's excursion reads the
+    same record after the window at every solve step (twelve times per
+    ``hf_force_with_pothole`` solve, 24 ms each to recompute)."""
+    key = (t.tobytes(), np.asarray(f, dtype=float).tobytes())
+    if key not in _NUMERIC_MATRICES:
+        ph = 2 * np.pi * np.outer(t.ravel(), f)
+        if len(_NUMERIC_MATRICES) >= 2:
+            _NUMERIC_MATRICES.clear()
+        _NUMERIC_MATRICES[key] = (np.cos(ph) - 1.0, np.sin(ph))
+    return _NUMERIC_MATRICES[key]
+
+
+def _event_outputs(model: PlanarModel, f: np.ndarray, speed: float, p: np.ndarray
+                   ) -> dict[str, Any]:
+    """``model.outputs(f, speed, "road", p)``, kept per model for its last designs: the
+    excursions of the four mounts through one event read the same response (the checks
+    and the report evaluate each mount at the same design)."""
+    memo = _EVENT_OUTPUTS.setdefault(model, {})
+    key = (np.asarray(f, dtype=float).tobytes(), float(speed),
+           np.asarray(p, dtype=float).tobytes())
+    if key not in memo:
+        if len(memo) > 8:
+            memo.clear()
+        memo[key] = model.outputs(f, speed, "road", p)
+    return memo[key]
+
+
 class _RecordMixin:
     """Resolve the record of a transient metric once per model (``_records`` is a memo of
     derived values keyed by the model, never state: the metric's value does not depend
@@ -306,7 +345,7 @@ class Excursion(_RecordMixin, TimePeak):
         if key not in cache:
             rec = self.record_for(model)
             fk = rec.frequencies
-            o = model.outputs(fk, self.speed, "road", p)
+            o = _event_outputs(model, fk, self.speed, p)
             Z = self.road_event.spectrum(fk, self.speed)
             parts = []
             for sfx, i in self._parts(model):
@@ -320,10 +359,15 @@ class Excursion(_RecordMixin, TimePeak):
 
     def numeric_samples(self, model: PlanarModel, p: np.ndarray, f: np.ndarray) -> np.ndarray:
         rec = self.record_for(model)
+        t = np.asarray(f, dtype=float)
+        mats = _numeric_matrices(t, rec.frequencies) if t.size >= _MEMO_TIMES else None
         out = 0
         for zh in self._spectrum(model, p):
-            y = time_samples(np.asarray(f, dtype=float), rec.frequencies, zh.real, zh.imag,
-                             rec.duration)
+            if mats is None:
+                y = time_samples(t, rec.frequencies, zh.real, zh.imag, rec.duration)
+            else:                   # time_samples' own numpy products, on kept matrices
+                y = (2.0 / rec.duration) * (mats[0] @ np.ravel(zh.real)
+                                            - mats[1] @ np.ravel(zh.imag))
             out = y * y if isinstance(out, int) else out + y * y
         return out
 

@@ -319,6 +319,34 @@ def test_the_excursions_of_every_mount_choose_one_record_on_a_model(kv, monkeypa
                                                       channels=("delta",))
 
 
+def test_the_mounts_of_one_event_share_its_response_and_a_long_grid_its_matrices(kv, monkeypatch):
+    """The excursions of every mount through one event, at one design, evaluate the road
+    response once; a long time grid (the record after a window: its cos/sin matrices kept)
+    gives the samples of the same grid evaluated in short pieces, and the same numbers again
+    from the kept matrices."""
+    veh, _ = kv
+    model = PlanarModel(veh, mount_model="spring")
+    ev = Pothole(depth=0.05, length=0.5)
+    metrics = [Excursion(ev, V, mount=m.name, n_times=20) for m in veh.mounts]
+    rec = metrics[0].record_for(model)
+    calls = []
+    real = model.outputs
+
+    def counted(*args, **kwargs):
+        calls.append(args[:2])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(model, "outputs", counted)
+    p = model.parameters({"mounts.*.material.E0": 1.1 * veh.mounts[0].material.E0})
+    t = np.arange(2048) * (rec.duration / 2048)
+    long_ = [m.numeric_samples(model, p, t) for m in metrics]
+    assert len(calls) == 1 and len(metrics) >= 2
+    for m, y in zip(metrics, long_):
+        short = np.concatenate([m.numeric_samples(model, p, c) for c in np.array_split(t, 8)])
+        assert np.allclose(short, y, rtol=1e-12, atol=1e-12 * y.max()) and y.max() > 0
+        assert np.array_equal(m.numeric_samples(model, p, t), y)
+    assert len(calls) == 1
+
 def test_shock_vdv_graph_equals_numeric_and_transient(preset):
     model = PlanarModel(preset, mount_model="spring")
     ev = Bump(height=0.03, length=1.0)
