@@ -139,9 +139,14 @@ class Constraint:
         return np.array([self.metric.numeric(model, p) / s])
 
     def report(self, model: Any, p: np.ndarray, baseline: float,
-               grid: np.ndarray | None = None) -> list[ReportEntry]:
+               grid: np.ndarray | None = None, value: float | None = None
+               ) -> list[ReportEntry]:
+        """The constraint's entry at ``p``; ``value``: its metric's value there, when the
+        caller has it (``metric.numeric(model, p[, grid])``)."""
         lo, hi = self.bounds(baseline)
-        if isinstance(self.metric, SampledPeak):
+        if value is not None:
+            v = value
+        elif isinstance(self.metric, SampledPeak):
             v = self.metric.numeric(model, p, grid)
         else:
             v = self.metric.numeric(model, p)

@@ -41,6 +41,8 @@ from mountopt.vehicle.params import Vehicle
 __all__ = ["NLPInstance", "SPEED", "instance", "start_point", "numeric_nlp", "grid_key",
            "move_grid"]
 
+_VALUES_KEPT = 64        # metric values an NLPInstance keeps (NLPInstance.metric_value)
+
 SPEED = "speed"
 """The ``fixed=`` key of the forward speed [m/s] of every metric (a run-time NLP parameter)."""
 
@@ -102,6 +104,47 @@ class NLPInstance:
     """Band-peak checks already made on these numbers, by design and grids
     (:func:`~mountopt.design.report.check_peaks`: the last refinement's check is the
     report's)."""
+    values: dict[tuple[Any, ...], float] = field(default_factory=dict, init=False,
+                                                 repr=False, compare=False)
+    """Metric values already computed on these numbers (:meth:`metric_value`; an instance
+    made by ``dataclasses.replace`` starts without them)."""
+
+    def metric(self, which: tuple[str, int]) -> Metric:
+        """The metric of objective term k (``("term", k)``) or of constraint ci
+        (``("constraint", ci)``, a :class:`~mountopt.design.constraints.Constraint`)."""
+        kind, i = which
+        return self.metrics[i] if kind == "term" else self.constraints[i].metric
+
+    def _value_key(self, model: Any, which: tuple[str, int], p: np.ndarray,
+                   grid: np.ndarray | None) -> tuple[Any, ...]:
+        m = self.metric(which)
+        if isinstance(m, SampledPeak):      # a band peak: the max over its grid's points
+            g = m.sample_grid(model) if grid is None else grid
+            return (which, np.asarray(p, dtype=float).tobytes(),
+                    np.sort(np.asarray(g, dtype=float).ravel()).tobytes())
+        return (which, np.asarray(p, dtype=float).tobytes(), None)
+
+    def metric_value(self, model: Any, which: tuple[str, int], p: np.ndarray,
+                     grid: np.ndarray | None = None) -> float:
+        """``metric.numeric(model, p[, grid])`` of :meth:`metric` ``(which)``, computed
+        once on these numbers: the build's baselines (the values at :attr:`p0`), the
+        band-peak checks' grid peaks and the report's tables share them. ``grid``: a band
+        peak's grid (default its own; a grid is taken as the set of its points)."""
+        key = self._value_key(model, which, p, grid)
+        if key not in self.values:
+            m = self.metric(which)
+            value = (m.numeric(model, p, grid) if isinstance(m, SampledPeak)
+                     else m.numeric(model, p))
+            self.remember(model, which, p, grid, value)
+        return self.values[key]
+
+    def remember(self, model: Any, which: tuple[str, int], p: np.ndarray,
+                 grid: np.ndarray | None, value: float) -> None:
+        """Keep ``value`` as :meth:`metric_value` ``(model, which, p, grid)`` (a value
+        computed elsewhere, as that call computes it; the last 64 are kept)."""
+        if len(self.values) >= _VALUES_KEPT:
+            self.values.pop(next(iter(self.values)))
+        self.values[self._value_key(model, which, p, grid)] = float(value)
 
     def parameter_values(self) -> dict[str, np.ndarray]:
         """Values of the NLP parameters ``"fixed"``, ``"objective_scale"``,
@@ -149,7 +192,8 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
                 fixed={}, given={}, p0=problem.p0, vehicle=problem.vehicle,
                 cons=list(problem.constraints), bases=list(nlp.baselines),
                 scales=np.array([t["scale"] for t in nlp.terms]),
-                metrics=[m for _, m in problem.terms], speed=None))
+                metrics=[m for _, m in problem.terms], speed=None,
+                values=_build_values(problem, nlp)))
         return nlp.default
     fixed = dict(fixed or {})
     speed = _speed(fixed.pop(SPEED)) if SPEED in fixed else None
@@ -170,15 +214,27 @@ def instance(problem: DesignProblem, fixed: Mapping[str, float] | None = None,
     bases = [c.baseline(model, p0) if changed else nlp.baselines[ci]
              for ci, c in enumerate(cons)]
     scales = np.array([t["scale"] for t in nlp.terms])
+    values = {} if changed else _build_values(problem, nlp)
     if changed:
         for k, m in enumerate(metrics):
-            base = float(m.numeric(model, p0))
+            base = values[("term", k)] = float(m.numeric(model, p0))
             scales[k] = abs(base) if base != 0 else 1.0
+        values.update({("constraint", ci): b for ci, (c, b) in enumerate(zip(cons, bases))
+                       if isinstance(c, Constraint)})
     if speed is not None:
         fx[SPEED] = speed
     return _assemble(problem, nlp, _Effective(fixed=fx, given=given, p0=p0, vehicle=vehicle,
                                               cons=cons, bases=bases, scales=scales,
-                                              metrics=metrics, speed=speed))
+                                              metrics=metrics, speed=speed, values=values))
+
+
+def _build_values(problem: DesignProblem, nlp: NLP) -> dict[tuple[str, int], float]:
+    """The metric values at ``problem.p0`` that the build computed: each objective term's
+    baseline and each Constraint's (``metric.numeric`` at p0, on its own grid)."""
+    out = {("term", k): float(t["baseline"]) for k, t in enumerate(nlp.terms)}
+    out.update({("constraint", ci): float(b) for ci, (c, b) in
+                enumerate(zip(problem.constraints, nlp.baselines)) if isinstance(c, Constraint)})
+    return out
 
 
 def _speed(value: Any) -> float:
@@ -242,6 +298,7 @@ class _Effective:
     scales: np.ndarray                          # objective term scales at vehicle
     metrics: list[Metric]                       # the terms' metrics at the run speed
     speed: float | None
+    values: dict[tuple[str, int], float]        # metric values at p0 known (own grids)
 
 
 def _assemble(problem: DesignProblem, nlp: NLP, eff: _Effective) -> NLPInstance:
@@ -249,6 +306,7 @@ def _assemble(problem: DesignProblem, nlp: NLP, eff: _Effective) -> NLPInstance:
     effective vehicle and constraints ``eff``."""
     fixed, given, p0, vehicle, cons = eff.fixed, eff.given, eff.p0, eff.vehicle, eff.cons
     bases, scales, metrics, speed = eff.bases, eff.scales, eff.metrics, eff.speed
+    known = eff.values
     lbg, ubg = nlp.lbg.copy(), nlp.ubg.copy()
     row_scales = np.ones(len(cons))
     for (owner, sl) in nlp.blocks:
@@ -278,6 +336,8 @@ def _assemble(problem: DesignProblem, nlp: NLP, eff: _Effective) -> NLPInstance:
                        lbg=lbg, ubg=ubg, x0=np.zeros(len(nlp.x_names)),
                        metrics=tuple(metrics),
                        speeds=_speed_values(problem, nlp, metrics, cons, speed))
+    for which, value in known.items():
+        inst.remember(problem.model, which, p0, None, value)
     inst.x0[:nz] = z0
     inst.x0 = start_point(problem, inst, inst.x0, margin=1.001)
     return inst
@@ -315,8 +375,8 @@ def start_point(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,
     for k, term in enumerate(nlp.terms):
         if "t_index" in term:
             grid = None if grids is None else grids.get(term["grid_key"])
-            x[term["t_index"]] = margin * inst.metrics[k].numeric(
-                problem.model, p, grid) / inst.term_scales[k]
+            x[term["t_index"]] = margin * inst.metric_value(
+                problem.model, ("term", k), p, grid) / inst.term_scales[k]
     if aux:
         for ci, eff in enumerate(inst.constraints):
             if ci in nlp.aux_slices:

@@ -36,14 +36,19 @@ FEASIBILITY_RTOL = 1e-6
 
 def band_peaks(problem: DesignProblem, inst: NLPInstance) -> dict[str, SampledPeak]:
     """The band-peak metrics of the NLP (at the run-time speed) by grid key."""
+    return {k: inst.metric(which) for k, which in _peak_owners(problem, inst).items()}
+
+
+def _peak_owners(problem: DesignProblem, inst: NLPInstance) -> dict[str, tuple[str, int]]:
+    """Whose metric each band peak's grid key is (:meth:`NLPInstance.metric`)."""
     nlp = build_nlp(problem)
     out = {}
     for k, term in enumerate(nlp.terms):
         if "grid_key" in term:
-            out[term["grid_key"]] = inst.metrics[k]
+            out[term["grid_key"]] = ("term", k)
     for ci, con in enumerate(inst.constraints):
         if isinstance(con, Constraint) and isinstance(con.metric, SampledPeak):
-            out[grid_key(problem, ci)] = con.metric
+            out[grid_key(problem, ci)] = ("constraint", ci)
     return out
 
 
@@ -54,17 +59,21 @@ def check_peaks(problem: DesignProblem, inst: NLPInstance, x: np.ndarray,
     (``clip=False``: the design of x as it is, see :func:`start_point`).
 
     The checks of one design on one set of grids are made once per instance (the
-    solve's last verification is also its report's)."""
+    solve's last verification is also its report's), and each check's grid peak is the
+    metric's value there (:meth:`NLPInstance.metric_value`, the report's "after")."""
     nz = len(problem.bound)
     p = problem.parameters(problem.design_values(x[:nz], clip=clip), inst.p0)
-    peaks = band_peaks(problem, inst)
-    key = b"\0".join([p.tobytes(), repr((factor, sorted(peaks))).encode(),
-                      *(np.asarray(grids[k], dtype=float).tobytes() for k in sorted(peaks))])
+    owners = _peak_owners(problem, inst)
+    key = b"\0".join([p.tobytes(), repr((factor, sorted(owners))).encode(),
+                      *(np.asarray(grids[k], dtype=float).tobytes() for k in sorted(owners))])
     if key not in inst.peak_memo:
         if len(inst.peak_memo) >= 8:
             inst.peak_memo.pop(next(iter(inst.peak_memo)))
-        inst.peak_memo[key] = {k: m.check(problem.model, p, grids[k], factor)
-                               for k, m in peaks.items()}
+        checks = {k: inst.metric(w).check(problem.model, p, grids[k], factor)
+                  for k, w in owners.items()}
+        for k, w in owners.items():
+            inst.remember(problem.model, w, p, grids[k], checks[k].grid_peak)
+        inst.peak_memo[key] = checks
     return dict(inst.peak_memo[key])
 
 
@@ -172,7 +181,12 @@ def _reports(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray]
              inst: NLPInstance) -> list[ReportEntry]:
     out = []
     for ci, con in enumerate(inst.constraints):
-        out += con.report(problem.model, p, inst.baselines[ci], grids.get(grid_key(problem, ci)))
+        grid = grids.get(grid_key(problem, ci))
+        if isinstance(con, Constraint):     # its metric's value, shared with the tables
+            value = inst.metric_value(problem.model, ("constraint", ci), p, grid)
+            out += con.report(problem.model, p, inst.baselines[ci], grid, value=value)
+        else:
+            out += con.report(problem.model, p, inst.baselines[ci], grid)
     return out
 
 
@@ -183,19 +197,18 @@ def _metrics(problem: DesignProblem, inst: NLPInstance, p: np.ndarray,
     fine; ``known``: values already computed, by metric name)."""
     out: dict[str, float] = dict(known or {})
     nlp = build_nlp(problem)
-    items = [(m, t.get("grid_key")) for m, t in zip(inst.metrics, nlp.terms)]
+    items = [(("term", k), t.get("grid_key")) for k, t in enumerate(nlp.terms)]
     for ci, con in enumerate(inst.constraints):
         if isinstance(con, Constraint):
-            items.append((con.metric, grid_key(problem, ci)))
-    for m, key in items:
+            items.append((("constraint", ci), grid_key(problem, ci)))
+    for which, key in items:
+        m = inst.metric(which)
         if m.name in out:
             continue
         if fine:
             out[m.name] = m.fine(problem.model, p, factor)
-        elif isinstance(m, SampledPeak):
-            out[m.name] = m.numeric(problem.model, p, grids.get(key))
         else:
-            out[m.name] = m.numeric(problem.model, p)
+            out[m.name] = inst.metric_value(problem.model, which, p, grids.get(key))
     return out
 
 

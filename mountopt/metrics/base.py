@@ -497,9 +497,9 @@ class SampledPeak(Metric):
 
         grid = (self.sample_grid(model) if grid is None
                 else np.sort(np.asarray(grid, dtype=float)))
-        gp = self.numeric(model, p, grid)
         fine = self.refine_grid(model, grid, factor)
         s = self.numeric_samples(model, p, fine)
+        gp = self._grid_peak(model, p, grid, fine, s)
         fp = math.sqrt(max(float(np.max(s)), 0.0))
         found = []
         for k, (idx, lo, hi, tol) in enumerate(self.search_intervals(model, fine)):
@@ -519,6 +519,19 @@ class SampledPeak(Metric):
         return PeakCheck(grid_peak=gp, fine_peak=fp, refined_peak=max(rp, fp), at=at,
                          unit=self.axis_unit, f_peak=self.peak_frequency(model, at),
                          points=np.array(over), label=self.point_label(model, at))
+
+
+    def _grid_peak(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray,
+                   fine: np.ndarray, s: np.ndarray) -> float:
+        """:meth:`numeric` on ``grid``, from the samples ``s`` on ``fine`` when the fine
+        grid holds every grid point and a sample depends on its own point alone
+        (:attr:`pointwise`, :attr:`stretchwise`): the same numbers, evaluated once."""
+        if (self.pointwise or self.stretchwise) and type(self).numeric is SampledPeak.numeric:
+            order = np.argsort(fine, kind="stable")
+            at = order[np.minimum(np.searchsorted(fine[order], grid), fine.size - 1)]
+            if np.array_equal(fine[at], grid):
+                return self.finite(math.sqrt(max(float(np.max(s[at])), 0.0)), model, p)
+        return self.numeric(model, p, grid)
 
 
 class BandPeak(SampledPeak):

@@ -61,3 +61,34 @@ def test_an_optimisation_sweep_over_speed_uses_one_nlp():
     for V, value in zip((12.0, 20.0, 31.0), res.values("objective")):
         ref = solve(with_speed(problem, V), quiet=True)
         assert value == pytest.approx(ref.objective_after, rel=1e-6)
+
+
+def test_metric_values_are_the_metrics_numbers_each_computed_once(monkeypatch):
+    # the build's baselines are the instance's values at p0; a band peak's grid is taken as
+    # the set of its points; a run-time speed has its own values, at that speed
+    problem = _problem()
+    model = problem.model
+    inst = instance(problem)
+    comfort, peak = problem.terms[0][1], problem.constraints[0].metric
+    p0 = problem.p0
+    assert inst.metric_value(model, ("term", 0), p0) == comfort.numeric(model, p0)
+    assert inst.metric_value(model, ("constraint", 0), p0) == peak.numeric(model, p0)
+    calls = []
+    real = type(peak).numeric
+    monkeypatch.setattr(type(peak), "numeric",
+                        lambda self, *a, **k: calls.append(a) or real(self, *a, **k))
+    grid = peak.sample_grid(model)
+    assert inst.metric_value(model, ("constraint", 0), p0, grid[::-1]) == peak.numeric(
+        model, p0)
+    assert len(calls) == 1                       # the direct call only: the build's value
+    p = p0.copy()
+    p[problem.names.index("k_f")] *= 1.3
+    first = inst.metric_value(model, ("constraint", 0), p)
+    assert inst.metric_value(model, ("constraint", 0), p, grid) == first == real(peak, model, p)
+    assert len(calls) == 2                       # computed once at the new design
+    fast = instance(problem, {"speed": 31.0})
+    at_31 = RideComfort(speeds=(31.0, 31.0), weights=(1.0, 1.0), n_frequencies=32)
+    assert fast.metric_value(model, ("term", 0), fast.p0) == pytest.approx(
+        at_31.numeric(model, fast.p0), rel=1e-12)
+    assert fast.metric_value(model, ("term", 0), fast.p0) != inst.metric_value(
+        model, ("term", 0), p0)
