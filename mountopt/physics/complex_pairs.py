@@ -15,7 +15,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-__all__ = ["C", "const", "add", "sub", "mul", "scale", "div", "inv", "neg", "abs2",
+__all__ = ["C", "const", "is_zero", "add", "sub", "mul", "scale", "div", "inv", "neg", "abs2",
            "sqrt", "exp", "expm1", "log", "asinh", "to_complex"]
 
 C = tuple  # (re, im)
@@ -33,6 +33,11 @@ def const(z: complex) -> C:
     """A complex number as a pair of floats."""
     z = complex(z)
     return (z.real, z.imag)
+
+
+def is_zero(z: C) -> bool:
+    """Whether a pair is a structural zero (both parts the number 0, not an expression)."""
+    return all(isinstance(v, (int, float)) and v == 0 for v in z)
 
 
 def to_complex(z: C) -> Any:

@@ -1,14 +1,16 @@
 """The frame's elastic modes condensed out of the planar model exactly (MODEL.md section 14).
 
 :func:`condense_frame` eliminates the modal coordinates η onto the rigid DOFs and one
-force per sprung attachment, :func:`modal_weights` gives the modal weights Λ⁻¹ over a
-frequency grid (the receptance H = CC·Λ⁻¹ and η = Λ⁻¹∘(C·g) are products of them), and
+force (or, in its support form, one combination z of forces) per sprung attachment,
+:func:`modal_weights` gives the modal weights Λ⁻¹ over a frequency grid (the receptance
+H = CC·Λ⁻¹ and η = Λ⁻¹∘(C·z) are products of them), and
 :class:`FrameConstants` takes the ω-independent mode-shape entries out of the
 per-frequency graph. :class:`~mountopt.physics.model.PlanarModel` assembles with them.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
@@ -16,17 +18,57 @@ import casadi as ca
 import numpy as np
 
 from mountopt.physics import complex_pairs as cc
-from mountopt.physics.topology import DOFS
+from mountopt.physics.topology import DOF_INDEX, DOFS
 
-__all__ = ["condense_frame", "modal_weights", "FrameConstants", "N_RIGID"]
+__all__ = ["condense_frame", "Condensed", "modal_weights", "FrameConstants", "N_RIGID"]
 
 N_RIGID = len(DOFS)
 """The rigid DOFs, the first N_RIGID unknowns; a frame's modal DOFs follow them."""
 
 
+@dataclasses.dataclass(frozen=True)
+class Condensed:
+    """The frame's condensed system (:func:`condense_frame`).
+
+    Attributes
+    ----------
+    K, rhs : list
+        The system of the rigid DOFs and one unknown z_e per moved attachment, as pairs.
+    att : list
+        The moved attachments in the order of their unknowns, each as (c_e, ṽ_e, 1/D22_e,
+        ℓ_e, its index in ``attachments``, its kind): c_e its modal projections (of the
+        combination z_e stands for), so that η = Λ⁻¹·Σ_e c_e·z_e.
+    order : list of int
+        The elimination order for :func:`~mountopt.physics.linsolve.solve_symmetric`.
+    n_map : list of list, optional
+        N of the support form (None without it): the force of attachment e is
+        g_e = z_e − Σ_b N_eb·z_b over the others (:meth:`forces`).
+    """
+
+    K: list
+    rhs: list
+    att: list
+    order: list
+    n_map: Any = None
+
+    def forces(self, z: list[cc.C]) -> list[cc.C]:
+        """The attachments' forces g_e from the unknowns z_e (pairs, in ``att`` order)."""
+        if self.n_map is None:
+            return list(z)
+        g = list(z)
+        for e, row in self.n_map.items():
+            for b, nb in row.items():
+                g[e] = cc.sub(g[e], cc.scale(nb, z[b]))
+        return g
+
+
+def _is_real(z: Any) -> bool:
+    return isinstance(z[1], (int, float)) and z[1] == 0
+
+
 def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, frame: Any,
-                   receptance: Any) -> tuple[list[list[cc.C]], list[cc.C], list]:
-    """The system of the rigid DOFs X and one force g_e per sprung attachment, the frame's
+                   receptance: Any, rigid_order: list[int]) -> Condensed:
+    """The system of the rigid DOFs X and one force per sprung attachment, the frame's
     modal coordinates eliminated exactly (MODEL.md section 14).
 
     With Λ_j = ω_j² − ω² + 2iζ_jω_jω, c_e the projection of attachment e on the η_j,
@@ -40,26 +82,46 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
     where A − Σ u uᵀ/D22 and b − Σ u ℓ/D22 are the rigid system with each attached
     element's sprung end free, as :func:`assemble` builds it when given ``attachments``
     and a frame (a suspension drops out, a mount keeps (D11 − D12²/D22)·g_Pg_Pᵀ).
+    H = Σ_j c cᵀ/Λ_j is the frame's receptance at the attachments, symmetric; its
+    g-block has a definite imaginary part (−Im H ⪰ 0 and −Im 1/D22 > 0 for damped modes
+    and dissipative elements), so every g may be eliminated before the rigid DOFs
+    without pivoting (the order without the support form).
 
-    H = Σ_j c c ᵀ/Λ_j the frame's receptance at the attachments: symmetric, of size
-    8 + (number of attachments) whatever n_m, and its g-block has a definite imaginary
-    part (−Im H ⪰ 0 and −Im 1/D22 > 0 for damped modes and dissipative elements), so
-    the g's are eliminated first without pivoting. ``K``, ``rhs``: the system of
-    :func:`assemble` with the frame and ``attachments`` (its rigid block and rigid loads
-    are read).
-    ``receptance(e, e')`` returns H_ee' (e' ≤ e, a pair): the model forms H outside the
+    The support form. The sprung body's rigid DOFs S = (y, θ) carry only its inertia
+    −ω²M and couple only to the g's, through the real kinematics T (2 × r) of the
+    attachments. Taking the two suspensions as supports a (T_a invertible: two distinct
+    lines of action) and N = T_a⁻¹T_b over the others b, the unknowns z with g_b = z_b,
+    g_a = z_a − N z_b (a real, ω-independent congruence g = Qz) leave S coupled to z_a
+    alone: the b's are the self-equilibrated combinations of the attachment forces, as
+    in inertia relief. S is then eliminated first, for the cost of two pivots on z_a
+    instead of fill over every g (the preset's per-frequency graph 5887 -> 4656
+    operations), and stably: the
+    large term T_aᵀM⁻¹T_a/ω² it adds at low ω lands in the 2×2 block of z_a alone, whose
+    inverse (≈ ω²(T_aᵀM⁻¹T_a)⁻¹) keeps its relative precision, the z-block keeps a
+    definite imaginary part (Q is real) and every leading block is non-singular (if a
+    vector in the kernel of a leading block had a component on z, the definite imaginary
+    part would vanish on it; then T_a x_S = 0 gives x_S = 0). The back-substitution
+    x_S = (r_S + T_a z_a)/(−ω²M) divides two O(ω²) numbers, as the sprung body's only
+    load is the inertia of the road's shift (test_frame: 1e-9 at 0.1 mHz; S first
+    without the support form loses 7 digits there). Without two suspensions
+    moved by the modes, or with an element on the sprung mass the modes do not move
+    (which couples S to the other rigid DOFs), the plain order is kept.
+
+    ``K``, ``rhs``: the system of :func:`assemble` with the frame and ``attachments`` (its
+    rigid block and rigid loads are read). ``receptance(e, e')`` returns H_ee' (e' ≤ e,
+    a pair) of the unknowns' modal projections (``att``): the model forms it outside the
     per-frequency graph, as one product of matrices over all frequencies
-    (:func:`modal_weights`), and passes it in. Returns the condensed (K, rhs) and the
-    attachments the modes move, each as (c_e, u_e/D22_e, 1/D22_e, ℓ_e, its index in
-    ``attachments``), in the order of the unknowns g_e; η = Λ⁻¹·Cg is formed outside too.
+    (:func:`modal_weights`), and passes it in. ``rigid_order`` is the elimination order
+    of the rigid DOFs (the damped first). η = Λ⁻¹·Σ c_e z_e is formed outside too.
     """
     n_m = frame.n_modes
     att, rest = [], []
-    for index, (g_other, D12, D22, g_s, load) in enumerate(attachments):
+    for index, (g_other, D12, D22, g_s, load, kind) in enumerate(attachments):
         c = [g_s.get(N_RIGID + j, 0.0) for j in range(n_m)]
         dinv = cc.inv(D22)
-        ratio = cc.mul(D12, dinv)
-        v: dict[int, cc.C] = {}             # u_e/D22_e = (D12/D22)·g_other + g_sprung,rigid
+        # u_e/D22_e = (D12/D22)·g_other + g_sprung,rigid; a suspension is massless, D12 = −D22
+        ratio = (-1.0, 0.0) if kind == "suspension" else cc.mul(D12, dinv)
+        v: dict[int, cc.C] = {}
         for i, w in g_other.items():
             v[i] = cc.scale(w, ratio)
         for i, w in g_s.items():
@@ -68,8 +130,19 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
         if all(isinstance(x, (int, float)) and x == 0 for x in c):
             rest.append((v, D22, load))    # a point the modes do not move (tabulated zeros)
         else:
-            att.append((c, v, dinv, load, index))
+            att.append((c, v, dinv, load, index, kind))
     r = len(att)
+    sprung = [DOF_INDEX["y"], DOF_INDEX["theta"]]
+    supports = [e for e, a_e in enumerate(att) if a_e[5] == "suspension"]
+    n_map = None
+    order = [*range(N_RIGID, N_RIGID + r), *rigid_order]
+    if (len(supports) == 2 and not rest
+            and all(cc.is_zero(K[i][j]) for i in sprung for j in range(N_RIGID) if j != i)
+            and all(_is_real(a_e[1][i]) for a_e in att for i in sprung if i in a_e[1])):
+        att, n_map = _support_form(att, supports, sprung)
+        others = [e for e in range(r) if e not in supports]
+        order = [*sprung, *(N_RIGID + e for e in supports), *(N_RIGID + e for e in others),
+                 *(i for i in rigid_order if i not in sprung)]
     zero = (0.0, 0.0)
     Kc = [[K[i][j] for j in range(N_RIGID)] + [zero] * r for i in range(N_RIGID)]
     Kc += [[zero] * (N_RIGID + r) for _ in range(r)]
@@ -80,17 +153,58 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
             for j, vj in v.items():
                 Kc[i][j] = cc.add(Kc[i][j], cc.mul(ui, vj))
             rc[i] = cc.add(rc[i], cc.mul(vi, load))
-    for e, (_, v, dinv, load, _) in enumerate(att):
+    # (QᵀD⁻¹Q) and Qᵀ(−ℓ/D22) of the unknowns z (Q = I without the support form)
+    dmat: dict[tuple[int, int], cc.C] = {(e, e): att[e][2] for e in range(r)}
+    ell = [cc.neg(cc.mul(a_e[3], a_e[2])) for a_e in att]
+    if n_map is not None:
+        ell0 = list(ell)
+        for a, row in n_map.items():
+            da = att[a][2]
+            for b, nb in row.items():
+                dmat[b, a] = cc.scale(-nb, da)
+                ell[b] = cc.sub(ell[b], cc.scale(nb, ell0[a]))
+                for b2, nb2 in row.items():
+                    if b2 <= b:
+                        dmat[b, b2] = cc.add(dmat.get((b, b2), zero), cc.scale(nb * nb2, da))
+    for e, a_e in enumerate(att):
         k = N_RIGID + e
-        for i, vi in v.items():
+        for i, vi in a_e[1].items():
             Kc[i][k] = Kc[k][i] = cc.neg(vi)
-        rc[k] = cc.neg(cc.mul(load, dinv))
+        rc[k] = ell[e]
         for e2 in range(e + 1):
             h = receptance(e, e2)
-            if e2 == e:
-                h = cc.add(h, dinv)
+            d = dmat.get((e, e2), dmat.get((e2, e)))
+            if d is not None:
+                h = cc.add(h, d)
             Kc[k][N_RIGID + e2] = Kc[N_RIGID + e2][k] = cc.neg(h)
-    return Kc, rc, att
+    return Condensed(Kc, rc, att, order, n_map)
+
+
+def _support_form(att: list, supports: list[int], sprung: list[int]) -> tuple[list, dict]:
+    """The attachments in the unknowns z of the support form (:func:`condense_frame`):
+    c̃_b = c_b − Σ_a N_ab c_a and ṽ_b = v_b − Σ_a N_ab v_a (its S part exactly zero), and
+    N as {a: {b: N_ab}}."""
+    (t00, t01), (t10, t11) = [[att[a][1].get(s, (0.0, 0.0))[0] for a in supports]
+                              for s in sprung]
+    det = t00 * t11 - t01 * t10
+    inv = ((t11 / det, -t01 / det), (-t10 / det, t00 / det))
+    n_map: dict[int, dict[int, Any]] = {a: {} for a in supports}
+    out = list(att)
+    for b, (c, v, dinv, load, index, kind) in enumerate(att):
+        if b in supports:
+            continue
+        tb = [v.get(s, (0.0, 0.0))[0] for s in sprung]
+        c_new, v_new = list(c), {i: z for i, z in v.items() if i not in sprung}
+        for k, a in enumerate(supports):
+            nab = inv[k][0] * tb[0] + inv[k][1] * tb[1]
+            n_map[a][b] = nab
+            c_new = [x - nab * y for x, y in zip(c_new, att[a][0])]
+            for i, z in att[a][1].items():
+                if i not in sprung:
+                    w = cc.scale(-nab, z)
+                    v_new[i] = cc.add(v_new[i], w) if i in v_new else w
+        out[b] = (c_new, v_new, dinv, load, index, kind)
+    return out, n_map
 
 
 def modal_weights(frame: Any, f: Any) -> tuple[Any, Any]:

@@ -28,10 +28,6 @@ from mountopt.physics import complex_pairs as cc
 __all__ = ["solve_symmetric"]
 
 
-def _is_zero(z: cc.C) -> bool:
-    return all(isinstance(v, float) and v == 0.0 for v in z)
-
-
 def solve_symmetric(K: list[list[cc.C]], rhs: list[cc.C],
                     order: list[int], scale: bool = True) -> tuple[list[Any], list[Any]]:
     """Solve K x = rhs for complex symmetric K given as pairs.
@@ -64,8 +60,8 @@ def solve_symmetric(K: list[list[cc.C]], rhs: list[cc.C],
         for b in range(a + 1):
             i, j = order[a], order[b]
             z = K[i][j]
-            S[a, b] = None if _is_zero(z) else cc.scale(s[i] * s[j], z)
-    y: list[cc.C | None] = [None if _is_zero(rhs[order[a]]) else
+            S[a, b] = None if cc.is_zero(z) else cc.scale(s[i] * s[j], z)
+    y: list[cc.C | None] = [None if cc.is_zero(rhs[order[a]]) else
                             cc.scale(s[order[a]], rhs[order[a]]) for a in range(n)]
     d: list[cc.C] = []
     L: dict[tuple[int, int], cc.C] = {}

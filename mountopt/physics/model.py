@@ -128,8 +128,8 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
         The sprung mass's elastic modes (None or n_m = 0: the rigid frame, unchanged).
     attachments : list, optional
         Filled, when given, with one entry per element attached to the sprung mass:
-        (g_other, D12, D22, g_sprung, load on the sprung end), for the condensation of
-        the frame's modes (:func:`condense_frame`).
+        (g_other, D12, D22, g_sprung, load on the sprung end, kind of element), for the
+        condensation of the frame's modes (:func:`condense_frame`).
 
     Returns
     -------
@@ -177,7 +177,7 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
             if not (free and el.kind == "suspension"):
                 _add_element(K, el.g1, el.g2, k, cc.neg(k), k)
             if el.kind == "suspension" and attachments is not None:
-                attachments.append((el.g2, cc.neg(k), k, el.g1, (0.0, 0.0)))
+                attachments.append((el.g2, cc.neg(k), k, el.g1, (0.0, 0.0), "suspension"))
         if el.kind == "tyre":
             # Its load: the road under it, less the translation a·t of the axle; the
             # road is the front input delayed by road_lag/V (e^{-iωl/V} − 1 by expm1).
@@ -210,7 +210,7 @@ def assemble(P: ParameterView, mounts: Mapping[str, tuple[str, int]], omega: Any
                     rhs[i] = cc.add(rhs[i], cc.scale(c, ld))
             blocks[el.name] = (D11, D12, Dsum, el.g1, el.g2, m.ex, m.ey)
             if attachments is not None:
-                attachments.append((el.g1, D12, D11, el.g2, load))
+                attachments.append((el.g1, D12, D11, el.g2, load, "mount"))
     return K, rhs, blocks
 
 
@@ -354,14 +354,16 @@ class PlanarModel:
                 h_im.append(ca.SX.sym(f"H_im_{e}_{e2}"))
                 return h_re[-1], h_im[-1]
 
-            Kc, rc, att = condense_frame(K, rhs, attachments, self.frame, receptance)
+            cond = condense_frame(K, rhs, attachments, self.frame, receptance,
+                                  _ELIMINATION_ORDER)
+            att = cond.att
             r = len(att)
-            sol_re, sol_im = solve_symmetric(
-                Kc, rc, [*range(_N_DOF, _N_DOF + r), *_ELIMINATION_ORDER], scale=False)
-            for e, a_e in enumerate(att):
-                g_of[a_e[4]] = (sol_re[_N_DOF + e], sol_im[_N_DOF + e])
+            sol_re, sol_im = solve_symmetric(cond.K, cond.rhs, cond.order, scale=False)
+            z = [(sol_re[_N_DOF + e], sol_im[_N_DOF + e]) for e in range(r)]
+            for a_e, g_e in zip(att, cond.forces(z)):
+                g_of[a_e[4]] = g_e
             # η enters the outputs as symbols: their parts in η are added outside
-            # (η = Λ⁻¹·C·g over all frequencies at once, in _frame_map)
+            # (η = Λ⁻¹·C·z over all frequencies at once, in _frame_map)
             eta_re = ca.SX.sym("eta_re", self.n_modes)
             eta_im = ca.SX.sym("eta_im", self.n_modes)
             re = sol_re[:_N_DOF] + ca.vertsplit(eta_re)
@@ -450,9 +452,9 @@ class PlanarModel:
             modal.append(k)
             coefficients.append(hoisted.in_p(M))
         outs = [ca.substitute(o, eta, ca.SX.zeros(eta.shape)) for o in outs]
-        g_att = [g_of[a_e[4]] for a_e in att]
-        outs += [ca.vertcat(*[z[0] for z in g_att]) if g_att else ca.SX(0, 1),
-                 ca.vertcat(*[z[1] for z in g_att]) if g_att else ca.SX(0, 1)]
+        # the unknowns z, of which η = Λ⁻¹·C·z (C the projections of what each stands for)
+        outs += [ca.vertcat(*[z_e[0] for z_e in z]) if z else ca.SX(0, 1),
+                 ca.vertcat(*[z_e[1] for z_e in z]) if z else ca.SX(0, 1)]
         n_m = self.n_modes
         CC = ca.SX(len(pairs), n_m)
         for row, (e, e2) in enumerate(pairs):
@@ -469,7 +471,7 @@ class PlanarModel:
                           [hoisted.values(), hoisted.in_p(CC), hoisted.in_p(C), *coefficients],
                           ["p"], ["c", "CC", "C", *[f"M_{onames[k]}" for k in modal]])
         core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
-                           ["p", "c", "H_re", "H_im", "f", "V", "u"], [*onames, "g_re", "g_im"])
+                           ["p", "c", "H_re", "H_im", "f", "V", "u"], [*onames, "z_re", "z_im"])
         if not self.jit:
             self._frame_fns = (pre, core, modal, False)
             return self._frame_map("frf_1", 1, 1, None)
@@ -489,7 +491,7 @@ class PlanarModel:
     def _modal_stage(self, f: Any, CC: Any, C: Any, Ms: list[Any], modal: list[int],
                      call: Any) -> list[Any]:
         """The outputs with the frame's modes: H = CC·Λ⁻¹ at the attachments, the
-        per-frequency solve ``call(H_re, H_im)`` (its outputs and g), η = Λ⁻¹ ∘ (C·g), and
+        per-frequency solve ``call(H_re, H_im)`` (its outputs and z), η = Λ⁻¹ ∘ (C·z), and
         each output ``modal[i]`` plus Ms[i]·η; on the row ``f`` of any number of frequencies
         (MX over a grid, or SX on one)."""
         w_re, w_im = modal_weights(self.frame, f)

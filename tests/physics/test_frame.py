@@ -63,6 +63,29 @@ def test_frame_model_equals_dense_oracle(case):
                                                  n_elements=N))
 
 
+def test_support_form_holds_its_precision_at_each_frequency_from_millihertz_up():
+    """The beam's preset, both suspensions moved: the sprung body's (y, θ) are eliminated
+    first through the supports (condense_frame); every DOF agrees with the oracle to 1e-9
+    of the largest at each frequency, down to 0.1 mHz where −ω²M is 1e-8 of its 1 Hz
+    value, and so does each mount's force under the powertrain's (the road's mount forces
+    vanish as ω², a difference of the ends' motions as ill-conditioned in the oracle)."""
+    veh = dataclasses.replace(paper_2025(), frame=uniform_beam_frame(paper_2025(),
+                                                                     n_modes=6))
+    f = np.array([1e-4, 1e-2, 0.3, 4.0, 5000.0])
+    model = PlanarModel(veh, mount_model="chain", n_elements=3)
+    for exc in ("road", "powertrain_fy"):
+        r = model.frequency_response(f, excitation=exc)
+        o = oracle.response(veh, f, 30.0, exc, mount_model="chain", n_elements=3)
+        pairs = [(np.column_stack([r[d] for d in model.dofs]),
+                  np.column_stack([o["x"], o["eta"]]))]
+        if exc == "powertrain_fy":
+            pairs += [(r.mount_forces[k][:, None], v[:, None])
+                      for k, v in o["mount_force"].items()]
+        for a, b in pairs:
+            err = np.abs(a - b).max(axis=1) / np.abs(b).max(axis=1)
+            assert err.max() < 1e-9, (exc, err)
+
+
 def test_attachment_the_modes_do_not_move_equals_dense_oracle():
     """Tabulated zero shapes at a suspension and at a mount: condense_frame puts those two
     elements back whole into the rigid block (assemble left their sprung end free)."""
