@@ -443,6 +443,14 @@ class SampledPeak(Metric):
         """A grid ``factor`` times as fine that contains every point of ``grid``."""
         return refined_grid(grid, factor, False)
 
+    def point_sample(self, model: PlanarModel, p: np.ndarray, k: int
+                     ) -> Callable[[float], float]:
+        """``z -> `` the squared magnitude at the one point z of search interval ``k``
+        (:meth:`search_intervals`) at ``p``: what :meth:`check`'s local search evaluates,
+        a point at a time. Default :meth:`numeric_samples` of ``[z]``; a metric may give
+        a leaner route to the same numbers."""
+        return lambda z: float(self.numeric_samples(model, p, np.array([z]))[0])
+
     def search_intervals(self, model: PlanarModel, fine: np.ndarray
                          ) -> list[tuple[np.ndarray, float, float, float]]:
         """(indices into ``fine``, lower and upper bound, tolerance) of each stretch of
@@ -503,12 +511,14 @@ class SampledPeak(Metric):
         fp = math.sqrt(max(float(np.max(s)), 0.0))
         found = []
         for k, (idx, lo, hi, tol) in enumerate(self.search_intervals(model, fine)):
+            sample = None
             for i in idx[local_maxima(s[idx])]:
                 a, b = fine[max(i - 1, idx[0])], fine[min(i + 1, idx[-1])]
                 best = (float(s[i]), float(fine[i]))
                 if b > a:
+                    sample = sample or self.point_sample(model, p, k)
                     res = minimize_scalar(
-                        lambda z: -float(self.numeric_samples(model, p, np.array([z]))[0]),
+                        lambda z, sample=sample: -sample(z),
                         bounds=(max(a, lo), min(b, hi)), method="bounded",
                         options={"xatol": tol if xtol is None else xtol})
                     best = max(best, (-float(res.fun), float(res.x)))

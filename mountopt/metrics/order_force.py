@@ -386,6 +386,17 @@ class OrderForce(SpeedPeak):
             sq = self._squares(model, pd, ks, n, mts)
         return np.asarray(ca.DM(sq)).ravel()
 
+    def point_sample(self, model: Any, p: np.ndarray, k: int) -> Any:
+        """``x -> `` the squared level at the run-up coordinate x of segment ``k``: its
+        one-point Function (:meth:`_point_squares`), the numbers of :meth:`numeric_samples`
+        at a point, without its conversions and checks at each call of a local search."""
+        if self.aggregate == "rms":
+            return super().point_sample(model, p, k)
+        f = self._point_squares(model, int(k))
+        pd = ca.DM(np.asarray(p, dtype=float))
+        off = int(k) * SEGMENT_OFFSET
+        return lambda x: float(f(pd, x - off))
+
     def _point_squares(self, model: Any, sg: int) -> ca.Function:
         """``(p, n) -> squared level`` of segment ``sg`` at one speed n [rpm]: the graph of
         :meth:`_squares` made once into a Function (kept on the model, as
