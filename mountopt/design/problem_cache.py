@@ -28,6 +28,9 @@ class SolverCache:
 
     solvers: dict[Any, tuple[Any, dict[str, Any]]] = field(default_factory=dict)
     compiled: Any = None
+    libraries: dict[Any, tuple[Any, dict[str, Any]]] = field(default_factory=dict)
+    """The compiled NLPs loaded (:func:`~mountopt.design.compiled.compiled_nlp`: the
+    Function and its compile info) by Hessian approximation and cache directory."""
 
     def get(self, key: Any, make: Callable[[], tuple[Any, dict[str, Any]]]
             ) -> tuple[Any, dict[str, Any]]:

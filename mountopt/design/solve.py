@@ -267,16 +267,33 @@ def _solver(run: _Run, opts: dict[str, Any]) -> tuple[ca.Function, dict[str, Any
                                 lambda: _new_solver(run.form, opts, run.settings))
 
 
+def _library(form: Formulation, opts: dict[str, Any], settings: SolveSettings
+             ) -> tuple[ca.Function, dict[str, Any]]:
+    """The compiled NLP of the formulation for the Hessian approximation of ``opts``,
+    loaded (or compiled) once per problem: the start check evaluates it, and every solver
+    made for other options (barrier, warm start) takes it. A library loaded by an earlier
+    solve reports ``cached=True``."""
+    hessian = str(opts.get("hessian_approximation", "exact"))
+    key = (hessian, None if settings.cache_dir is None else str(settings.cache_dir))
+    libs = form.solvers.libraries
+    if key in libs:
+        fun, info = libs[key]
+        info = dict(info, cached=True)
+    else:
+        jac = form.jacobian()
+        fun, info = libs[key] = compiled_nlp(
+            form.fun, hessian, cache_dir=settings.cache_dir, verbose=not settings.quiet,
+            overrides={"nlp_jac_g": jac} if jac is not None else {})
+    form.solvers.compiled = fun        # (x, p) -> (f, g), for the start check
+    return fun, info
+
+
 def _new_solver(form: Formulation, opts: dict[str, Any], settings: SolveSettings
                 ) -> tuple[ca.Function, dict[str, Any]]:
     info: dict[str, Any] = {}
     fun = form.fun
     if settings.jit:
-        jac = form.jacobian()
-        fun, info = compiled_nlp(form.fun, str(opts.get("hessian_approximation", "exact")),
-                                 cache_dir=settings.cache_dir, verbose=not settings.quiet,
-                                 overrides={"nlp_jac_g": jac} if jac is not None else {})
-        form.solvers.compiled = fun        # (x, p) -> (f, g), for the start check
+        fun, info = _library(form, opts, settings)
     sopts = {"ipopt." + k: v for k, v in opts.items()}
     sopts["print_time"] = not settings.quiet
     if not settings.jit:
@@ -330,6 +347,8 @@ def _ipopt(run: _Run, start: Start) -> _Step:
                 p=form.parameters(start.grids))
     if start.lam_x is not None:
         args.update(lam_x0=start.lam_x, lam_g0=start.lam_g)
+    if run.settings.jit and form.solvers.compiled is None:    # check the start compiled
+        run.cinfo = run.cinfo or _library(form, run.opts, run.settings)[1]
     check = form.solvers.compiled if form.solvers.compiled is not None else form.fun
     base = run.opts
     if start.warm:                     # a working-set round: from the optimum and its duals

@@ -377,6 +377,27 @@ def test_compiled_nlp_is_cached_on_disk_and_gives_the_same_optimum(tmp_path):
 
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
+def test_a_problem_loads_its_compiled_nlp_once_for_every_solver(tmp_path, monkeypatch):
+    # the start check evaluates the compiled NLP (loaded before the first solver is made),
+    # and a solver made for other options takes the library already loaded
+    import importlib
+    solve_module = importlib.import_module("mountopt.design.solve")
+    real, loads = solve_module.compiled_nlp, []
+    monkeypatch.setattr(solve_module, "compiled_nlp",
+                        lambda *a, **k: loads.append(a) or real(*a, **k))
+    prob = DesignProblem(decoupled(), [DV("mounts.fv.D", 0.01, 0.1, ties=("mounts.rv.D",))],
+                         MountMass(), [at_most(StaticSag(), 4e-3)], n_elements=2)
+    r1 = solve(prob, quiet=True, jit=True, cache_dir=tmp_path)
+    r2 = solve(prob, quiet=True, jit=True, cache_dir=tmp_path,
+               options={"mu_strategy": "monotone"})
+    assert len(loads) == 1 and len(prob.cache.plain.solvers) == 2
+    assert prob.cache.plain.compiled is prob.cache.plain.libraries[
+        ("limited-memory", str(tmp_path))][0]
+    assert "built" in r1.message and "loaded from the cache" in r2.message
+    assert r2.x["mounts.fv.D"] == pytest.approx(r1.x["mounts.fv.D"], rel=1e-6)
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
 def test_a_recipe_override_is_made_on_a_compile_only(tmp_path, monkeypatch):
     # the block Jacobian is handed to compiled_nlp as a recipe: a cache hit must not
     # build it (that was most of a cached solve's build time), and the library compiled
