@@ -212,15 +212,21 @@ def problem_from_file(path: str | Path, vehicle: Any = None, *, n_elements: int 
 
     obj = problem.objective
     kw: dict[str, Any] = dict(changes)
-    kw["objective"] = (resized(obj) if isinstance(obj, Metric)
-                       else [(w, resized(m)) for w, m in problem.terms])
-    kw["constraints"] = [dataclasses.replace(c, metric=resized(c.metric))
-                         if isinstance(c, Constraint) else c for c in problem.constraints]
+    terms = [(w, resized(m)) for w, m in problem.terms]
+    if any(r is not m for (_, m), (_, r) in zip(problem.terms, terms)):
+        kw["objective"] = terms[0][1] if isinstance(obj, Metric) else terms
+    cons = []
+    for c in problem.constraints:
+        m = resized(c.metric) if isinstance(c, Constraint) else None
+        cons.append(c if m is None or m is c.metric else dataclasses.replace(c, metric=m))
+    if any(r is not c for c, r in zip(problem.constraints, cons)):
+        kw["constraints"] = cons
     if vehicle is not None:
         kw["vehicle"] = vehicle
     if n_elements is not None:
         kw["n_elements"] = n_elements
-    return dataclasses.replace(problem, **kw)
+    # the file's problem is this call's own: unchanged, it is not validated a second time
+    return dataclasses.replace(problem, **kw) if kw else problem
 
 
 def shipped_problem_files() -> dict[str, Path]:

@@ -31,6 +31,8 @@ def test_the_module_builds_its_problem_from_its_file(name):
     mod = problem_module(name)
     assert mod.FILE.name == f"{name}.toml" and mod.FILE.exists()
     assert problems_equal(mod.make_problem(), load_problem_file(mod.FILE).problem)
+    a, b = mod.make_problem(), mod.make_problem()      # each call a problem of its own
+    assert a is not b and a.cache is not b.cache and problems_equal(a, b)
 
 
 @pytest.mark.parametrize("name, kind, field", [
