@@ -265,7 +265,10 @@ class OrderForce(SpeedPeak):
                  weights: np.ndarray | None = None) -> Any:
         """Squared levels at the points (peak), or the mean squares (``weights``: rms)."""
         f, V, u, ri, ii = order_columns(self.motor_of(model), ks, n, self.load)
-        out = dict(zip(model.frf_1.name_out(), points_function(model, f.shape[1])(p, f, V, u)))
+        need = self.order_outputs()        # the others are left out of the conversions
+        out = {k: v for k, v in zip(model.frf_1.name_out(),
+                                    points_function(model, f.shape[1])(p, f, V, u))
+               if k.rsplit("_", 1)[0] in need}
         pr = combine(out, ri, ii)
         if not isinstance(p, ca.MX):
             pr = {k: (ca.DM(a), ca.DM(b)) for k, (a, b) in pr.items()}
@@ -277,6 +280,11 @@ class OrderForce(SpeedPeak):
             mask[mts, range(len(mts))] = 1.0
             sq = ca.sum1(sq * ca.DM(mask))
         return ca.vec(sq)
+
+    def order_outputs(self) -> tuple[str, ...]:
+        """The outputs of the model (``X``, ``FT``, ``FS``, ...; a block model's ``Fsh``)
+        whose order responses :meth:`order_squares` reads."""
+        return ("FT",) if self.quantity == "net" else ("FS", "Fsh")
 
     def order_squares(self, model: Any, p: Any, pr: dict[str, tuple], ks: list[float],
                       n: Any) -> Any:

@@ -289,6 +289,10 @@ class OrderReceiver(OrderForce):
     def unit(self) -> str:  # type: ignore[override]
         return _unit(self.quantity, self.weighting)[0]
 
+    def order_outputs(self) -> tuple[str, ...]:
+        """The receivers' motions ``RX``, ``RY`` (what :meth:`order_squares` reads)."""
+        return ("RX", "RY")
+
     def order_squares(self, model: Any, p: Any, pr: dict[str, tuple], ks: list[float],
                       n: Any) -> Any:
         """|Y_k(n)|² (1 × points) of the receiver from the order responses ``pr``."""

@@ -108,12 +108,13 @@ def combine(out: dict[str, Any], re_idx: list[int], im_idx: list[int]) -> dict[s
     """(re, im) of X, FT and FS per point from the outputs of :func:`points_function`.
 
     Y = Y(a_re) + i·Y(a_im): re = Y_re(a_re) − Y_im(a_im), im = Y_im(a_re) + Y_re(a_im).
-    Numeric outputs give numpy arrays, symbolic ones MX.
+    Numeric outputs give numpy arrays, symbolic ones MX; ``out`` may hold a part of the
+    outputs (those a caller reads), and the result has those.
     """
     res = {}
     has_im = [i for i, c in enumerate(im_idx) if c >= 0]
     cols = [im_idx[i] for i in has_im]
-    sym = isinstance(out["X_re"], ca.MX)
+    sym = isinstance(next(iter(out.values())), ca.MX)
     S = None
     if sym and has_im:           # sparse selection: imaginary column i adds to point has_im[i]
         S = ca.DM.triplet(list(range(len(has_im))), has_im, ca.DM.ones(len(has_im)),

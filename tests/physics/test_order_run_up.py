@@ -445,3 +445,25 @@ def test_order_force_as_sensitivity_target_constraint_and_sweep_column(preset):
               {name: [4e6, 6e6]}, executor="serial", progress=False)
     col = s.to_frame()["order_force"].to_numpy()
     assert col == pytest.approx([at(4e6), at(6e6)], rel=1e-10)
+
+
+def test_the_order_responses_of_a_part_of_the_outputs_are_those_of_all(preset):
+    # combine() of the outputs a metric reads (OrderForce.order_outputs) gives the same
+    # (re, im) pairs as of every output, for real and complex (unbalance) amplitudes
+    from mountopt.physics.order_run_up import combine, order_columns, points_function
+
+    model = PlanarModel(preset, n_elements=N_SMALL)
+    motor = dataclasses.replace(paper_motor(), orders=(
+        *paper_motor().orders, MotorOrder(order=1, channel="unbalance", unbalance=2e-3,
+                                          phase=-1.1)))
+    ks, n = [24.0, 24.0, 1.0], np.array([3000.0, 4000.0, 5000.0])
+    f, V, u, ri, ii = order_columns(motor, ks, n, 1.0)
+    assert any(i >= 0 for i in ii)                  # the unbalance has an imaginary part
+    out = dict(zip(model.frf_1.name_out(), points_function(model, f.shape[1])(
+        model.p0, f, V, u)))
+    every = combine(out, ri, ii)
+    for need in (OrderForce().order_outputs(), OrderForce(quantity="net").order_outputs()):
+        part = combine({k: v for k, v in out.items() if k.rsplit("_", 1)[0] in need}, ri, ii)
+        assert set(part) == set(need) & set(every)
+        for k, (re, im) in part.items():
+            assert np.array_equal(re, every[k][0]) and np.array_equal(im, every[k][1])
