@@ -5,7 +5,8 @@ run (≈ 15 s for the HF-force NLP). Here the NLP Function ``nlp(x, p) -> (f, g)
 and every derivative Function IPOPT asks for (``nlp_f``, ``nlp_g``,
 ``nlp_grad_f``, ``nlp_jac_g``, ``nlp_grad``, and ``nlp_hess_l`` for an exact
 Hessian) are generated into one C file, compiled with
-``gcc -O1 -shared -fPIC`` and loaded with :func:`casadi.external`. nlpsol,
+``gcc -O1 -shared -fPIC`` (a large file: ``-O2``, below) and loaded with
+:func:`casadi.external`. nlpsol,
 given the external, finds those Functions in the library by name
 (``External::factory``), so nothing is differentiated or compiled at run time.
 
@@ -18,10 +19,14 @@ derivative graph (``hf_force``: 0.7 s to build it, 0.4 s to serialise it).
 
 The first compile of a large NLP is the first run's wall time (``hf_force``: a
 12 MB C file, 16 s of gcc's CPU time at ``-O1``, 6.7 s at ``-O0``). Such a file
-is compiled at ``-O0`` for the run that needs it, and at ``-O1`` by a detached,
-niced ``gcc`` that outlives the run; later runs load the ``-O1`` library once it
-is there (its constraint Jacobian 22 ms against 65 ms at ``-O0``), the ``-O0``
-one until then. Both compute the same numbers (no fast-math).
+is compiled at ``-O0`` for the run that needs it, and at ``-O2`` by a detached,
+niced ``gcc`` that outlives the run; later runs load the ``-O2`` library once it
+is there, the ``-O0`` one until then. ``hf_force_with_pothole``'s constraint
+Jacobian (a 6.9 MB C file of its own): 18 ms at ``-O1``, 15 ms at ``-O2`` (the same at
+``-O3``), gcc 23 s against 31 s, which no run waits for. A small file is built at
+``-O1`` at once, for the run that waits for it (``hf_force``'s 1.2 MB: 4.8 s of gcc at
+``-O1``, 5.7 s at ``-O2``). Every level computes the same numbers, bit for bit (no
+fast-math, no FMA contraction on the default x86-64 target).
 
 The library is keyed by a SHA-256 of the serialised NLP Function (the whole
 graph, constants included), of each override (a Function by its serialisation,
@@ -54,15 +59,17 @@ from mountopt.errors import CompileError
 __all__ = ["cache_directory", "compiled_nlp", "default_jit"]
 
 FLAGS = ("-O1", "-shared", "-fPIC")
+FULL_FLAGS = ("-O2", "-shared", "-fPIC")
+"""The flags of a large file's library, built in the background (the module docstring)."""
 FAST_FLAGS = ("-O0", "-shared", "-fPIC")
 FAST_FIRST_BYTES = 2_000_000
 """A generated C file larger than this (``hf_force``: 12 MB) is compiled with
-:data:`FAST_FLAGS` first and with :data:`FLAGS` in the background (see the module
+:data:`FAST_FLAGS` first and with :data:`FULL_FLAGS` in the background (see the module
 docstring); a smaller one with :data:`FLAGS` at once."""
 FAST_SUFFIX = ".O0"
 FULL_BUILD_PATIENCE = 3600.0
 """Seconds after which a background build that left no library counts as dead (the
-next run then compiles with :data:`FLAGS` itself)."""
+next run then compiles with :data:`FULL_FLAGS` itself)."""
 
 
 def cache_directory(cache_dir: str | os.PathLike | None = None) -> Path:
@@ -102,7 +109,7 @@ def _recipe_key(recipe: Callable[[], ca.Function]) -> bytes:
 def _key(nlp: ca.Function, hessian: str, compiler: str,
          overrides: Mapping[str, Override]) -> str:
     h = hashlib.sha256()
-    for part in (ca.__version__, compiler, " ".join(FLAGS), hessian):
+    for part in (ca.__version__, compiler, " ".join(FLAGS), " ".join(FULL_FLAGS), hessian):
         h.update(part.encode())
         h.update(b"\0")
     h.update(nlp.serialize().encode())
@@ -140,7 +147,7 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
         must compute the same derivatives; they are part of the cache key.
     fast_first : bool, optional
         On a cache miss, compile with :data:`FAST_FLAGS` for this run and with
-        :data:`FLAGS` in a background process for the next ones (default: when the
+        :data:`FULL_FLAGS` in a background process for the next ones (default: when the
         generated C file is larger than :data:`FAST_FIRST_BYTES`).
 
     Returns
@@ -166,6 +173,8 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
     info: dict[str, Any] = {"path": str(so), "cached": True, "compile_time": 0.0,
                             "optimisation": FLAGS[0]}
     if so.exists():
+        if fast.exists():          # a large file's: the background build's flags
+            info["optimisation"] = FULL_FLAGS[0]
         return ca.external("nlp", str(so)), info
     if fast.exists():
         builds = list(directory.glob(f"build-{key}-*"))
@@ -201,12 +210,14 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
     source = build / cname
     first = fast_first if fast_first is not None else (
         source.stat().st_size > FAST_FIRST_BYTES)
-    target, flags = (fast, FAST_FLAGS) if first else (so, FLAGS)
+    # a large file (its -O0 library built now, or by an earlier run) gets FULL_FLAGS
+    target, flags = ((fast, FAST_FLAGS) if first
+                     else (so, FULL_FLAGS if fast.exists() else FLAGS))
     out = build / (target.name + ".part")
     cmd = [compiler, *flags, str(source), "-o", str(out), "-lm"]
     if verbose:
         print(f"mountopt: compiling {len(names) + 1} NLP functions ({' '.join(cmd)})"
-              + (f"; the {FLAGS[0]} build follows in the background" if first else ""))
+              + (f"; the {FULL_FLAGS[0]} build follows in the background" if first else ""))
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
         shutil.rmtree(build, ignore_errors=True)
@@ -223,10 +234,10 @@ def compiled_nlp(nlp: ca.Function, hessian_approximation: str = "limited-memory"
 
 
 def _full_build_in_background(compiler: str, source: Path, so: Path, build: Path) -> None:
-    """Compile ``source`` with :data:`FLAGS` into ``so`` in a detached, niced process
+    """Compile ``source`` with :data:`FULL_FLAGS` into ``so`` in a detached, niced process
     that outlives this one (the next run loads it); the build folder goes with it."""
     part = build / (so.name + ".part")
-    script = (f"{shlex.join([compiler, *FLAGS, str(source), '-o', str(part), '-lm'])} && "
+    script = (f"{shlex.join([compiler, *FULL_FLAGS, str(source), '-o', str(part), '-lm'])} && "
               f"mv -f {shlex.quote(str(part))} {shlex.quote(str(so))}; "
               f"rm -rf {shlex.quote(str(build))}")
     nice = "nice -n 10 " if shutil.which("nice") else ""

@@ -1,5 +1,6 @@
 """The compiled-NLP cache's fast first build: a library at -O0 for the run that needs it,
-the -O1 one built in the background for the next runs, both computing the same numbers.
+the -O2 one built in the background for the next runs, both computing the same numbers
+(bit for bit); a small NLP's library at -O1 at once.
 
 Reference: the NLP's own (interpreted) CasADi Function at the same point.
 """
@@ -46,21 +47,21 @@ def test_a_fast_first_build_is_replaced_by_the_full_one(tmp_path):
     np.testing.assert_allclose(g0, g_ref, rtol=1e-13, atol=1e-300)
     full = tmp_path / info["path"].rsplit("/", 1)[-1].removesuffix(".O0")
     # a run while the background build goes loads the -O0 library (or, if the build is
-    # done by then, the -O1 one): nothing is compiled again
+    # done by then, the -O2 one): nothing is compiled again
     _, meanwhile = compiled_nlp(nlp.fun, cache_dir=tmp_path)
     assert meanwhile["cached"] and meanwhile["path"] in (info["path"], str(full))
-    assert _wait_for(full), "the background -O1 build left no library"
+    assert _wait_for(full), "the background -O2 build left no library"
     again, info2 = compiled_nlp(nlp.fun, cache_dir=tmp_path)
-    assert info2["cached"] and info2["optimisation"] == "-O1" and info2["path"] == str(full)
+    assert info2["cached"] and info2["optimisation"] == "-O2" and info2["path"] == str(full)
     f1, g1 = (np.array(v) for v in again(x, p))
     np.testing.assert_array_equal(f1, f0)
     np.testing.assert_array_equal(g1, g0)
     assert not list(tmp_path.glob("build-*"))          # the build folder went with it
     # a background build that died (no library, no build folder): the next run builds
-    # the full library itself
+    # the full library itself, at -O2
     full.unlink()
     lib, info3 = compiled_nlp(nlp.fun, cache_dir=tmp_path)
-    assert not info3["cached"] and info3["optimisation"] == "-O1" and full.exists()
+    assert not info3["cached"] and info3["optimisation"] == "-O2" and full.exists()
     np.testing.assert_array_equal(np.array(lib(x, p)[1]), g0)
 
 
