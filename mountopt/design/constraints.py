@@ -118,16 +118,25 @@ class Constraint:
     def rows(self, ctx: GraphContext, baseline: float, grid_key: str,
              aux: Any = None) -> tuple[Any, np.ndarray, np.ndarray, list[str]]:
         """(expression column, lower, upper, row names) of the scaled rows."""
-        lo, hi = self.bounds(baseline)
         s = self.scale(baseline)
         if isinstance(self.metric, SampledPeak):
             f = self.metric.grid_parameter(ctx, grid_key)
             e = self.metric.samples(ctx, f) / s**2
-            n = int(np.size(self.metric.sample_grid(ctx.model)))
-            return (e, np.full(n, -np.inf), np.full(n, (hi / s) ** 2),
+        else:
+            e = self.metric.symbolic(ctx) / s
+        return (e, *self.row_bounds(ctx.model, baseline))
+
+    def row_bounds(self, model: Any, baseline: float
+                   ) -> tuple[np.ndarray, np.ndarray, list[str]]:
+        """(lower, upper, row names) of the scaled rows of :meth:`rows`, without their
+        expressions."""
+        lo, hi = self.bounds(baseline)
+        s = self.scale(baseline)
+        if isinstance(self.metric, SampledPeak):
+            n = int(np.size(self.metric.sample_grid(model)))
+            return (np.full(n, -np.inf), np.full(n, (hi / s) ** 2),
                     [f"{self.label}[{i}]" for i in range(n)])
-        e = self.metric.symbolic(ctx) / s
-        return (e, np.array([-np.inf if lo is None else lo / s]),
+        return (np.array([-np.inf if lo is None else lo / s]),
                 np.array([np.inf if hi is None else hi / s]), [self.label])
 
     def numeric_rows(self, model: Any, p: np.ndarray, baseline: float,

@@ -255,11 +255,13 @@ def _build(problem: DesignProblem) -> tuple[NLP, NLP]:
             n_x += con.n_aux
             x_names += con.aux_names()
         with ctx.scope(constraint_scope(ci, con)):
-            e, lo, hi, names = con.rows(ctx, base, key, aux)
             if isinstance(con, Constraint):
                 # the raw metric rows (a baseline of 1 gives scale 1), divided by the row
                 # scale as an NLP parameter: the graph holds no vehicle number
                 e = con.rows(ctx, 1.0, key, aux)[0]
+                lo, hi, names = con.row_bounds(model, base)
+            else:
+                e, lo, hi, names = con.rows(ctx, base, key, aux)
             if isinstance(con, Constraint) and isinstance(con.metric, SampledPeak):
                 f1 = ca.MX.sym(f"{key}.point")
                 point_rows[len(blocks)] = [
