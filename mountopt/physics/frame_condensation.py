@@ -40,9 +40,13 @@ class Condensed:
         combination z_e stands for), so that η = Λ⁻¹·Σ_e c_e·z_e.
     order : list of int
         The elimination order for :func:`~mountopt.physics.linsolve.solve_symmetric`.
-    n_map : list of list, optional
-        N of the support form (None without it): the force of attachment e is
-        g_e = z_e − Σ_b N_eb·z_b over the others (:meth:`forces`).
+    n_map : dict, optional
+        N of the support form (None without it): the force of support a is
+        g_a = z_a − Σ_b N_ab·z_b over the others, and g_b = z_b (:meth:`forces`).
+    supports : list
+        Each support's compliance 1/D22_a (a pair) and its column q_a of Q (reals, in
+        ``att`` order); the support form's receptance includes Σ_a q_a q_aᵀ/D22_a (empty
+        without the support form).
     """
 
     K: list
@@ -50,6 +54,7 @@ class Condensed:
     att: list
     order: list
     n_map: Any = None
+    supports: list = dataclasses.field(default_factory=list)
 
     def forces(self, z: list[cc.C]) -> list[cc.C]:
         """The attachments' forces g_e from the unknowns z_e (pairs, in ``att`` order)."""
@@ -109,8 +114,9 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
 
     ``K``, ``rhs``: the system of :func:`assemble` with the frame and ``attachments`` (its
     rigid block and rigid loads are read). ``receptance(e, e')`` returns H_ee' (e' ≤ e,
-    a pair) of the unknowns' modal projections (``att``): the model forms it outside the
-    per-frequency graph, as one product of matrices over all frequencies
+    a pair) of the unknowns' modal projections (``att``), plus, in the support form, the
+    supports' compliances Σ_a q_a q_aᵀ/D22_a (``Condensed.supports``): the model forms it
+    outside the per-frequency graph, as products of matrices over all frequencies
     (:func:`modal_weights`), and passes it in. ``rigid_order`` is the elimination order
     of the rigid DOFs (the damped first). η = Λ⁻¹·Σ c_e z_e is formed outside too.
     """
@@ -141,8 +147,14 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
             and all(_is_real(a_e[1][i]) for a_e in att for i in sprung if i in a_e[1])):
         att, n_map = _support_form(att, supports, sprung)
         others = [e for e in range(r) if e not in supports]
-        order = [*sprung, *(N_RIGID + e for e in supports), *(N_RIGID + e for e in others),
-                 *(i for i in rigid_order if i not in sprung)]
+        # each support's wheel (the one other DOF its suspension moves, real coupling)
+        wheels = [[i for i in att[a][1] if i not in sprung] for a in supports]
+        if not (all(len(w) == 1 and _is_real(att[a][1][w[0]]) for a, w in zip(supports, wheels))
+                and wheels[0] != wheels[1]):
+            wheels = [[], []]
+        early = [*sprung, *wheels[0], *wheels[1]]
+        order = [*sprung, *(N_RIGID + e for e in supports), *wheels[0], *wheels[1],
+                 *(N_RIGID + e for e in others), *(i for i in rigid_order if i not in early)]
     zero = (0.0, 0.0)
     Kc = [[K[i][j] for j in range(N_RIGID)] + [zero] * r for i in range(N_RIGID)]
     Kc += [[zero] * (N_RIGID + r) for _ in range(r)]
@@ -153,19 +165,17 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
             for j, vj in v.items():
                 Kc[i][j] = cc.add(Kc[i][j], cc.mul(ui, vj))
             rc[i] = cc.add(rc[i], cc.mul(vi, load))
-    # (QᵀD⁻¹Q) and Qᵀ(−ℓ/D22) of the unknowns z (Q = I without the support form)
-    dmat: dict[tuple[int, int], cc.C] = {(e, e): att[e][2] for e in range(r)}
+    # QᵀD⁻¹Q = diag(1/D22_b) + Σ_a q_a q_aᵀ/D22_a with q_a = Q's column of support a (Q = I
+    # without the support form); the supports' part is the receptance's, and Qᵀ(−ℓ/D22)
     ell = [cc.neg(cc.mul(a_e[3], a_e[2])) for a_e in att]
+    supports_q = []
     if n_map is not None:
         ell0 = list(ell)
         for a, row in n_map.items():
-            da = att[a][2]
+            supports_q.append((att[a][2], [1.0 if e == a else -row.get(e, 0.0)
+                                           for e in range(r)]))
             for b, nb in row.items():
-                dmat[b, a] = cc.scale(-nb, da)
                 ell[b] = cc.sub(ell[b], cc.scale(nb, ell0[a]))
-                for b2, nb2 in row.items():
-                    if b2 <= b:
-                        dmat[b, b2] = cc.add(dmat.get((b, b2), zero), cc.scale(nb * nb2, da))
     for e, a_e in enumerate(att):
         k = N_RIGID + e
         for i, vi in a_e[1].items():
@@ -173,11 +183,10 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
         rc[k] = ell[e]
         for e2 in range(e + 1):
             h = receptance(e, e2)
-            d = dmat.get((e, e2), dmat.get((e2, e)))
-            if d is not None:
-                h = cc.add(h, d)
+            if e2 == e and (n_map is None or e not in n_map):
+                h = cc.add(h, a_e[2])
             Kc[k][N_RIGID + e2] = Kc[N_RIGID + e2][k] = cc.neg(h)
-    return Condensed(Kc, rc, att, order, n_map)
+    return Condensed(Kc, rc, att, order, n_map, supports_q)
 
 
 def _support_form(att: list, supports: list[int], sprung: list[int]) -> tuple[list, dict]:

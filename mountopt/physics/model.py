@@ -464,38 +464,49 @@ class PlanarModel:
         for e, a_e in enumerate(att):
             for j in range(n_m):
                 C[j, e] = a_e[0][j]
+        # the supports' compliances in the receptance: SC·D with D_a = 1/D22_a(ω)
+        SC = ca.SX(len(pairs), len(cond.supports))
+        for row, (e, e2) in enumerate(pairs):
+            for k, (_, q) in enumerate(cond.supports):
+                if not (cc.is_zero((q[e], 0)) or cc.is_zero((q[e2], 0))):
+                    SC[row, k] = q[e] * q[e2]
+        D = [ca.vertcat(*[d[k] for d, _ in cond.supports]) if cond.supports else ca.SX(0, 1)
+             for k in (0, 1)]
+        compliance = ca.Function("support_compliance", [p, f], D, ["p", "f"], ["D_re", "D_im"])
         c = hoisted.symbols()
         h_re = ca.vertcat(*h_re) if h_re else ca.SX(0, 1)
         h_im = ca.vertcat(*h_im) if h_im else ca.SX(0, 1)
         pre = ca.Function("frame_constants", [p],
-                          [hoisted.values(), hoisted.in_p(CC), hoisted.in_p(C), *coefficients],
-                          ["p"], ["c", "CC", "C", *[f"M_{onames[k]}" for k in modal]])
+                          [hoisted.values(), hoisted.in_p(CC), hoisted.in_p(C), SC,
+                           *coefficients],
+                          ["p"], ["c", "CC", "C", "SC", *[f"M_{onames[k]}" for k in modal]])
         core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
                            ["p", "c", "H_re", "H_im", "f", "V", "u"], [*onames, "z_re", "z_im"])
         if not self.jit:
-            self._frame_fns = (pre, core, modal, False)
+            self._frame_fns = (pre, core, modal, False, compliance)
             return self._frame_map("frf_1", 1, 1, None)
         # Compiled, the modal stage runs per frequency inside the generated code (its
         # products are cheap there; over all frequencies as interpreted matrices they cost
         # more than they save): the same stage on one frequency's column.
         consts = [ca.SX.sym(nm, sp) for nm, sp in
                   zip(pre.name_out()[1:], [pre.sparsity_out(i) for i in range(1, pre.n_out())])]
-        full = self._modal_stage(f, consts[0], consts[1], consts[2:], modal,
+        full = self._modal_stage(f, consts[0], consts[1], consts[2], D, consts[3:], modal,
                                  lambda hr, hi: core(p, c, hr, hi, f, V, u))
         inner = ca.Function("frf_frame", [p, c, *consts, f, V, u], ca.cse(full),
                             ["p", "c", *pre.name_out()[1:], "f", "V", "u"], list(onames),
                             dict(self._opts))
-        self._frame_fns = (pre, inner, modal, True)
+        self._frame_fns = (pre, inner, modal, True, compliance)
         return self._frame_map("frf_1", 1, 1, None)
 
-    def _modal_stage(self, f: Any, CC: Any, C: Any, Ms: list[Any], modal: list[int],
-                     call: Any) -> list[Any]:
-        """The outputs with the frame's modes: H = CC·Λ⁻¹ at the attachments, the
-        per-frequency solve ``call(H_re, H_im)`` (its outputs and z), η = Λ⁻¹ ∘ (C·z), and
-        each output ``modal[i]`` plus Ms[i]·η; on the row ``f`` of any number of frequencies
-        (MX over a grid, or SX on one)."""
+    def _modal_stage(self, f: Any, CC: Any, C: Any, SC: Any, D: list[Any], Ms: list[Any],
+                     modal: list[int], call: Any) -> list[Any]:
+        """The outputs with the frame's modes: H = CC·Λ⁻¹ + SC·D at the attachments (D the
+        supports' compliances), the per-frequency solve ``call(H_re, H_im)`` (its outputs
+        and z), η = Λ⁻¹ ∘ (C·z), and each output ``modal[i]`` plus Ms[i]·η; on the row
+        ``f`` of any number of frequencies (MX over a grid, or SX on one)."""
         w_re, w_im = modal_weights(self.frame, f)
-        outs = call(ca.mtimes(CC, w_re), ca.mtimes(CC, w_im))
+        outs = call(ca.mtimes(CC, w_re) + ca.mtimes(SC, D[0]),
+                    ca.mtimes(CC, w_im) + ca.mtimes(SC, D[1]))
         Cg_re, Cg_im = ca.mtimes(C, outs[-2]), ca.mtimes(C, outs[-1])
         eta_re = w_re * Cg_re - w_im * Cg_im
         eta_im = w_re * Cg_im + w_im * Cg_re
@@ -512,7 +523,7 @@ class PlanarModel:
         times with the inputs ``shared`` shared, or called once when ``shared`` is None).
         Interpreted, the modal stage (:meth:`_modal_stage`) runs here, as products of
         matrices over the ``n`` frequencies; compiled, inside the per-frequency Function."""
-        pre, inner, modal, inside = self._frame_fns
+        pre, inner, modal, inside, compliance = self._frame_fns
         names = inner.name_in()
         if shared is not None:
             if inside:
@@ -521,12 +532,13 @@ class PlanarModel:
                               [])
         p = ca.MX.sym("p", pre.size1_in(0))
         f, V, u = ca.MX.sym("f", 1, n), ca.MX.sym("V", 1, m), ca.MX.sym("u", len(EXCITATIONS), m)
-        c, CC, C, *Ms = pre(p)
+        c, CC, C, SC, *Ms = pre(p)
         if inside:
-            outs = inner(p, c, CC, C, *Ms, f, V, u)
+            outs = inner(p, c, CC, C, SC, *Ms, f, V, u)
             onames = inner.name_out()
         else:
-            outs = self._modal_stage(f, CC, C, Ms, modal,
+            D = compliance.map("support_compliance_map", "serial", n, [0], [])(p, f)
+            outs = self._modal_stage(f, CC, C, SC, D, Ms, modal,
                                      lambda hr, hi: inner(p, c, hr, hi, f, V, u))
             onames = inner.name_out()[:-2]
         return ca.Function(name, [p, f, V, u], outs, ["p", "f", "V", "u"], onames)
