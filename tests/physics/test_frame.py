@@ -63,15 +63,21 @@ def test_frame_model_equals_dense_oracle(case):
                                                  n_elements=N))
 
 
-def test_support_form_holds_its_precision_at_each_frequency_from_millihertz_up():
+@pytest.mark.parametrize("tyres", ["preset", "undamped"])
+def test_support_form_holds_its_precision_at_each_frequency_from_millihertz_up(tyres):
     """The beam's preset, both suspensions moved: the sprung body's (y, θ) are eliminated
-    first through the supports (condense_frame); every DOF agrees with the oracle to 1e-9
-    of the largest at each frequency, down to 0.1 mHz where −ω²M is 1e-8 of its 1 Hz
-    value, and so does each mount's force under the powertrain's (the road's mount forces
-    vanish as ω², a difference of the ends' motions as ill-conditioned in the oracle)."""
-    veh = dataclasses.replace(paper_2025(), frame=uniform_beam_frame(paper_2025(),
-                                                                     n_modes=6))
+    first through the supports, then the wheels (condense_frame); every DOF agrees with
+    the oracle to 1e-9 of the largest at each frequency, down to 0.1 mHz where −ω²M is
+    1e-8 of its 1 Hz value, and so does each mount's force under the powertrain's (the
+    road's mount forces vanish as ω², a difference of the ends' motions as ill-conditioned
+    in the oracle). With undamped tyres, at each wheel's hop on its tyre alone, where
+    the wheel's own pivot would vanish."""
+    base = paper_2025()
     f = np.array([1e-4, 1e-2, 0.3, 4.0, 5000.0])
+    if tyres == "undamped":
+        base = dataclasses.replace(base, c_pf=0.0, c_pr=0.0)
+        f = np.sqrt(base.k_pf / np.array([base.m_f, base.m_r])) / (2 * np.pi)
+    veh = dataclasses.replace(base, frame=uniform_beam_frame(base, n_modes=6))
     model = PlanarModel(veh, mount_model="chain", n_elements=3)
     for exc in ("road", "powertrain_fy"):
         r = model.frequency_response(f, excitation=exc)
