@@ -510,6 +510,18 @@ MUTATIONS: tuple[Mutation, ...] = (
       "        if True:",
       "tests/physics/test_road_transient.py",
       "Excursion: the record after the window left unchecked"),
+    M("M91", "mountopt/physics/frame_condensation.py",
+      "            c_new = [x - nab * y for x, y in zip(c_new, att[a][0])]",
+      "            c_new = [x + nab * y for x, y in zip(c_new, att[a][0])]",
+      "tests/physics/test_frame.py::test_frame_model_equals_dense_oracle",
+      "frame, support form: the b's modal projections c_b + N_ab c_a (not Q's columns)"),
+    M("M92", "mountopt/physics/frame_condensation.py",
+      "        order = [*sprung, *(N_RIGID + e for e in supports), *wheels[0], *wheels[1],",
+      "        order = [*sprung, *wheels[0], *wheels[1], *(N_RIGID + e for e in supports),",
+      "tests/physics/test_frame.py::test_support_form_holds_its_precision_at_each_frequency_"
+      "from_millihertz_up",
+      "frame, support form: the wheels eliminated before the supports (singular at a hop "
+      "with undamped tyres)"),
     # ---- survivors that cannot change a user-visible number (argued) --------------------
     M("M75", "mountopt/design/scenarios.py", "            shift[index[n]] *= val",
       "            shift[index[n]] *= 1.0", _SCEN,
