@@ -160,6 +160,19 @@ def _event_outputs(model: PlanarModel, f: np.ndarray, speed: float, p: np.ndarra
     return memo[key]
 
 
+_MODEL_KEYS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _model_key(model: PlanarModel) -> tuple[bytes, str]:
+    """(p0, mounts) of a model, the key of its records, made once per model (a model's
+    vector and mounts are set when it is built): the repr of the mounts takes 40 µs, and
+    every numeric sample of a peak check's local search asks for the record."""
+    key = _MODEL_KEYS.get(model)
+    if key is None:
+        key = _MODEL_KEYS[model] = (model.p0.tobytes(), repr(sorted(model.mounts.items())))
+    return key
+
+
 class _RecordMixin:
     """Resolve the record of a transient metric once per model (``_records`` is a memo of
     derived values keyed by the model, never state: the metric's value does not depend
@@ -175,7 +188,7 @@ class _RecordMixin:
 
     def record_for(self, model: PlanarModel) -> Record:
         """The metric's record on ``model`` (given, or chosen at the model's own vehicle)."""
-        key = (model.p0.tobytes(), repr(sorted(model.mounts.items())))
+        key = _model_key(model)
         if key not in self._records:
             rec = self.record or _chosen_record(model, self.road_event, self.speed, self.tol,
                                                 self._channels)
