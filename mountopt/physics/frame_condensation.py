@@ -56,6 +56,27 @@ class Condensed:
     n_map: Any = None
     supports: list = dataclasses.field(default_factory=list)
 
+    def matrices(self, pairs: list[tuple[int, int]], n_m: int) -> tuple[Any, Any, Any, list]:
+        """The ω-independent matrices of the modal stage, for the receptance's ``pairs``
+        (e, e') in the order ``receptance`` was asked for them: CC (pairs × n_m) with
+        H = CC·Λ⁻¹ + SC·D, C (n_m × unknowns) with η = Λ⁻¹∘(C·z), SC (pairs × supports)
+        and D = [Re, Im] of the supports' compliances 1/D22_a (column vectors, of ω)."""
+        CC = ca.SX(len(pairs), n_m)
+        SC = ca.SX(len(pairs), len(self.supports))
+        for row, (e, e2) in enumerate(pairs):
+            for j in range(n_m):
+                CC[row, j] = self.att[e][0][j] * self.att[e2][0][j]
+            for k, (_, q) in enumerate(self.supports):
+                if not (cc.is_zero((q[e], 0)) or cc.is_zero((q[e2], 0))):
+                    SC[row, k] = q[e] * q[e2]
+        C = ca.SX(n_m, len(self.att))
+        for e, a_e in enumerate(self.att):
+            for j in range(n_m):
+                C[j, e] = a_e[0][j]
+        D = [ca.vertcat(*[d[k] for d, _ in self.supports]) if self.supports else ca.SX(0, 1)
+             for k in (0, 1)]
+        return CC, C, SC, D
+
     def forces(self, z: list[cc.C]) -> list[cc.C]:
         """The attachments' forces g_e from the unknowns z_e (pairs, in ``att`` order)."""
         if self.n_map is None:

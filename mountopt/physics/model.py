@@ -455,23 +455,7 @@ class PlanarModel:
         # the unknowns z, of which η = Λ⁻¹·C·z (C the projections of what each stands for)
         outs += [ca.vertcat(*[z_e[0] for z_e in z]) if z else ca.SX(0, 1),
                  ca.vertcat(*[z_e[1] for z_e in z]) if z else ca.SX(0, 1)]
-        n_m = self.n_modes
-        CC = ca.SX(len(pairs), n_m)
-        for row, (e, e2) in enumerate(pairs):
-            for j in range(n_m):
-                CC[row, j] = att[e][0][j] * att[e2][0][j]
-        C = ca.SX(n_m, r)
-        for e, a_e in enumerate(att):
-            for j in range(n_m):
-                C[j, e] = a_e[0][j]
-        # the supports' compliances in the receptance: SC·D with D_a = 1/D22_a(ω)
-        SC = ca.SX(len(pairs), len(cond.supports))
-        for row, (e, e2) in enumerate(pairs):
-            for k, (_, q) in enumerate(cond.supports):
-                if not (cc.is_zero((q[e], 0)) or cc.is_zero((q[e2], 0))):
-                    SC[row, k] = q[e] * q[e2]
-        D = [ca.vertcat(*[d[k] for d, _ in cond.supports]) if cond.supports else ca.SX(0, 1)
-             for k in (0, 1)]
+        CC, C, SC, D = cond.matrices(pairs, self.n_modes)
         compliance = ca.Function("support_compliance", [p, f], D, ["p", "f"], ["D_re", "D_im"])
         c = hoisted.symbols()
         h_re = ca.vertcat(*h_re) if h_re else ca.SX(0, 1)
