@@ -193,13 +193,14 @@ def _reports(problem: DesignProblem, p: np.ndarray, grids: dict[str, np.ndarray]
 def _metrics(problem: DesignProblem, inst: NLPInstance, p: np.ndarray,
              grids: dict[str, np.ndarray], fine: bool = False,
              factor: int = 2, known: dict[str, float] | None = None) -> dict[str, float]:
-    """Every objective and constraint metric at p (``fine``: on grids ``factor`` times as
-    fine; ``known``: values already computed, by metric name)."""
+    """Every objective and constraint metric at p (``fine``: the objective's on grids
+    ``factor`` times as fine, what ``objective_fine`` is made of; ``known``: values
+    already computed, by metric name)."""
     out: dict[str, float] = dict(known or {})
     nlp = build_nlp(problem)
     items = [(("term", k), t.get("grid_key")) for k, t in enumerate(nlp.terms)]
     for ci, con in enumerate(inst.constraints):
-        if isinstance(con, Constraint):
+        if isinstance(con, Constraint) and not fine:
             items.append((("constraint", ci), grid_key(problem, ci)))
     for which, key in items:
         m = inst.metric(which)
