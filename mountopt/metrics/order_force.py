@@ -261,9 +261,10 @@ class OrderForce(SpeedPeak):
                                  "speed range.")
         return list(lay.orders[seg]), n, list(lay.mounts[seg])
 
-    def _squares(self, model: Any, p: Any, ks: list[float], n: Any, mts: list[int],
+    def _squares(self, model: Any, p: Any, ks: list[float], n: Any, mts: list[int] | None,
                  weights: np.ndarray | None = None) -> Any:
-        """Squared levels at the points (peak), or the mean squares (``weights``: rms)."""
+        """Squared levels at the points (peak), or the mean squares (``weights``: rms);
+        ``mts=None``: every mount's (a column per point, stacked), not one each."""
         f, V, u, ri, ii = order_columns(self.motor_of(model), ks, n, self.load)
         need = self.order_outputs()        # the others are left out of the conversions
         out = {k: v for k, v in zip(model.frf_1.name_out(),
@@ -275,7 +276,7 @@ class OrderForce(SpeedPeak):
         sq = self.order_squares(model, p, pr, ks, n)
         if weights is not None:                         # |Y|²/2: amplitude -> mean square
             return ca.mtimes(sq, ca.DM(weights[:, None] / 2.0))
-        if self.quantity == "mount":
+        if self.quantity == "mount" and mts is not None:
             mask = np.zeros((sq.shape[0], len(mts)))
             mask[mts, range(len(mts))] = 1.0
             sq = ca.sum1(sq * ca.DM(mask))
@@ -389,8 +390,9 @@ class OrderForce(SpeedPeak):
             ks, n, mts = self._decode(lay, x)
             if x.size <= FEW_POINTS:                   # a local search's points
                 seg = np.floor(x / SEGMENT_OFFSET + 1e-9).astype(int)
-                return np.array([float(self._point_squares(model, int(sg))(pd, ni))
-                                 for sg, ni in zip(seg, n)])
+                return np.array([float(f(pd, ni)[row]) for f, row, ni in
+                                 ((*self._point_squares(model, int(sg)), ni)
+                                  for sg, ni in zip(seg, n))])
             sq = self._squares(model, pd, ks, n, mts)
         return np.asarray(ca.DM(sq)).ravel()
 
@@ -400,26 +402,29 @@ class OrderForce(SpeedPeak):
         at a point, without its conversions and checks at each call of a local search."""
         if self.aggregate == "rms":
             return super().point_sample(model, p, k)
-        f = self._point_squares(model, int(k))
+        f, row = self._point_squares(model, int(k))
         pd = ca.DM(np.asarray(p, dtype=float))
         off = int(k) * SEGMENT_OFFSET
-        return lambda x: float(f(pd, x - off))
+        return lambda x: float(f(pd, x - off)[row])
 
-    def _point_squares(self, model: Any, sg: int) -> ca.Function:
-        """``(p, n) -> squared level`` of segment ``sg`` at one speed n [rpm]: the graph of
-        :meth:`_squares` made once into a Function (kept on the model, as
-        :func:`~mountopt.physics.order_run_up.points_function` keeps its maps). The local
-        searches of :meth:`check` call it a point at a time; building the squares from
-        numbers each time costs about 20 times as much."""
+    def _point_squares(self, model: Any, sg: int) -> tuple[ca.Function, int]:
+        """``(p, n) -> squared levels`` at one speed n [rpm] of segment ``sg``'s order, of
+        every mount (one row for ``"net"`` / ``"moment"``), and the row of segment ``sg``:
+        the graph of :meth:`_squares` made once per order into a Function (kept on the
+        model, as :func:`~mountopt.physics.order_run_up.points_function` keeps its maps;
+        the mounts of an order share it, as they share its response). The local searches of
+        :meth:`check` call it a point at a time; building the squares from numbers each
+        time costs about 20 times as much."""
+        lay = self.layout(model)
+        k = float(lay.orders[sg])
         cache = model.__dict__.setdefault("_order_point_squares", {})
-        key = (self, sg)
+        key = (self, k)
         if key not in cache:
-            lay = self.layout(model)
             p = ca.MX.sym("p", len(model.parameter_names))
             n = ca.MX.sym("n")
-            sq = self._squares(model, p, [float(lay.orders[sg])], n, [int(lay.mounts[sg])])
+            sq = self._squares(model, p, [k], n, None)
             cache[key] = ca.Function("order_point_squares", [p, n], [sq], ["p", "n"], ["sq"])
-        return cache[key]
+        return cache[key], max(int(lay.mounts[sg]), 0)
 
     # ---------------------------------------------------------------- the speed axis
     def fine_grid(self, lay: OrderLayout, grid: np.ndarray, factor: int) -> np.ndarray:

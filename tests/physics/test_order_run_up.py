@@ -265,9 +265,10 @@ def test_order_force_quantities_and_rms(preset):
 
 
 def test_order_force_at_a_few_speeds_equals_the_order_response(preset):
-    """A peak check's local search asks for a point or two at a time (one compiled row of
-    the segment each, OrderForce._point_squares): the squared levels equal the run-up's
-    order response at those speeds, for every quantity and each (order, mount) segment."""
+    """A peak check's local search asks for a point or two at a time (the one-point
+    Function of the segment's order, OrderForce._point_squares): the squared levels equal
+    the run-up's order response at those speeds, for every quantity and each (order,
+    mount) segment."""
     from mountopt.metrics.order_force import FEW_POINTS
     model = PlanarModel(preset, n_elements=N_SMALL)
     n = np.array([2600.0, 4400.0])                      # order 24 in band: 2500-6000 rpm
@@ -282,7 +283,8 @@ def test_order_force_at_a_few_speeds_equals_the_order_response(preset):
             ref = (np.abs(res.mount_forces[names[lay.mounts[sg]]][0]) if q == "mount"
                    else res.level(q)[0])
             assert got == pytest.approx(ref ** 2, rel=1e-10)
-    assert len(model.__dict__["_order_point_squares"]) == 4 + 1 + 1   # its rows were used
+    # its one-point Functions were used: one per order, which the mounts of "mount" share
+    assert len(model.__dict__["_order_point_squares"]) == 1 + 1 + 1
 
 
 def test_epigraph_optimum_equals_the_dense_grid_maximum(preset):
