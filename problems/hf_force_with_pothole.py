@@ -16,9 +16,11 @@ unverified.
 
 - Objective, design variables and the other constraints: those of :mod:`hf_force`.
 - Added: ``excursion.<mount> <= 8 mm`` for each of the four mounts.
+- IPOPT: the limited-memory Hessian's augmented systems solved as one extended system
+  (:data:`IPOPT_OPTIONS`) instead of IPOPT's default Sherman-Morrison updates.
 
-The problem is defined once, in ``hf_force_with_pothole.toml``; :func:`make_problem`
-reads it.
+The problem is defined once, in ``hf_force_with_pothole.toml`` (its IPOPT options too);
+:func:`make_problem` and :data:`IPOPT_OPTIONS` read it.
 
 Run: ``mountopt optimize hf_force_with_pothole --out results/`` or
 ``python problems/hf_force_with_pothole.py``.
@@ -33,12 +35,27 @@ from typing import Any
 
 from mountopt.cli import solve_and_report
 from mountopt.design import DesignProblem
-from mountopt.io.problem_file import problem_from_file
+from mountopt.io.problem_file import load_problem_file, problem_from_file
 from mountopt.metrics import Excursion
 from mountopt.vehicle import Vehicle
 
 FILE = Path(__file__).with_suffix(".toml")
 """The problem file: the one definition of this problem."""
+
+IPOPT_OPTIONS = dict(load_problem_file(FILE).solve_options.get("options") or {})
+"""IPOPT options of this problem's script and file (``[solver.ipopt]``, over the package's
+defaults): ``limited_memory_aug_solver = "extended"``.
+
+The limited-memory Hessian is a diagonal plus a low-rank term; IPOPT's default solves each
+step's augmented system by Sherman-Morrison updates, a back solve per column of the
+low-rank term, "extended" as one larger system. The same arithmetic up to rounding: the
+same 161 iterations and two refinements, the objective 9·10⁻¹¹ relative and the design
+7·10⁻⁹ (scaled) from the default's, every excursion over the whole record equal to six
+digits, ``kkt_check`` ok; IPOPT's own work (the solve without the function evaluations)
+1.1 -> 0.6 s (measured, issue 21). Not tried on the other problems; the LOQO and
+quality-function barrier oracles took this problem to 835 and 469 iterations, its band
+peaks unresolved after three refinements.
+"""
 
 
 def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = None,
@@ -68,7 +85,7 @@ def make_problem(vehicle: Vehicle | None = None, *, n_elements: int | None = Non
 def main(argv: Sequence[str] | None = None) -> int:
     """Solve, print the before/after table and the KKT check, write the plots."""
     return solve_and_report(make_problem, argv, __doc__.splitlines()[0],
-                            "hf_force_with_pothole")
+                            "hf_force_with_pothole", options=IPOPT_OPTIONS)
 
 
 if __name__ == "__main__":

@@ -68,6 +68,9 @@ def test_shipped_pothole_file_is_the_python_problem():
     assert all(c.upper == 0.008 for c in exc)
     again = loads_problem(spec.dumps())
     assert list(again.problem.constraints) == list(ref.constraints)
+    # the file solves as the script does: its IPOPT options are the script's
+    assert spec.solve_options["options"] == hf_force_with_pothole.IPOPT_OPTIONS
+    assert again.solve_options["options"] == hf_force_with_pothole.IPOPT_OPTIONS
 
 
 def test_at_most_takes_the_clearance_and_metrics_are_validated():
