@@ -397,9 +397,9 @@ class OrderForce(SpeedPeak):
         return np.asarray(ca.DM(sq)).ravel()
 
     def point_sample(self, model: Any, p: np.ndarray, k: int) -> Any:
-        """``x -> `` the squared level at the run-up coordinate x of segment ``k``: its
-        one-point Function (:meth:`_point_squares`), the numbers of :meth:`numeric_samples`
-        at a point, without its conversions and checks at each call of a local search."""
+        """``x -> `` the squared level at the run-up coordinate x of segment ``k``: the
+        one-point Function of its order, the numbers of :meth:`numeric_samples` at a point,
+        without its conversions and checks at each call of a local search."""
         if self.aggregate == "rms":
             return super().point_sample(model, p, k)
         f, row = self._point_squares(model, int(k))
