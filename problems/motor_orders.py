@@ -16,7 +16,8 @@ along those orders, instead of per unit force (``hf_force``).
   comfort (ISO 2631-1 Wk, road class C, 20 m/s) at most 5 % worse than the preset.
 - Design: the 10 variables of ``hf_force``.
 - IPOPT: the adaptive barrier with the LOQO oracle (:data:`IPOPT_OPTIONS`) instead of
-  the package's probing default.
+  the package's probing default, and the limited-memory Hessian's augmented systems solved
+  as one extended system.
 
 The problem is defined once, in ``motor_orders.toml`` (its IPOPT options too);
 :func:`make_problem` and :data:`IPOPT_OPTIONS` read it.
@@ -39,7 +40,7 @@ FILE = Path(__file__).with_suffix(".toml")
 
 IPOPT_OPTIONS = dict(load_problem_file(FILE).solve_options.get("options") or {})
 """IPOPT options of this problem's script and file (``[solver.ipopt]``, over the package's
-defaults): the LOQO barrier oracle.
+defaults): the LOQO barrier oracle, and ``limited_memory_aug_solver = "extended"``.
 
 Measured (issue 21; compiled, N = 80, 81 speeds, from the preset): the probing oracle of
 the defaults takes 195 iterations and two grid refinements (113 + 41 + 41; each pass ends
@@ -52,13 +53,23 @@ refinements. Neither oracle resolves the peaks at 79 or 83 speeds: the horizonta
 are free within a flat valley of the optimum, and a resonance of the order-24 force slides
 into the next gap of the grid after each refinement (docs/results.md).
 
+The limited-memory Hessian is a diagonal plus a low-rank term; IPOPT's default solves each
+step's augmented system by Sherman-Morrison updates (a back solve per low-rank column),
+"extended" as one larger system, as for ``hf_force_with_pothole``. The same arithmetic up
+to rounding (measured, issue 21; compiled, from the preset): the same 88 iterations, the
+objective 2·10⁻¹⁶ and the design 1.6·10⁻¹⁰ relative from the default's, the verified peak
+equal to 2·10⁻¹⁶, ``kkt_check`` ok with the same residuals; IPOPT's own work (the solve
+without the function evaluations) 0.45 -> 0.30 s.
+
 Tried and not adopted: the epigraph on a working set of rows (``working_rows`` in
 ``[objective]``, shared among the 12 segments). The first working solve alone takes as
 many iterations as the 732 rows (91 at 160 rows) and lands in another basin (objective
 0.44 against 0.10 of the optimum); the working-set rounds then hop between basins:
 160 rows 408 iterations in 7 rounds, the objective 6.9e-6 relative above; 96 rows not
 settled after 8 rounds; 256 and 400 rows 291 and 477 iterations with a peak unresolved
-after 3 refinements (compiled, load 3, against 88 iterations, 2.2 s IPOPT).
+after 3 refinements (compiled, load 3, against 88 iterations, 2.2 s IPOPT). A smaller
+``acceptable_iter`` (5, 3: 71, 69 iterations) stops in the flat valley 10 % away in the
+design, the objective 3e-7 relative: not the same optimum.
 """
 
 
