@@ -37,7 +37,7 @@ from mountopt.physics.statics import (
     powertrain_mass,
     powertrain_stiffness,
 )
-from mountopt.physics.topology import POWERTRAIN_DOFS
+from mountopt.physics.topology import POWERTRAIN_DOFS, mount_elements
 from mountopt.vehicle.parameter_vector import NumericParameters, flatten
 from mountopt.vehicle.params import Vehicle
 
@@ -68,9 +68,11 @@ def mode_frequencies(model_or_names: Any, p: Any, modulus: str = "static",
     names = getattr(model_or_names, "parameter_names", model_or_names)
     P = NumericParameters(names, p)
     M = np.diag(powertrain_mass(P))
+    els = [el for name in P.mount_names for el in mount_elements(P, name)]   # once
 
     def eig(modulus_: str, f: float | None) -> np.ndarray:
-        K = np.array(powertrain_stiffness(P, P.mount_names, modulus_, f), dtype=float)
+        K = np.array(powertrain_stiffness(P, P.mount_names, modulus_, f, elements=els),
+                     dtype=float)
         return np.sqrt(np.maximum(scipy.linalg.eigh(K, M, eigvals_only=True), 0.0)) / (2 * np.pi)
 
     f0 = eig("static", None)

@@ -37,6 +37,7 @@ from mountopt.errors import ParameterError
 from mountopt.physics.topology import (
     DOF_INDEX,
     POWERTRAIN_DOFS,
+    Element,
     MountData,
     masses,
     mount_elements,
@@ -77,7 +78,8 @@ def element_stiffness(mount: MountData, modulus: str, f_hz: float | None) -> Any
 
 
 def powertrain_stiffness(P: Any, mounts: Sequence[str], modulus: str = "static",
-                         f_hz: float | None = None) -> list[list[Any]]:
+                         f_hz: float | None = None,
+                         elements: Sequence[Element] | None = None) -> list[list[Any]]:
     """3×3 stiffness of the powertrain (x_p, y_p, γ) on its mounts, frame held.
 
     The mount elements of :func:`mountopt.physics.topology.elements`, their
@@ -93,6 +95,10 @@ def powertrain_stiffness(P: Any, mounts: Sequence[str], modulus: str = "static",
         E0, or the storage modulus Re E(2π f_hz).
     f_hz : float, optional
         Frequency of the storage modulus [Hz].
+    elements : sequence of Element, optional
+        The mounts' elements (:func:`~mountopt.physics.topology.mount_elements` of each
+        of ``mounts``, in order), when the caller has them: a search over the frequency
+        (:func:`~mountopt.modal.mount_system.mode_frequencies`) builds them once.
 
     Returns
     -------
@@ -100,7 +106,9 @@ def powertrain_stiffness(P: Any, mounts: Sequence[str], modulus: str = "static",
         K [N/m, N/rad, N m/rad], entries MX or float.
     """
     K: list[list[Any]] = [[0.0] * 3 for _ in range(3)]
-    for el in (el for name in mounts for el in mount_elements(P, name)):
+    if elements is None:
+        elements = [el for name in mounts for el in mount_elements(P, name)]
+    for el in elements:
         g = projection(el.g1, POWERTRAIN_DOFS)
         k = element_stiffness(el.mount, modulus, f_hz)
         for i in range(3):

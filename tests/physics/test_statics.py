@@ -317,3 +317,21 @@ def test_constraint_bounds_relative_to_the_baseline():
         Constraint(MountMass(), lower=2.0, upper=1.0)
     with pytest.raises(ParameterError, match="give a lower or an upper"):
         Constraint(MountMass())
+
+
+def test_the_stiffness_of_given_elements_is_the_stiffness_of_the_mounts(preset):
+    # mode_frequencies builds the mounts' elements once for its frequency search: the
+    # stiffness from them is the stiffness from the mounts, number for number, for pads
+    # and for bonded blocks (two elements a mount)
+    from mountopt.physics.statics import powertrain_stiffness
+    from mountopt.physics.topology import mount_elements
+    blocks = dataclasses.replace(preset, mounts=tuple(
+        dataclasses.replace(mt, block=True) for mt in preset.mounts))
+    for veh in (preset, blocks):
+        model = PlanarModel(veh, n_elements=2)
+        P = NumericParameters(model.parameter_names, model.p0)
+        els = [el for name in P.mount_names for el in mount_elements(P, name)]
+        assert len(els) == (8 if veh is blocks else 4)
+        for modulus, f in (("static", None), ("storage", 11.0)):
+            assert (powertrain_stiffness(P, P.mount_names, modulus, f, elements=els)
+                    == powertrain_stiffness(P, P.mount_names, modulus, f))
