@@ -378,6 +378,7 @@ class PlanarModel:
         FS, qPs, qSs = [], [], []
         Fsh, qPsh, qSsh = [], [], []
         FB, FBsh = [], []
+        DS, DSsh = [], []           # D22 of each element, for its blocked force (frame)
         for name in (*self.mounts, *(shear_name(b) for b in self.blocks)):
             D11, D12, Dsum, gP, gS, ex, ey = blocks[name]
             qP, qS = _dot(gP, (xr_rel, xi)), _dot(gS, (xr_rel, xi))
@@ -388,17 +389,16 @@ class PlanarModel:
                 # F_S = −(D21 q_P + D22 q_S) with q = q' + u_road·e_y at both ends
                 F = cc.sub(cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS))),
                            cc.scale(ua * ey, Dsum))
-            Fb = F
-            if self.n_modes:        # blocked: the frame end moves with the rigid motion only
-                qS_rig = _dot({i: c for i, c in gS.items() if i < _N_DOF}, (xr_rel, xi))
-                Fb = cc.sub(cc.neg(cc.add(cc.mul(D12, qP), cc.mul(D11, qS_rig))),
-                            cc.scale(ua * ey, Dsum))
+            # blocked: the frame end moves with the rigid motion only, F_B = F + D22·(q_S −
+            # q_S,rigid); the modal stage adds D22 times the part of q_S in η
             FT = [cc.add(FT[0], cc.scale(ex, F)), cc.add(FT[1], cc.scale(ey, F))]
-            into = (FS, qPs, qSs, FB) if name in self.mounts else (Fsh, qPsh, qSsh, FBsh)
+            into = ((FS, qPs, qSs, FB, DS) if name in self.mounts
+                    else (Fsh, qPsh, qSsh, FBsh, DSsh))
             into[0].append(F)
             into[1].append((qP[0] + ua * ey, qP[1]))
             into[2].append((qS[0] + ua * ey, qS[1]))
-            into[3].append(Fb)
+            into[3].append(F)
+            into[4].append(D11)
         RX, RY = [], []             # receivers: u_x = −b·θ + Σφx·η, u_y = y + a·θ + Σφy·η
         for rname, pt in self.vehicle.receivers:
             phx, phy = frame_shapes(self.frame, rname, pt.x, pt.y)
@@ -453,6 +453,11 @@ class PlanarModel:
             coefficients.append(hoisted.in_p(M))
         outs = [ca.substitute(o, eta, ca.SX.zeros(eta.shape)) for o in outs]
         # the unknowns z, of which η = Λ⁻¹·C·z (C the projections of what each stands for)
+        # each blocked force's D22 (for its part in η: the modal stage), then z
+        self._blocked = [(onames.index(q), onames.index(b), len(outs) + 2 * i)
+                         for i, (q, b) in enumerate([("qS_re", "FB_re"), ("qSsh_re", "FBsh_re")]
+                                                    [:2 if self.blocks else 1])]
+        outs += [col(DS, 0), col(DS, 1)] + ([col(DSsh, 0), col(DSsh, 1)] if self.blocks else [])
         outs += [ca.vertcat(*[z_e[0] for z_e in z]) if z else ca.SX(0, 1),
                  ca.vertcat(*[z_e[1] for z_e in z]) if z else ca.SX(0, 1)]
         CC, C, SC, D = cond.matrices(pairs, self.n_modes)
@@ -464,8 +469,10 @@ class PlanarModel:
                           [hoisted.values(), hoisted.in_p(CC), hoisted.in_p(C), SC,
                            *coefficients],
                           ["p"], ["c", "CC", "C", "SC", *[f"M_{onames[k]}" for k in modal]])
+        dnames = ["D22_re", "D22_im"] + (["D22sh_re", "D22sh_im"] if self.blocks else [])
         core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
-                           ["p", "c", "H_re", "H_im", "f", "V", "u"], [*onames, "z_re", "z_im"])
+                           ["p", "c", "H_re", "H_im", "f", "V", "u"],
+                           [*onames, *dnames, "z_re", "z_im"])
         if not self.jit:
             self._frame_fns = (pre, core, modal, False, compliance)
             return self._frame_map("frf_1", 1, 1, None)
@@ -495,10 +502,17 @@ class PlanarModel:
         eta_re = w_re * Cg_re - w_im * Cg_im
         eta_im = w_re * Cg_im + w_im * Cg_re
         outs = list(outs[:-2])
+        parts = {}
         for k, M in zip(modal, Ms):
-            outs[k] = outs[k] + ca.mtimes(M, eta_re)
-            outs[k + 1] = outs[k + 1] + ca.mtimes(M, eta_im)
-        return outs
+            parts[k] = (ca.mtimes(M, eta_re), ca.mtimes(M, eta_im))
+            outs[k] = outs[k] + parts[k][0]
+            outs[k + 1] = outs[k + 1] + parts[k][1]
+        for kq, kb, kd in self._blocked:       # F_B = F + D22 ∘ (q_S's part in η)
+            if kq in parts:
+                (q_re, q_im), d_re, d_im = parts[kq], outs[kd], outs[kd + 1]
+                outs[kb] = outs[kb] + d_re * q_re - d_im * q_im
+                outs[kb + 1] = outs[kb + 1] + d_re * q_im + d_im * q_re
+        return outs[:self._blocked[0][2]]
 
     def _frame_map(self, name: str, n: int, m: int, shared: tuple[str, ...] | None
                    ) -> ca.Function:
@@ -524,7 +538,7 @@ class PlanarModel:
             D = compliance.map("support_compliance_map", "serial", n, [0], [])(p, f)
             outs = self._modal_stage(f, CC, C, SC, D, Ms, modal,
                                      lambda hr, hi: inner(p, c, hr, hi, f, V, u))
-            onames = inner.name_out()[:-2]
+            onames = inner.name_out()[:self._blocked[0][2]]
         return ca.Function(name, [p, f, V, u], outs, ["p", "f", "V", "u"], onames)
 
     def frf(self, n: int, points: bool = False) -> ca.Function:
