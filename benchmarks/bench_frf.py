@@ -13,6 +13,9 @@ beam preset's flexible frame with 12 modes (MODEL.md section 14; the modes conde
 exactly onto one force per sprung attachment, 8 -> 14 unknowns), against the rigid frame
 (``--frame-only``).
 
+The blocks and frame rows also time ``PlanarModel.frequency_response`` (``response``): the
+call a user makes, every DOF, force and receiver as a result object at p0.
+
 The value and gradient times are the best of several runs in CPU time of this process
 (``time.process_time``), not wall time: on the shared two-core machine at a load of 7 a
 process gets a quarter of a core, so a wall time is mostly the wait for it, and the best
@@ -119,12 +122,14 @@ def paired_rows(va, vb, jits: tuple[bool, ...], repeat: int, rounds: int = 5
             value(x0)
             grad(x0)
             row[f"build_{tag}"] = time.perf_counter() - t
-            funs.append((value, grad, x0))
-        for kind in ("value", "grad"):
+            funs.append((value, grad, x0, model))
+        for kind in ("value", "grad", "response"):
             best: list[list[float]] = [[], []]
             for _ in range(rounds):
-                for k, (value, grad, x0) in enumerate(funs):
-                    best[k].append(best_of(value if kind == "value" else grad, x0, repeat))
+                for k, (value, grad, x0, model) in enumerate(funs):
+                    fun = {"value": value, "grad": grad,
+                           "response": lambda _, m=model: m.frequency_response(F)}[kind]
+                    best[k].append(best_of(fun, x0, repeat))
             for k, row in enumerate(rows):
                 row[f"{kind}_{tag}"] = float(np.median(best[k]))
     return rows[0], rows[1]
