@@ -120,8 +120,7 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
     g_a = z_a − N z_b (a real, ω-independent congruence g = Qz) leave S coupled to z_a
     alone: the b's are the self-equilibrated combinations of the attachment forces, as
     in inertia relief. S is then eliminated first, for the cost of two pivots on z_a
-    instead of fill over every g (the preset's per-frequency graph 5887 -> 4656
-    operations), and stably: the
+    instead of fill over every g, and stably: the
     large term T_aᵀM⁻¹T_a/ω² it adds at low ω lands in the 2×2 block of z_a alone, whose
     inverse (≈ ω²(T_aᵀM⁻¹T_a)⁻¹) keeps its relative precision, the z-block keeps a
     definite imaginary part (Q is real) and every leading block is non-singular (if a
@@ -129,7 +128,12 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
     part would vanish on it; then T_a x_S = 0 gives x_S = 0). The back-substitution
     x_S = (r_S + T_a z_a)/(−ω²M) divides two O(ω²) numbers, as the sprung body's only
     load is the inertia of the road's shift (test_frame: 1e-9 at 0.1 mHz; S first
-    without the support form loses 7 digits there). Without two suspensions
+    without the support form loses 7 digits there). Each suspension's wheel (the one
+    other DOF it moves, coupled to its support by a real number) follows the supports:
+    a leading block of S, z_a and the wheels is non-singular with undamped tyres too, as
+    its imaginary part vanishes only where z_a = 0, and there the supports' rows leave the
+    wheels at rest (test_frame: at each wheel's hop on its tyre alone). The preset's
+    per-frequency graph: 5887 operations in the plain order, 4438 so. Without two suspensions
     moved by the modes, or with an element on the sprung mass the modes do not move
     (which couples S to the other rigid DOFs), the plain order is kept.
 
