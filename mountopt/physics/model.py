@@ -452,8 +452,8 @@ class PlanarModel:
             modal.append(k)
             coefficients.append(hoisted.in_p(M))
         outs = [ca.substitute(o, eta, ca.SX.zeros(eta.shape)) for o in outs]
-        # the unknowns z, of which η = Λ⁻¹·C·z (C the projections of what each stands for)
-        # each blocked force's D22 (for its part in η: the modal stage), then z
+        # each blocked force's D22 (its part in η is added in the modal stage), then the
+        # unknowns z, of which η = Λ⁻¹·C·z (C the projections of what each stands for)
         self._blocked = [(onames.index(q), onames.index(b), len(outs) + 2 * i)
                          for i, (q, b) in enumerate([("qS_re", "FB_re"), ("qSsh_re", "FBsh_re")]
                                                     [:2 if self.blocks else 1])]
@@ -493,8 +493,9 @@ class PlanarModel:
                      modal: list[int], call: Any) -> list[Any]:
         """The outputs with the frame's modes: H = CC·Λ⁻¹ + SC·D at the attachments (D the
         supports' compliances), the per-frequency solve ``call(H_re, H_im)`` (its outputs
-        and z), η = Λ⁻¹ ∘ (C·z), and each output ``modal[i]`` plus Ms[i]·η; on the row
-        ``f`` of any number of frequencies (MX over a grid, or SX on one)."""
+        and z), η = Λ⁻¹ ∘ (C·z), each output ``modal[i]`` plus Ms[i]·η, and each blocked
+        force plus D22 times its element's q_S part in η; on the row ``f`` of any number of
+        frequencies (MX over a grid, or SX on one)."""
         w_re, w_im = modal_weights(self.frame, f)
         outs = call(ca.mtimes(CC, w_re) + ca.mtimes(SC, D[0]),
                     ca.mtimes(CC, w_im) + ca.mtimes(SC, D[1]))
