@@ -522,6 +522,11 @@ MUTATIONS: tuple[Mutation, ...] = (
       "from_millihertz_up",
       "frame, support form: the wheels eliminated before the supports (singular at a hop "
       "with undamped tyres)"),
+    M("M93", "mountopt/physics/model.py",
+      "                outs[kb] = outs[kb] + d_re * q_re - d_im * q_im",
+      "                outs[kb] = outs[kb] + d_re * q_re + d_im * q_im",
+      "tests/physics/test_frame.py::test_frame_model_equals_dense_oracle",
+      "frame: the blocked force's part in η with the conjugate of D22 in its real part"),
     # ---- survivors that cannot change a user-visible number (argued) --------------------
     M("M75", "mountopt/design/scenarios.py", "            shift[index[n]] *= val",
       "            shift[index[n]] *= 1.0", _SCEN,
