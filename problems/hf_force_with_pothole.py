@@ -52,9 +52,9 @@ low-rank term, "extended" as one larger system. The same arithmetic up to roundi
 same 161 iterations and two refinements, the objective 9·10⁻¹¹ relative and the design
 7·10⁻⁹ (scaled) from the default's, every excursion over the whole record equal to six
 digits, ``kkt_check`` ok; IPOPT's own work (the solve without the function evaluations)
-1.1 -> 0.6 s (measured, issue 21). Not tried on the other problems; the LOQO and
-quality-function barrier oracles took this problem to 835 and 469 iterations, its band
-peaks unresolved after three refinements.
+1.1 -> 0.6 s (measured, issue 21). motor_orders takes it too; on hf_force it saves only
+0.02-0.12 s and is not set. The LOQO and quality-function barrier oracles took this
+problem to 835 and 469 iterations, its band peaks unresolved after three refinements.
 """
 
 

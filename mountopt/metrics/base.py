@@ -530,7 +530,6 @@ class SampledPeak(Metric):
                          unit=self.axis_unit, f_peak=self.peak_frequency(model, at),
                          points=np.array(over), label=self.point_label(model, at))
 
-
     def _grid_peak(self, model: PlanarModel, p: np.ndarray, grid: np.ndarray,
                    fine: np.ndarray, s: np.ndarray) -> float:
         """:meth:`numeric` on ``grid``, from the samples ``s`` on ``fine`` when the fine
