@@ -43,10 +43,6 @@ class Condensed:
     n_map : dict, optional
         N of the support form (None without it): the force of support a is
         g_a = z_a − Σ_b N_ab·z_b over the others, and g_b = z_b (:meth:`forces`).
-    supports : list
-        Each support's compliance 1/D22_a (a pair) and its column q_a of Q (reals, in
-        ``att`` order); the support form's receptance includes Σ_a q_a q_aᵀ/D22_a (empty
-        without the support form).
     """
 
     K: list
@@ -54,7 +50,17 @@ class Condensed:
     att: list
     order: list
     n_map: Any = None
-    supports: list = dataclasses.field(default_factory=list)
+
+    @property
+    def supports(self) -> list[tuple[cc.C, list[Any]]]:
+        """Each support's compliance 1/D22_a (a pair) and its column q_a of Q (reals, in
+        ``att`` order); the support form's receptance includes Σ_a q_a q_aᵀ/D22_a (empty
+        without the support form)."""
+        if self.n_map is None:
+            return []
+        return [(self.att[a][2], [1.0 if e == a else -row.get(e, 0.0)
+                                  for e in range(len(self.att))])
+                for a, row in self.n_map.items()]
 
     def matrices(self, pairs: list[tuple[int, int]], n_m: int) -> tuple[Any, Any, Any, list]:
         """The ω-independent matrices of the modal stage, for the receptance's ``pairs``
@@ -193,12 +199,9 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
     # QᵀD⁻¹Q = diag(1/D22_b) + Σ_a q_a q_aᵀ/D22_a with q_a = Q's column of support a (Q = I
     # without the support form); the supports' part is the receptance's, and Qᵀ(−ℓ/D22)
     ell = [cc.neg(cc.mul(a_e[3], a_e[2])) for a_e in att]
-    supports_q = []
     if n_map is not None:
         ell0 = list(ell)
         for a, row in n_map.items():
-            supports_q.append((att[a][2], [1.0 if e == a else -row.get(e, 0.0)
-                                           for e in range(r)]))
             for b, nb in row.items():
                 ell[b] = cc.sub(ell[b], cc.scale(nb, ell0[a]))
     for e, a_e in enumerate(att):
@@ -211,7 +214,7 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
             if e2 == e and (n_map is None or e not in n_map):
                 h = cc.add(h, a_e[2])
             Kc[k][N_RIGID + e2] = Kc[N_RIGID + e2][k] = cc.neg(h)
-    return Condensed(Kc, rc, att, order, n_map, supports_q)
+    return Condensed(Kc, rc, att, order, n_map)
 
 
 def _support_form(att: list, supports: list[int], sprung: list[int]) -> tuple[list, dict]:
