@@ -31,6 +31,7 @@ from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.frame_condensation import FrameConstants, condense_frame, modal_weights
 from mountopt.physics.frequency_response import RESPONSE_SPEED, FrequencyResponse
 from mountopt.physics.linsolve import solve_symmetric
+from mountopt.physics.numeric_call import call_numeric
 from mountopt.physics.topology import (
     DOF_INDEX,
     DOFS,
@@ -663,8 +664,8 @@ class PlanarModel:
         V = _check_speed(speed)
         u = self.excitation_vector(excitation)
         p = self.parameters(params)
-        out = self.frf(f.size).call([p, f[None, :], V, u])
-        res = {k: np.asarray(v) for k, v in zip(self.frf_1.name_out(), out)}
+        out = call_numeric(self.frf(f.size), [p, f[None, :], V, u])
+        res = dict(zip(self.frf_1.name_out(), out))
         for k, v in res.items():
             bad = ~np.isfinite(v)
             if bad.any():

@@ -26,6 +26,7 @@ import numpy as np
 
 from mountopt.errors import NonFiniteError, ParameterError
 from mountopt.physics.mount_resonances import internal_resonances
+from mountopt.physics.numeric_call import call_numeric
 from mountopt.physics.order_response import OrderResponse
 from mountopt.physics.topology import DOFS, shear_name
 from mountopt.vehicle.motor import Motor, channel_weights, check_load
@@ -202,7 +203,7 @@ def order_response(model: Any, motor: Motor | None, rpm: Any, load: float = 1.0,
     pts_n = np.tile(n, len(ks))
     f, V, u, ri, ii = order_columns(motor, pts_k, pts_n, lam)
     fun = points_function(model, f.shape[1])
-    out = dict(zip(model.frf_1.name_out(), fun.call([p, f, V, u])))
+    out = dict(zip(model.frf_1.name_out(), call_numeric(fun, [p, f, V, u])))
     pairs = combine(out, ri, ii)
     shape = (len(ks), n.size)
 
