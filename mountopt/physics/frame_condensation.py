@@ -135,11 +135,14 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
     x_S = (r_S + T_a z_a)/(−ω²M) divides two O(ω²) numbers, as the sprung body's only
     load is the inertia of the road's shift (test_frame: 1e-9 at 0.1 mHz; S first
     without the support form loses 7 digits there). Each suspension's wheel (the one
-    other DOF it moves, coupled to its support by a real number) follows the supports:
-    a leading block of S, z_a and the wheels is non-singular with undamped tyres too, as
-    its imaginary part vanishes only where z_a = 0, and there the supports' rows leave the
-    wheels at rest (test_frame: at each wheel's hop on its tyre alone). The preset's
-    per-frequency graph: 5887 operations in the plain order, 4438 so. Without two suspensions
+    other DOF it moves, coupled to its support by a real number) comes after the
+    supports: a leading block holding S and z_a is non-singular with undamped tyres too,
+    as its imaginary part vanishes only where z = 0, and there the S rows give x_S = 0 and
+    the supports' rows leave the wheels at rest (test_frame: at each wheel's hop on its
+    tyre alone). A wheel coupled to no other rigid DOF (the front) follows the supports
+    at once; the rear, which the swing arm couples to the powertrain and x_r, follows the
+    b's (before them it would fill x_r's row with every z_b). The preset's per-frequency
+    graph: 5887 operations in the plain order, 4188 so. Without two suspensions
     moved by the modes, or with an element on the sprung mass the modes do not move
     (which couples S to the other rigid DOFs), the plain order is kept.
 
@@ -183,8 +186,13 @@ def condense_frame(K: list[list[cc.C]], rhs: list[cc.C], attachments: list, fram
         if not (all(len(w) == 1 and _is_real(att[a][1][w[0]]) for a, w in zip(supports, wheels))
                 and wheels[0] != wheels[1]):
             wheels = [[], []]
-        early = [*sprung, *wheels[0], *wheels[1]]
-        order = [*sprung, *(N_RIGID + e for e in supports), *wheels[0], *wheels[1],
+        # a wheel no rigid element couples to another rigid DOF (the front: tyre only)
+        # follows the supports; one the swing arm couples to the powertrain and x_r waits
+        # for the b's, which it is coupled to anyway (early, it fills x_r with every z_b)
+        free = [i for w in wheels for i in w
+                if all(cc.is_zero(K[i][j]) for j in range(N_RIGID) if j != i)]
+        early = [*sprung, *free]
+        order = [*sprung, *(N_RIGID + e for e in supports), *free,
                  *(N_RIGID + e for e in others), *(i for i in rigid_order if i not in early)]
     zero = (0.0, 0.0)
     Kc = [[K[i][j] for j in range(N_RIGID)] + [zero] * r for i in range(N_RIGID)]
