@@ -30,6 +30,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from mountopt.physics.maps import map_shared
+
 __all__ = ["RowGroups", "rows_function", "row_groups", "group_jacobians", "point_jacobian",
            "merge_groups", "rows_jacobian", "constraint_jacobian", "points_key"]
 
@@ -155,7 +157,7 @@ def point_jacobian(row: ca.Function, n: int) -> ca.Function:
     x = ca.MX.sym("x", row.sparsity_in(0))
     p = ca.MX.sym("p", row.sparsity_in(1))
     f = ca.MX.sym("f", 1, n)
-    e, jac = one.map("rows_jacobian", "serial", n, [0, 1], [])(x, p, f)
+    e, jac = map_shared(one, n, [0, 1])(x, p, f)
     nx = int(x.numel())
     # jac is 1 × (n·nx): row i's gradient in columns i·nx .. (i+1)·nx
     return ca.Function("point_jacobian", [x, p, f],

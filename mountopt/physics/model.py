@@ -31,6 +31,7 @@ from mountopt.physics.elements import MOUNT_MODELS, chain_profile, mount_2x2
 from mountopt.physics.frame_condensation import FrameConstants, condense_frame, modal_weights
 from mountopt.physics.frequency_response import RESPONSE_SPEED, FrequencyResponse
 from mountopt.physics.linsolve import solve_symmetric
+from mountopt.physics.maps import map_shared
 from mountopt.physics.numeric_call import call_numeric
 from mountopt.physics.topology import (
     DOF_INDEX,
@@ -474,6 +475,13 @@ class PlanarModel:
         core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
                            ["p", "c", "H_re", "H_im", "f", "V", "u"],
                            [*onames, *dnames, "z_re", "z_im"])
+        import os
+        if os.environ.get("OUTSIDE") and self.jit:
+            core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
+                           ["p", "c", "H_re", "H_im", "f", "V", "u"],
+                           [*onames, *dnames, "z_re", "z_im"], dict(self._opts))
+            self._frame_fns = (pre, core, modal, False, compliance)
+            return self._frame_map("frf_1", 1, 1, None)
         if not self.jit:
             self._frame_fns = (pre, core, modal, False, compliance)
             return self._frame_map("frf_1", 1, 1, None)
@@ -528,8 +536,7 @@ class PlanarModel:
         if shared is not None:
             if inside:
                 shared = (*shared, *pre.name_out()[1:])
-            inner = inner.map(name + "_map", "serial", n, [names.index(s) for s in shared],
-                              [])
+            inner = map_shared(inner, n, [names.index(s) for s in shared])
         p = ca.MX.sym("p", pre.size1_in(0))
         f, V, u = ca.MX.sym("f", 1, n), ca.MX.sym("V", 1, m), ca.MX.sym("u", len(EXCITATIONS), m)
         c, CC, C, SC, *Ms = pre(p)
@@ -537,7 +544,7 @@ class PlanarModel:
             outs = inner(p, c, CC, C, SC, *Ms, f, V, u)
             onames = inner.name_out()
         else:
-            D = compliance.map("support_compliance_map", "serial", n, [0], [])(p, f)
+            D = map_shared(compliance, n, [0])(p, f)
             outs = self._modal_stage(f, CC, C, SC, D, Ms, modal,
                                      lambda hr, hi: inner(p, c, hr, hi, f, V, u))
             onames = inner.name_out()[:self._blocked[0][2]]
@@ -556,9 +563,9 @@ class PlanarModel:
                 self._mapped[key] = (self._frame_map("frf_points", n, n, ("p", "c")) if points
                                      else self._frame_map("frf", n, 1, ("p", "c", "V", "u")))
             elif points:
-                self._mapped[key] = self.frf_1.map("frf_points", "serial", n, [0], [])
+                self._mapped[key] = map_shared(self.frf_1, n, [0])
             else:
-                self._mapped[key] = self.frf_1.map("frf", "serial", n, [0, 2, 3], [])
+                self._mapped[key] = map_shared(self.frf_1, n, [0, 2, 3])
         return self._mapped[key]
 
     def frf_outputs(self, n: int, outputs: tuple[str, ...]) -> ca.Function:
@@ -586,7 +593,7 @@ class PlanarModel:
                 out = dict(zip(names, self.frf_1.call(sx)))
                 one = ca.Function("frf_outputs_1", sx, [out[k] for k in outputs],
                                   self.frf_1.name_in(), list(outputs))
-                self._mapped[key] = one.map("frf_outputs", "serial", n, [0, 2, 3], [])
+                self._mapped[key] = map_shared(one, n, [0, 2, 3])
         return self._mapped[key]
 
     def order_response(self, motor: Any = None, rpm: Any = None, load: float = 1.0,
