@@ -16,12 +16,14 @@ exactly onto one force per sprung attachment, 8 -> 14 unknowns), against the rig
 The blocks and frame rows also time ``PlanarModel.frequency_response`` (``response``): the
 call a user makes, every DOF, force and receiver as a result object at p0.
 
-The value and gradient times are the best of several runs in CPU time of this process
-(``time.process_time``), not wall time: on the shared two-core machine at a load of 7 a
-process gets a quarter of a core, so a wall time is mostly the wait for it, and the best
-of seven wall times caught one row at its CPU time (pads 3.2 ms) and the other at five
-times that (blocks 17.1 ms against 5.0 ms of CPU). The build times are wall times (they
-include gcc, a child process).
+The value and gradient times of the N table are the best of several runs in CPU time of
+this process (``time.process_time``), not wall time: on the shared two-core machine at a
+load of 7 a process gets a quarter of a core, so a wall time is mostly the wait for it,
+and the best of seven wall times caught one row at its CPU time (pads 3.2 ms) and the
+other at five times that (blocks 17.1 ms against 5.0 ms of CPU). The paired rows (blocks,
+frame) alternate single calls of the two models and give the median of the per-pair
+ratios (:func:`paired_rows`). The build times are wall times (they include gcc, a child
+process).
 """
 
 from __future__ import annotations
@@ -105,13 +107,17 @@ def timing_row(vehicle, N: int, jits: tuple[bool, ...], repeat: int) -> dict:
     return row
 
 
-def paired_rows(va, vb, jits: tuple[bool, ...], repeat: int, rounds: int = 5
-                ) -> tuple[dict, dict]:
-    """Build, value and value + gradient times [s] of two vehicles at N = 80, timed in
-    alternation: ``rounds`` rounds of ``repeat`` calls of each, the median over rounds of
-    each round's least CPU time (back-to-back best-of-n of one and then the other moved
-    the ratio of 3-5 ms calls from 0.9 to 2.9 between two idle runs)."""
+def paired_rows(va, vb, jits: tuple[bool, ...], pairs: int = 120) -> tuple[dict, dict, dict]:
+    """Build, value, value + gradient and ``frequency_response`` times [s] of two vehicles at
+    N = 80, timed in alternation: ``pairs`` pairs of one call of each, back to back. Each
+    row holds the median CPU time of its calls, and the third dict the median and the
+    quartiles of the per-pair ratio b/a. On this shared machine a process's speed drifts
+    by up to a factor of two between runs and within one (the same code's rigid value
+    took 3.1 ms in one process and 6.3 ms in the next); the two calls of a pair see the
+    same machine, so their ratio is stable to about ±0.03 where a ratio of best-of-n
+    times moved by ±0.1 between runs."""
     rows: list[dict] = [{"N": 80}, {"N": 80}]
+    ratios: dict = {}
     for jit in jits:
         tag = "jit" if jit else "interp"
         funs = []
@@ -121,45 +127,56 @@ def paired_rows(va, vb, jits: tuple[bool, ...], repeat: int, rounds: int = 5
             value, grad, x0 = functions(model)
             value(x0)
             grad(x0)
+            model.frequency_response(F)
             row[f"build_{tag}"] = time.perf_counter() - t
-            funs.append((value, grad, x0, model))
+            funs.append({"value": lambda v=value, x=x0: v(x),
+                         "grad": lambda g=grad, x=x0: g(x),
+                         "response": lambda m=model: m.frequency_response(F)})
         for kind in ("value", "grad", "response"):
-            best: list[list[float]] = [[], []]
-            for _ in range(rounds):
-                for k, (value, grad, x0, model) in enumerate(funs):
-                    fun = {"value": value, "grad": grad,
-                           "response": lambda _, m=model: m.frequency_response(F)}[kind]
-                    best[k].append(best_of(fun, x0, repeat))
-            for k, row in enumerate(rows):
-                row[f"{kind}_{tag}"] = float(np.median(best[k]))
-    return rows[0], rows[1]
+            n = pairs if kind != "grad" or jit else pairs // 3
+            t_ab: list[list[float]] = [[], []]
+            for _ in range(n):
+                for k, fun in enumerate(funs):
+                    t = time.process_time()
+                    fun[kind]()
+                    t_ab[k].append(time.process_time() - t)
+            a, b = np.array(t_ab[0]), np.array(t_ab[1])
+            rows[0][f"{kind}_{tag}"] = float(np.median(a))
+            rows[1][f"{kind}_{tag}"] = float(np.median(b))
+            ratios[f"{kind}_{tag}"] = np.percentile(b / a, [50, 25, 75])
+    return rows[0], rows[1], ratios
 
 
-def _print_pair(title: str, names: tuple[str, str], a: dict, b: dict) -> None:
+def _print_pair(title: str, names: tuple[str, str], a: dict, b: dict, ratios: dict) -> None:
     cols = [k for k in a if k != "N"]
     print(title)
     print(f"{'':>8}" + "".join(f"{c:>16}" for c in cols))
     for name, r in zip(names, (a, b)):
         print(f"{name:>8}" + "".join(f"{1e3 * r[c]:>16.1f}" for c in cols))
-    print(f"{'ratio':>8}" + "".join(f"{b[c] / a[c]:>16.2f}" for c in cols))
+    print(f"{'ratio':>8}" + "".join(f"{ratios[c][0]:>16.2f}" if c in ratios
+                                    else f"{b[c] / a[c]:>16.2f}" for c in cols))
+    print(f"{'IQR':>8}" + "".join(f"{ratios[c][1]:>8.2f}-{ratios[c][2]:<7.2f}" if c in ratios
+                                  else f"{'':>16}" for c in cols))
 
 
-def blocks_rows(jits: tuple[bool, ...], repeat: int) -> None:
+def blocks_rows(jits: tuple[bool, ...], pairs: int) -> None:
     """Pads and bonded blocks at N = 80, and their ratio."""
-    pads, blocks = paired_rows(paper_2025(), paper_2025_blocks(), jits, repeat)
-    _print_pair(f"\nN = 80, times in ms (CPU: median of 5 alternating rounds of best of "
-                f"{repeat}; builds wall): pads against bonded blocks (compression + shear "
-                "per mount)", ("pads", "blocks"), pads, blocks)
+    pads, blocks, ratios = paired_rows(paper_2025(), paper_2025_blocks(), jits, pairs)
+    _print_pair(f"\nN = 80, times in ms (CPU: medians of {pairs} alternating pairs of calls; "
+                "builds wall; ratio: median and quartiles of the per-pair ratio): pads "
+                "against bonded blocks (compression + shear per mount)", ("pads", "blocks"),
+                pads, blocks, ratios)
 
 
-def frame_rows(jits: tuple[bool, ...], repeat: int) -> None:
+def frame_rows(jits: tuple[bool, ...], pairs: int) -> None:
     """Rigid frame against the beam preset's 12 frame modes at N = 80, and their ratio."""
     base = paper_2025()
     flex = dataclasses.replace(base, frame=uniform_beam_frame(base, n_modes=12))
-    rigid, frame = paired_rows(base, flex, jits, repeat)
-    _print_pair(f"\nN = 80, times in ms (CPU: median of 5 alternating rounds of best of "
-                f"{repeat}; builds wall): rigid frame against 12 frame modes (condensed onto "
-                "6 attachment forces: 8 -> 14 unknowns)", ("rigid", "frame"), rigid, frame)
+    rigid, frame, ratios = paired_rows(base, flex, jits, pairs)
+    _print_pair(f"\nN = 80, times in ms (CPU: medians of {pairs} alternating pairs of calls; "
+                "builds wall; ratio: median and quartiles of the per-pair ratio): rigid frame "
+                "against 12 frame modes (condensed onto 6 attachment forces: 8 -> 14 "
+                "unknowns)", ("rigid", "frame"), rigid, frame, ratios)
 
 
 def main() -> None:
@@ -176,11 +193,12 @@ def main() -> None:
         return
     repeat = 3 if args.quick else 7
     jits = (False,) if args.quick else (False, True)
+    pairs = 40 if args.quick else 120
     if args.blocks_only:
-        blocks_rows(jits, repeat)
+        blocks_rows(jits, pairs)
         return
     if args.frame_only:
-        frame_rows(jits, repeat)
+        frame_rows(jits, pairs)
         return
     rows = [timing_row(paper_2025(), N, jits, repeat) for N in (0, 10, 80, 320, 1000, 4000)]
     cols = [k for k in rows[0] if k != "N"]
@@ -201,8 +219,8 @@ def main() -> None:
                          text=True, check=True)
     mem = json.loads(out.stdout.strip().splitlines()[-1])["maxrss_mb"]
     print(f"peak memory of a process doing a value + gradient at N = 80: {mem:.0f} MB")
-    blocks_rows(jits, repeat)
-    frame_rows(jits, repeat)
+    blocks_rows(jits, pairs)
+    frame_rows(jits, pairs)
 
 
 if __name__ == "__main__":
