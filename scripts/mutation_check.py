@@ -516,17 +516,23 @@ MUTATIONS: tuple[Mutation, ...] = (
       "tests/physics/test_frame.py::test_frame_model_equals_dense_oracle",
       "frame, support form: the b's modal projections c_b + N_ab c_a (not Q's columns)"),
     M("M92", "mountopt/physics/frame_condensation.py",
-      "        order = [*sprung, *(N_RIGID + e for e in supports), *wheels[0], *wheels[1],",
-      "        order = [*sprung, *wheels[0], *wheels[1], *(N_RIGID + e for e in supports),",
+      "        order = [*sprung, *(N_RIGID + e for e in supports), *free,",
+      "        order = [*sprung, *free, *(N_RIGID + e for e in supports),",
       "tests/physics/test_frame.py::test_support_form_holds_its_precision_at_each_frequency_"
       "from_millihertz_up",
-      "frame, support form: the wheels eliminated before the supports (singular at a hop "
-      "with undamped tyres)"),
+      "frame, support form: the front wheel eliminated before the supports (singular at "
+      "its hop with undamped tyres)"),
     M("M93", "mountopt/physics/model.py",
       "                outs[kb] = outs[kb] + d_re * q_re - d_im * q_im",
       "                outs[kb] = outs[kb] + d_re * q_re + d_im * q_im",
       "tests/physics/test_frame.py::test_frame_model_equals_dense_oracle",
       "frame: the blocked force's part in η with the conjugate of D22 in its real part"),
+    M("M94", "mountopt/physics/numeric_call.py",
+      "    inputs = [np.ascontiguousarray(_shaped(a, fn.size_in(i)).T) for i, a in enumerate(args)]",
+      "    inputs = [np.ascontiguousarray(_shaped(a, fn.size_in(i))) for i, a in enumerate(args)]",
+      "tests/physics/test_numeric_call.py::test_matrix_row_and_column_inputs_and_outputs_in_"
+      "their_layout",
+      "call_numeric: a matrix input handed over in row-major order (CasADi reads columns)"),
     # ---- survivors that cannot change a user-visible number (argued) --------------------
     M("M75", "mountopt/design/scenarios.py", "            shift[index[n]] *= val",
       "            shift[index[n]] *= 1.0", _SCEN,
