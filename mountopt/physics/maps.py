@@ -3,8 +3,9 @@
 CasADi's ``Function.map(name, "serial", n, reduce_in, reduce_out)`` wraps the mapped
 Function in an MX Function that copies each shared input into n columns first
 (``repmat``) on every call. With the frame's ω-independent numbers (the mode shapes
-at the attachments and their products, about 800) and p (92) shared by 1000
-frequencies, that copy wrote 0.9 M numbers per call, a fifth of the evaluation.
+at the attachments, their products and the outputs' coefficients of η: 546 for the
+beam preset's 12 modes), p (92), V and u shared by 1000 frequencies, that copy wrote
+0.64 M numbers per call, about a sixth of the compiled evaluation.
 :func:`map_shared` uses the map that reads a shared input in place
 (``Function.map(n, reduce_in, reduce_out)``, CasADi's MapSum): the same evaluation of
 each column, so the same numbers.
