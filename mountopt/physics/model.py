@@ -475,13 +475,6 @@ class PlanarModel:
         core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
                            ["p", "c", "H_re", "H_im", "f", "V", "u"],
                            [*onames, *dnames, "z_re", "z_im"])
-        import os
-        if os.environ.get("OUTSIDE") and self.jit:
-            core = ca.Function("frf_frame_core", [p, c, h_re, h_im, f, V, u], ca.cse(outs),
-                           ["p", "c", "H_re", "H_im", "f", "V", "u"],
-                           [*onames, *dnames, "z_re", "z_im"], dict(self._opts))
-            self._frame_fns = (pre, core, modal, False, compliance)
-            return self._frame_map("frf_1", 1, 1, None)
         if not self.jit:
             self._frame_fns = (pre, core, modal, False, compliance)
             return self._frame_map("frf_1", 1, 1, None)
